@@ -1,0 +1,5 @@
+"""Errors the project raises for bad input: the CLI prints them as one clear line (exit code 2)."""
+
+
+class InputError(ValueError):
+    """A user's input (file, motion, option) is unusable; the message names the problem."""

@@ -1,0 +1,160 @@
+"""`HumanMotion`: the one human-motion format every later stage consumes.
+
+Frames x 21 joints x 3 in metres, z-up right-handed world, ground at z = 0. Saved as `.npz` with arrays
+`joints` (T,21,3) float32, `joint_names` (21,), `fps` (), `confidence` (T,21) float32, `source` ().
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from vpa_drake.errors import InputError
+from vpa_drake.fileio import save_npz_atomic
+
+# The paper's 21-joint human skeleton, in this order.
+HUMAN_JOINTS: tuple[str, ...] = (
+    "hips",  # pelvis centre
+    "spine",
+    "thorax",
+    "neck",
+    "head",
+    "left_shoulder",  # clavicle / shoulder girdle
+    "left_arm",  # shoulder joint (upper arm start)
+    "left_forearm",  # elbow
+    "left_hand",  # wrist
+    "right_shoulder",
+    "right_arm",
+    "right_forearm",
+    "right_hand",
+    "left_up_leg",  # hip joint
+    "left_leg",  # knee
+    "left_foot",  # ankle
+    "left_toe_base",
+    "right_up_leg",
+    "right_leg",
+    "right_foot",
+    "right_toe_base",
+)
+JOINT_INDEX: dict[str, int] = {name: i for i, name in enumerate(HUMAN_JOINTS)}
+
+# Bones as (parent, child) joint names: the skeleton's tree, used for bone lengths and drawing.
+HUMAN_BONES: tuple[tuple[str, str], ...] = (
+    ("hips", "spine"),
+    ("spine", "thorax"),
+    ("thorax", "neck"),
+    ("neck", "head"),
+    ("thorax", "left_shoulder"),
+    ("left_shoulder", "left_arm"),
+    ("left_arm", "left_forearm"),
+    ("left_forearm", "left_hand"),
+    ("thorax", "right_shoulder"),
+    ("right_shoulder", "right_arm"),
+    ("right_arm", "right_forearm"),
+    ("right_forearm", "right_hand"),
+    ("hips", "left_up_leg"),
+    ("left_up_leg", "left_leg"),
+    ("left_leg", "left_foot"),
+    ("left_foot", "left_toe_base"),
+    ("hips", "right_up_leg"),
+    ("right_up_leg", "right_leg"),
+    ("right_leg", "right_foot"),
+    ("right_foot", "right_toe_base"),
+)
+
+
+@dataclass(frozen=True)
+class HumanMotion:
+    """A human motion: world joint positions over time, with per-joint confidence.
+
+    Attributes:
+        joints: Shape (T, 21, 3), metres, z-up, ground at z = 0, joints in `HUMAN_JOINTS` order.
+        fps: Frames per second.
+        confidence: Shape (T, 21), in [0, 1]; 0 marks a joint (or a whole frame) that was not observed.
+        source: Where it came from (file path and reader), for reports.
+    """
+
+    joints: np.ndarray
+    fps: float
+    confidence: np.ndarray
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        joints = np.asarray(self.joints, dtype=np.float32)
+        conf = np.asarray(self.confidence, dtype=np.float32)
+        object.__setattr__(self, "joints", joints)
+        object.__setattr__(self, "confidence", conf)
+        object.__setattr__(self, "fps", float(self.fps))
+        validate_human_arrays(joints, conf, self.fps, what=self.source or "HumanMotion")
+
+    @property
+    def num_frames(self) -> int:
+        """Number of frames T."""
+        return int(self.joints.shape[0])
+
+    @property
+    def duration_s(self) -> float:
+        """Duration in seconds (T / fps)."""
+        return self.num_frames / self.fps
+
+    def joint(self, name: str) -> np.ndarray:
+        """Trajectory of one joint by name. Shape (T, 3)."""
+        return self.joints[:, JOINT_INDEX[name]]
+
+    def bone_lengths(self) -> np.ndarray:
+        """Length of every bone in `HUMAN_BONES` per frame. Shape (T, 20)."""
+        parents = [JOINT_INDEX[p] for p, _ in HUMAN_BONES]
+        children = [JOINT_INDEX[c] for _, c in HUMAN_BONES]
+        return np.linalg.norm(self.joints[:, children] - self.joints[:, parents], axis=-1)
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write the `.npz` atomically."""
+        save_npz_atomic(
+            path,
+            joints=self.joints,
+            joint_names=np.array(HUMAN_JOINTS),
+            fps=np.array(self.fps),
+            confidence=self.confidence,
+            source=np.array(self.source),
+        )
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "HumanMotion":
+        """Read and validate a HumanMotion `.npz` (no pickles)."""
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                missing = {"joints", "joint_names", "fps", "confidence"} - set(data.files)
+                if missing:
+                    raise InputError(f"{path}: not a HumanMotion file, missing arrays {sorted(missing)}")
+                names = tuple(str(n) for n in data["joint_names"])
+                if names != HUMAN_JOINTS:
+                    raise InputError(
+                        f"{path}: joint_names must be the 21 HUMAN_JOINTS in order, got {len(names)}: {names}"
+                    )
+                source = str(data["source"]) if "source" in data.files else str(path)
+                return cls(data["joints"], float(data["fps"]), data["confidence"], source)
+        except (OSError, ValueError) as err:
+            if isinstance(err, InputError):
+                raise
+            raise InputError(f"{path}: cannot read as .npz ({err})") from err
+
+
+def validate_human_arrays(joints: np.ndarray, confidence: np.ndarray, fps: float, *, what: str) -> None:
+    """Raise InputError naming the problem if the arrays do not form a valid HumanMotion."""
+    if joints.ndim != 3 or joints.shape[1:] != (len(HUMAN_JOINTS), 3):
+        raise InputError(f"{what}: joints must have shape (T, {len(HUMAN_JOINTS)}, 3), got {joints.shape}")
+    if joints.shape[0] == 0:
+        raise InputError(f"{what}: the motion has no frames")
+    if confidence.shape != joints.shape[:2]:
+        raise InputError(f"{what}: confidence must have shape {joints.shape[:2]}, got {confidence.shape}")
+    if not np.isfinite(fps) or fps <= 0:
+        raise InputError(f"{what}: fps must be positive, got {fps}")
+    bad = ~np.isfinite(joints).all(axis=(1, 2))
+    if bad.any():
+        raise InputError(
+            f"{what}: {int(bad.sum())} frame(s) hold NaN or inf joint positions (first at frame {int(np.argmax(bad))})"
+        )
+    if not np.isfinite(confidence).all() or (confidence < 0).any() or (confidence > 1).any():
+        raise InputError(f"{what}: confidence must be finite and within [0, 1]")
