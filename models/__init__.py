@@ -1,0 +1,1 @@
+"""Robot and scene descriptions and trained weights (installed as vpa_drake.models)."""

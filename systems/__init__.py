@@ -1,0 +1,1 @@
+"""Drake scenario YAML files (installed as vpa_drake.systems)."""

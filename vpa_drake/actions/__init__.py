@@ -1,0 +1,1 @@
+"""Construction action suite: the paper's action catalogue as human motions."""
