@@ -1,0 +1,153 @@
+"""Temporal 2D -> 3D lifting network (VideoPose3D-style dilated temporal convolutions) and its use.
+
+Input: the 14 limb joints in `LIFTER_INPUT_JOINTS` as normalized image coordinates over a window of
+`receptive_field` frames, each frame centred on its mid-hip point and divided by its RMS radius (so the
+camera's focal length, the distance and the image size drop out). Output: all 21 HUMAN_JOINTS of each
+window's centre frame, camera frame (x right, y down, z forward), metres, relative to the hips. The
+torso joints (spine, thorax, neck, clavicles) and the head are not taken from MediaPipe: the network
+places them as real mocap skeletons do. A single image is a window of one repeated frame.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch import nn
+
+from vpa_drake.errors import InputError
+from vpa_drake.pose.camera import PinholeCamera
+from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX
+
+LIFTER_INPUT_JOINTS: tuple[str, ...] = (
+    "left_arm", "left_forearm", "left_hand", "right_arm", "right_forearm", "right_hand",
+    "left_up_leg", "left_leg", "left_foot", "left_toe_base",
+    "right_up_leg", "right_leg", "right_foot", "right_toe_base",
+)  # fmt: skip
+INPUT_INDEX: tuple[int, ...] = tuple(JOINT_INDEX[n] for n in LIFTER_INPUT_JOINTS)
+_HIP_PAIR = (LIFTER_INPUT_JOINTS.index("left_up_leg"), LIFTER_INPUT_JOINTS.index("right_up_leg"))
+
+
+def _mirror_name(name: str) -> str:
+    return name.replace("left_", "@").replace("right_", "left_").replace("@", "right_")
+
+
+# Index permutations that swap left and right (for mirroring and symmetric bone lengths).
+MIRROR_JOINTS: tuple[int, ...] = tuple(JOINT_INDEX[_mirror_name(n)] for n in HUMAN_JOINTS)
+MIRROR_BONES: tuple[int, ...] = tuple(
+    HUMAN_BONES.index((_mirror_name(p), _mirror_name(c))) for p, c in HUMAN_BONES
+)
+DEFAULT_WEIGHTS = "pose/lifter.pt"
+
+
+@dataclass(frozen=True)
+class LifterConfig:
+    """Network shape. The receptive field is the product of `filter_widths` (3*3*3 = 27 frames)."""
+
+    channels: int = 256
+    filter_widths: tuple[int, ...] = (3, 3, 3)
+    dropout: float = 0.25
+
+    @property
+    def receptive_field(self) -> int:
+        return int(np.prod(self.filter_widths))
+
+
+class TemporalLifter(nn.Module):
+    """Dilated temporal convolutions with residual blocks (Pavllo et al. 2019, VideoPose3D)."""
+
+    def __init__(self, config: LifterConfig = LifterConfig()) -> None:
+        super().__init__()
+        self.config = config
+        c, widths = config.channels, config.filter_widths
+        self.expand = nn.Sequential(
+            nn.Conv1d(2 * len(LIFTER_INPUT_JOINTS), c, widths[0], bias=False), nn.BatchNorm1d(c),
+            nn.ReLU(), nn.Dropout(config.dropout),
+        )  # fmt: skip
+        self.blocks = nn.ModuleList()
+        self.trims: list[int] = []
+        dilation = widths[0]
+        for width in widths[1:]:
+            self.blocks.append(
+                nn.Sequential(
+                    nn.Conv1d(c, c, width, dilation=dilation, bias=False), nn.BatchNorm1d(c), nn.ReLU(),
+                    nn.Dropout(config.dropout), nn.Conv1d(c, c, 1, bias=False), nn.BatchNorm1d(c), nn.ReLU(),
+                    nn.Dropout(config.dropout),
+                )  # fmt: skip
+            )
+            self.trims.append((width - 1) * dilation // 2)
+            dilation *= width
+        self.shrink = nn.Conv1d(c, 3 * len(HUMAN_JOINTS), 1)
+
+    def forward(self, keypoints: torch.Tensor) -> torch.Tensor:
+        """(B, T, 14, 2) normalized keypoints -> (B, T - receptive_field + 1, 21, 3) hip-relative metres."""
+        batch, frames = keypoints.shape[:2]
+        x = self.expand(keypoints.reshape(batch, frames, -1).transpose(1, 2))
+        for block, trim in zip(self.blocks, self.trims):
+            x = x[:, :, trim:-trim] + block(x)
+        out = self.shrink(x).transpose(1, 2)
+        return out.reshape(batch, out.shape[1], len(HUMAN_JOINTS), 3)
+
+
+def normalize_keypoints(image_xy: np.ndarray) -> np.ndarray:
+    """Normalized image coordinates of the input joints (..., 14, 2) -> centred on mid-hips and divided
+    by the per-frame RMS radius, the network's input."""
+    centre = 0.5 * (image_xy[..., _HIP_PAIR[0], :] + image_xy[..., _HIP_PAIR[1], :])
+    centred = image_xy - centre[..., None, :]
+    radius = np.sqrt((centred**2).sum(-1).mean(-1))
+    return centred / np.maximum(radius, 1e-6)[..., None, None]
+
+
+def save_lifter(model: TemporalLifter, path: str | os.PathLike, meta: dict) -> None:
+    """Checkpoint: weights, the network config and training notes (plain types only)."""
+    from vpa_drake.fileio import atomic_path
+
+    with atomic_path(path) as tmp:
+        torch.save({"config": asdict(model.config), "state_dict": model.state_dict(), "meta": meta}, tmp)
+
+
+def load_lifter(path: str | os.PathLike | None = None) -> TemporalLifter:
+    """The trained lifter (default: the committed `models/pose/lifter.pt`), in eval mode."""
+    from vpa_drake.paths import models_dir
+
+    path = Path(path) if path is not None else models_dir() / DEFAULT_WEIGHTS
+    if not path.is_file():
+        raise InputError(f"{path}: lifter weights not found (train them with `vpa train-lifter`)")
+    checkpoint = torch.load(path, map_location="cpu", weights_only=True)
+    config = checkpoint["config"]
+    model = TemporalLifter(LifterConfig(**{**config, "filter_widths": tuple(config["filter_widths"])}))
+    model.load_state_dict(checkpoint["state_dict"])
+    return model.eval()
+
+
+def lift_sequence(model: TemporalLifter, pixels: np.ndarray, camera: PinholeCamera) -> np.ndarray:
+    """Lift a gap-free 2D track (T, 21, 2) in pixels to hip-relative camera-frame joints (T, 21, 3).
+
+    The ends are padded by repeating the first and last frames, so any T >= 1 works (one image too).
+    """
+    half = model.config.receptive_field // 2
+    keypoints = normalize_keypoints(camera.normalize(pixels[:, INPUT_INDEX]))
+    padded = np.concatenate([keypoints[:1].repeat(half, 0), keypoints, keypoints[-1:].repeat(half, 0)])
+    with torch.no_grad():
+        out = model(torch.from_numpy(padded.astype(np.float32))[None])[0].numpy()
+    return out - out[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
+
+
+def enforce_bone_lengths(joints: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Give every frame the clip's bone lengths: the weighted median of each bone, averaged over left
+    and right, applied from the hips outwards along each bone's estimated direction. (T, 21, 3)."""
+    parents = np.array([JOINT_INDEX[p] for p, _ in HUMAN_BONES])
+    children = np.array([JOINT_INDEX[c] for _, c in HUMAN_BONES])
+    vectors = joints[:, children] - joints[:, parents]
+    lengths = np.linalg.norm(vectors, axis=-1)
+    keep = weights > 0.5 * weights.max() if weights.max() > 0 else np.ones(len(weights), bool)
+    median = np.median(lengths[keep], axis=0)
+    target = 0.5 * (median + median[list(MIRROR_BONES)])
+    units = vectors / np.maximum(lengths, 1e-9)[..., None]
+    out = joints.copy()
+    for b, (parent, child) in enumerate(zip(parents, children)):
+        out[:, child] = out[:, parent] + target[b] * units[:, b]
+    return out
