@@ -16,6 +16,7 @@ from vpa_drake.errors import InputError
 # Modules that contribute commands, in the order `vpa --help` lists them.
 COMMAND_MODULES = (
     "vpa_drake.sim.commands",
+    "vpa_drake.pose.commands",
 )
 
 

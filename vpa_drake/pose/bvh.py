@@ -175,5 +175,5 @@ def read_bvh(path: str | os.PathLike, options: MocapOptions = MocapOptions(), *,
     positions = forward_kinematics(bvh, progress=progress)
     names = [j.name for j in bvh.joints]
     joints, skeleton = map_skeleton(positions, names, options.skeleton, what=str(path))
-    fps = options.fps or 1.0 / bvh.frame_time
+    fps = options.fps or round(1.0 / bvh.frame_time, 2)  # "0.033333" means 30 fps
     return finish_motion(joints, fps=fps, source=f"{path} [bvh, skeleton={skeleton}]", options=options)

@@ -17,6 +17,8 @@ Auto-detection picks, among the tables whose every `joints` name is present, the
 
 from __future__ import annotations
 
+from vpa_drake.pose.motion import HUMAN_JOINTS
+
 # Clavicle joints that sit on the spine (CMU, many BVH rigs) give a zero-length thorax->shoulder bone;
 # put the shoulder girdle point halfway along the clavicle instead.
 _SHOULDERS_HALFWAY = {
@@ -42,6 +44,8 @@ _LIMBS_LEFT_RIGHT_NAMED = {  # Mixamo / MotionBuilder / Motive "FBX" limb names
 }
 
 SKELETONS: dict[str, dict] = {
+    # Already the 21 human joints, by name (e.g. another tool's export of this project's skeleton).
+    "human": {"joints": {j: j for j in HUMAN_JOINTS}, "derived": {}, "fps": 30.0},
     # CMU mocap BVH as converted from the ASF files (e.g. subject 131): lowerback/Chest/Chest2, LeftHip...
     "cmu": {
         "joints": {

@@ -1,0 +1,63 @@
+"""`vpa pose INPUT -o OUT.npz`: video, images, BVH, C3D or named-joint npz -> HumanMotion npz."""
+
+from __future__ import annotations
+
+import argparse
+
+from vpa_drake.errors import InputError
+
+# CLI flag (argparse dest) -> reader option, per input family. Flags of the other family are rejected.
+MOCAP_FLAGS = {"units": "units", "up_axis": "up_axis", "skeleton": "skeleton", "fps": "fps"}
+VIDEO_FLAGS = {"fov_deg": "fov_deg", "method": "method"}
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the `pose` command."""
+    p = subparsers.add_parser(
+        "pose",
+        help="human motion from video or mocap (BVH, C3D, npz) -> HumanMotion .npz",
+        description="Convert a video, image folder, image, BVH, C3D or named-joint npz into the 21-joint "
+        "HumanMotion format (metres, z-up, ground at z = 0). The type comes from the extension unless --kind.",
+    )
+    p.add_argument("input", help="input file or image folder")
+    p.add_argument("-o", "--output", required=True, help="output HumanMotion .npz")
+    p.add_argument("--kind", help="input type: bvh, c3d, npz or video (default: from the extension)")
+    mocap = p.add_argument_group("mocap options (bvh, c3d, npz)")
+    mocap.add_argument("--units", help="source length unit: m, cm, mm, inch, cmu (default: from file or guessed)")
+    mocap.add_argument("--up-axis", dest="up_axis", help="source up axis: x, y, z, -x, -y, -z (default: detected)")
+    mocap.add_argument("--skeleton", help="source skeleton table in vpa_drake/pose/skeletons.py (default: detected)")
+    mocap.add_argument("--fps", type=float, help="frame rate (default: from file, else the skeleton's default)")
+    video = p.add_argument_group("video options")
+    video.add_argument("--fov-deg", dest="fov_deg", type=float, help="camera horizontal field of view (default 60)")
+    video.add_argument("--method", help="3D method: lifted (default) or mediapipe (baseline)")
+    p.add_argument("--preview", help="also write a preview: PNG of 3D stick figures (mocap) or overlay (video)")
+    p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+    p.set_defaults(func=run_pose)
+
+
+def run_pose(args: argparse.Namespace) -> int:
+    """Read, write the npz (atomically), then the optional preview."""
+    from vpa_drake.pose.readers import MOCAP_KINDS, motion_kind, read_motion
+
+    kind = motion_kind(args.input, args.kind)
+    flags, other = (MOCAP_FLAGS, VIDEO_FLAGS) if kind in MOCAP_KINDS else (VIDEO_FLAGS, MOCAP_FLAGS)
+    wrong = [f"--{k.replace('_', '-')}" for k in other if getattr(args, k) is not None]
+    if wrong:
+        raise InputError(f"{args.input}: {wrong} do not apply to {kind} input")
+    options = {opt: getattr(args, k) for k, opt in flags.items() if getattr(args, k) is not None}
+    motion = read_motion(args.input, kind=kind, progress=args.progress, **options)
+    motion.save(args.output)
+    if args.preview:
+        if kind in MOCAP_KINDS:
+            from vpa_drake.pose.preview import write_motion_preview
+
+            write_motion_preview(motion, args.preview)
+        else:
+            from vpa_drake.pose.video import write_overlay_preview
+
+            write_overlay_preview(args.input, motion, args.preview)
+    print(
+        f"wrote {args.output}: {motion.num_frames} frames at {motion.fps:g} fps "
+        f"({motion.duration_s:.1f} s) from {motion.source}"
+    )
+    return 0
