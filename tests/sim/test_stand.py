@@ -1,0 +1,57 @@
+"""The stand scenario in both simulators, the scenario loader, and `vpa stand`."""
+
+import json
+
+import pytest
+
+from vpa_drake.cli import main
+from vpa_drake.errors import InputError
+from vpa_drake.rl.stand_mujoco import run_stand_mujoco
+from vpa_drake.sim.scenario import load_scenario
+from vpa_drake.sim.stand import run_stand_drake
+
+
+@pytest.mark.parametrize("contact_model", ["point", "hydroelastic_feet"])
+def test_drake_stands_ten_seconds(tmp_path, contact_model):
+    metrics = run_stand_drake(load_scenario(contact_model=contact_model, record_meshcat=False), tmp_path)
+    assert not metrics["fell"]
+    assert metrics["duration_s"] == pytest.approx(10.0)
+    assert metrics["pelvis_height_start_m"] - metrics["pelvis_height_min_m"] < 0.03
+    assert abs(metrics["pelvis_height_final_m"] - metrics["pelvis_height_start_m"]) < 0.03
+    assert json.loads((tmp_path / "metrics.json").read_text()) == metrics
+
+
+def test_mujoco_stands_ten_seconds(tmp_path):
+    metrics = run_stand_mujoco(load_scenario(), tmp_path)
+    assert not metrics["fell"]
+    assert metrics["pelvis_height_start_m"] - metrics["pelvis_height_min_m"] < 0.03
+    assert abs(metrics["pelvis_height_final_m"] - metrics["pelvis_height_start_m"]) < 0.03
+
+
+def test_weak_gains_fall_and_are_reported(tmp_path):
+    """The check can fail: with a tenth of the paper's stiffness the robot collapses."""
+    metrics = run_stand_mujoco(load_scenario(kp_scale=0.1, kd_scale=0.1, duration_s=3.0), tmp_path)
+    assert metrics["fell"] and metrics["fell_at_s"] < 3.0
+
+
+def test_unknown_scenario_key_names_the_key(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("time_step: 0.002\ncontact_modle: point\n")
+    with pytest.raises(InputError, match="contact_modle"):
+        load_scenario(bad)
+
+
+def test_bad_contact_model_is_refused(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("contact_model: soft\n")
+    with pytest.raises(InputError, match="contact_model"):
+        load_scenario(bad)
+
+
+def test_cli_stand_writes_metrics_and_meshcat_html(tmp_path):
+    assert main(["stand", "--simulator", "drake", "--duration", "1", "--output", str(tmp_path)]) == 0
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert {"fell", "pelvis_height_min_m", "pelvis_height_final_m", "realtime_factor", "simulator"} <= set(metrics)
+    html = (tmp_path / "meshcat.html").read_text()
+    assert html.startswith("<!DOCTYPE html>") or "<html" in html[:200]
+    assert len(html) > 100_000  # self-contained: the viewer and the recording are inline

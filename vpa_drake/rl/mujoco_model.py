@@ -1,0 +1,61 @@
+"""The G1 in MuJoCo: the same model file, gains and limits as Drake; physics step from config."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from vpa_drake import robot
+from vpa_drake.paths import models_dir
+from vpa_drake.sim.scenario import MujocoPhysics
+
+# Named slices of MuJoCo's free-joint velocity (qvel): world-frame linear, then body-frame angular.
+QVEL_ROOT_LINEAR = slice(0, 3)
+QVEL_ROOT_ANGULAR_BODY = slice(3, 6)
+QVEL_JOINTS = slice(6, 6 + robot.NUM_JOINTS)
+
+
+def control_substeps(physics: MujocoPhysics) -> int:
+    """Physics steps per control step (control period / time step, which must divide evenly)."""
+    ratio = robot.CONTROL_PERIOD_S / physics.time_step
+    substeps = int(round(ratio))
+    if substeps < 1 or abs(ratio - substeps) > 1e-9:
+        raise ValueError(f"time_step {physics.time_step} s does not divide the control period {robot.CONTROL_PERIOD_S} s")
+    return substeps
+
+
+def load_model(
+    physics: MujocoPhysics, *, friction: float = 1.0, kp_scale: float = 1.0, kd_scale: float = 1.0
+) -> mujoco.MjModel:
+    """Load models/g1/scene.xml with the configured time step, friction and PD gain scales."""
+    model = mujoco.MjModel.from_xml_path(str(models_dir() / robot.SCENE_FILE))
+    model.opt.timestep = physics.time_step
+    control_substeps(physics)
+    model.geom_friction[:, 0] = friction  # MuJoCo takes the max of a pair: equal values mean `friction`
+    check_joint_order(model)
+    for i, name in enumerate(robot.JOINT_NAMES):
+        kp, kd = robot.KP[name] * kp_scale, robot.KD[name] * kd_scale
+        model.actuator_gainprm[i, 0] = kp
+        model.actuator_biasprm[i, 1:3] = (-kp, -kd)
+    return model
+
+
+def joint_names(model: mujoco.MjModel) -> tuple[str, ...]:
+    """Hinge joint names in qpos order (the free joint excluded)."""
+    return tuple(
+        mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j)
+        for j in range(model.njnt)
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE
+    )
+
+
+def check_joint_order(model: mujoco.MjModel) -> None:
+    """Fail loudly if the model's joint or actuator order is not robot.JOINT_NAMES."""
+    actuated = tuple(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in model.actuator_trnid[:, 0])
+    if joint_names(model) != robot.JOINT_NAMES or actuated != robot.JOINT_NAMES:
+        raise RuntimeError("MuJoCo model joint/actuator order differs from robot.JOINT_NAMES")
+
+
+def body_ids(model: mujoco.MjModel, names: tuple[str, ...] | list[str]) -> np.ndarray:
+    """Body ids by name."""
+    return np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, n) for n in names])

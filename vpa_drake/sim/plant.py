@@ -1,0 +1,189 @@
+"""Add the G1 to a Drake diagram: discrete SAP MultibodyPlant, ground, contact model, PD actuation."""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.geometry import (
+    AddCompliantHydroelasticProperties,
+    AddRigidHydroelasticProperties,
+    Box,
+    CollisionFilterDeclaration,
+    GeometrySet,
+    HalfSpace,
+    ProximityProperties,
+    Role,
+    RoleAssign,
+    SceneGraph,
+)
+from pydrake.math import RigidTransform
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    CoulombFriction,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
+from pydrake.multibody.tree import ModelInstanceIndex, PdControllerGains
+from pydrake.systems.framework import DiagramBuilder
+
+from vpa_drake import robot
+from vpa_drake.paths import models_dir
+from vpa_drake.sim.scenario import Scenario
+
+# Drake's MJCF parser warns that contype/conaffinity are not implemented; AddG1 filters self-collision itself.
+_IGNORED_PARSER_WARNING = "collision filter groups are not yet implemented"
+
+
+class _DropWarning(logging.Filter):
+    """Drops the one parser warning AddG1 handles explicitly."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return _IGNORED_PARSER_WARNING not in record.getMessage()
+
+
+@dataclass(frozen=True)
+class G1Handles:
+    """What AddG1 returns: the plant, its scene graph and the robot's model instance."""
+
+    plant: MultibodyPlant
+    scene_graph: SceneGraph
+    model: ModelInstanceIndex
+
+
+def AddG1(builder: DiagramBuilder, scenario: Scenario) -> G1Handles:
+    """Add a finalized discrete (SAP) plant with the G1 on a ground half-space.
+
+    Contact is `scenario.contact_model`: "point" (four spheres per foot) or "hydroelastic_feet" (a compliant
+    box per foot on a rigid ground, point contact for the rest). Actuators get the PD gains of
+    `vpa_drake.robot` (scaled by the scenario) and its effort limits; desired state goes in through
+    `plant.get_desired_state_input_port(model)`.
+    """
+    hydro = scenario.contact_model == "hydroelastic_feet"
+    config = MultibodyPlantConfig(
+        time_step=scenario.time_step,
+        discrete_contact_approximation="sap",
+        contact_model="hydroelastic_with_fallback" if hydro else "point",
+    )
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    model = _parse_g1(plant)
+    _add_ground(plant, scenario.friction, hydro)
+    if hydro:
+        _use_hydroelastic_feet(plant, scene_graph, scenario)
+    _set_friction(plant, scene_graph, model, scenario.friction)
+    _filter_self_collisions(plant, scene_graph, model)
+    plant.Finalize()
+    set_pd_gains(plant, model, kp_scale=scenario.kp_scale, kd_scale=scenario.kd_scale)
+    check_joint_order(plant, model)
+    return G1Handles(plant, scene_graph, model)
+
+
+def _parse_g1(plant: MultibodyPlant) -> ModelInstanceIndex:
+    """Parse models/g1/g1_23dof.xml into the plant."""
+    drake_logger = logging.getLogger("drake")
+    drop = _DropWarning()
+    drake_logger.addFilter(drop)
+    try:
+        (model,) = Parser(plant).AddModels(str(models_dir() / robot.MODEL_FILE))
+    finally:
+        drake_logger.removeFilter(drop)
+    return model
+
+
+def _add_ground(plant: MultibodyPlant, friction: float, hydro: bool) -> None:
+    """A ground half-space at z = 0 (rigid hydroelastic when the feet are compliant)."""
+    props = ProximityProperties()
+    props.AddProperty("material", "coulomb_friction", CoulombFriction(friction, friction))
+    if hydro:
+        AddRigidHydroelasticProperties(props)
+    plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), "ground", props)
+    plant.RegisterVisualGeometry(
+        plant.world_body(), RigidTransform([0, 0, -0.005]), Box(6, 6, 0.01), "ground_visual", [0.45, 0.5, 0.55, 1]
+    )
+
+
+def _robot_collision_ids(plant: MultibodyPlant, scene_graph: SceneGraph, model: ModelInstanceIndex) -> list:
+    """Proximity geometry ids of the robot's bodies."""
+    inspector = scene_graph.model_inspector()
+    ids = []
+    for body_index in plant.GetBodyIndices(model):
+        frame = plant.GetBodyFrameIdIfExists(body_index)
+        if frame is not None:
+            ids += inspector.GetGeometries(frame, Role.kProximity)
+    return ids
+
+
+def _use_hydroelastic_feet(plant: MultibodyPlant, scene_graph: SceneGraph, scenario: Scenario) -> None:
+    """Replace each foot's contact spheres by one compliant hydroelastic sole box."""
+    inspector = scene_graph.model_inspector()
+    source = plant.get_source_id()
+    for side, body_name in robot.FOOT_BODIES.items():
+        body = plant.GetBodyByName(body_name)
+        for gid in inspector.GetGeometries(plant.GetBodyFrameIdOrThrow(body.index()), Role.kProximity):
+            if "foot_contact" in inspector.GetName(gid):
+                scene_graph.RemoveRole(source, gid, Role.kProximity)
+        props = ProximityProperties()
+        AddCompliantHydroelasticProperties(
+            resolution_hint=0.01, hydroelastic_modulus=scenario.foot_hydroelastic_modulus, properties=props
+        )
+        props.AddProperty("material", "hunt_crossley_dissipation", 1.0)
+        sole = RigidTransform([FOOT_SOLE_CENTER[0], 0.0, FOOT_SOLE_CENTER[2]])
+        plant.RegisterCollisionGeometry(body, sole, Box(*FOOT_SOLE_SIZE), f"{side}_foot_sole", props)
+
+
+# The hydroelastic sole box under each ankle roll link: spans the contact spheres, bottom at the sole (z = -0.035).
+FOOT_SOLE_SIZE = (0.19, 0.07, 0.02)
+FOOT_SOLE_CENTER = (0.035, 0.0, -0.025)
+
+
+def _set_friction(plant: MultibodyPlant, scene_graph: SceneGraph, model: ModelInstanceIndex, mu: float) -> None:
+    """Give every robot collision geometry the scenario's friction (Drake combines robot and ground)."""
+    source = plant.get_source_id()
+    inspector = scene_graph.model_inspector()
+    for gid in _robot_collision_ids(plant, scene_graph, model):
+        props = ProximityProperties(inspector.GetProximityProperties(gid))
+        props.UpdateProperty("material", "coulomb_friction", CoulombFriction(mu, mu))
+        scene_graph.AssignRole(source, gid, props, RoleAssign.kReplace)
+
+
+def _filter_self_collisions(plant: MultibodyPlant, scene_graph: SceneGraph, model: ModelInstanceIndex) -> None:
+    """The robot collides with the ground only, as in the MuJoCo model (contype 1, conaffinity 0)."""
+    robot_geometry = GeometrySet(_robot_collision_ids(plant, scene_graph, model))
+    scene_graph.collision_filter_manager().Apply(CollisionFilterDeclaration().ExcludeWithin(robot_geometry))
+
+
+def set_pd_gains(plant: MultibodyPlant, model: ModelInstanceIndex, *, kp_scale: float = 1.0, kd_scale: float = 1.0):
+    """Put robot.py's PD gains and effort limits on every actuator of a finalized plant."""
+    for name in robot.JOINT_NAMES:
+        actuator = plant.GetJointActuatorByName(name.removesuffix("_joint"), model)
+        actuator.set_controller_gains(PdControllerGains(p=robot.KP[name] * kp_scale, d=robot.KD[name] * kd_scale))
+        if not np.isclose(actuator.effort_limit(), robot.EFFORT_LIMIT[name]):
+            raise RuntimeError(f"{name}: effort limit in the model {actuator.effort_limit()} != robot.py")
+
+
+def actuated_joint_names(plant: MultibodyPlant, model: ModelInstanceIndex) -> tuple[str, ...]:
+    """Joint names in the plant's actuator order (the order of its desired-state input)."""
+    return tuple(plant.get_joint_actuator(i).joint().name() for i in plant.GetJointActuatorIndices(model))
+
+
+def qpos_to_drake_order(plant: MultibodyPlant, model: ModelInstanceIndex) -> np.ndarray:
+    """Index array `perm` with drake_q = qpos[perm] (qpos in robot.QPOS_NAMES order), matched by name.
+
+    Drake names the base coordinates `pelvis_qw ... pelvis_z` (quaternion first) and joints `<joint>_q`.
+    """
+    ours = {name: i for i, name in enumerate(robot.QPOS_NAMES)}
+    base = plant.GetBodyByName("pelvis", model).name() + "_"
+    perm = []
+    for name in plant.GetPositionNames(model, add_model_instance_prefix=False):
+        key = "root_" + name.removeprefix(base) if name.startswith(base) else name.removesuffix("_q")
+        perm.append(ours[key])
+    return np.array(perm)
+
+
+def check_joint_order(plant: MultibodyPlant, model: ModelInstanceIndex) -> None:
+    """Fail loudly if the plant's actuator order is not robot.JOINT_NAMES."""
+    names = actuated_joint_names(plant, model)
+    if names != robot.JOINT_NAMES:
+        raise RuntimeError(f"plant actuator order {names} differs from robot.JOINT_NAMES")

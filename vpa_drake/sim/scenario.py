@@ -1,0 +1,73 @@
+"""Scenario: everything a Drake (or MuJoCo) run is made of, loaded from `systems/*.yaml`.
+
+The YAML loads into the `Scenario` dataclass with `yaml_load_typed`, so an unknown key or a wrong type is
+an error at load time that names the key, not a surprise deep in a run.
+"""
+
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_load_typed
+
+from vpa_drake.errors import InputError
+from vpa_drake.paths import systems_dir
+
+
+@dataclass
+class MujocoPhysics:
+    """MuJoCo's physics settings; the control period is `vpa_drake.robot.CONTROL_PERIOD_S`."""
+
+    # Physics time step (s). Substeps per control step are derived: control period / time_step.
+    time_step: float = 0.005
+
+
+@dataclass
+class Scenario:
+    """One simulation scenario (time step, contact, gains, duration, seed, outputs)."""
+
+    # Discrete MultibodyPlant time step (s); Drake runs SAP at this step.
+    time_step: float = 0.002
+    # "point" (foot spheres, point contact) or "hydroelastic_feet" (compliant box feet on a rigid ground).
+    contact_model: str = "point"
+    # Coulomb friction coefficient of every contact (robot and ground alike, both simulators).
+    friction: float = 1.0
+    # Hydroelastic modulus of the feet (Pa), used when contact_model is "hydroelastic_feet".
+    foot_hydroelastic_modulus: float = 5.0e6
+    # Multipliers on the paper's PD gains from vpa_drake.robot (1.0 = the paper's).
+    kp_scale: float = 1.0
+    kd_scale: float = 1.0
+    # Simulated duration (s).
+    duration_s: float = 10.0
+    # The robot starts this far above its standing height (m): a small drop onto the feet.
+    drop_height_m: float = 0.01
+    # One seed drives all randomness (diagram random context, perturbations).
+    random_seed: int = 0
+    # Where outputs go (metrics.json, meshcat.html); the CLI's --output overrides it.
+    output_dir: str = "out/stand"
+    # Record the run in Meshcat and save it as a standalone HTML file.
+    record_meshcat: bool = True
+    # Frame rate of the Meshcat recording (Hz).
+    recording_fps: float = 30.0
+    mujoco: MujocoPhysics = field(default_factory=MujocoPhysics)
+
+    def __post_init__(self) -> None:
+        contact_models = ("point", "hydroelastic_feet")
+        if self.contact_model not in contact_models:
+            raise InputError(f"scenario: contact_model must be one of {contact_models}, got {self.contact_model!r}")
+        for name in ("time_step", "duration_s", "friction", "recording_fps"):
+            if getattr(self, name) <= 0:
+                raise InputError(f"scenario: {name} must be positive, got {getattr(self, name)}")
+
+
+def load_scenario(path: "str | Path | None" = None, **overrides) -> Scenario:
+    """Load a scenario YAML (default: systems/stand.yaml) into `Scenario`, then apply keyword overrides."""
+    path = Path(path) if path is not None else systems_dir() / "stand.yaml"
+    if not path.is_file():
+        raise InputError(f"scenario file not found: {path}")
+    try:
+        scenario = yaml_load_typed(schema=Scenario, filename=str(path), defaults=Scenario())
+    except (RuntimeError, ValueError, TypeError, AssertionError) as err:
+        raise InputError(f"{path}: invalid scenario: {err}") from err
+    return dataclasses.replace(scenario, **{k: v for k, v in overrides.items() if v is not None})
