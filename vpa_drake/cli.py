@@ -17,6 +17,7 @@ from vpa_drake.errors import InputError
 COMMAND_MODULES = (
     "vpa_drake.sim.commands",
     "vpa_drake.pose.commands",
+    "vpa_drake.pose.eval_commands",
 )
 
 

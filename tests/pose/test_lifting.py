@@ -1,0 +1,101 @@
+"""The 2D->3D lifter: shapes, single-frame use, training signal, bone lengths, the committed weights."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from vpa_drake.pose.camera import PinholeCamera
+from vpa_drake.pose.lifter_training import VirtualCameraConfig, mpjpe_loss, sample_batch
+from vpa_drake.pose.lifting import (
+    LIFTER_INPUT_JOINTS,
+    LifterConfig,
+    TemporalLifter,
+    enforce_bone_lengths,
+    lift_sequence,
+    load_lifter,
+)
+from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX, HumanMotion
+
+# A standing adult (metres, z up, facing -y), for a synthetic walking clip.
+STANDING = {
+    "hips": (0, 0, 0.95), "spine": (0, 0, 1.1), "thorax": (0, 0, 1.3), "neck": (0, 0, 1.5), "head": (0, 0, 1.62),
+    "left_shoulder": (0.07, 0, 1.45), "left_arm": (0.18, 0, 1.42), "left_forearm": (0.2, 0, 1.14),
+    "left_hand": (0.21, 0, 0.88), "right_shoulder": (-0.07, 0, 1.45), "right_arm": (-0.18, 0, 1.42),
+    "right_forearm": (-0.2, 0, 1.14), "right_hand": (-0.21, 0, 0.88), "left_up_leg": (0.09, 0, 0.92),
+    "left_leg": (0.1, 0, 0.5), "left_foot": (0.1, 0, 0.08), "left_toe_base": (0.1, -0.14, 0.02),
+    "right_up_leg": (-0.09, 0, 0.92), "right_leg": (-0.1, 0, 0.5), "right_foot": (-0.1, 0, 0.08),
+    "right_toe_base": (-0.1, -0.14, 0.02),
+}  # fmt: skip
+SWING = {"left_forearm": 1, "left_hand": 2, "right_forearm": -1, "right_hand": -2, "left_leg": -1,
+         "left_foot": -2, "left_toe_base": -2, "right_leg": 1, "right_foot": 2, "right_toe_base": 2}  # fmt: skip
+
+
+def synthetic_clip(frames: int = 60) -> np.ndarray:
+    """Joints (T, 21, 3) of arms and legs swinging while walking along -y."""
+    base = np.array([STANDING[n] for n in HUMAN_JOINTS], dtype=np.float64)
+    phase = np.sin(np.linspace(0, 4 * np.pi, frames))
+    clip = np.repeat(base[None], frames, axis=0)
+    for name, amount in SWING.items():
+        clip[:, JOINT_INDEX[name], 1] += 0.12 * amount * phase
+    clip[:, :, 1] -= np.linspace(0, 2.0, frames)[:, None]
+    return clip
+
+
+def test_forward_shapes_and_receptive_field() -> None:
+    config = LifterConfig(channels=32)
+    model = TemporalLifter(config).eval()
+    assert config.receptive_field == 27
+    out = model(torch.zeros(2, 27 + 4, len(LIFTER_INPUT_JOINTS), 2))
+    assert out.shape == (2, 5, len(HUMAN_JOINTS), 3)
+
+
+def test_single_frame_and_sequence_lifting_are_hip_relative() -> None:
+    model = TemporalLifter(LifterConfig(channels=32)).eval()
+    camera = PinholeCamera.from_fov(640, 480, 60.0)
+    points = synthetic_clip(5) + np.array([0.0, 4.0, 0.0])
+    camera_frame = np.stack([points[..., 0], -points[..., 2] + 1.0, points[..., 1]], axis=-1)
+    pixels = camera.project(camera_frame)
+    for track in (pixels[:1], pixels):
+        lifted = lift_sequence(model, track, camera)
+        assert lifted.shape == (len(track), len(HUMAN_JOINTS), 3)
+        np.testing.assert_allclose(lifted[:, JOINT_INDEX["hips"]], 0.0, atol=1e-6)
+
+
+def test_loss_decreases_on_a_tiny_batch() -> None:
+    torch.manual_seed(0)
+    rng = np.random.default_rng(0)
+    config = LifterConfig(channels=64, dropout=0.0)
+    inputs, targets = sample_batch([synthetic_clip()], np.ones(1), 16, config.receptive_field, VirtualCameraConfig(), rng)
+    assert inputs.shape == (16, 27, len(LIFTER_INPUT_JOINTS), 2) and targets.shape == (16, len(HUMAN_JOINTS), 3)
+    model = TemporalLifter(config)
+    optimizer = torch.optim.Adam(model.parameters(), lr=1e-3)
+    x, y = torch.from_numpy(inputs), torch.from_numpy(targets)
+    losses = []
+    for _ in range(40):
+        loss = mpjpe_loss(model(x)[:, 0], y)
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+        losses.append(loss.item())
+    assert losses[-1] < 0.5 * losses[0]
+
+
+def test_enforced_bone_lengths_are_constant_and_symmetric() -> None:
+    rng = np.random.default_rng(1)
+    clip = synthetic_clip(30)
+    noisy = clip + rng.normal(0, 0.02, clip.shape)
+    fixed = enforce_bone_lengths(noisy, np.ones(len(noisy)))
+    lengths = HumanMotion(fixed, 30.0, np.ones(fixed.shape[:2])).bone_lengths()
+    assert np.all(lengths.std(axis=0) < 1e-6)
+    left = HUMAN_BONES.index(("left_arm", "left_forearm"))
+    right = HUMAN_BONES.index(("right_arm", "right_forearm"))
+    assert lengths[0, left] == pytest.approx(lengths[0, right])
+    np.testing.assert_allclose(fixed[:, JOINT_INDEX["hips"]], noisy[:, JOINT_INDEX["hips"]])
+
+
+def test_committed_weights_load() -> None:
+    model = load_lifter()
+    assert model.config.receptive_field == 27
+    assert not model.training

@@ -1,0 +1,135 @@
+"""Video -> HumanMotion on the shared videos, bad input, gaps, previews; the filters and camera math."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from vpa_drake.cli import main as vpa
+from vpa_drake.errors import InputError
+from vpa_drake.pose.camera import FOOT_JOINTS, PinholeCamera, camera_to_world, solve_root_translation
+from vpa_drake.pose.filtering import fill_gaps, one_euro
+from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
+from vpa_drake.pose.video import read_video, write_overlay_preview
+
+FRAMES = 60  # CI time: the first two seconds of each video
+
+
+def lowest_foot(motion: HumanMotion) -> np.ndarray:
+    return motion.joints[:, [JOINT_INDEX[n] for n in FOOT_JOINTS], 2].min(axis=1)
+
+
+@pytest.mark.parametrize("name", ["walk_side_whitebg.mp4", "sports2d_walk_jump.mp4"])
+def test_shared_videos_convert_with_stable_bones_and_grounded_feet(shared_data: Path, name: str) -> None:
+    motion = read_video(shared_data / "video" / name, progress=False, max_frames=FRAMES)
+    assert motion.num_frames == FRAMES
+    assert (motion.confidence.mean(axis=1) > 0.5).mean() > 0.9
+    lengths = motion.bone_lengths()
+    assert np.all(lengths.std(axis=0) / lengths.mean(axis=0) < 0.20)
+    assert np.mean(np.abs(lowest_foot(motion)) < 0.05) > 0.7
+    head_height = np.median(motion.joint("head")[:, 2])
+    assert 1.2 < head_height < 2.1  # upright, z up
+
+
+def test_mediapipe_baseline_runs(shared_data: Path) -> None:
+    motion = read_video(shared_data / "video" / "walk_side_whitebg.mp4", method="mediapipe", progress=False, max_frames=FRAMES)
+    assert motion.num_frames == FRAMES and "mediapipe" in motion.source
+    assert np.median(motion.joint("head")[:, 2]) > 1.0
+
+
+def _frames(video: Path, count: int) -> list[np.ndarray]:
+    capture = cv2.VideoCapture(str(video))
+    frames = [capture.read()[1] for _ in range(count)]
+    capture.release()
+    return frames
+
+
+def test_image_folder_with_a_gap_flags_the_missing_frames(shared_data: Path, tmp_path: Path) -> None:
+    frames = _frames(shared_data / "video" / "walk_side_whitebg.mp4", 8)
+    for i, frame in enumerate(frames):
+        cv2.imwrite(str(tmp_path / f"{i:03d}.png"), np.full_like(frame, 255) if i in (3, 4) else frame)
+    motion = read_video(tmp_path, progress=False)
+    assert motion.num_frames == 8 and motion.fps == 30.0
+    assert np.all(motion.confidence[[3, 4]] == 0) and np.all(motion.confidence[[0, 7]].mean(axis=1) > 0.5)
+    assert np.isfinite(motion.joints).all()
+
+
+def test_single_image_and_png_preview(shared_data: Path, tmp_path: Path) -> None:
+    image = tmp_path / "frame.png"
+    cv2.imwrite(str(image), _frames(shared_data / "video" / "walk_side_whitebg.mp4", 1)[0])
+    motion = read_video(image, progress=False)
+    assert motion.num_frames == 1
+    assert abs(lowest_foot(motion)[0]) < 1e-5
+    preview = tmp_path / "sheet.png"
+    write_overlay_preview(image, motion, preview)
+    sheet = cv2.imread(str(preview))
+    assert sheet is not None and sheet.shape[0] >= 360
+
+
+def test_image_without_a_person_is_an_error_and_writes_nothing(tmp_path: Path) -> None:
+    ramp = np.linspace(0, 255, 640, dtype=np.uint8)
+    image = tmp_path / "empty_room.png"
+    cv2.imwrite(str(image), np.stack([np.tile(ramp, (480, 1))] * 3, axis=-1))
+    with pytest.raises(InputError, match="no person"):
+        read_video(image, progress=False)
+    out = tmp_path / "out.npz"
+    assert vpa(["pose", str(image), "-o", str(out), "--no-progress"]) == 2
+    assert not out.exists() and not list(tmp_path.glob(".out*"))
+
+
+@pytest.mark.parametrize("content", [b"", b"\x00\x01garbage" * 500])
+def test_corrupt_or_empty_video_is_an_error(tmp_path: Path, content: bytes) -> None:
+    video = tmp_path / "broken.mp4"
+    video.write_bytes(content)
+    with pytest.raises(InputError, match="cannot read any frame"):
+        read_video(video, progress=False)
+
+
+def test_bad_options_are_errors(tmp_path: Path) -> None:
+    with pytest.raises(InputError, match="method"):
+        read_video(tmp_path, method="magic")
+    with pytest.raises(InputError, match="fov"):
+        read_video(tmp_path, fov_deg=0.0)
+
+
+def test_root_translation_recovers_a_known_offset() -> None:
+    rng = np.random.default_rng(0)
+    relative = rng.normal(0, 0.3, (4, 14, 3))
+    truth = np.array([[0.5, 0.2, 4.0], [-1.0, 0.1, 6.0], [0.0, 0.0, 3.0], [2.0, -0.3, 9.0]])
+    camera = PinholeCamera.from_fov(1280, 720, 60.0)
+    pixels = camera.project(relative + truth[:, None])
+    found = solve_root_translation(relative, pixels, np.ones((4, 14)), camera)
+    np.testing.assert_allclose(found, truth, atol=1e-6)
+
+
+def test_ground_frame_from_a_walk_on_a_tilted_camera() -> None:
+    steps = np.linspace(-2, 2, 50)
+    joints = np.zeros((50, 21, 3))
+    joints[:, :, 0] = steps[:, None]  # walking along the camera's x, on a floor 1.5 m below it
+    joints[:, :, 1] = 1.5
+    joints[:, JOINT_INDEX["head"], 1] = 0.0
+    joints[:, :, 2] = 5.0 + 0.8 * np.abs(steps)[:, None]  # a V across the floor: two ground directions
+    tilt = np.radians(10)
+    rotation = np.array([[1, 0, 0], [0, np.cos(tilt), -np.sin(tilt)], [0, np.sin(tilt), np.cos(tilt)]])
+    world, _ = camera_to_world(joints @ rotation.T)
+    feet = world[:, [JOINT_INDEX[n] for n in FOOT_JOINTS], 2]
+    np.testing.assert_allclose(feet, 0.0, atol=1e-6)
+    assert world[0, JOINT_INDEX["head"], 2] == pytest.approx(1.5)
+
+
+def test_gap_filling_and_one_euro() -> None:
+    values = np.arange(10, dtype=float)[:, None]
+    valid = np.ones(10, bool)
+    valid[[2, 3]] = False
+    valid[6:] = False
+    valid[9] = True
+    filled, interpolated = fill_gaps(values * 0 + np.where(valid, values[:, 0], -1)[:, None], valid, max_gap=2)
+    assert filled[2, 0] == pytest.approx(2.0) and filled[3, 0] == pytest.approx(3.0)
+    assert interpolated.tolist() == [False, False, True, True, False, False, False, False, False, False]
+    assert filled[6, 0] == 5 and filled[8, 0] == 9  # a 3-frame gap holds the nearest frame
+    rng = np.random.default_rng(0)
+    noisy = 1.0 + rng.normal(0, 0.05, (300, 3))
+    assert one_euro(noisy, 30.0).std(axis=0).max() < 0.5 * noisy.std(axis=0).min()

@@ -1,0 +1,104 @@
+"""`vpa train-lifter` and `vpa eval-pose`: train the 2D->3D lifter on mocap, score video pose."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+SHARED_DATA = "../shared/data"
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the `train-lifter` and `eval-pose` commands."""
+    t = subparsers.add_parser(
+        "train-lifter",
+        help="train the temporal 2D->3D pose lifter on mocap seen by random virtual cameras",
+        description="Train the VideoPose3D-style lifter on 2D projections of every mocap file under "
+        "--mocap (BVH, C3D, named-joint npz). Logs to TensorBoard, writes a checkpoint atomically.",
+    )
+    t.add_argument("--mocap", default=f"{SHARED_DATA}/mocap", help="folder of mocap files (searched recursively)")
+    t.add_argument("-o", "--output", default="models/pose/lifter.pt", help="checkpoint path")
+    t.add_argument("--log-dir", default="runs/lifter", help="TensorBoard log folder")
+    t.add_argument("--steps", type=int, default=3000, help="optimizer steps")
+    t.add_argument("--batch-size", type=int, default=256)
+    t.add_argument("--seed", type=int, default=0, help="one seed for sampling, init and dropout")
+    t.add_argument("--threads", type=int, default=1, help="torch CPU threads (the machine is shared)")
+    t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+    t.set_defaults(func=run_train_lifter)
+
+    e = subparsers.add_parser(
+        "eval-pose",
+        help="MPJPE / PA-MPJPE on the Human3.6M frames and bone-length stability on videos",
+        description="Score video pose (MediaPipe baseline and the lifter side by side): MPJPE and PA-MPJPE "
+        "in mm on the H36M frames (13 shared joints, root-aligned), and each bone's coefficient of "
+        "variation over every video in --videos.",
+    )
+    e.add_argument("--h36m", default=f"{SHARED_DATA}/images/h36m", help="folder with test_h36m_body3d.npz and cameras.json")
+    e.add_argument("--videos", default=f"{SHARED_DATA}/video", help="folder of .mp4 videos for bone stability ('' to skip)")
+    e.add_argument("--lifter", help="lifter checkpoint (default: the committed models/pose/lifter.pt)")
+    e.add_argument("--fov-deg", dest="fov_deg", type=float, default=60.0, help="camera field of view for the videos")
+    e.add_argument("-o", "--output", default="eval_pose.json", help="JSON report (written atomically)")
+    e.set_defaults(func=run_eval_pose)
+
+
+def run_train_lifter(args: argparse.Namespace) -> int:
+    """Train and report the held-out error."""
+    from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
+
+    config = TrainLifterConfig(
+        mocap_dir=Path(args.mocap),
+        out=Path(args.output),
+        log_dir=Path(args.log_dir),
+        steps=args.steps,
+        batch_size=args.batch_size,
+        seed=args.seed,
+        threads=args.threads,
+    )
+    summary = train_lifter(config, progress=args.progress)
+    print(
+        f"wrote {args.output}: {len(summary['clips'])} clips, held-out MPJPE {summary['held_out_mpjpe_mm']} mm "
+        f"(synthetic 2D), skipped {len(summary['skipped'])}"
+    )
+    for line in summary["skipped"]:
+        print(f"  skipped {line}")
+    return 0
+
+
+def run_eval_pose(args: argparse.Namespace) -> int:
+    """Evaluate, print the tables, write the JSON."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from vpa_drake.fileio import write_json_atomic
+    from vpa_drake.pose.evaluation import EvalConfig, evaluate
+
+    config = EvalConfig(
+        h36m_dir=Path(args.h36m),
+        video_dir=Path(args.videos) if args.videos else None,
+        lifter_path=Path(args.lifter) if args.lifter else None,
+        fov_deg=args.fov_deg,
+    )
+    report = evaluate(config)
+    console = Console()
+    methods = report["h36m"]["methods"]
+    table = Table(title=f"Human3.6M, {len(report['h36m']['frames'])} frames (mm; MPJPE root-aligned | PA-MPJPE)")
+    table.add_column("joint")
+    for method in methods:
+        table.add_column(f"{method} MPJPE", justify="right")
+        table.add_column(f"{method} PA", justify="right")
+    for joint in next(iter(methods.values()))["per_joint_mpjpe_mm"]:
+        table.add_row(joint, *[f"{m[k][joint]:.1f}" for m in methods.values() for k in ("per_joint_mpjpe_mm", "per_joint_pa_mpjpe_mm")])
+    table.add_row("[b]all", *[f"[b]{m[k]:.1f}" for m in methods.values() for k in ("mpjpe_mm", "pa_mpjpe_mm")])
+    console.print(table)
+    if "bone_length_cv" in report:
+        bones = Table(title="bone-length coefficient of variation over each video (mean | max over bones)")
+        bones.add_column("video")
+        for method in methods:
+            bones.add_column(f"{method} mean", justify="right")
+            bones.add_column(f"{method} max", justify="right")
+        for video, per in report["bone_length_cv"].items():
+            bones.add_row(video, *[f"{per[m][k]:.1%}" for m in methods for k in ("mean_cv", "max_cv")])
+        console.print(bones)
+    write_json_atomic(args.output, report)
+    console.print(f"wrote {args.output}")
+    return 0
