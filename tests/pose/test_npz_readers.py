@@ -1,0 +1,83 @@
+"""npz readers: HumanMotion files, named joint arrays (OMOMO, climb), and bad arrays."""
+
+import numpy as np
+import pytest
+
+from vpa_drake.errors import InputError
+from vpa_drake.pose.motion import HUMAN_JOINTS
+from vpa_drake.pose.readers import read_motion
+
+from .test_bvh import assert_mocap_quality, write_tiny_bvh
+
+CLIMB = ("mocap_climb_seq_0_f900-3700.npz", "mocap_climb_seq_1_f0-2422.npz", "mocap_climb_seq_2_f100-3110.npz")
+
+
+def test_omomo_converts(shared_data):
+    motion = read_motion(shared_data / "mocap" / "omomo" / "sub3_largebox_003.npz")
+    assert "skeleton=smpl_omomo" in motion.source and motion.fps == 30.0 and motion.num_frames == 196
+    assert_mocap_quality(motion)
+    # The subject is 1.94 m tall: the head joint (skull base) sits well above 1.6 m when upright.
+    assert np.percentile(motion.joint("head")[:, 2], 90) > 1.6
+
+
+@pytest.mark.parametrize("name", CLIMB)
+def test_climb_converts(shared_data, name):
+    """Climbing onto boxes: the feet are often on a box, so "on the ground" holds on fewer frames."""
+    path = shared_data / "mocap" / "climb" / name
+    motion = read_motion(path)
+    assert "skeleton=motive" in motion.source and motion.fps == 120.0
+    assert_mocap_quality(motion, min_ground_fraction=0.15)
+    assert read_motion(path, fps=30.0).fps == 30.0
+
+
+def _named(tmp_path, positions, names, **extra):
+    path = tmp_path / "named.npz"
+    np.savez(path, joint_positions=positions, joint_names=np.array(names), **extra)
+    return path
+
+
+def test_named_human_joints_round_trip(tmp_path):
+    """A named array of the 21 human joints (in cm, shuffled order) maps back exactly."""
+    reference = read_motion(write_tiny_bvh(tmp_path / "tiny.bvh"))
+    order = np.random.default_rng(0).permutation(len(HUMAN_JOINTS))
+    path = _named(tmp_path, reference.joints[:, order] * 100.0, [HUMAN_JOINTS[i] for i in order])
+    motion = read_motion(path, units="cm", fps=30.0)
+    assert "skeleton=human" in motion.source
+    np.testing.assert_allclose(motion.joints, reference.joints, atol=1e-5)
+
+
+def test_humanmotion_npz_loads(tmp_path):
+    reference = read_motion(write_tiny_bvh(tmp_path / "tiny.bvh"))
+    reference.save(tmp_path / "motion.npz")
+    loaded = read_motion(tmp_path / "motion.npz")
+    np.testing.assert_array_equal(loaded.joints, reference.joints)
+    assert loaded.source == reference.source
+
+
+def test_bad_named_arrays(tmp_path):
+    joints = np.zeros((5, len(HUMAN_JOINTS), 3))
+    with pytest.raises(InputError, match="wrong joint count: joint_positions has 21 joints but joint_names has 20"):
+        read_motion(_named(tmp_path, joints, HUMAN_JOINTS[:20]))
+    nan = joints.copy()
+    nan[3, 7] = np.nan
+    with pytest.raises(InputError, match="frame 3, joint 'left_forearm'"):
+        read_motion(_named(tmp_path, nan, HUMAN_JOINTS))
+    with pytest.raises(InputError, match="shape \\(T, N, 3\\)"):
+        read_motion(_named(tmp_path, joints[..., :2], HUMAN_JOINTS))
+    with pytest.raises(InputError, match="skeleton not recognised"):
+        read_motion(_named(tmp_path, joints, [f"j{i}" for i in range(21)]))
+    np.savez(tmp_path / "other.npz", foo=np.zeros(3))
+    with pytest.raises(InputError, match="expected joint positions"):
+        read_motion(tmp_path / "other.npz")
+    (tmp_path / "junk.npz").write_bytes(b"not a zip")
+    with pytest.raises(InputError, match="cannot read"):
+        read_motion(tmp_path / "junk.npz")
+
+
+def test_bad_humanmotion_npz(tmp_path):
+    good = read_motion(write_tiny_bvh(tmp_path / "tiny.bvh"))
+    path = tmp_path / "bad.npz"
+    np.savez(path, joints=good.joints[:, :20], joint_names=np.array(HUMAN_JOINTS), fps=np.array(30.0),
+             confidence=good.confidence)
+    with pytest.raises(InputError, match="joints must have shape"):
+        read_motion(path)
