@@ -119,6 +119,18 @@ KEYPOINT_BODIES: dict[str, str] = {
     "right_wrist": "right_wrist_roll_link",
 }
 KEYPOINT_NAMES: tuple[str, ...] = tuple(KEYPOINT_BODIES)
+# The paper's per-group MPJPE columns (Tables 3 and 4), named after the human skeleton's segments, and the
+# keypoints each averages (left and right together).
+KEYPOINT_GROUPS: dict[str, tuple[str, ...]] = {
+    "arm": ("left_shoulder", "right_shoulder"),
+    "forearm": ("left_elbow", "right_elbow"),
+    "hand": ("left_wrist", "right_wrist"),
+    "spine": ("torso",),
+    "hip": ("pelvis",),
+    "up_leg": ("left_hip", "right_hip"),
+    "leg": ("left_knee", "right_knee"),
+    "foot": ("left_ankle", "right_ankle"),
+}
 FOOT_BODIES = {"left": "left_ankle_roll_link", "right": "right_ankle_roll_link"}
 
 CONTROL_RATE_HZ = 50.0
