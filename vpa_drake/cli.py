@@ -18,6 +18,7 @@ COMMAND_MODULES = (
     "vpa_drake.sim.commands",
     "vpa_drake.pose.commands",
     "vpa_drake.pose.eval_commands",
+    "vpa_drake.actions.commands",
 )
 
 
