@@ -55,3 +55,20 @@ def test_cli_stand_writes_metrics_and_meshcat_html(tmp_path):
     html = (tmp_path / "meshcat.html").read_text()
     assert html.startswith("<!DOCTYPE html>") or "<html" in html[:200]
     assert len(html) > 100_000  # self-contained: the viewer and the recording are inline
+
+
+def test_meshcat_recording_renders_in_chromium(tmp_path):
+    """The saved HTML is self-contained and shows the robot (needs Debian's chromium; skipped without it)."""
+    import shutil
+
+    import matplotlib.image
+
+    from vpa_drake.sim.meshcat_io import screenshot_html
+
+    if shutil.which("chromium") is None:
+        pytest.skip("chromium not installed")
+    assert main(["stand", "--duration", "0.5", "--output", str(tmp_path)]) == 0
+    screenshot_html(tmp_path / "meshcat.html", tmp_path / "shot.png")
+    image = matplotlib.image.imread(tmp_path / "shot.png")[..., :3]
+    centre = image[200:500, 300:600]  # where the default camera puts the robot
+    assert centre.std() > 0.05  # WebGL drew the scene: a failed page is uniform

@@ -10,9 +10,16 @@ from pydrake.systems.framework import DiagramBuilder
 from vpa_drake.fileio import write_text_atomic
 
 
+# Default view: three-quarter front view of a standing G1 from 3 m.
+CAMERA_POSITION = (2.2, -2.2, 1.4)
+CAMERA_TARGET = (0.0, 0.0, 0.7)
+
+
 def make_meshcat() -> Meshcat:
-    """A Meshcat server that listens on localhost only."""
-    return Meshcat(MeshcatParams(host="localhost"))
+    """A Meshcat server that listens on localhost only, looking at the robot."""
+    meshcat = Meshcat(MeshcatParams(host="localhost"))
+    meshcat.SetCameraPose(CAMERA_POSITION, CAMERA_TARGET)
+    return meshcat
 
 
 def AddMeshcatRecording(
@@ -33,3 +40,23 @@ def save_recording(visualizer: MeshcatVisualizer, meshcat: Meshcat, path: str | 
     visualizer.StopRecording()
     visualizer.PublishRecording()
     write_text_atomic(path, meshcat.StaticHtml())
+
+
+def screenshot_html(html: str | os.PathLike, png: str | os.PathLike, *, size: tuple[int, int] = (900, 700)) -> None:
+    """Render a saved Meshcat HTML to PNG with headless Chromium (Debian's `chromium`; software GL)."""
+    import shutil
+    import subprocess
+    import tempfile
+    from pathlib import Path
+
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        raise RuntimeError("screenshot_html needs Debian's chromium (apt-get install chromium)")
+    with tempfile.TemporaryDirectory() as profile:
+        subprocess.run(
+            [browser, "--headless", "--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader",
+             "--disable-background-networking", "--disable-component-update", "--no-first-run",
+             f"--user-data-dir={profile}", f"--window-size={size[0]},{size[1]}", "--virtual-time-budget=8000",
+             f"--screenshot={Path(png).resolve()}", Path(html).resolve().as_uri()],
+            check=True, capture_output=True, timeout=120,
+        )
