@@ -37,7 +37,8 @@ def _list(args: argparse.Namespace) -> int:
     cat = catalogue()
     names = cat.suite(args.suite) if args.suite else tuple(cat.actions)
     table = Table(title=f"construction actions ({len(names)})")
-    for col in ("name", "source", "duration (s)", "lower body", "posture", "recording (use)", "eval"):
+    table.add_column("name", no_wrap=True)
+    for col in ("source", "duration (s)", "lower body", "posture", "recording (use)", "eval"):
         table.add_column(col)
     for name in names:
         a = cat.actions[name]
