@@ -143,6 +143,11 @@ QPOS_NAMES: tuple[str, ...] = (*ROOT_POSITION_NAMES, *JOINT_NAMES)
 QPOS_ROOT_POS = slice(0, 3)  # root xyz (m)
 QPOS_ROOT_QUAT = slice(3, 7)  # root orientation, quaternion wxyz
 QPOS_JOINTS = slice(7, 7 + NUM_JOINTS)  # joint angles (rad), JOINT_NAMES order
+# Velocities `qvel` (MuJoCo's free-joint convention): root linear velocity in the world frame, root angular
+# velocity in the body frame, joint velocities.
+QVEL_ROOT_LINEAR = slice(0, 3)
+QVEL_ROOT_ANGULAR_BODY = slice(3, 6)
+QVEL_JOINTS = slice(6, 6 + NUM_JOINTS)
 
 
 def as_vector(table: dict[str, float], default: float = 0.0) -> np.ndarray:

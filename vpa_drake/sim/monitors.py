@@ -22,9 +22,11 @@ SIDES = ("left", "right")
 # ContactMonitor output: normal force per foot (N), centre of pressure (m, world), its signed distance to
 # the support polygon's edge (m, positive inside), and the number of foot contact points.
 CONTACT_FIELDS = ("left_force_n", "right_force_n", "cop_x", "cop_y", "support_margin_m", "num_foot_contacts")
-# BodyMonitor output: centre of mass (m), the 14 keypoints (m), and each foot's world velocity (m/s).
+# BodyMonitor output: centre of mass (m), pelvis orientation (quaternion wxyz), the 14 keypoints (m), and
+# each foot's world velocity (m/s).
 BODY_FIELDS = (
     "com_x", "com_y", "com_z",
+    "pelvis_qw", "pelvis_qx", "pelvis_qy", "pelvis_qz",
     *(f"{k}_{c}" for k in robot.KEYPOINT_NAMES for c in "xyz"),
     *(f"{s}_foot_v{c}" for s in SIDES for c in "xyz"),
 )
@@ -160,6 +162,7 @@ class BodyMonitor(LeafSystem):
         self._plant = plant
         self._model = model
         self._plant_context = plant.CreateDefaultContext()
+        self._pelvis = plant.GetBodyByName("pelvis", model)
         self._keypoint_bodies = [plant.GetBodyByName(b, model) for b in robot.KEYPOINT_BODIES.values()]
         self._feet = [plant.GetBodyByName(robot.FOOT_BODIES[s], model) for s in SIDES]
         self._state_input = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states(model))
@@ -169,9 +172,10 @@ class BodyMonitor(LeafSystem):
         plant, ctx = self._plant, self._plant_context
         plant.SetPositionsAndVelocities(ctx, self._model, self._state_input.Eval(context))
         com = plant.CalcCenterOfMassPositionInWorld(ctx, [self._model])
+        quat = plant.EvalBodyPoseInWorld(ctx, self._pelvis).rotation().ToQuaternion().wxyz()
         keypoints = [plant.EvalBodyPoseInWorld(ctx, b).translation() for b in self._keypoint_bodies]
         feet_v = [plant.EvalBodySpatialVelocityInWorld(ctx, b).translational() for b in self._feet]
-        output.SetFromVector(np.concatenate([com, *keypoints, *feet_v]))
+        output.SetFromVector(np.concatenate([com, quat, *keypoints, *feet_v]))
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ from pydrake.multibody.plant import (
     MultibodyPlant,
     MultibodyPlantConfig,
 )
+from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.tree import ModelInstanceIndex, PdControllerGains
 from pydrake.systems.framework import DiagramBuilder
 
@@ -180,6 +181,24 @@ def qpos_to_drake_order(plant: MultibodyPlant, model: ModelInstanceIndex) -> np.
         key = "root_" + name.removeprefix(base) if name.startswith(base) else name.removesuffix("_q")
         perm.append(ours[key])
     return np.array(perm)
+
+
+def set_robot_state(
+    plant: MultibodyPlant, context, model: ModelInstanceIndex, qpos: np.ndarray, qvel: np.ndarray | None = None
+) -> None:
+    """Set the robot's state from project-convention qpos (30) and qvel (29, MuJoCo's convention).
+
+    qvel holds the root linear velocity in the world, the root angular velocity in the body frame, then the
+    joint velocities; Drake's floating base takes angular then linear velocity, both in the world.
+    """
+    plant.SetPositions(context, model, qpos[qpos_to_drake_order(plant, model)])
+    if qvel is None:
+        return
+    pelvis = plant.GetBodyByName("pelvis", model)
+    plant.SetVelocities(context, model, np.concatenate([np.zeros(6), qvel[robot.QVEL_JOINTS]]))
+    rotation = plant.EvalBodyPoseInWorld(context, pelvis).rotation()
+    angular_world = rotation.multiply(qvel[robot.QVEL_ROOT_ANGULAR_BODY])
+    plant.SetFreeBodySpatialVelocity(context, pelvis, SpatialVelocity(w=angular_world, v=qvel[robot.QVEL_ROOT_LINEAR]))
 
 
 def check_joint_order(plant: MultibodyPlant, model: ModelInstanceIndex) -> None:

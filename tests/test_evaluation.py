@@ -1,0 +1,49 @@
+"""Simulator-independent evaluation: MPJPE, groups, failure modes."""
+
+import numpy as np
+import pytest
+
+from vpa_drake import robot
+from vpa_drake.evaluation import (
+    LOSS_OF_BALANCE,
+    TRACKING_BREAKDOWN,
+    UNSTABLE_RECOVERY,
+    edge_excursions,
+    failure_mode,
+    tracking_metrics,
+)
+
+
+def test_identical_keypoints_have_zero_error_and_offsets_show_per_group():
+    ref = np.random.default_rng(0).normal(size=(5, 14, 3))
+    assert tracking_metrics(ref, ref)["mpjpe_mm"] == 0.0
+    moved = ref.copy()
+    moved[:, robot.KEYPOINT_NAMES.index("left_wrist"), 0] += 0.1
+    metrics = tracking_metrics(moved, ref)
+    assert metrics["mpjpe_by_group_mm"]["hand"] == pytest.approx(50.0)  # 100 mm on one of two wrists
+    assert metrics["mpjpe_by_group_mm"]["foot"] == 0.0
+    assert metrics["mpjpe_mm"] == pytest.approx(100.0 / 14)
+
+
+def test_root_relative_error_ignores_a_global_shift():
+    ref = np.random.default_rng(1).normal(size=(4, 14, 3))
+    metrics = tracking_metrics(ref + [0.3, 0.0, 0.0], ref)
+    assert metrics["mpjpe_mm"] == pytest.approx(300.0)
+    assert metrics["mpjpe_root_relative_mm"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_wrong_keypoint_count_is_refused():
+    with pytest.raises(ValueError, match="14"):
+        tracking_metrics(np.zeros((3, 13, 3)), np.zeros((3, 13, 3)))
+
+
+def test_failure_modes():
+    times = np.arange(10) * 0.1
+    once = np.array([0.05, 0.03, 0.0, -0.01, -0.02, -0.05, np.nan, np.nan, np.nan, np.nan])
+    twice = np.array([0.05, -0.01, 0.02, 0.03, -0.01, -0.05, np.nan, np.nan, np.nan, np.nan])
+    assert edge_excursions(once) == 1 and edge_excursions(twice) == 2
+    assert failure_mode(times, None, None, once) is None
+    assert failure_mode(times, 6, None, once) == LOSS_OF_BALANCE
+    assert failure_mode(times, 6, None, twice) == UNSTABLE_RECOVERY
+    assert failure_mode(times, None, 3, once) == TRACKING_BREAKDOWN
+    assert failure_mode(times, 6, 4, once) == LOSS_OF_BALANCE  # the breakdown was the fall starting

@@ -1,0 +1,125 @@
+"""Evaluation shared by every simulator and report: MPJPE (global, root-relative, per group), balance and
+contact figures, success and the paper's failure modes. Keypoints are robot.KEYPOINT_NAMES (14).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vpa_drake import robot
+from vpa_drake.sim.metrics import fall_index
+
+# Success requires the mean keypoint deviation to stay below this (m) throughout (the paper's criterion).
+MAX_MEAN_KEYPOINT_DEVIATION_M = 0.5
+_PELVIS = robot.KEYPOINT_NAMES.index("pelvis")
+_GROUP_INDICES = {g: [robot.KEYPOINT_NAMES.index(k) for k in ks] for g, ks in robot.KEYPOINT_GROUPS.items()}
+
+
+def keypoint_errors(actual: np.ndarray, reference: np.ndarray, *, root_relative: bool = False) -> np.ndarray:
+    """Per-frame, per-keypoint Euclidean error (m). actual, reference: (T, 14, 3) -> (T, 14)."""
+    actual, reference = np.asarray(actual, float), np.asarray(reference, float)
+    if actual.shape != reference.shape or actual.shape[1:] != (len(robot.KEYPOINT_NAMES), 3):
+        raise ValueError(f"keypoints must both be (T, 14, 3), got {actual.shape} and {reference.shape}")
+    if root_relative:
+        actual = actual - actual[:, _PELVIS : _PELVIS + 1]
+        reference = reference - reference[:, _PELVIS : _PELVIS + 1]
+    return np.linalg.norm(actual - reference, axis=-1)
+
+
+def mean_keypoint_deviation(actual: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """Mean over keypoints of the global error, per frame (m). Shape (T,)."""
+    return keypoint_errors(actual, reference).mean(axis=1)
+
+
+def tracking_metrics(actual: np.ndarray, reference: np.ndarray) -> dict:
+    """MPJPE in mm: global and root-relative over the 14 keypoints, and per group (paper's Table 4 columns)."""
+    errors = keypoint_errors(actual, reference)
+    relative = keypoint_errors(actual, reference, root_relative=True)
+    return {
+        "mpjpe_mm": float(errors.mean() * 1000),
+        "mpjpe_root_relative_mm": float(relative.mean() * 1000),
+        "mpjpe_by_group_mm": {g: float(errors[:, idx].mean() * 1000) for g, idx in _GROUP_INDICES.items()},
+        "max_mean_keypoint_deviation_m": float(errors.mean(axis=1).max()),
+    }
+
+
+# A foot is in contact above this normal force (N) for slip figures.
+CONTACT_FORCE_N = 20.0
+# The CoP counts as at the support edge below this margin (m).
+EDGE_MARGIN_M = 0.0
+# A tracking breakdown followed by a fall within this time (s) is the fall's doing, not a breakdown.
+FALL_GRACE_S = 0.5
+# Failure modes named in the verdict (the paper's three).
+LOSS_OF_BALANCE = "loss of balance"
+UNSTABLE_RECOVERY = "unstable recovery"
+TRACKING_BREAKDOWN = "tracking breakdown"
+
+
+@dataclass(frozen=True)
+class RunLog:
+    """What one tracking run recorded, sampled at common times, from either simulator.
+
+    Shapes: times (T,); keypoints, reference_keypoints (T, 14, 3); pelvis_z (T,); pelvis_quat_wxyz (T, 4);
+    foot_force_n (T, 2) normal force left/right; support_margin_m (T,) CoP to support edge, NaN without
+    contact; foot_velocity (T, 2, 3) world velocity of each foot.
+    """
+
+    times: np.ndarray
+    keypoints: np.ndarray
+    reference_keypoints: np.ndarray
+    pelvis_z: np.ndarray
+    pelvis_quat_wxyz: np.ndarray
+    foot_force_n: np.ndarray
+    support_margin_m: np.ndarray
+    foot_velocity: np.ndarray
+    wall_time_s: float
+
+
+def edge_excursions(margin: np.ndarray) -> int:
+    """How many separate times the CoP reached the support edge (NaN samples ignored)."""
+    at_edge = np.nan_to_num(margin, nan=1.0) <= EDGE_MARGIN_M
+    return int(np.count_nonzero(at_edge[1:] & ~at_edge[:-1]) + int(at_edge[0]))
+
+
+def failure_mode(times: np.ndarray, fell_index: int | None, breakdown_index: int | None, margin: np.ndarray):
+    """Name the failure, or None for a success.
+
+    Tracking breakdown: the mean keypoint deviation passed 0.5 m with no fall within FALL_GRACE_S after.
+    A fall after a single excursion of the CoP to the support edge is a loss of balance; a fall after the
+    CoP came back from the edge and reached it again (two or more excursions) is an unstable recovery.
+    """
+    if fell_index is None and breakdown_index is None:
+        return None
+    if breakdown_index is not None and (fell_index is None or times[fell_index] > times[breakdown_index] + FALL_GRACE_S):
+        return TRACKING_BREAKDOWN
+    return UNSTABLE_RECOVERY if edge_excursions(margin[: fell_index + 1]) >= 2 else LOSS_OF_BALANCE
+
+
+def evaluate_run(log: RunLog) -> dict:
+    """Tracking, balance and contact figures of a run, its success and its failure mode."""
+    fell = fall_index(log.pelvis_z, log.pelvis_quat_wxyz)
+    deviation = mean_keypoint_deviation(log.keypoints, log.reference_keypoints)
+    broke = np.flatnonzero(deviation > MAX_MEAN_KEYPOINT_DEVIATION_M)
+    breakdown = int(broke[0]) if len(broke) else None
+    stop = min(i for i in (fell, breakdown, len(log.times) - 1) if i is not None)
+    in_contact = log.foot_force_n > CONTACT_FORCE_N  # (T, 2)
+    slip_speed = np.linalg.norm(log.foot_velocity[..., :2], axis=-1)  # (T, 2)
+    dt = np.diff(log.times, prepend=log.times[0])
+    mode = failure_mode(log.times, fell, breakdown, log.support_margin_m)
+    margins = log.support_margin_m[: stop + 1]
+    return {
+        **tracking_metrics(log.keypoints[: stop + 1], log.reference_keypoints[: stop + 1]),
+        "success": mode is None,
+        "failure_mode": mode,
+        "fell": fell is not None,
+        "fell_at_s": None if fell is None else float(log.times[fell]),
+        "tracking_breakdown_at_s": None if breakdown is None else float(log.times[breakdown]),
+        "min_support_margin_m": float(np.nanmin(margins)) if np.isfinite(margins).any() else None,
+        "foot_slip_m": float((slip_speed * in_contact * dt[:, None])[: stop + 1].sum()),
+        "peak_contact_force_n": float(log.foot_force_n.sum(axis=1).max()),
+        "duration_s": float(log.times[-1]),
+        "wall_time_s": float(log.wall_time_s),
+        "realtime_factor": float(log.times[-1] / log.wall_time_s) if log.wall_time_s > 0 else None,
+    }

@@ -1,0 +1,81 @@
+"""`RobotMotionSource`: plays a RobotMotion into a diagram at the control rate."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import Context, DiagramBuilder, DiscreteValues, EventStatus, LeafSystem
+
+from vpa_drake import robot
+from vpa_drake.retarget.motion import RobotMotion
+
+
+def sample_frame(motion: RobotMotion, time_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(qpos, qvel, keypoints) of `motion` at `time_s`, linearly interpolated, held after the end."""
+    position = min(max(time_s * motion.fps, 0.0), motion.num_frames - 1.0)
+    lo = int(np.floor(position))
+    hi = min(lo + 1, motion.num_frames - 1)
+    w = position - lo
+    qpos = (1 - w) * motion.qpos[lo] + w * motion.qpos[hi]
+    quat = qpos[robot.QPOS_ROOT_QUAT]
+    qpos[robot.QPOS_ROOT_QUAT] = quat / np.linalg.norm(quat)
+    qvel = (1 - w) * motion.qvel[lo] + w * motion.qvel[hi]
+    keypoints = (1 - w) * motion.keypoints[lo] + w * motion.keypoints[hi]
+    return qpos, qvel, keypoints
+
+
+class RobotMotionSource(LeafSystem):
+    """Outputs the reference frame of a RobotMotion, sampled in a periodic event at the control rate.
+
+    Output ports: `reference_qpos` (30, robot.QPOS_NAMES), `reference_qvel` (29, MuJoCo convention),
+    `reference_keypoints` (14*3, robot.KEYPOINT_NAMES, flattened xyz).
+    """
+
+    def __init__(self, motion: RobotMotion, period: float = robot.CONTROL_PERIOD_S):
+        super().__init__()
+        self._motion = motion
+        qpos, qvel, keypoints = sample_frame(motion, 0.0)
+        self._qpos = self.DeclareDiscreteState(qpos)
+        self._qvel = self.DeclareDiscreteState(qvel)
+        self._keypoints = self.DeclareDiscreteState(keypoints.ravel())
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareStateOutputPort("reference_qpos", self._qpos)
+        self.DeclareStateOutputPort("reference_qvel", self._qvel)
+        self.DeclareStateOutputPort("reference_keypoints", self._keypoints)
+
+    @property
+    def motion(self) -> RobotMotion:
+        """The motion being played."""
+        return self._motion
+
+    def _update(self, context: Context, state: DiscreteValues) -> EventStatus:
+        qpos, qvel, keypoints = sample_frame(self._motion, context.get_time())
+        state.set_value(self._qpos, qpos)
+        state.set_value(self._qvel, qvel)
+        state.set_value(self._keypoints, keypoints.ravel())
+        return EventStatus.Succeeded()
+
+
+class ReferencePDController(LeafSystem):
+    """The no-policy baseline: PD straight onto the reference joints (what a zero policy output gives).
+
+    Input ports `reference_qpos`, `reference_qvel`; output `desired_state` (23 positions, 23 velocities).
+    """
+
+    def __init__(self, period: float = robot.CONTROL_PERIOD_S):
+        super().__init__()
+        self._qpos_input = self.DeclareVectorInputPort("reference_qpos", len(robot.QPOS_NAMES))
+        self._qvel_input = self.DeclareVectorInputPort("reference_qvel", 6 + robot.NUM_JOINTS)
+        default = np.concatenate([robot.as_vector(robot.DEFAULT_POSE), np.zeros(robot.NUM_JOINTS)])
+        self._desired = self.DeclareDiscreteState(default)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareStateOutputPort("desired_state", self._desired)
+
+    def _update(self, context: Context, state: DiscreteValues) -> EventStatus:
+        qpos, qvel = self._qpos_input.Eval(context), self._qvel_input.Eval(context)
+        state.set_value(self._desired, np.concatenate([qpos[robot.QPOS_JOINTS], qvel[robot.QVEL_JOINTS]]))
+        return EventStatus.Succeeded()
+
+
+def AddRobotMotionSource(builder: DiagramBuilder, motion: RobotMotion) -> RobotMotionSource:
+    """Add a RobotMotionSource named `motion_source`."""
+    return builder.AddNamedSystem("motion_source", RobotMotionSource(motion))

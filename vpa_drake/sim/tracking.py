@@ -1,0 +1,126 @@
+"""Track a RobotMotion in Drake: motion source -> controller -> G1 plant, with monitors and Meshcat.
+
+The controller is any LeafSystem with an output port `desired_state` whose input ports are named after
+what it needs: `plant_state` (the robot's state) and/or the motion source's `reference_qpos`,
+`reference_qvel`, `reference_keypoints`. Ports are wired by name.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydrake.common import RandomGenerator
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus, LeafSystem
+
+from vpa_drake import robot
+from vpa_drake.evaluation import RunLog, evaluate_run
+from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.sim.meshcat_io import AddMeshcatRecording, make_meshcat, save_recording, start_recording
+from vpa_drake.sim.metrics import FALL_PELVIS_HEIGHT_M
+from vpa_drake.sim.monitors import BODY_FIELDS, CONTACT_FIELDS, AddMonitors, MonitorLogs, field_slice
+from vpa_drake.sim.motion_source import AddRobotMotionSource, RobotMotionSource, sample_frame
+from vpa_drake.sim.plant import AddG1, G1Handles, set_robot_state
+from vpa_drake.sim.scenario import Scenario
+
+# After a fall the simulation runs this much longer (s) so the recording shows it, then stops.
+AFTER_FALL_S = 0.5
+
+
+def AddController(builder: DiagramBuilder, g1: G1Handles, source: RobotMotionSource, controller: LeafSystem):
+    """Add `controller` and wire its inputs by name and its `desired_state` into the plant's PD input."""
+    builder.AddNamedSystem("controller", controller)
+    for i in range(controller.num_input_ports()):
+        port = controller.get_input_port(i)
+        if port.get_name() == "plant_state":
+            builder.Connect(g1.plant.get_state_output_port(g1.model), port)
+        else:
+            builder.Connect(source.GetOutputPort(port.get_name()), port)
+    builder.Connect(controller.GetOutputPort("desired_state"), g1.plant.get_desired_state_input_port(g1.model))
+    return controller
+
+
+@dataclass
+class TrackingDiagram:
+    """A built tracking diagram and the handles a run needs."""
+
+    diagram: Diagram
+    g1: G1Handles
+    source: RobotMotionSource
+    logs: MonitorLogs
+    visualizer: object | None
+    meshcat: object | None
+
+
+def build_tracking_diagram(motion: RobotMotion, controller: LeafSystem, scenario: Scenario) -> TrackingDiagram:
+    """motion source -> controller -> G1 (PD actuation, contact) + monitors (+ Meshcat recording)."""
+    builder = DiagramBuilder()
+    g1 = AddG1(builder, scenario)
+    source = AddRobotMotionSource(builder, motion)
+    AddController(builder, g1, source, controller)
+    logs = AddMonitors(builder, g1)
+    visualizer = meshcat = None
+    if scenario.record_meshcat:
+        meshcat = make_meshcat()
+        visualizer = AddMeshcatRecording(builder, g1.scene_graph, meshcat, fps=scenario.recording_fps)
+    return TrackingDiagram(builder.Build(), g1, source, logs, visualizer, meshcat)
+
+
+def run_drake_tracking(
+    motion: RobotMotion, controller: LeafSystem, scenario: Scenario, *, html_path: str | Path | None = None
+) -> tuple[dict, RunLog]:
+    """Simulate tracking `motion` from its first frame; return the evaluation and the run's log."""
+    built = build_tracking_diagram(motion, controller, scenario)
+    plant, model = built.g1.plant, built.g1.model
+    simulator = Simulator(built.diagram)
+    context = simulator.get_mutable_context()
+    built.diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    set_robot_state(plant, plant_context, model, motion.qpos[0], motion.qvel[0])
+    pelvis = plant.GetBodyByName("pelvis", model)
+    fallen_since: list[float] = []
+
+    def stop_after_fall(root_context) -> EventStatus:
+        z = plant.EvalBodyPoseInWorld(plant.GetMyContextFromRoot(root_context), pelvis).translation()[2]
+        if z < FALL_PELVIS_HEIGHT_M and not fallen_since:
+            fallen_since.append(root_context.get_time())
+        if fallen_since and root_context.get_time() > fallen_since[0] + AFTER_FALL_S:
+            return EventStatus.ReachedTermination(built.diagram, "fell")
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(stop_after_fall)
+    if built.visualizer is not None:
+        start_recording(built.visualizer)
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(motion.duration_s)
+    wall_s = time.perf_counter() - start
+    log = _run_log(built, context, motion, wall_s)
+    if built.visualizer is not None and html_path is not None:
+        save_recording(built.visualizer, built.meshcat, html_path)
+    return evaluate_run(log), log
+
+
+def _run_log(built: TrackingDiagram, context, motion: RobotMotion, wall_s: float) -> RunLog:
+    """Collect the monitors' logs into a RunLog, with the reference sampled at the same times."""
+    contact_log = built.logs.contact.FindLog(context)
+    bodies = built.logs.bodies.FindLog(context).data().T
+    contact = contact_log.data().T
+    times = contact_log.sample_times()
+    keypoints = bodies[:, field_slice(BODY_FIELDS, f"{robot.KEYPOINT_NAMES[0]}_x", 3 * len(robot.KEYPOINT_NAMES))]
+    keypoints = keypoints.reshape(len(times), -1, 3)
+    feet = bodies[:, field_slice(BODY_FIELDS, "left_foot_vx", 6)]
+    return RunLog(
+        times=times,
+        keypoints=keypoints,
+        reference_keypoints=np.stack([sample_frame(motion, t)[2] for t in times]),
+        pelvis_z=keypoints[:, robot.KEYPOINT_NAMES.index("pelvis"), 2],
+        pelvis_quat_wxyz=bodies[:, field_slice(BODY_FIELDS, "pelvis_qw", 4)],
+        foot_force_n=contact[:, field_slice(CONTACT_FIELDS, "left_force_n", 2)],
+        support_margin_m=contact[:, CONTACT_FIELDS.index("support_margin_m")],
+        foot_velocity=feet.reshape(len(times), 2, 3),
+        wall_time_s=wall_s,
+    )
