@@ -1,0 +1,86 @@
+"""Record a single MuJoCo rollout into an evaluation RunLog: the Drake monitors' figures, from MjData."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from vpa_drake import robot
+from vpa_drake.evaluation import RunLog
+from vpa_drake.sim.monitors import MIN_CONTACT_FORCE_N, SIDES, convex_hull, support_margin
+
+
+def _foot_geoms(model: mujoco.MjModel) -> dict[int, int]:
+    """Collision geom id -> foot index (0 left, 1 right), for geoms on the two ankle roll links."""
+    feet = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, robot.FOOT_BODIES[s]) for s in SIDES]
+    return {g: feet.index(model.geom_bodyid[g]) for g in range(model.ngeom) if model.geom_bodyid[g] in feet}
+
+
+@dataclass
+class MujocoRecorder:
+    """Append one sample per control step; `run_log()` turns them into a RunLog."""
+
+    model: mujoco.MjModel
+    _foot_of_geom: dict = field(init=False)
+    _keypoint_ids: np.ndarray = field(init=False)
+    _foot_ids: list = field(init=False)
+    _samples: dict = field(init=False)
+
+    def __post_init__(self) -> None:
+        self._foot_of_geom = _foot_geoms(self.model)
+        bodies = list(robot.KEYPOINT_BODIES.values())
+        self._keypoint_ids = np.array([mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in bodies])
+        self._foot_ids = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, robot.FOOT_BODIES[s]) for s in SIDES]
+        self._samples = {k: [] for k in ("times", "keypoints", "reference", "quat", "force", "margin", "foot_v")}
+
+    def record(self, data: mujoco.MjData, reference_keypoints: np.ndarray) -> None:
+        """Sample the current state (after mj_step; contacts and xpos are those of the last step)."""
+        forces, points, weights = np.zeros(2), [], []
+        wrench = np.zeros(6)
+        for i in range(data.ncon):
+            contact = data.contact[i]
+            foot = self._foot_of_geom.get(contact.geom1, self._foot_of_geom.get(contact.geom2))
+            if foot is None:
+                continue
+            mujoco.mj_contactForce(self.model, data, i, wrench)
+            fz = abs(wrench[0])  # normal force in the contact frame; the floor is horizontal
+            forces[foot] += fz
+            if fz > MIN_CONTACT_FORCE_N:
+                points.append(contact.pos[:2].copy())
+                weights.append(fz)
+        if points:
+            pts, w = np.array(points), np.array(weights)
+            cop = (w[:, None] * pts).sum(axis=0) / w.sum()
+            margin = support_margin(cop, convex_hull(pts))
+        else:
+            margin = float("nan")
+        velocity = np.zeros(6)
+        foot_v = []
+        for body in self._foot_ids:
+            mujoco.mj_objectVelocity(self.model, data, mujoco.mjtObj.mjOBJ_XBODY, body, velocity, 0)
+            foot_v.append(velocity[3:].copy())
+        s = self._samples
+        s["times"].append(data.time)
+        s["keypoints"].append(data.xpos[self._keypoint_ids].copy())
+        s["reference"].append(np.asarray(reference_keypoints, float).reshape(-1, 3))
+        s["quat"].append(data.qpos[robot.QPOS_ROOT_QUAT].copy())
+        s["force"].append(forces)
+        s["margin"].append(margin)
+        s["foot_v"].append(np.array(foot_v))
+
+    def run_log(self, wall_time_s: float) -> RunLog:
+        """The samples so far as a RunLog."""
+        s = {k: np.array(v) for k, v in self._samples.items()}
+        return RunLog(
+            times=s["times"],
+            keypoints=s["keypoints"],
+            reference_keypoints=s["reference"],
+            pelvis_z=s["keypoints"][:, robot.KEYPOINT_NAMES.index("pelvis"), 2],
+            pelvis_quat_wxyz=s["quat"],
+            foot_force_n=s["force"],
+            support_margin_m=s["margin"],
+            foot_velocity=s["foot_v"],
+            wall_time_s=wall_time_s,
+        )
