@@ -4,11 +4,13 @@ contact figures, success and the paper's failure modes. Keypoints are robot.KEYP
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
 from vpa_drake import robot
+from vpa_drake.errors import InputError
+from vpa_drake.fileio import save_npz_atomic
 from vpa_drake.sim.metrics import fall_index
 
 # Success requires the mean keypoint deviation to stay below this (m) throughout (the paper's criterion).
@@ -75,6 +77,21 @@ class RunLog:
     support_margin_m: np.ndarray
     foot_velocity: np.ndarray
     wall_time_s: float
+
+    def save(self, path) -> None:
+        """Write the arrays to `.npz` atomically (notebooks and reports read them back with `load`)."""
+        save_npz_atomic(path, **{f.name: np.asarray(getattr(self, f.name)) for f in fields(self)})
+
+    @classmethod
+    def load(cls, path) -> "RunLog":
+        """Read a RunLog `.npz` (no pickles)."""
+        with np.load(path, allow_pickle=False) as data:
+            missing = {f.name for f in fields(cls)} - set(data.files)
+            if missing:
+                raise InputError(f"{path}: not a run log, missing arrays {sorted(missing)}")
+            values = {f.name: data[f.name] for f in fields(cls)}
+        values["wall_time_s"] = float(values["wall_time_s"])
+        return cls(**values)
 
 
 def edge_excursions(margin: np.ndarray) -> int:
