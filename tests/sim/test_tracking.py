@@ -49,3 +49,24 @@ def test_motion_source_interpolates_and_holds_the_last_frame(standing_motion):
     source = RobotMotionSource(motion)
     assert {source.get_output_port(i).get_name() for i in range(source.num_output_ports())} == {
         "reference_qpos", "reference_qvel", "reference_keypoints"}
+
+
+def balancing(scenario: Scenario) -> StandBalanceSystem:
+    g1 = AddG1(DiagramBuilder(), scenario)
+    return StandBalanceSystem(g1.plant, g1.model)
+
+
+def test_a_hard_push_topples_the_standing_robot(standing_motion):
+    from vpa_drake.sim.scenario import Push
+
+    pushed = Scenario(record_meshcat=False, push=Push(start_s=1.0, duration_s=0.1, force_n=150.0))
+    result, _ = run_drake_tracking(standing_motion, balancing(pushed), pushed)
+    assert result["fell"] and result["fell_at_s"] > 1.0
+
+
+def test_hand_payload_adds_its_weight_to_the_feet():
+    from pydrake.systems.framework import DiagramBuilder as Builder
+
+    plain, loaded = (AddG1(Builder(), Scenario(hand_payload_kg=kg)) for kg in (0.0, 2.0))
+    masses = [g.plant.CalcTotalMass(g.plant.CreateDefaultContext()) for g in (plain, loaded)]
+    assert masses[1] - masses[0] == pytest.approx(2.0)

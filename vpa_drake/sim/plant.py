@@ -27,7 +27,7 @@ from pydrake.multibody.plant import (
     MultibodyPlantConfig,
 )
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.multibody.tree import ModelInstanceIndex, PdControllerGains
+from pydrake.multibody.tree import ModelInstanceIndex, PdControllerGains, SpatialInertia
 from pydrake.systems.framework import DiagramBuilder
 
 from vpa_drake import robot
@@ -75,6 +75,8 @@ def AddG1(builder: DiagramBuilder, scenario: Scenario) -> G1Handles:
         _use_hydroelastic_feet(plant, scene_graph, scenario)
     _set_friction(plant, scene_graph, model, scenario.friction)
     _filter_self_collisions(plant, scene_graph, model)
+    if scenario.hand_payload_kg > 0:
+        _add_hand_payload(plant, model, scenario.hand_payload_kg)
     plant.Finalize()
     set_pd_gains(plant, model, kp_scale=scenario.kp_scale, kd_scale=scenario.kd_scale)
     check_joint_order(plant, model)
@@ -137,6 +139,19 @@ def _use_hydroelastic_feet(plant: MultibodyPlant, scene_graph: SceneGraph, scena
 # The hydroelastic sole box under each ankle roll link: spans the contact spheres, bottom at the sole (z = -0.035).
 FOOT_SOLE_SIZE = (0.19, 0.07, 0.02)
 FOOT_SOLE_CENTER = (0.035, 0.0, -0.025)
+
+
+# Where a carried payload sits in each wrist frame (m): the palm, ahead of the wrist.
+PALM_OFFSET = (0.08, 0.0, 0.0)
+
+
+def _add_hand_payload(plant: MultibodyPlant, model: ModelInstanceIndex, mass_kg: float) -> None:
+    """Weld a point mass of mass_kg / 2 to each palm (before Finalize)."""
+    for side in ("left", "right"):
+        wrist = plant.GetBodyByName(robot.KEYPOINT_BODIES[f"{side}_wrist"], model)
+        inertia = SpatialInertia.SolidSphereWithMass(mass_kg / 2, 0.03)
+        payload = plant.AddRigidBody(f"{side}_payload", model, inertia)
+        plant.WeldFrames(wrist.body_frame(), payload.body_frame(), RigidTransform(PALM_OFFSET))
 
 
 def _set_friction(plant: MultibodyPlant, scene_graph: SceneGraph, model: ModelInstanceIndex, mu: float) -> None:

@@ -24,6 +24,18 @@ class MujocoPhysics:
 
 
 @dataclass
+class Push:
+    """A horizontal push on the pelvis (zero force: no push)."""
+
+    # When the push starts (s) and how long it lasts (s).
+    start_s: float = 2.0
+    duration_s: float = 0.1
+    # Force magnitude (N) and its heading in the world xy plane (deg, 0 = +x, 90 = +y).
+    force_n: float = 0.0
+    direction_deg: float = 0.0
+
+
+@dataclass
 class Scenario:
     """One simulation scenario (time step, contact, gains, duration, seed, outputs)."""
 
@@ -35,6 +47,10 @@ class Scenario:
     friction: float = 1.0
     # Hydroelastic modulus of the feet (Pa), used when contact_model is "hydroelastic_feet".
     foot_hydroelastic_modulus: float = 5.0e6
+    # Payload carried in the hands (kg), split evenly between the two wrists (the paper caps carried loads at 2 kg).
+    hand_payload_kg: float = 0.0
+    # An optional push on the pelvis during the run.
+    push: Push = field(default_factory=Push)
     # Multipliers on the paper's PD gains from vpa_drake.robot (1.0 = the paper's).
     kp_scale: float = 1.0
     kd_scale: float = 1.0
@@ -56,6 +72,8 @@ class Scenario:
         contact_models = ("point", "hydroelastic_feet")
         if self.contact_model not in contact_models:
             raise InputError(f"scenario: contact_model must be one of {contact_models}, got {self.contact_model!r}")
+        if self.hand_payload_kg < 0 or self.push.force_n < 0 or self.push.duration_s < 0:
+            raise InputError("scenario: hand_payload_kg, push.force_n and push.duration_s must not be negative")
         for name in ("time_step", "duration_s", "friction", "recording_fps"):
             if getattr(self, name) <= 0:
                 raise InputError(f"scenario: {name} must be positive, got {getattr(self, name)}")

@@ -24,6 +24,7 @@ from vpa_drake.sim.metrics import FALL_PELVIS_HEIGHT_M
 from vpa_drake.sim.monitors import BODY_FIELDS, CONTACT_FIELDS, AddMonitors, MonitorLogs, field_slice
 from vpa_drake.sim.motion_source import AddRobotMotionSource, RobotMotionSource, sample_frame
 from vpa_drake.sim.plant import AddG1, G1Handles, set_robot_state
+from vpa_drake.sim.push import AddPush
 from vpa_drake.sim.scenario import Scenario
 
 # After a fall the simulation runs this much longer (s) so the recording shows it, then stops.
@@ -56,11 +57,12 @@ class TrackingDiagram:
 
 
 def build_tracking_diagram(motion: RobotMotion, controller: LeafSystem, scenario: Scenario) -> TrackingDiagram:
-    """motion source -> controller -> G1 (PD actuation, contact) + monitors (+ Meshcat recording)."""
+    """motion source -> controller -> G1 (PD actuation, contact, payload, push) + monitors (+ Meshcat)."""
     builder = DiagramBuilder()
     g1 = AddG1(builder, scenario)
     source = AddRobotMotionSource(builder, motion)
     AddController(builder, g1, source, controller)
+    AddPush(builder, g1, scenario.push)
     logs = AddMonitors(builder, g1)
     visualizer = meshcat = None
     if scenario.record_meshcat:
