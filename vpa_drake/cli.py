@@ -18,7 +18,9 @@ COMMAND_MODULES = (
     "vpa_drake.sim.commands",
     "vpa_drake.pose.commands",
     "vpa_drake.pose.eval_commands",
+    "vpa_drake.rl.commands",
     "vpa_drake.actions.commands",
+    "vpa_drake.retarget.commands",
 )
 
 

@@ -1,0 +1,221 @@
+"""Human motion -> G1-sized keypoint targets: automatic rest alignment, body-size scaling, stance detection.
+
+No per-skeleton tuning: everything is derived from the clip and the G1's rest kinematics.
+- Scale: the G1's leg length over the human's median leg length (from the clip) scales the root trajectory.
+- Rigid parts (pelvis -> hips, pelvis -> torso, torso -> shoulders) take the G1's own rest offsets, turned by
+  the human's pelvis / chest frame (built from the hip and shoulder joints), so differing rest geometry
+  (where a skeleton puts its hip or shoulder joints) never bends the robot.
+- Limbs take the human bone direction at the G1's bone length, parents first.
+- Ground: the human's stance ankle height is mapped to the G1's ankle height over a flat sole.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy.ndimage import binary_closing, binary_opening
+
+from vpa_drake import robot
+from vpa_drake.errors import InputError
+from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
+
+# Limb bones: child keypoint -> (parent keypoint, human parent joint, human child joint, G1 body the bone
+# is fixed in (for the bone-direction cost)). Order: parents before children.
+LIMBS: dict[str, tuple[str, str, str, str]] = {
+    "left_knee": ("left_hip", "left_up_leg", "left_leg", "left_hip_yaw_link"),
+    "left_ankle": ("left_knee", "left_leg", "left_foot", "left_knee_link"),
+    "right_knee": ("right_hip", "right_up_leg", "right_leg", "right_hip_yaw_link"),
+    "right_ankle": ("right_knee", "right_leg", "right_foot", "right_knee_link"),
+    "left_elbow": ("left_shoulder", "left_arm", "left_forearm", "left_shoulder_yaw_link"),
+    "left_wrist": ("left_elbow", "left_forearm", "left_hand", "left_elbow_link"),
+    "right_elbow": ("right_shoulder", "right_arm", "right_forearm", "right_shoulder_yaw_link"),
+    "right_wrist": ("right_elbow", "right_forearm", "right_hand", "right_elbow_link"),
+}
+# Rigid offsets: child keypoint -> (parent keypoint, human body frame that turns the G1's rest offset).
+RIGID: dict[str, tuple[str, str]] = {
+    "left_hip": ("pelvis", "pelvis"),
+    "right_hip": ("pelvis", "pelvis"),
+    "torso": ("pelvis", "pelvis"),
+    "left_shoulder": ("torso", "chest"),
+    "right_shoulder": ("torso", "chest"),
+}
+# Human body frames: name -> (left joint, right joint, up-vector start joint, up-vector end joint).
+BODY_FRAMES: dict[str, tuple[str, str, str, str]] = {
+    "pelvis": ("left_up_leg", "right_up_leg", "hips", "thorax"),
+    "chest": ("left_arm", "right_arm", "spine", "neck"),
+}
+# Human keypoint joint for each G1 keypoint (for MPJPE-style comparisons and the network's inputs).
+HUMAN_FOR_KEYPOINT: dict[str, str] = {
+    "pelvis": "hips", "torso": "spine",
+    "left_hip": "left_up_leg", "left_knee": "left_leg", "left_ankle": "left_foot",
+    "right_hip": "right_up_leg", "right_knee": "right_leg", "right_ankle": "right_foot",
+    "left_shoulder": "left_arm", "left_elbow": "left_forearm", "left_wrist": "left_hand",
+    "right_shoulder": "right_arm", "right_elbow": "right_forearm", "right_wrist": "right_hand",
+}
+SIDES = ("left", "right")
+FOOT_JOINTS = {side: (f"{side}_foot", f"{side}_toe_base") for side in SIDES}
+LEG_CHAIN = {side: (f"{side}_up_leg", f"{side}_leg", f"{side}_foot") for side in SIDES}
+
+
+@dataclass(frozen=True)
+class TargetConfig:
+    """How targets and stance are derived.
+
+    Attributes:
+        stance_speed: A foot (midpoint of ankle and toe) slower than this (m/s, human scale) is in stance.
+        stance_min_s: Stance and swing phases shorter than this are merged away (s).
+        ground_percentile: Percentile of the per-frame lowest human ankle height taken as its stance height.
+        smooth_speed_s: Window of the moving average on foot speed before thresholding (s).
+    """
+
+    stance_speed: float = 0.3
+    stance_min_s: float = 0.06
+    ground_percentile: float = 10.0
+    smooth_speed_s: float = 0.05
+
+
+@dataclass(frozen=True)
+class Targets:
+    """Per-frame retargeting targets at G1 scale.
+
+    Attributes:
+        keypoints: (T, 14, 3) G1-sized keypoint targets (robot.KEYPOINT_NAMES order), world frame.
+        bone_dirs: (T, len(LIMBS), 3) unit human limb directions (LIMBS order).
+        frames: {"pelvis", "chest"} -> (T, 3, 3) human body rotations (columns forward, left, up).
+        foot_forward: (T, 2, 3) unit horizontal human foot directions (left, right).
+        stance: (T, 2) bool, foot in stance (left, right).
+        scale: G1 leg length / human leg length.
+    """
+
+    keypoints: np.ndarray
+    bone_dirs: np.ndarray
+    frames: dict[str, np.ndarray]
+    foot_forward: np.ndarray
+    stance: np.ndarray
+    scale: float
+
+
+@dataclass(frozen=True)
+class RobotRest:
+    """The G1's rest kinematics (zero joints, root at the origin): keypoints, bone lengths, ankle height."""
+
+    keypoints: dict[str, np.ndarray]
+    leg_length: float
+    ankle_height: float  # ankle keypoint above the flat sole
+
+
+@lru_cache(maxsize=1)
+def robot_rest() -> RobotRest:
+    """The G1's rest geometry by FK of the zero pose."""
+    from vpa_drake.kinematics import keypoints_from_qpos
+    from vpa_drake.retarget.feet import sole_heights
+
+    qpos = np.zeros((1, len(robot.QPOS_NAMES)))
+    qpos[0, 3] = 1.0
+    kp = keypoints_from_qpos(qpos)[0]
+    rest = {name: kp[i] for i, name in enumerate(robot.KEYPOINT_NAMES)}
+    legs = [np.linalg.norm(rest[f"{s}_knee"] - rest[f"{s}_hip"]) + np.linalg.norm(rest[f"{s}_ankle"] - rest[f"{s}_knee"])
+            for s in SIDES]
+    ankle_height = float(rest["left_ankle"][2] - sole_heights(qpos)[0, 0].min())
+    return RobotRest(rest, float(np.mean(legs)), ankle_height)
+
+
+def check_motion(motion: HumanMotion) -> None:
+    """Raise InputError if a motion cannot be retargeted (HumanMotion already checks shape and NaNs)."""
+    if motion.num_frames < 2:
+        raise InputError(f"{motion.source or 'motion'}: needs at least 2 frames to retarget, got {motion.num_frames}")
+    if not (human_leg_length(motion.joints) > 0.05):
+        raise InputError(f"{motion.source or 'motion'}: the legs have no length; not a human body")
+
+
+def resample(motion: HumanMotion, fps: float) -> HumanMotion:
+    """Linear resampling of a motion to `fps` (frames at k / fps, k = 0 .. within the clip)."""
+    if np.isclose(fps, motion.fps):
+        return motion
+    t_src = np.arange(motion.num_frames) / motion.fps
+    t_new = np.arange(0.0, t_src[-1] + 1e-9, 1.0 / fps)
+    flat = motion.joints.reshape(motion.num_frames, -1)
+    joints = np.stack([np.interp(t_new, t_src, col) for col in flat.T], axis=1).reshape(len(t_new), -1, 3)
+    conf = np.stack([np.interp(t_new, t_src, col) for col in motion.confidence.T], axis=1)
+    return HumanMotion(joints, fps, conf, motion.source)
+
+
+def human_leg_length(joints: np.ndarray) -> float:
+    """Median thigh + shank length over the clip, both legs averaged (m)."""
+    lengths = []
+    for chain in LEG_CHAIN.values():
+        pts = joints[:, [JOINT_INDEX[j] for j in chain]]
+        lengths.append(np.linalg.norm(np.diff(pts, axis=1), axis=-1).sum(axis=1))
+    return float(np.median(np.mean(lengths, axis=0)))
+
+
+def body_frame(joints: np.ndarray, name: str) -> np.ndarray:
+    """Rotation (T, 3, 3) of a human body frame of BODY_FRAMES: columns forward, left, up."""
+    left, right, up_a, up_b = (joints[:, JOINT_INDEX[j]] for j in BODY_FRAMES[name])
+    y = _unit(left - right)
+    up = up_b - up_a
+    z = _unit(up - np.sum(up * y, axis=-1, keepdims=True) * y)
+    x = np.cross(y, z)
+    return np.stack([x, y, z], axis=-1)
+
+
+def detect_stance(joints: np.ndarray, fps: float, config: TargetConfig) -> np.ndarray:
+    """(T, 2) bool: each foot (left, right) in stance when its ankle/toe midpoint is slow."""
+    out = np.zeros((len(joints), 2), dtype=bool)
+    window = max(1, int(round(config.smooth_speed_s * fps)))
+    min_len = max(1, int(round(config.stance_min_s * fps)))
+    structure = np.ones(min_len, dtype=bool)
+    for k, side in enumerate(SIDES):
+        mid = joints[:, [JOINT_INDEX[j] for j in FOOT_JOINTS[side]]].mean(axis=1)
+        speed = np.linalg.norm(np.gradient(mid, 1.0 / fps, axis=0), axis=-1)
+        speed = np.convolve(speed, np.ones(window) / window, mode="same")
+        slow = speed < config.stance_speed
+        out[:, k] = binary_opening(binary_closing(slow, structure), structure) if min_len > 1 else slow
+    return out
+
+
+def make_targets(motion: HumanMotion, config: TargetConfig = TargetConfig()) -> Targets:
+    """G1-scale keypoint, bone-direction, body-frame and stance targets for every frame of `motion`."""
+    check_motion(motion)
+    rest = robot_rest()
+    joints = motion.joints.astype(np.float64)
+    scale = rest.leg_length / human_leg_length(joints)
+    frames = {name: body_frame(joints, name) for name in BODY_FRAMES}
+
+    ankles = joints[:, [JOINT_INDEX["left_foot"], JOINT_INDEX["right_foot"]], 2].min(axis=1)
+    ground = float(np.percentile(ankles, config.ground_percentile))
+    hip_mid = 0.5 * (joints[:, JOINT_INDEX["left_up_leg"]] + joints[:, JOINT_INDEX["right_up_leg"]])
+    hip_mid_target = scale * hip_mid
+    hip_mid_target[:, 2] = scale * (hip_mid[:, 2] - ground) + rest.ankle_height
+
+    kp = {}
+    rest_hip_mid = 0.5 * (rest.keypoints["left_hip"] + rest.keypoints["right_hip"])
+    kp["pelvis"] = hip_mid_target - frames["pelvis"] @ (rest_hip_mid - rest.keypoints["pelvis"])
+    for child, (parent, frame) in RIGID.items():
+        kp[child] = kp[parent] + frames[frame] @ (rest.keypoints[child] - rest.keypoints[parent])
+    dirs = []
+    for child, (parent, human_a, human_b, _) in LIMBS.items():
+        d = _unit(joints[:, JOINT_INDEX[human_b]] - joints[:, JOINT_INDEX[human_a]])
+        kp[child] = kp[parent] + d * np.linalg.norm(rest.keypoints[child] - rest.keypoints[parent])
+        dirs.append(d)
+
+    forward = []
+    for side in SIDES:
+        ankle, toe = (joints[:, JOINT_INDEX[j]] for j in FOOT_JOINTS[side])
+        f = toe - ankle
+        f[:, 2] = 0.0
+        forward.append(_unit(f))
+    return Targets(
+        keypoints=np.stack([kp[name] for name in robot.KEYPOINT_NAMES], axis=1),
+        bone_dirs=np.stack(dirs, axis=1),
+        frames=frames,
+        foot_forward=np.stack(forward, axis=1),
+        stance=detect_stance(joints, motion.fps, config),
+        scale=float(scale),
+    )
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), 1e-9)
