@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Callable
+
 import mujoco
 import numpy as np
 
@@ -25,10 +27,17 @@ def control_substeps(physics: MujocoPhysics) -> int:
 
 
 def load_model(
-    physics: MujocoPhysics, *, friction: float = 1.0, kp_scale: float = 1.0, kd_scale: float = 1.0
+    physics: MujocoPhysics, *, friction: float = 1.0, kp_scale: float = 1.0, kd_scale: float = 1.0,
+    edit: Callable[[mujoco.MjSpec], None] | None = None,
 ) -> mujoco.MjModel:
-    """Load models/g1/scene.xml with the configured time step, friction and PD gain scales."""
-    model = mujoco.MjModel.from_xml_path(str(models_dir() / robot.SCENE_FILE))
+    """Load models/g1/scene.xml with the configured time step, friction and PD gain scales.
+
+    `edit`, if given, changes the model spec before compiling (e.g. adds sensors for the RL env).
+    """
+    spec = mujoco.MjSpec.from_file(str(models_dir() / robot.SCENE_FILE))
+    if edit is not None:
+        edit(spec)
+    model = spec.compile()
     model.opt.timestep = physics.time_step
     control_substeps(physics)
     model.geom_friction[:, 0] = friction  # MuJoCo takes the max of a pair: equal values mean `friction`

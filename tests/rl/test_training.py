@@ -1,0 +1,69 @@
+"""Training: exact resume from a checkpoint, policy export, metadata refusal, config checking."""
+
+import json
+import shutil
+
+import pytest
+import torch
+
+from vpa_drake.errors import InputError
+from vpa_drake.rl.config import EnvConfig, PPOConfig, TrainConfig, load_config
+from vpa_drake.rl.export import load_policy
+from vpa_drake.rl.train import train
+
+
+def tiny(run_dir, iterations: int) -> TrainConfig:
+    return TrainConfig(
+        env=EnvConfig(motions=["models/motions/eight/pipe_carry.npz"], num_envs=4),
+        ppo=PPOConfig(num_steps_per_env=4, num_learning_epochs=1, num_mini_batches=2),
+        max_iterations=iterations, checkpoint_every_s=1e9, run_dir=str(run_dir), seed=7,
+    )
+
+
+def params(run_dir):
+    return torch.load(run_dir / "latest.pt", weights_only=True)["alg"]["actor_state_dict"]
+
+
+def test_resume_continues_from_the_same_iteration_with_identical_parameters(tmp_path):
+    straight, split = tmp_path / "straight", tmp_path / "split"
+    train(tiny(straight, 3), "teacher", show_progress=False)
+    # The split run stops after 2 iterations (its final checkpoint is what a kill leaves), then resumes.
+    assert train(tiny(split, 2), "teacher", show_progress=False)["iteration"] == 2
+    progress = train(tiny(split, 3), "teacher", resume=True, show_progress=False)
+    assert progress["iteration"] == 3
+    a, b = params(straight), params(split)
+    assert a.keys() == b.keys()
+    for k in a:
+        assert torch.equal(a[k], b[k]), k
+    lines = [json.loads(ln) for ln in (split / "progress.jsonl").read_text().splitlines()]
+    assert [ln["iteration"] for ln in lines] == [1, 2, 3]
+
+
+def test_student_distills_and_exports_a_policy_that_refuses_a_wrong_joint_order(tmp_path):
+    teacher = tmp_path / "teacher"
+    train(tiny(teacher, 1), "teacher", show_progress=False)
+    cfg = tiny(tmp_path / "student", 1)
+    cfg.distill.teacher_checkpoint = str(teacher / "latest.pt")
+    cfg.distill.num_steps_per_env = 4
+    cfg.distill.gradient_length = 2
+    train(cfg, "student", show_progress=False)
+    policy_path = tmp_path / "student" / "student_policy.pt"
+    policy = load_policy(policy_path)
+    assert policy.input_groups == ("history", "proprioception", "targets")
+    assert policy(torch.zeros(1, sum(policy.meta["input_sizes"]))).shape == (1, 23)
+
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    shutil.copy(policy_path, bad / "p.pt")
+    meta = json.loads(policy_path.with_suffix(".json").read_text())
+    meta["joint_names"][0], meta["joint_names"][6] = meta["joint_names"][6], meta["joint_names"][0]
+    (bad / "p.json").write_text(json.dumps(meta))
+    with pytest.raises(InputError, match="joint order"):
+        load_policy(bad / "p.pt")
+
+
+def test_config_rejects_unknown_keys(tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text("env:\n  num_envz: 3\n")
+    with pytest.raises(InputError, match="num_envz"):
+        load_config(path)

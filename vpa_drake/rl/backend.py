@@ -1,0 +1,144 @@
+"""Physics backends of the RL env: N G1 instances stepped in parallel, filling one set of state arrays.
+
+The env's observation, reward and termination math only reads `PhysicsState`; a backend (CPU MuJoCo now,
+MuJoCo Warp on a GPU later) only has to fill it. `MujocoBackend` steps all envs with `mujoco.rollout` on a
+persistent thread pool (the GIL is released inside), one MjModel per env so domain randomisation is per env.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from vpa_drake import robot
+from vpa_drake.rl.mujoco_model import body_ids, control_substeps, load_model
+from vpa_drake.sim.scenario import MujocoPhysics
+
+# Sensor blocks appended to the model, in sensordata order: name -> (sensor type, bodies, width per body).
+KEYPOINT_SENSOR = "kp_"
+FOOT_VEL_SENSOR = "footvel_"
+FEET = (robot.FOOT_BODIES["left"], robot.FOOT_BODIES["right"])
+
+
+@dataclass
+class PhysicsState:
+    """What a backend reports after each control step (float64 numpy, leading axis = env)."""
+
+    qpos: np.ndarray  # (N, 30) robot.QPOS_NAMES order
+    qvel: np.ndarray  # (N, 29) MuJoCo convention (world linear, body angular, joints)
+    keypoints: np.ndarray  # (N, 14, 3) world positions of robot.KEYPOINT_NAMES
+    foot_vel: np.ndarray  # (N, 2, 3) world linear velocity of the left and right foot bodies
+    torque: np.ndarray  # (N, 23) actuator torques (N*m)
+
+
+def add_env_sensors(spec: mujoco.MjSpec) -> None:
+    """Add the sensors the env reads: keypoint body positions, foot velocities, actuator torques."""
+    for name, body in robot.KEYPOINT_BODIES.items():
+        spec.add_sensor(name=KEYPOINT_SENSOR + name, type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
+                        objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=body)
+    for body in FEET:
+        spec.add_sensor(name=FOOT_VEL_SENSOR + body, type=mujoco.mjtSensor.mjSENS_FRAMELINVEL,
+                        objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=body)
+    for joint in robot.JOINT_NAMES:
+        spec.add_sensor(name="tau_" + joint, type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
+                        objtype=mujoco.mjtObj.mjOBJ_ACTUATOR, objname=joint.removesuffix("_joint"))
+
+
+_NK = len(robot.KEYPOINT_NAMES)
+SENSOR_KEYPOINTS = slice(0, 3 * _NK)
+SENSOR_FOOT_VEL = slice(3 * _NK, 3 * _NK + 6)
+SENSOR_TORQUE = slice(3 * _NK + 6, 3 * _NK + 6 + robot.NUM_JOINTS)
+
+
+class MujocoBackend:
+    """CPU MuJoCo: `num_envs` G1s, one MjModel each (randomisable), stepped by `mujoco.rollout` threads."""
+
+    def __init__(self, physics: MujocoPhysics, num_envs: int, nthread: int = 2) -> None:
+        self.base = load_model(physics, edit=add_env_sensors)
+        self.substeps = control_substeps(physics)
+        self.num_envs = num_envs
+        self.models = [_copy_model(self.base) for _ in range(num_envs)]
+        self.datas = [mujoco.MjData(self.base) for _ in range(max(nthread, 1))]
+        self.pool = rollout.Rollout(nthread=nthread)
+        self.spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+        self.nstate = mujoco.mj_stateSize(self.base, self.spec)
+        self.full = np.zeros((num_envs, self.nstate))
+        self.sensors = np.zeros((num_envs, self.base.nsensordata))
+        self.warmstart = np.zeros((num_envs, self.base.nv))
+        self._control = np.zeros((num_envs, self.substeps, self.base.nu))
+        self._out_state = np.zeros((num_envs, self.substeps, self.nstate))
+        self._out_sensors = np.zeros((num_envs, self.substeps, self.base.nsensordata))
+        self._qpos = slice(1, 1 + self.base.nq)  # FULLPHYSICS: time, qpos, qvel, ...
+        self._qvel = slice(1 + self.base.nq, 1 + self.base.nq + self.base.nv)
+        self._robot_bodies = np.arange(1, self.base.nbody)  # every body but the world
+
+    @property
+    def state(self) -> PhysicsState:
+        """Views of the current state (no copies)."""
+        n = self.num_envs
+        return PhysicsState(
+            qpos=self.full[:, self._qpos],
+            qvel=self.full[:, self._qvel],
+            keypoints=self.sensors[:, SENSOR_KEYPOINTS].reshape(n, _NK, 3),
+            foot_vel=self.sensors[:, SENSOR_FOOT_VEL].reshape(n, 2, 3),
+            torque=self.sensors[:, SENSOR_TORQUE],
+        )
+
+    def step(self, ctrl: np.ndarray) -> None:
+        """Hold joint targets `ctrl` (N, 23) for one control period (`substeps` physics steps)."""
+        self._control[:] = np.asarray(ctrl, dtype=np.float64)[:, None, :]
+        self.pool.rollout(
+            self.models, self.datas, self.full, self._control, nstep=self.substeps, initial_warmstart=self.warmstart,
+            state=self._out_state, sensordata=self._out_sensors, control_spec=mujoco.mjtState.mjSTATE_CTRL.value,
+            skip_checks=True,
+        )
+        self.full[:] = self._out_state[:, -1]
+        self.sensors[:] = self._out_sensors[:, -1]
+
+    def set_state(self, env_ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        """Place envs `env_ids` at (qpos, qvel) and recompute their sensors (forward dynamics)."""
+        data = self.datas[0]
+        for k, i in enumerate(env_ids):
+            data.time, data.qpos[:], data.qvel[:], data.qacc_warmstart[:] = 0.0, qpos[k], qvel[k], 0.0
+            data.ctrl[:] = qpos[k][robot.QPOS_JOINTS]
+            mujoco.mj_forward(self.models[i], data)
+            mujoco.mj_getState(self.models[i], data, self.full[i], self.spec)
+            self.sensors[i] = data.sensordata
+
+    def add_root_velocity(self, env_ids: np.ndarray, delta: np.ndarray) -> None:
+        """A push: add `delta` (len(env_ids), 3) m/s to the root linear velocity of envs `env_ids`."""
+        self.full[env_ids, self._qvel.start:self._qvel.start + 3] += delta
+
+    def randomize(self, env_ids: np.ndarray, friction: np.ndarray, mass_scale: np.ndarray,
+                  kp_scale: np.ndarray, kd_scale: np.ndarray) -> None:
+        """Per-env floor/foot friction, link-mass scale (per body) and PD gain scale (per joint).
+
+        friction (n,), mass_scale (n, nbody-1), kp_scale and kd_scale (n, 23).
+        """
+        kp0 = self.base.actuator_gainprm[:, 0]
+        kd0 = -self.base.actuator_biasprm[:, 2]
+        for k, i in enumerate(env_ids):
+            m = self.models[i]
+            m.geom_friction[:, 0] = friction[k]
+            m.body_mass[self._robot_bodies] = self.base.body_mass[self._robot_bodies] * mass_scale[k]
+            m.body_inertia[self._robot_bodies] = self.base.body_inertia[self._robot_bodies] * mass_scale[k][:, None]
+            m.actuator_gainprm[:, 0] = kp0 * kp_scale[k]
+            m.actuator_biasprm[:, 1] = -kp0 * kp_scale[k]
+            m.actuator_biasprm[:, 2] = -kd0 * kd_scale[k]
+
+    def close(self) -> None:
+        """Stop the thread pool."""
+        self.pool.close()
+
+
+def _copy_model(model: mujoco.MjModel) -> mujoco.MjModel:
+    """An independent copy of a compiled model (its arrays can be randomised separately)."""
+    import copy
+
+    return copy.deepcopy(model)
+
+
+__all__ = ["MujocoBackend", "PhysicsState", "add_env_sensors", "body_ids"]

@@ -1,0 +1,67 @@
+"""Reference clips for tracking: RobotMotion files, and a converter for peers' 29-DoF G1 reference files.
+
+A peer reference `.npz` holds `joint_pos` (T, 7 + 29): root xyz, root quaternion wxyz, joints in the order of
+its `joint_names`; `fps`. The converter keeps robot.JOINT_NAMES by name (the wrists are dropped) and raises
+the root so the feet touch the floor.
+"""
+
+from __future__ import annotations
+
+import glob
+from pathlib import Path
+
+import numpy as np
+
+from vpa_drake import robot
+from vpa_drake.errors import InputError
+from vpa_drake.paths import models_dir
+from vpa_drake.retarget.motion import RobotMotion
+
+PEER_LIFT_M = 0.0008  # the peer clip's soles sit 0.8 mm below the floor
+
+
+def motion_from_g1_reference(path: str | Path, lift_m: float = PEER_LIFT_M) -> RobotMotion:
+    """A peer's 29-DoF G1 reference `.npz` as a 23-DoF RobotMotion (wrist joints dropped by name)."""
+    with np.load(path, allow_pickle=False) as data:
+        missing = {"joint_pos", "joint_names", "fps"} - set(data.files)
+        if missing:
+            raise InputError(f"{path}: not a G1 reference file, missing arrays {sorted(missing)}")
+        names = [str(n) for n in data["joint_names"]]
+        joint_pos, fps = np.asarray(data["joint_pos"], dtype=np.float64), float(np.asarray(data["fps"]).ravel()[0])
+    absent = [n for n in robot.JOINT_NAMES if n not in names]
+    if absent:
+        raise InputError(f"{path}: joint_names lack {absent}")
+    if joint_pos.ndim != 2 or joint_pos.shape[1] != 7 + len(names):
+        raise InputError(f"{path}: joint_pos must have shape (T, {7 + len(names)}), got {joint_pos.shape}")
+    columns = [7 + names.index(n) for n in robot.JOINT_NAMES]
+    qpos = np.concatenate([joint_pos[:, :7], joint_pos[:, columns]], axis=1)
+    qpos[:, 2] += lift_m
+    return RobotMotion.from_qpos(qpos, fps, source=str(path))
+
+
+def load_clip(path: str | Path) -> RobotMotion:
+    """A RobotMotion file, or a peer G1 reference file (told apart by its arrays)."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            is_peer = "joint_pos" in data.files and "qpos" not in data.files
+    except (OSError, ValueError) as err:
+        raise InputError(f"{path}: cannot read as .npz ({err})") from err
+    return motion_from_g1_reference(path) if is_peer else RobotMotion.load(path)
+
+
+def resolve_clip_paths(patterns: list[str]) -> list[Path]:
+    """Expand glob patterns; a pattern starting with "models/" is looked up in the installed models folder."""
+    paths: list[Path] = []
+    for pattern in patterns:
+        if pattern.startswith("models/"):
+            pattern = str(models_dir() / pattern.removeprefix("models/"))
+        matches = sorted(glob.glob(str(Path(pattern).expanduser())))
+        if not matches:
+            raise InputError(f"no motion clip matches {pattern!r}")
+        paths += [Path(m) for m in matches]
+    return paths
+
+
+def load_clips(patterns: list[str]) -> list[RobotMotion]:
+    """Every clip matched by `patterns`."""
+    return [load_clip(p) for p in resolve_clip_paths(patterns)]

@@ -1,0 +1,74 @@
+"""`vpa train teacher|student|curves` and `vpa track`: training, learning curves and tracking evaluation."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the `train` and `track` commands."""
+    train = subparsers.add_parser("train", help="train the tracking teacher (PPO) or student (DAgger)")
+    kinds = train.add_subparsers(dest="kind", metavar="KIND", required=True)
+    for kind, text in (("teacher", "PPO teacher with privileged observations"),
+                       ("student", "DAgger student distilled from a teacher checkpoint")):
+        p = kinds.add_parser(kind, help=text)
+        p.add_argument("--config", required=True, help="training YAML (see vpa_drake/rl/config.py)")
+        p.add_argument("--resume", action="store_true", help="continue from RUN_DIR/latest.pt")
+        p.add_argument("--max-iterations", type=int, help="override the config's total iterations")
+        p.add_argument("--run-dir", help="override the config's run_dir")
+        p.add_argument("--no-progress", action="store_true", help="no progress bar")
+        p.set_defaults(func=_train)
+    curves = kinds.add_parser("curves", help="plot a run's learning curves as PNG")
+    curves.add_argument("run_dir", help="a run folder holding progress.jsonl")
+    curves.add_argument("--output", required=True, help="PNG path (e.g. docs/training/teacher_curves.png)")
+    curves.set_defaults(func=_curves)
+
+    track = subparsers.add_parser("track", help="track a RobotMotion clip with a policy in a simulator")
+    track.add_argument("--policy", required=True, help="policy file (.pt with its .json metadata)")
+    track.add_argument("--motion", required=True, nargs="+",
+                       help="RobotMotion .npz (or peer G1 reference .npz); several: one folder each + summary.json")
+    track.add_argument("--simulator", choices=["mujoco"], default="mujoco")
+    track.add_argument("--output", required=True, help="output folder for metrics.json")
+    track.set_defaults(func=_track)
+
+
+def _train(args: argparse.Namespace) -> int:
+    import torch
+
+    from vpa_drake.rl.config import load_config
+    from vpa_drake.rl.train import train
+
+    torch.set_num_threads(1)
+    cfg = load_config(args.config)
+    if args.max_iterations is not None:
+        cfg.max_iterations = args.max_iterations
+    if args.run_dir:
+        cfg.run_dir = args.run_dir
+    progress = train(cfg, args.kind, resume=args.resume, show_progress=not args.no_progress)
+    print(f"{args.kind}: iteration {progress['iteration']}, {progress['samples']} samples, "
+          f"{progress['wall_s']:.0f} s; checkpoint {cfg.run_dir}/latest.pt")
+    return 0
+
+
+def _curves(args: argparse.Namespace) -> int:
+    from vpa_drake.rl.curves import plot_curves
+
+    plot_curves(args.run_dir, args.output)
+    print(f"wrote {args.output}")
+    return 0
+
+
+def _track(args: argparse.Namespace) -> int:
+    import json
+
+    import torch
+
+    from vpa_drake.rl.track import track, track_many
+
+    torch.set_num_threads(1)
+    if len(args.motion) > 1:
+        print(json.dumps(track_many(args.policy, args.motion, args.output), indent=1))
+        return 0
+    metrics = track(args.policy, args.motion[0], args.output)
+    print(json.dumps({k: metrics[k] for k in ("mpjpe_mm", "mpjpe_root_relative_mm", "success", "fell_at_s")}))
+    return 0

@@ -1,0 +1,186 @@
+"""Typed configuration of the tracking env, PPO teacher and DAgger student, loaded from YAML.
+
+`load_config(path)` reads YAML with `yaml.safe_load` into these dataclasses; an unknown key or a wrong
+nested type is an `InputError` naming the key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from vpa_drake.errors import InputError
+from vpa_drake.sim.scenario import MujocoPhysics
+
+
+@dataclass
+class Randomization:
+    """Domain randomisation, re-drawn at every episode reset (uniform ranges, low/high)."""
+
+    enabled: bool = True
+    friction: tuple[float, float] = (0.5, 1.25)
+    link_mass_scale: tuple[float, float] = (0.9, 1.1)
+    kp_scale: tuple[float, float] = (0.9, 1.1)
+    kd_scale: tuple[float, float] = (0.9, 1.1)
+    # Pushes: each env is pushed on average once per `push_interval_s`, by a random root velocity change.
+    push_interval_s: float = 8.0
+    push_velocity_mps: float = 0.5
+
+
+@dataclass
+class RewardWeights:
+    """Weights of the reward terms (the paper's Table 1, plus ExBody2-style regularisation)."""
+
+    dof_tracking: float = 5.0
+    keypoint_tracking: float = 3.9
+    root_lin_vel: float = 6.0
+    root_vel_direction: float = 6.0
+    body_rotation: float = 20.0
+    upper_body_coherence: float = 2.0
+    feet_air_time: float = -0.81
+    feet_slip: float = -0.002
+    action_rate: float = -0.1
+    torque: float = -1.0e-5
+    joint_limit: float = -10.0
+    termination: float = -200.0
+
+
+@dataclass
+class RewardScales:
+    """Tolerances of the exponential tracking kernels exp(-err^2 / sigma^2)."""
+
+    dof_sigma_rad: float = 0.15
+    keypoint_sigma_m: float = 0.15
+    root_lin_vel_sigma_mps: float = 0.5
+    body_rotation_sigma_rad: float = 0.4
+    upper_body_sigma_m: float = 0.1
+    # Below this reference speed (m/s) the velocity direction is undefined and its reward is full.
+    direction_min_speed_mps: float = 0.1
+    # A foot whose body origin is below this height (m) is in contact (robot and reference alike).
+    contact_height_m: float = 0.05
+    # Joints outside this fraction of their range (centred) pay the joint-limit penalty.
+    soft_joint_limit: float = 0.95
+
+
+@dataclass
+class Terminations:
+    """Named failures (not time-outs)."""
+
+    pelvis_height_error_m: float = 0.25
+    orientation_error_rad: float = 0.8
+    keypoint_deviation_m: float = 0.5
+
+
+@dataclass
+class EnvConfig:
+    """The vector tracking env."""
+
+    # RobotMotion files or peer G1 reference files (glob patterns; "models/..." = installed models folder).
+    motions: list[str] = field(default_factory=lambda: ["models/motions/eight/*.npz"])
+    num_envs: int = 256
+    # Time-out: an episode ends after this long even if the clip goes on (s).
+    episode_length_s: float = 10.0
+    # Joint target = reference joint position (next control step) + action_scale * policy output.
+    action_scale: float = 0.25
+    action_clip: float = 10.0
+    # Threads of the MuJoCo rollout pool.
+    nthread: int = 2
+    physics: MujocoPhysics = field(default_factory=MujocoPhysics)
+    randomization: Randomization = field(default_factory=Randomization)
+    reward_weights: RewardWeights = field(default_factory=RewardWeights)
+    reward_scales: RewardScales = field(default_factory=RewardScales)
+    terminations: Terminations = field(default_factory=Terminations)
+
+
+@dataclass
+class PPOConfig:
+    """rsl_rl PPO settings (the paper's: gamma 0.998, lambda 0.95, clip 0.2, fixed lr 1e-4)."""
+
+    num_steps_per_env: int = 24
+    num_learning_epochs: int = 3
+    num_mini_batches: int = 4
+    clip_param: float = 0.2
+    gamma: float = 0.998
+    lam: float = 0.95
+    learning_rate: float = 1.0e-4
+    schedule: str = "fixed"
+    desired_kl: float = 0.01
+    entropy_coef: float = 0.005
+    value_loss_coef: float = 1.0
+    max_grad_norm: float = 1.0
+    init_noise_std: float = 0.6
+
+
+@dataclass
+class DistillConfig:
+    """DAgger distillation: the student acts, the teacher labels, loss ||a_s - a_t||^2."""
+
+    teacher_checkpoint: str = "runs/teacher/latest.pt"
+    num_steps_per_env: int = 24
+    num_learning_epochs: int = 2
+    gradient_length: int = 12
+    learning_rate: float = 1.0e-3
+    max_grad_norm: float = 1.0
+
+
+@dataclass
+class ModelConfig:
+    """Network sizes (the paper's); d_z is the privileged / history latent width."""
+
+    latent_dim: int = 32
+
+
+@dataclass
+class TrainConfig:
+    """One training run (teacher or student)."""
+
+    env: EnvConfig = field(default_factory=EnvConfig)
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+    distill: DistillConfig = field(default_factory=DistillConfig)
+    model: ModelConfig = field(default_factory=ModelConfig)
+    seed: int = 0
+    # Iterations to run in this invocation (a resumed run continues up to this total).
+    max_iterations: int = 100000
+    # Checkpoint (latest.pt, overwritten) every this many seconds of wall time.
+    checkpoint_every_s: float = 180.0
+    # TensorBoard logs and checkpoints go here (relative to the current directory).
+    run_dir: str = "runs/teacher"
+
+
+def from_dict(cls: type, data: dict, where: str) -> typing.Any:
+    """Build dataclass `cls` from a dict, recursing into nested dataclasses; unknown keys are errors."""
+    if not isinstance(data, dict):
+        raise InputError(f"{where}: expected a mapping, got {type(data).__name__}")
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - names)
+    if unknown:
+        raise InputError(f"{where}: unknown keys {unknown} (known: {sorted(names)})")
+    kwargs = {}
+    for key, value in data.items():
+        hint = hints[key]
+        if dataclasses.is_dataclass(hint):
+            kwargs[key] = from_dict(hint, value, f"{where}.{key}")
+        elif typing.get_origin(hint) is tuple:
+            kwargs[key] = tuple(float(v) for v in value)
+        else:
+            kwargs[key] = value
+    return cls(**kwargs)
+
+
+def load_config(path: str | Path) -> TrainConfig:
+    """Read a training YAML into TrainConfig (missing keys take the defaults)."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"training config not found: {path}")
+    data = yaml.safe_load(path.read_text()) or {}
+    return from_dict(TrainConfig, data, str(path))
+
+
+def to_dict(config: typing.Any) -> dict:
+    """A dataclass config as plain dicts/lists (for checkpoints and logs)."""
+    return dataclasses.asdict(config)

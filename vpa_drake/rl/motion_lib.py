@@ -1,0 +1,80 @@
+"""Reference clips as flat torch tensors, sampled at arbitrary times for all envs at once."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from vpa_drake import robot
+from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.rl import quat
+
+_ANKLES = [robot.KEYPOINT_NAMES.index("left_ankle"), robot.KEYPOINT_NAMES.index("right_ankle")]
+
+
+@dataclass
+class MotionFrame:
+    """The reference at one time per env (float32, leading axis = env)."""
+
+    root_pos: torch.Tensor  # (N, 3) world
+    root_quat: torch.Tensor  # (N, 4) wxyz
+    joint_pos: torch.Tensor  # (N, 23)
+    root_lin_vel: torch.Tensor  # (N, 3) world frame
+    root_ang_vel: torch.Tensor  # (N, 3) body frame
+    joint_vel: torch.Tensor  # (N, 23)
+    keypoints: torch.Tensor  # (N, 14, 3) world
+
+    @property
+    def qpos(self) -> torch.Tensor:
+        """(N, 30) in robot.QPOS_NAMES order."""
+        return torch.cat((self.root_pos, self.root_quat, self.joint_pos), dim=-1)
+
+    @property
+    def qvel(self) -> torch.Tensor:
+        """(N, 29) in MuJoCo's convention."""
+        return torch.cat((self.root_lin_vel, self.root_ang_vel, self.joint_vel), dim=-1)
+
+    def foot_contact(self, contact_height_m: float) -> torch.Tensor:
+        """(N, 2) bool: the reference's left/right ankle is below contact height."""
+        return self.keypoints[:, _ANKLES, 2] < contact_height_m
+
+
+class MotionLibrary:
+    """Clips concatenated frame-wise; `frame(clip, t)` interpolates each env's clip at time t (s)."""
+
+    def __init__(self, motions: list[RobotMotion]) -> None:
+        if not motions:
+            raise ValueError("MotionLibrary needs at least one clip")
+        self.sources = [m.source for m in motions]
+        f32 = lambda a: torch.as_tensor(np.concatenate(a), dtype=torch.float32)  # noqa: E731
+        self.qpos = f32([m.qpos for m in motions])
+        self.qvel = f32([m.qvel for m in motions])
+        self.keypoints = f32([m.keypoints for m in motions])
+        self.num_frames = torch.tensor([m.num_frames for m in motions])
+        self.start = torch.cumsum(self.num_frames, 0) - self.num_frames
+        self.fps = torch.tensor([m.fps for m in motions], dtype=torch.float32)
+        self.duration = (self.num_frames - 1).float() / self.fps  # time of the last frame (s)
+
+    @property
+    def num_clips(self) -> int:
+        """Number of clips."""
+        return len(self.sources)
+
+    def frame(self, clip: torch.Tensor, t: torch.Tensor) -> MotionFrame:
+        """Reference of clip[i] at time t[i] (clamped to the clip), linearly interpolated."""
+        pos = (t.clamp(min=0.0) * self.fps[clip]).clamp(max=(self.num_frames[clip] - 1).float())
+        i0 = pos.floor().long()
+        i1 = torch.minimum(i0 + 1, self.num_frames[clip] - 1)
+        frac = pos - i0.float()
+        a, b = self.start[clip] + i0, self.start[clip] + i1
+        w = frac[:, None]
+        qpos = self.qpos[a] + w * (self.qpos[b] - self.qpos[a])
+        qvel = self.qvel[a] + w * (self.qvel[b] - self.qvel[a])
+        kp = self.keypoints[a] + w[..., None] * (self.keypoints[b] - self.keypoints[a])
+        root_quat = quat.nlerp(self.qpos[a, robot.QPOS_ROOT_QUAT], self.qpos[b, robot.QPOS_ROOT_QUAT], frac)
+        return MotionFrame(
+            root_pos=qpos[:, robot.QPOS_ROOT_POS], root_quat=root_quat, joint_pos=qpos[:, robot.QPOS_JOINTS],
+            root_lin_vel=qvel[:, 0:3], root_ang_vel=qvel[:, 3:6], joint_vel=qvel[:, 6:], keypoints=kp,
+        )

@@ -1,0 +1,99 @@
+"""`vpa track`: run a policy on one clip in MuJoCo from its first frame and write metrics.json.
+
+The env is the training env with one instance, no domain randomisation and no automatic reset; each control
+step is recorded from the exact post-step state (MjData) by the shared MuJoCo recorder, and scored by the
+shared evaluation (global and root-relative MPJPE, per-group MPJPE, success, fall time).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from pathlib import Path
+
+import mujoco
+import torch
+
+from vpa_drake.evaluation import evaluate_run
+from vpa_drake.fileio import write_json_atomic
+from vpa_drake.rl.clips import load_clip
+from vpa_drake.rl.config import EnvConfig, Randomization
+from vpa_drake.rl.env import TrackingEnv
+from vpa_drake.rl.export import Policy, load_policy
+from vpa_drake.rl.mujoco_monitor import MujocoRecorder
+
+
+def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None) -> tuple[dict, dict]:
+    """Track `motion` from t = 0 until it ends or a failure terminates it; (evaluation, extra figures)."""
+    cfg = dataclasses.replace(env_cfg or EnvConfig(), num_envs=1, nthread=1,
+                              randomization=Randomization(enabled=False),
+                              episode_length_s=motion.duration_s + 1.0, action_scale=policy.action_scale)
+    env = TrackingEnv(cfg, [motion], seed=0)
+    env.auto_reset = False
+    env.place(torch.tensor([0]), torch.tensor([0]), torch.tensor([0.0]))
+    env._obs = env._observe(torch.tensor([0]))
+    backend = env.backend
+    data = mujoco.MjData(backend.models[0])
+    recorder = MujocoRecorder(backend.models[0])
+    failure = None
+
+    def record() -> None:
+        mujoco.mj_setState(backend.models[0], data, backend.full[0], backend.spec)
+        mujoco.mj_forward(backend.models[0], data)
+        recorder.record(data, env.reference().keypoints[0].numpy())
+
+    record()
+    start = time.perf_counter()
+    try:
+        while True:
+            obs = env.get_observations()
+            action = policy(torch.cat([obs[g] for g in policy.input_groups], dim=-1))
+            _, _, done, extras = env.step(action)
+            record()
+            if bool(done[0]):
+                if not bool(extras["time_outs"][0]):
+                    failure = [k.removeprefix("/termination/") for k, v in extras["log"].items()
+                               if k.startswith("/termination/") and v > 0]
+                break
+    finally:
+        env.close()
+    wall = time.perf_counter() - start
+    log = recorder.run_log(wall)
+    ended = float(log.times[-1]) if failure is not None else None
+    return evaluate_run(log), {"terminated": failure is not None, "terminated_at_s": ended,
+                               "termination": failure}
+
+
+def track(policy_path: str | Path, motion_path: str | Path, output_dir: str | Path) -> dict:
+    """Evaluate a policy file on a clip in MuJoCo; write OUTPUT/metrics.json and return it.
+
+    success: the whole clip ran without a termination (fall, tilt, height or keypoint failure);
+    fell_at_s: when the run fell or was terminated, else null.
+    """
+    policy = load_policy(policy_path)
+    motion = load_clip(motion_path)
+    metrics, extra = rollout_policy(policy, motion)
+    metrics.update(simulator="mujoco", policy=str(policy_path), policy_kind=policy.meta["kind"],
+                   motion=str(motion_path), clip_duration_s=motion.duration_s,
+                   success=bool(metrics["success"] and not extra["terminated"]),
+                   fell_at_s=metrics["fell_at_s"] if metrics["fell_at_s"] is not None else extra["terminated_at_s"],
+                   **extra)
+    write_json_atomic(Path(output_dir) / "metrics.json", metrics)
+    return metrics
+
+
+def track_many(policy_path: str | Path, motion_paths: list[str], output_dir: str | Path) -> dict:
+    """`track` each clip into OUTPUT/<clip name>/; write OUTPUT/summary.json (means, completions)."""
+    output_dir = Path(output_dir)
+    runs = {Path(m).stem: track(policy_path, m, output_dir / Path(m).stem) for m in motion_paths}
+    summary = {
+        "policy": str(policy_path),
+        "clips": len(runs),
+        "completed": sum(r["success"] for r in runs.values()),
+        "mean_mpjpe_mm": sum(r["mpjpe_mm"] for r in runs.values()) / len(runs),
+        "mean_mpjpe_root_relative_mm": sum(r["mpjpe_root_relative_mm"] for r in runs.values()) / len(runs),
+        "per_clip": {k: {f: r[f] for f in ("mpjpe_mm", "mpjpe_root_relative_mm", "success", "fell_at_s")}
+                     for k, r in runs.items()},
+    }
+    write_json_atomic(output_dir / "summary.json", summary)
+    return summary

@@ -1,0 +1,208 @@
+"""Teacher PPO and student DAgger distillation with rsl_rl's algorithms, in our own loop.
+
+The loop adds what a long CPU run needs: a progress bar, TensorBoard scalars, a progress.jsonl line per
+iteration (samples, wall time, survival, tracking errors), and a checkpoint (`latest.pt`, overwritten) every
+few minutes and on SIGINT/SIGTERM holding algorithm, optimizer, env and RNG state, so `--resume` continues
+bit-for-bit. Each checkpoint also exports the policy (TorchScript + JSON) beside it.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import time
+from pathlib import Path
+
+import torch
+from rsl_rl.algorithms import PPO, Distillation
+from rsl_rl.models import MLPModel
+from tqdm import tqdm
+
+from vpa_drake.errors import InputError
+from vpa_drake.fileio import atomic_path
+from vpa_drake.rl import obs as O
+from vpa_drake.rl.clips import load_clips
+from vpa_drake.rl.config import TrainConfig, to_dict
+from vpa_drake.rl.env import TrackingEnv
+from vpa_drake.rl.export import export_policy, metadata
+from vpa_drake.rl.models import Student, TeacherActor
+
+CRITIC_GROUPS = ["privileged", "proprioception", "targets"]
+
+
+def _actor_cfg(cfg: TrainConfig) -> dict:
+    return {"class_name": TeacherActor, "latent_dim": cfg.model.latent_dim, "hidden_dims": [256, 256, 256],
+            "activation": "elu", "obs_normalization": True,
+            "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": cfg.ppo.init_noise_std,
+                                 "std_type": "scalar"}}
+
+
+def rsl_config(cfg: TrainConfig, kind: str) -> dict:
+    """The rsl_rl train_cfg dict of a teacher (PPO) or student (Distillation) run."""
+    p, d = cfg.ppo, cfg.distill
+    if kind == "teacher":
+        return {
+            "algorithm": {"class_name": "PPO", "num_learning_epochs": p.num_learning_epochs,
+                          "num_mini_batches": p.num_mini_batches, "clip_param": p.clip_param, "gamma": p.gamma,
+                          "lam": p.lam, "learning_rate": p.learning_rate, "schedule": p.schedule,
+                          "desired_kl": p.desired_kl, "entropy_coef": p.entropy_coef,
+                          "value_loss_coef": p.value_loss_coef, "max_grad_norm": p.max_grad_norm,
+                          "normalize_advantage_per_mini_batch": False},
+            "actor": _actor_cfg(cfg),
+            "critic": {"class_name": MLPModel, "hidden_dims": [256, 256, 256], "activation": "elu",
+                       "obs_normalization": True},
+            "obs_groups": {"actor": list(O.TEACHER_GROUPS), "critic": CRITIC_GROUPS},
+            "num_steps_per_env": p.num_steps_per_env, "multi_gpu": None,
+        }
+    if kind == "student":
+        return {
+            "algorithm": {"class_name": "Distillation", "num_learning_epochs": d.num_learning_epochs,
+                          "gradient_length": d.gradient_length, "learning_rate": d.learning_rate,
+                          "max_grad_norm": d.max_grad_norm, "loss_type": "mse"},
+            "student": {"class_name": Student, "latent_dim": cfg.model.latent_dim, "hidden_dims": [256, 256, 256],
+                        "activation": "elu", "obs_normalization": True},
+            "teacher": _actor_cfg(cfg),
+            "obs_groups": {"student": list(O.STUDENT_GROUPS), "teacher": list(O.TEACHER_GROUPS)},
+            "num_steps_per_env": d.num_steps_per_env, "multi_gpu": None,
+        }
+    raise InputError(f"unknown training kind {kind!r} (teacher or student)")
+
+
+class _Stop:
+    """Set by SIGINT/SIGTERM so the loop checkpoints and exits cleanly."""
+
+    def __init__(self) -> None:
+        self.requested = False
+
+    def __call__(self, signum, frame) -> None:
+        self.requested = True
+
+
+def _load(path: Path) -> dict:
+    try:
+        return torch.load(path, weights_only=True, map_location="cpu")
+    except (OSError, RuntimeError) as err:
+        raise InputError(f"cannot read checkpoint {path}: {err}") from err
+
+
+def build(cfg: TrainConfig, kind: str) -> tuple[TrackingEnv, PPO | Distillation]:
+    """The env and the algorithm (the student's teacher loaded from cfg.distill.teacher_checkpoint)."""
+    torch.manual_seed(cfg.seed)
+    env = TrackingEnv(cfg.env, load_clips(cfg.env.motions), seed=cfg.seed)
+    rcfg = rsl_config(cfg, kind)
+    alg_class = PPO if kind == "teacher" else Distillation
+    alg = alg_class.construct_algorithm(env.get_observations(), env, rcfg, "cpu")
+    if kind == "student":
+        teacher = _load(Path(cfg.distill.teacher_checkpoint))
+        alg.load(teacher["alg"], {"teacher": True}, strict=True)
+    return env, alg
+
+
+def _save(path: Path, kind: str, cfg: TrainConfig, env: TrackingEnv, alg, progress: dict) -> None:
+    state = {"kind": kind, "alg": alg.save(), "env": env.state_dict(), "torch_rng": torch.get_rng_state(),
+             "config": json.dumps(to_dict(cfg)), **progress}
+    with atomic_path(path) as tmp:
+        torch.save(state, tmp)
+    policy = alg.get_policy()
+    groups = O.TEACHER_GROUPS if kind == "teacher" else O.STUDENT_GROUPS
+    meta = metadata(kind, groups, cfg.env.action_scale,
+                    {"iteration": progress["iteration"], "samples": progress["samples"],
+                     "wall_s": round(progress["wall_s"], 1), "motions": cfg.env.motions})
+    export_policy(policy.as_jit(), meta, path.parent / f"{kind}_policy.pt")
+
+
+def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool = True) -> dict:
+    """Train until cfg.max_iterations (total, across resumes); return the final progress record."""
+    run_dir = Path(cfg.run_dir)
+    ckpt_path = run_dir / "latest.pt"
+    env, alg = build(cfg, kind)
+    progress = {"iteration": 0, "samples": 0, "wall_s": 0.0}
+    if resume:
+        if not ckpt_path.is_file():
+            raise InputError(f"--resume: no checkpoint at {ckpt_path}")
+        ckpt = _load(ckpt_path)
+        if ckpt["kind"] != kind:
+            raise InputError(f"{ckpt_path} is a {ckpt['kind']} checkpoint, not {kind}")
+        alg.load(ckpt["alg"], None if kind == "teacher" else {"student": True, "teacher": True, "optimizer": True},
+                 strict=True)
+        if json.loads(ckpt["config"])["env"] == json.loads(json.dumps(to_dict(cfg.env))):
+            env.load_state_dict(ckpt["env"])  # same clips and env: continue bit-for-bit
+        torch.set_rng_state(ckpt["torch_rng"])
+        progress = {k: ckpt[k] for k in progress}
+    run_dir.mkdir(parents=True, exist_ok=True)
+    _trim_log(run_dir / "progress.jsonl", progress["iteration"])
+    from torch.utils.tensorboard import SummaryWriter
+
+    writer = SummaryWriter(str(run_dir / "tb"), purge_step=progress["iteration"])
+    stop = _Stop()
+    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    steps = alg.storage.num_transitions_per_env
+    obs = env.get_observations()
+    ep_return, ep_len = torch.zeros(env.num_envs), torch.zeros(env.num_envs)
+    last_save = time.monotonic()
+    bar = tqdm(total=cfg.max_iterations, initial=progress["iteration"], disable=not show_progress,
+               desc=f"train {kind}", unit="it", dynamic_ncols=True)
+    try:
+        alg.train_mode()
+        while progress["iteration"] < cfg.max_iterations and not stop.requested:
+            t0 = time.monotonic()
+            finished_len, finished_ret, failed, logs = [], [], 0, {}
+            with torch.inference_mode():
+                for _ in range(steps):
+                    actions = alg.act(obs)
+                    obs, rewards, dones, extras = env.step(actions)
+                    alg.process_env_step(obs, rewards, dones, extras)
+                    ep_return += rewards
+                    ep_len += 1
+                    done_ids = torch.nonzero(dones).flatten()
+                    finished_len += ep_len[done_ids].tolist()
+                    finished_ret += ep_return[done_ids].tolist()
+                    failed += int((dones & ~extras["time_outs"]).sum())
+                    ep_return[done_ids], ep_len[done_ids] = 0.0, 0.0
+                    for k, v in extras["log"].items():
+                        logs[k] = logs.get(k, 0.0) + v / steps
+                alg.compute_returns(obs)
+            t1 = time.monotonic()
+            losses = alg.update()
+            t2 = time.monotonic()
+            progress["iteration"] += 1
+            progress["samples"] += steps * env.num_envs
+            progress["wall_s"] += t2 - t0
+            record = {**progress, "collect_s": t1 - t0, "update_s": t2 - t1,
+                      "samples_per_s": steps * env.num_envs / (t2 - t0),
+                      "episode_length_s": (sum(finished_len) / len(finished_len) * env.dt) if finished_len else None,
+                      "episode_return": (sum(finished_ret) / len(finished_ret)) if finished_ret else None,
+                      "failures_per_env_step": failed / (steps * env.num_envs),
+                      **{f"loss/{k}": v for k, v in losses.items()}, **logs}
+            if kind == "teacher":
+                record["action_std"] = alg.get_policy().output_std.mean().item()
+            it = progress["iteration"]
+            for k, v in record.items():
+                if isinstance(v, float) and k not in ("wall_s",):
+                    writer.add_scalar(k.lstrip("/"), v, it)
+            writer.add_scalar("samples", progress["samples"], it)
+            with open(run_dir / "progress.jsonl", "a") as f:
+                f.write(json.dumps(record) + "\n")
+            bar.update(1)
+            bar.set_postfix(samples=f"{progress['samples'] / 1e6:.2f}M", sps=f"{record['samples_per_s']:.0f}",
+                            kp_mm=f"{1000 * logs['/metrics/keypoint_error_m']:.0f}",
+                            fail=f"{record['failures_per_env_step']:.4f}")
+            if time.monotonic() - last_save >= cfg.checkpoint_every_s:
+                _save(ckpt_path, kind, cfg, env, alg, progress)
+                last_save = time.monotonic()
+        _save(ckpt_path, kind, cfg, env, alg, progress)
+    finally:
+        bar.close()
+        writer.close()
+        env.close()
+        for s, handler in old.items():
+            signal.signal(s, handler)
+    return progress
+
+
+def _trim_log(path: Path, iteration: int) -> None:
+    """Drop progress lines past `iteration` (a resumed run re-does them)."""
+    if not path.is_file():
+        return
+    lines = [ln for ln in path.read_text().splitlines() if ln and json.loads(ln)["iteration"] <= iteration]
+    path.write_text("".join(ln + "\n" for ln in lines))
