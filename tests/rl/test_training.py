@@ -9,6 +9,7 @@ import torch
 from vpa_drake.errors import InputError
 from vpa_drake.rl.config import EnvConfig, PPOConfig, TrainConfig, load_config
 from vpa_drake.rl.export import load_policy
+from vpa_drake.rl.track import track
 from vpa_drake.rl.train import train
 
 
@@ -60,6 +61,13 @@ def test_student_distills_and_exports_a_policy_that_refuses_a_wrong_joint_order(
     (bad / "p.json").write_text(json.dumps(meta))
     with pytest.raises(InputError, match="joint order"):
         load_policy(bad / "p.pt")
+
+    # The untrained student tracks a clip in MuJoCo until it ends or fails; metrics.json has the paper's figures.
+    metrics = track(policy_path, "models/motions/eight/pipe_carry.npz", tmp_path / "track")
+    saved = json.loads((tmp_path / "track" / "metrics.json").read_text())
+    assert saved["mpjpe_mm"] == metrics["mpjpe_mm"] > 0
+    assert set(saved["mpjpe_by_group_mm"]) == {"arm", "forearm", "hand", "spine", "hip", "up_leg", "leg", "foot"}
+    assert saved["success"] == (saved["fell_at_s"] is None)
 
 
 def test_config_rejects_unknown_keys(tmp_path):

@@ -72,7 +72,8 @@ class TrackingEnv:
     def _observe(self, reset_ids: torch.Tensor, push: bool = True) -> TensorDict:
         """Observation groups; the new proprioception joins the history (reset envs: fills it)."""
         r = self._robot()
-        x = O.ObsInputs.from_state(r["qpos"], r["qvel"], self.prev_action, self.reference(self.dt), r["keypoints"])
+        self._target_ref = self.reference(self.dt)  # the frame the next action aims at
+        x = O.ObsInputs.from_state(r["qpos"], r["qvel"], self.prev_action, self._target_ref, r["keypoints"])
         proprio = O.observe("proprioception", x)
         if push:
             self.history.push(proprio)
@@ -133,7 +134,7 @@ class TrackingEnv:
     def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
         """Apply policy outputs (N, 23) for one control period."""
         action = actions.detach().float().clamp(-self.cfg.action_clip, self.cfg.action_clip)
-        ref = self.reference(self.dt)
+        ref = self._target_ref
         target = ref.joint_pos + self.cfg.action_scale * action
         self.backend.step(target.double().numpy())
         self.time += self.dt

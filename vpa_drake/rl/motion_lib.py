@@ -49,9 +49,9 @@ class MotionLibrary:
             raise ValueError("MotionLibrary needs at least one clip")
         self.sources = [m.source for m in motions]
         f32 = lambda a: torch.as_tensor(np.concatenate(a), dtype=torch.float32)  # noqa: E731
-        self.qpos = f32([m.qpos for m in motions])
-        self.qvel = f32([m.qvel for m in motions])
-        self.keypoints = f32([m.keypoints for m in motions])
+        # One row per frame: qpos (30), qvel (29), keypoints (42): two gathers serve a whole frame.
+        self.table = torch.cat((f32([m.qpos for m in motions]), f32([m.qvel for m in motions]),
+                                f32([m.keypoints.reshape(m.num_frames, -1) for m in motions])), dim=1)
         self.num_frames = torch.tensor([m.num_frames for m in motions])
         self.start = torch.cumsum(self.num_frames, 0) - self.num_frames
         self.fps = torch.tensor([m.fps for m in motions], dtype=torch.float32)
@@ -68,13 +68,12 @@ class MotionLibrary:
         i0 = pos.floor().long()
         i1 = torch.minimum(i0 + 1, self.num_frames[clip] - 1)
         frac = pos - i0.float()
-        a, b = self.start[clip] + i0, self.start[clip] + i1
-        w = frac[:, None]
-        qpos = self.qpos[a] + w * (self.qpos[b] - self.qpos[a])
-        qvel = self.qvel[a] + w * (self.qvel[b] - self.qvel[a])
-        kp = self.keypoints[a] + w[..., None] * (self.keypoints[b] - self.keypoints[a])
-        root_quat = quat.nlerp(self.qpos[a, robot.QPOS_ROOT_QUAT], self.qpos[b, robot.QPOS_ROOT_QUAT], frac)
+        row_a, row_b = self.table[self.start[clip] + i0], self.table[self.start[clip] + i1]
+        row = row_a + frac[:, None] * (row_b - row_a)
+        root_quat = quat.nlerp(row_a[:, robot.QPOS_ROOT_QUAT], row_b[:, robot.QPOS_ROOT_QUAT], frac)
+        qvel = row[:, 30:59]
         return MotionFrame(
-            root_pos=qpos[:, robot.QPOS_ROOT_POS], root_quat=root_quat, joint_pos=qpos[:, robot.QPOS_JOINTS],
-            root_lin_vel=qvel[:, 0:3], root_ang_vel=qvel[:, 3:6], joint_vel=qvel[:, 6:], keypoints=kp,
+            root_pos=row[:, robot.QPOS_ROOT_POS], root_quat=root_quat, joint_pos=row[:, robot.QPOS_JOINTS],
+            root_lin_vel=qvel[:, 0:3], root_ang_vel=qvel[:, 3:6], joint_vel=qvel[:, 6:],
+            keypoints=row[:, 59:].reshape(-1, len(robot.KEYPOINT_NAMES), 3),
         )
