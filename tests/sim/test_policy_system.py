@@ -98,7 +98,7 @@ def test_observation_equals_the_mujoco_envs_for_the_same_state(tmp_path, motion)
 
 def test_zero_policy_falls_and_is_reported_as_a_fall(tmp_path, motion):
     path = write_policy(tmp_path / "zero.pt", module=ZeroPolicy())
-    _, g1, policy = build(path)
-    result, _ = run_drake_tracking(motion, policy, Scenario(record_meshcat=False))
+    make_policy = lambda g1: StudentPolicySystem(path, g1.plant, g1.model)  # noqa: E731
+    result, _ = run_drake_tracking(motion, make_policy, Scenario(record_meshcat=False))
     assert result["fell"] and not result["success"]
     assert result["failure_mode"] in ("loss of balance", "unstable recovery")

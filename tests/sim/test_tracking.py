@@ -20,7 +20,8 @@ def standing_motion() -> RobotMotion:
 
 
 def test_plain_pd_on_the_reference_falls_and_is_reported_as_loss_of_balance(standing_motion):
-    result, log = run_drake_tracking(standing_motion, ReferencePDController(), Scenario(record_meshcat=False))
+    result, log = run_drake_tracking(standing_motion, lambda g1: ReferencePDController(),
+                                     Scenario(record_meshcat=False))
     assert result["fell"] and not result["success"]
     assert result["failure_mode"] == LOSS_OF_BALANCE
     assert 0.3 < result["fell_at_s"] < 3.0
@@ -28,10 +29,7 @@ def test_plain_pd_on_the_reference_falls_and_is_reported_as_loss_of_balance(stan
 
 
 def test_balancing_controller_passes_with_small_error_and_records(standing_motion, tmp_path):
-    builder = DiagramBuilder()
-    g1 = AddG1(builder, Scenario())
-    controller = StandBalanceSystem(g1.plant, g1.model)
-    result, _ = run_drake_tracking(standing_motion, controller, Scenario(), html_path=tmp_path / "run.html")
+    result, _ = run_drake_tracking(standing_motion, balancing, Scenario(), html_path=tmp_path / "run.html")
     assert result["success"] and result["failure_mode"] is None
     assert result["mpjpe_mm"] < 40.0
     assert result["min_support_margin_m"] > 0.0
@@ -51,8 +49,7 @@ def test_motion_source_interpolates_and_holds_the_last_frame(standing_motion):
         "reference_qpos", "reference_qvel", "reference_keypoints"}
 
 
-def balancing(scenario: Scenario) -> StandBalanceSystem:
-    g1 = AddG1(DiagramBuilder(), scenario)
+def balancing(g1) -> StandBalanceSystem:
     return StandBalanceSystem(g1.plant, g1.model)
 
 
@@ -60,7 +57,7 @@ def test_a_hard_push_topples_the_standing_robot(standing_motion):
     from vpa_drake.sim.scenario import Push
 
     pushed = Scenario(record_meshcat=False, push=Push(start_s=1.0, duration_s=0.1, force_n=150.0))
-    result, _ = run_drake_tracking(standing_motion, balancing(pushed), pushed)
+    result, _ = run_drake_tracking(standing_motion, balancing, pushed)
     assert result["fell"] and result["fell_at_s"] > 1.0
 
 

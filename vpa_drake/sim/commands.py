@@ -1,4 +1,4 @@
-"""`vpa stand`: hold the default pose after a small drop, in Drake or MuJoCo."""
+"""Drake commands: `vpa stand` (hold the default pose after a small drop) and `vpa verify` (a policy on a suite)."""
 
 from __future__ import annotations
 
@@ -17,6 +17,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--output", default=None, help="output folder (default: the scenario's output_dir)")
     p.set_defaults(func=_stand)
 
+    v = sub.add_parser("verify", help="run a policy on every action of a suite in Drake and MuJoCo; write a verdict report",
+                       description="Run a policy on every action of a suite in Drake (the verifier) and MuJoCo; "
+                                   "write DIR/report.json, DIR/report.md and Meshcat recordings.")
+    v.add_argument("--policy", required=True, help="exported policy file (.pt with its .json metadata)")
+    v.add_argument("--suite", default="eight")
+    v.add_argument("--simulators", default="mujoco,drake", help="comma-separated; must include drake")
+    v.add_argument("--actions", default=None, help="comma-separated subset of the suite's actions")
+    v.add_argument("--scenario", default=None, help="scenario YAML for the Drake runs (default: systems/stand.yaml)")
+    v.add_argument("--no-recording", action="store_true", help="skip the Meshcat HTML recordings")
+    v.add_argument("--sweep", action="store_true", help="robustness sweep instead: friction, payload, push, time step")
+    v.add_argument("--output", required=True, help="output folder")
+    v.set_defaults(func=_verify)
+
 
 def _stand(args: argparse.Namespace) -> int:
     from vpa_drake.sim.scenario import load_scenario
@@ -31,4 +44,27 @@ def _stand(args: argparse.Namespace) -> int:
     print(json.dumps(metrics, indent=2))
     print(f"{'FELL' if metrics['fell'] else 'stood'} for {metrics['duration_s']:.1f} s in {args.simulator}; "
           f"wrote {scenario.output_dir}/metrics.json")
+    return 0
+
+
+def _verify(args: argparse.Namespace) -> int:
+    from vpa_drake.sim.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    actions = args.actions.split(",") if args.actions else None
+    if args.sweep:
+        from vpa_drake.sim.sweep import sweep
+
+        report = sweep(args.policy, suite=args.suite, output_dir=args.output, scenario=scenario, actions=actions)
+        print(f"wrote {args.output}/sweep.md and sweep.json ({len(report['actions'])} actions)")
+        return 0
+    from vpa_drake.sim.verify import verify
+
+    report = verify(args.policy, suite=args.suite, simulators=tuple(args.simulators.split(",")),
+                    output_dir=args.output, scenario=scenario, actions=actions, record=not args.no_recording)
+    for name, r in report["actions"].items():
+        tail = "" if r["failure"] is None else f": {r['failure']} at {r['at_s']:.2f} s"
+        print(f"{name:24s} {r['verdict'].upper()}{tail}  (Drake MPJPE {r['drake']['mpjpe_mm']:.1f} mm)")
+    s = report["summary"]
+    print(f"{s['passed']}/{s['actions']} pass in Drake; report: {args.output}/report.md")
     return 0

@@ -1,7 +1,7 @@
 """Track a RobotMotion in Drake: motion source -> controller -> G1 plant, with monitors and Meshcat.
 
-The controller is any LeafSystem with an output port `desired_state` whose input ports are named after
-what it needs: `plant_state` (the robot's state) and/or the motion source's `reference_qpos`,
+The controller is any LeafSystem, made by a factory from the diagram's G1 handles (so it can check itself
+against the plant), with an output port `desired_state` and input ports named after what it needs: `plant_state` (the robot's state) and/or the motion source's `reference_qpos`,
 `reference_qvel`, `reference_keypoints`. Ports are wired by name.
 """
 
@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 from pydrake.common import RandomGenerator
@@ -56,12 +57,17 @@ class TrackingDiagram:
     meshcat: object | None
 
 
-def build_tracking_diagram(motion: RobotMotion, controller: LeafSystem, scenario: Scenario) -> TrackingDiagram:
+ControllerFactory = Callable[[G1Handles], LeafSystem]
+
+
+def build_tracking_diagram(
+    motion: RobotMotion, make_controller: ControllerFactory, scenario: Scenario
+) -> TrackingDiagram:
     """motion source -> controller -> G1 (PD actuation, contact, payload, push) + monitors (+ Meshcat)."""
     builder = DiagramBuilder()
     g1 = AddG1(builder, scenario)
     source = AddRobotMotionSource(builder, motion)
-    AddController(builder, g1, source, controller)
+    AddController(builder, g1, source, make_controller(g1))
     AddPush(builder, g1, scenario.push)
     logs = AddMonitors(builder, g1)
     visualizer = meshcat = None
@@ -72,10 +78,11 @@ def build_tracking_diagram(motion: RobotMotion, controller: LeafSystem, scenario
 
 
 def run_drake_tracking(
-    motion: RobotMotion, controller: LeafSystem, scenario: Scenario, *, html_path: str | Path | None = None
+    motion: RobotMotion, make_controller: ControllerFactory, scenario: Scenario, *,
+    html_path: str | Path | None = None,
 ) -> tuple[dict, RunLog]:
     """Simulate tracking `motion` from its first frame; return the evaluation and the run's log."""
-    built = build_tracking_diagram(motion, controller, scenario)
+    built = build_tracking_diagram(motion, make_controller, scenario)
     plant, model = built.g1.plant, built.g1.model
     simulator = Simulator(built.diagram)
     context = simulator.get_mutable_context()
