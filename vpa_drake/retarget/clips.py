@@ -21,6 +21,20 @@ def action_clips(suite_name: str = "eight", seed: int = 0) -> dict[str, Callable
     return {f"{suite_name}/{a}": (lambda a=a: make_action(a, seed)) for a in catalogue().suite(suite_name)}
 
 
+def trial_clips(suite_name: str = "eight", subjects: int = 3, reps: int = 1, seed: int = 0
+                ) -> dict[str, Callable[[], HumanMotion]]:
+    """Clip name ("trials/<action>_s<subject>r<rep>") -> loader for extra sampled bodies/repetitions of each
+    action (vpa_drake.actions.trials; more varied training pairs than the suite's one clip per action)."""
+    from vpa_drake.actions import catalogue, trials
+
+    out = {}
+    for a in catalogue().suite(suite_name):
+        for s in range(subjects):
+            for r in range(reps):
+                out[f"trials/{a}_s{s}r{r}"] = lambda a=a, s=s, r=r: trials(a, s + 1, r + 1, seed)[(s, r)]
+    return out
+
+
 def mocap_clips(folder: str | Path | None = None) -> dict[str, Callable[[], HumanMotion]]:
     """Clip name ("mocap/<stem>") -> loader for each mocap file (BVH, C3D, npz) under `folder`, recursively.
 

@@ -25,8 +25,36 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--suite", default="eight", help="action suite of vpa_drake.actions ('' = none)")
     p.add_argument("--no-mocap", action="store_true", help="only the action suite")
     p.add_argument("--seed", type=int, default=0, help="seed of the action suite")
+    p.add_argument("--trial-subjects", type=int, default=0, help="also this many sampled bodies per action")
     p.add_argument("--fps", type=float, default=50.0)
+    p.add_argument("--skip-existing", action="store_true", help="keep clips whose output file exists")
     p.set_defaults(func=_retarget_all)
+
+    p = subparsers.add_parser("train-retargeter", help="train the paper's retargeting network on IK pairs")
+    _add_data_args(p)
+    p.add_argument("--steps", type=int, default=3000)
+    p.add_argument("--run", type=Path, default=Path("runs/retarget"), help="TensorBoard logs and checkpoints")
+    p.add_argument("--output", type=Path, default=None, help="weights (default models/retarget/retarget_net.pt)")
+    p.add_argument("--resume", action="store_true", help="continue from the run's checkpoint")
+    p.add_argument("--cv-steps", type=int, default=0, help="5-fold cross-validation with this many steps per fold")
+    p.add_argument("--ablation-steps", type=int, default=0, help="train the L1/L2/L3-removed variants this long")
+    p.set_defaults(func=_train)
+
+    p = subparsers.add_parser("eval-retarget", help="network vs IK on the held-out clips: MPJPE, ablation, speed")
+    _add_data_args(p)
+    p.add_argument("--weights", type=Path, default=None, help="network checkpoint (default models/retarget/)")
+    p.add_argument("--run", type=Path, default=Path("runs/retarget"), help="run folder with the ablation variants")
+    p.add_argument("-o", "--output", type=Path, default=Path("out/eval_retarget.json"))
+    p.set_defaults(func=_eval)
+
+
+def _add_data_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--motions", type=Path, default=Path("out/robot_motions"),
+                   help="IK ground-truth cache (RobotMotion per clip, from retarget-all; missing ones are solved)")
+    p.add_argument("--mocap", type=Path, default=None, help="mocap folder (default ../shared/data/mocap if present)")
+    p.add_argument("--suite", default="eight", help="action suite ('' = none)")
+    p.add_argument("--trial-subjects", type=int, default=3, help="sampled bodies per action as extra clips")
+    p.add_argument("--seed", type=int, default=0, help="seeds the clip split, the suite and training")
 
 
 def _read_human(path: Path):
@@ -76,16 +104,22 @@ def _retarget(args: argparse.Namespace) -> int:
 
 
 def _retarget_all(args: argparse.Namespace) -> int:
+    import time
+
     from rich.console import Console
     from rich.table import Table
 
     from vpa_drake.fileio import write_json_atomic
-    from vpa_drake.retarget.clips import action_clips, load_clips, mocap_clips
+    from vpa_drake.retarget.clips import action_clips, load_clips, mocap_clips, trial_clips
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
 
     loaders = action_clips(args.suite, args.seed) if args.suite else {}
+    if args.suite and args.trial_subjects:
+        loaders |= trial_clips(args.suite, args.trial_subjects, 1, args.seed)
     if not args.no_mocap:
         loaders |= mocap_clips(args.mocap)
+    if args.skip_existing:
+        loaders = {k: v for k, v in loaders.items() if not (args.output / f"{k}.npz").is_file()}
     motions, skipped = load_clips(loaders)
     retargeter = IKRetargeter(IKConfig(fps=args.fps or None))
     table = Table("clip", "frames", "ms/frame", "failed", "lowest sole mm", "stance slide mm/frame")
@@ -96,9 +130,86 @@ def _retarget_all(args: argparse.Namespace) -> int:
         reports[name] = report.to_dict()
         table.add_row(name, str(report.frames), f"{report.solve_ms_per_frame:.1f}", str(len(report.failed_frames)),
                       f"{report.feet.lowest_m * 1e3:.1f}", f"{report.feet.slide_mm_per_frame_mean:.2f}")
-    write_json_atomic(args.output / "retarget_report.json", {"clips": reports, "skipped": skipped})
+    write_json_atomic(args.output / f"retarget_report_{time.strftime('%Y%m%d_%H%M%S')}.json",
+                      {"clips": reports, "skipped": skipped})
     console = Console()
     console.print(table)
     for name, why in skipped.items():
         console.print(f"skipped {name}: {why}")
+    return 0
+
+
+def _train(args: argparse.Namespace) -> int:
+    import dataclasses
+    import json
+
+    from vpa_drake.fileio import write_json_atomic
+    from vpa_drake.paths import models_dir
+    from vpa_drake.retarget.dataset import build_pairs, collect_clips, split_clips
+    from vpa_drake.retarget.network import DEFAULT_WEIGHTS, save_checkpoint
+    from vpa_drake.retarget.train import TrainConfig, ablations, cross_validate, train
+
+    humans, robots, skipped = collect_clips(args.motions, mocap=args.mocap, suite=args.suite,
+                                            trial_subjects=args.trial_subjects, seed=args.seed)
+    pairs = build_pairs(humans, robots, 50.0)
+    split = split_clips(pairs.clips, args.seed)
+    config = TrainConfig(steps=args.steps, seed=args.seed)
+    train_pairs = pairs.subset(split.train)
+    summary = {"clips": len(pairs.clips), "pairs": len(pairs), "train_pairs": len(train_pairs),
+               "test_clips": list(split.test), "skipped": skipped}
+    if args.cv_steps:
+        summary["cross_validation"] = cross_validate(train_pairs, split.folds,
+                                                     dataclasses.replace(config, steps=args.cv_steps), args.run / "cv")
+    net, history = train(train_pairs, None, config, args.run / "full", resume=args.resume)
+    extra = {"split_test": list(split.test), "split_train": list(split.train), "seed": args.seed, "steps": args.steps}
+    output = args.output or models_dir() / DEFAULT_WEIGHTS
+    save_checkpoint(output, net, extra)
+    if args.ablation_steps:
+        for name, variant in ablations(dataclasses.replace(config, steps=args.ablation_steps)).items():
+            small, _ = train(train_pairs, None, variant, args.run / "ablation" / name)
+            save_checkpoint(args.run / "ablation" / f"{name}.pt", small, extra)
+    write_json_atomic(Path(output).with_suffix(".json"), summary | {"config": dataclasses.asdict(config)})
+    print(json.dumps({k: v for k, v in summary.items() if k != "skipped"}, indent=2))
+    print(f"wrote {output}")
+    return 0
+
+
+def _eval(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.table import Table
+
+    from vpa_drake.errors import InputError
+    from vpa_drake.fileio import write_json_atomic
+    from vpa_drake.retarget.dataset import collect_clips
+    from vpa_drake.retarget.evaluate import GROUPS, evaluate_clip, summarise
+    from vpa_drake.retarget.ik import IKConfig, IKRetargeter
+    from vpa_drake.retarget.network import NetRetargeter, load_net
+
+    net, payload = load_net(args.weights)
+    test = list(payload.get("split_test", []))
+    if not test:
+        raise InputError("the checkpoint records no held-out clips (split_test); train it with vpa train-retargeter")
+    humans, _, _ = collect_clips(args.motions, mocap=args.mocap, suite=args.suite,
+                                 trial_subjects=args.trial_subjects, seed=args.seed)
+    missing = sorted(set(test) - set(humans))
+    if missing:
+        raise InputError(f"held-out clips not available here: {missing}")
+    retargeter, ik = NetRetargeter(net), IKRetargeter(IKConfig(fps=None))
+    results = {name: evaluate_clip(retargeter, ik, humans[name], 50.0) for name in test}
+    variants = {p.stem: NetRetargeter(load_net(p)[0]) for p in sorted((args.run / "ablation").glob("*.pt"))}
+    report = summarise(results, retargeter, variants)
+    write_json_atomic(args.output, report)
+
+    console = Console()
+    table = Table("MPJPE (mm)", *GROUPS, "overall", title=f"held-out: {len(test)} clips, {report['frames']} frames")
+    for frame in ("world", "canonical"):
+        row = report[f"mpjpe_{frame}_mm"]
+        table.add_row(frame, *(f"{row[g]:.1f}" for g in (*GROUPS, "overall")))
+    console.print(table)
+    if variants:
+        ab = Table("ablation (canonical MPJPE mm)", *report["ablation_canonical_mpjpe_mm"])
+        ab.add_row("", *(f"{v:.1f}" for v in report["ablation_canonical_mpjpe_mm"].values()))
+        console.print(ab)
+    console.print({k: report[k] for k in ("joint_limit_violations", "feet", "throughput_fps")})
+    console.print(f"wrote {args.output}")
     return 0

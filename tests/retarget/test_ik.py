@@ -1,0 +1,61 @@
+"""IK retargeter on a short real clip: limits, ground, stance pins, failures reported; bad input refused."""
+
+import numpy as np
+import pytest
+
+from vpa_drake import robot
+from vpa_drake.errors import InputError
+from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.retarget import RobotMotion
+from vpa_drake.retarget.evaluate import joint_limit_violations
+from vpa_drake.retarget.feet import sole_heights
+from vpa_drake.retarget.ik import IKConfig, IKRetargeter
+from vpa_drake.retarget.targets import make_targets
+
+
+@pytest.fixture(scope="module")
+def solved(walk):
+    short = HumanMotion(walk.joints[:12], walk.fps, walk.confidence[:12], "short walk")
+    motion, report = IKRetargeter(IKConfig(fps=None)).retarget(short)
+    return short, motion, report
+
+
+def test_ik_respects_joint_limits_and_the_ground(solved):
+    _, motion, report = solved
+    assert report.failed_frames == ()
+    assert joint_limit_violations(motion.qpos) == 0
+    assert sole_heights(motion.qpos).min() > -0.01
+    assert report.feet.lowest_m > -0.01
+
+
+def test_ik_follows_the_scaled_targets_and_pins_stance_feet(solved):
+    short, motion, report = solved
+    targets = make_targets(short)
+    err = np.linalg.norm(motion.keypoints - targets.keypoints, axis=-1)
+    assert err.mean() < 0.03  # within 3 cm on average
+    assert targets.stance.any()
+    assert report.feet.slide_mm_per_frame_max < 1.0  # stance pins hold (50 fps)
+
+
+def test_ik_output_round_trips_through_npz(solved, tmp_path):
+    _, motion, _ = solved
+    motion.save(tmp_path / "ik.npz")
+    loaded = RobotMotion.load(tmp_path / "ik.npz")
+    assert all(np.array_equal(getattr(loaded, k), getattr(motion, k)) for k in ("qpos", "qvel", "keypoints"))
+    assert loaded.source == motion.source and loaded.fps == motion.fps
+
+
+def test_a_one_frame_motion_is_a_clear_error(walk):
+    one = HumanMotion(walk.joints[:1], walk.fps, walk.confidence[:1], "one frame")
+    with pytest.raises(InputError, match="at least 2 frames"):
+        IKRetargeter().retarget(one)
+
+
+def test_a_body_without_legs_is_a_clear_error(walk):
+    flat = np.zeros_like(walk.joints)
+    with pytest.raises(InputError, match="legs have no length"):
+        make_targets(HumanMotion(flat, walk.fps, walk.confidence, "collapsed"))
+
+
+def test_limits_table_is_the_robot_table():
+    assert joint_limit_violations(robot.default_qpos()[None]) == 0

@@ -1,0 +1,83 @@
+"""The network: FK head matches MuJoCo, joint limits always hold, checkpoints and outputs round-trip exactly."""
+
+import numpy as np
+import pytest
+import torch
+
+from vpa_drake import robot
+from vpa_drake.errors import InputError
+from vpa_drake.kinematics import keypoints_from_qpos
+from vpa_drake.paths import models_dir
+from vpa_drake.retarget import RobotMotion
+from vpa_drake.retarget.features import canonical_human, yaw_rotation
+from vpa_drake.retarget.network import DEFAULT_WEIGHTS, NetConfig, NetRetargeter, RetargetNet, load_net, save_checkpoint
+from vpa_drake.retarget.torch_fk import G1ForwardKinematics
+
+LO = np.array([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES])
+HI = np.array([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES])
+
+
+def small_net() -> RetargetNet:
+    torch.manual_seed(0)
+    return RetargetNet(NetConfig(hidden=16, layers=2, latent_dim=8))
+
+
+def test_torch_fk_matches_mujoco():
+    joints = np.random.default_rng(0).uniform(LO, HI, (8, robot.NUM_JOINTS))
+    qpos = np.zeros((8, 30))
+    qpos[:, 3] = 1.0
+    qpos[:, 7:] = joints
+    ours = G1ForwardKinematics()(torch.tensor(joints, dtype=torch.float32)).numpy()
+    assert np.abs(ours - keypoints_from_qpos(qpos)).max() < 1e-5
+
+
+def test_joint_limits_hold_for_any_latent():
+    net = small_net()
+    with torch.no_grad():
+        for layer in net.D_r:
+            if isinstance(layer, torch.nn.Linear):
+                layer.weight.mul_(50.0)  # saturate the outputs
+        joints, _, _ = net.decode(torch.randn(256, 8) * 10)
+    assert (joints.numpy() >= LO - 1e-6).all() and (joints.numpy() <= HI + 1e-6).all()
+    assert (joints.numpy() > LO + 0.9 * (HI - LO)).any()  # really saturated, still inside
+
+
+def test_checkpoint_round_trip_is_exact(tmp_path):
+    net = small_net()
+    save_checkpoint(tmp_path / "n.pt", net, {"split_test": ["a"]})
+    loaded, payload = load_net(tmp_path / "n.pt")
+    bones = torch.randn(5, 20, 3)
+    assert payload["split_test"] == ["a"]
+    assert all(torch.equal(a, b) for a, b in zip(net.eval()(bones), loaded(bones)))
+
+
+def test_bad_checkpoint_is_a_clear_error(tmp_path):
+    (tmp_path / "bad.pt").write_bytes(b"not a checkpoint")
+    with pytest.raises(InputError):
+        load_net(tmp_path / "bad.pt")
+    with pytest.raises(InputError, match="no retargeting network"):
+        load_net(tmp_path / "missing.pt")
+
+
+def test_canonical_human_removes_heading_and_position(walk):
+    joints = walk.joints[:10].astype(np.float64)
+    turned = joints @ yaw_rotation(np.array([1.1]))[0].T + np.array([2.0, -1.0, 0.0])
+    for a, b in zip(canonical_human(joints), canonical_human(turned)):
+        assert np.allclose(a, b, atol=1e-5)
+
+
+def test_network_output_round_trips_through_npz(tmp_path, walk):
+    motion = NetRetargeter(small_net()).retarget(walk)
+    motion.save(tmp_path / "r.npz")
+    loaded = RobotMotion.load(tmp_path / "r.npz")
+    assert all(np.array_equal(getattr(loaded, k), getattr(motion, k)) for k in ("qpos", "qvel", "keypoints"))
+    j = motion.joint_positions
+    assert (j >= LO - 1e-9).all() and (j <= HI + 1e-9).all()
+
+
+def test_committed_weights_load_and_retarget(walk):
+    path = models_dir() / DEFAULT_WEIGHTS
+    if not path.is_file():
+        pytest.skip("no committed network weights yet")
+    motion = NetRetargeter(load_net(path)[0]).retarget(walk)
+    assert motion.num_frames > 0 and np.isfinite(motion.qpos).all()

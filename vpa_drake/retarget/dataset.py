@@ -1,0 +1,122 @@
+"""Training pairs (human pose, IK robot pose) from every readable clip, and the seeded clip-level splits."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from vpa_drake import robot
+from vpa_drake.errors import InputError
+from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.retarget.features import canonical_human, canonical_robot
+from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.retarget.targets import resample
+
+
+@dataclass(frozen=True)
+class PairSet:
+    """Frame-aligned pairs, all in canonical body frames.
+
+    Attributes:
+        bones: (N, 20, 3) human unit bone directions (the network input).
+        human_keypoints: (N, 14, 3) the human's 14 matched keypoints (m, human scale; for BAE).
+        robot_keypoints: (N, 14, 3) IK robot keypoints (m).
+        joints: (N, 23) IK joint angles (rad).
+        tilt: (N, 2) IK pelvis roll, pitch (rad).
+        clip: (N,) clip index into `clips`.
+        clips: Clip names.
+    """
+
+    bones: np.ndarray
+    human_keypoints: np.ndarray
+    robot_keypoints: np.ndarray
+    joints: np.ndarray
+    tilt: np.ndarray
+    clip: np.ndarray
+    clips: tuple[str, ...]
+
+    def subset(self, names) -> "PairSet":
+        """The pairs of the named clips (clip indices kept)."""
+        keep = np.isin(self.clip, [self.clips.index(n) for n in names])
+        return PairSet(self.bones[keep], self.human_keypoints[keep], self.robot_keypoints[keep], self.joints[keep],
+                       self.tilt[keep], self.clip[keep], self.clips)
+
+    def __len__(self) -> int:
+        return len(self.clip)
+
+
+def ground_truth(name: str, human: HumanMotion, folder: Path, fps: float, retargeter=None) -> RobotMotion:
+    """The IK RobotMotion of a clip from `folder/<name>.npz`, solved (and saved there) if absent or stale."""
+    path = folder / f"{name}.npz"
+    expected = resample(human, fps).num_frames
+    if path.is_file():
+        motion = RobotMotion.load(path)
+        if motion.num_frames == expected and np.isclose(motion.fps, fps):
+            return motion
+    from vpa_drake.retarget.ik import IKConfig, IKRetargeter
+
+    retargeter = retargeter or IKRetargeter(IKConfig(fps=fps))
+    motion, _ = retargeter.retarget(human, progress=True)
+    motion.save(path)
+    return motion
+
+
+def build_pairs(humans: dict[str, HumanMotion], robots: dict[str, RobotMotion], fps: float) -> PairSet:
+    """Pairs from clips (same names in both dicts; humans are resampled to `fps` to match the robots)."""
+    parts = []
+    names = tuple(sorted(humans))
+    for i, name in enumerate(tqdm(names, desc="pairs", unit="clip", leave=False)):
+        human = resample(humans[name], fps)
+        motion = robots[name]
+        if motion.num_frames != human.num_frames:
+            raise InputError(f"{name}: {human.num_frames} human frames but {motion.num_frames} robot frames")
+        bones, hkp = canonical_human(human.joints)
+        rkp, tilt = canonical_robot(motion.qpos, motion.keypoints)
+        parts.append((bones, hkp, rkp, motion.qpos[:, robot.QPOS_JOINTS], tilt, np.full(len(bones), i)))
+    arrays = [np.concatenate(a).astype(np.float32 if k < 5 else np.int64) for k, a in enumerate(zip(*parts))]
+    return PairSet(*arrays, clips=names)
+
+
+@dataclass(frozen=True)
+class Split:
+    """A seeded clip-level split: held-out test clips (20 %) and 5 cross-validation folds of the rest."""
+
+    test: tuple[str, ...]
+    train: tuple[str, ...]
+    folds: tuple[tuple[str, ...], ...]
+
+
+def split_clips(names, seed: int, test_fraction: float = 0.2, folds: int = 5) -> Split:
+    """Shuffle clip names with `seed`; the first `test_fraction` are held out; the rest form `folds` folds."""
+    names = sorted(names)
+    if len(names) < folds + 1:
+        raise InputError(f"need at least {folds + 1} clips for a test split and {folds} folds, got {len(names)}")
+    order = [names[i] for i in np.random.default_rng(seed).permutation(len(names))]
+    n_test = max(1, int(round(test_fraction * len(names))))
+    test, rest = order[:n_test], order[n_test:]
+    return Split(tuple(sorted(test)), tuple(sorted(rest)), tuple(tuple(sorted(rest[k::folds])) for k in range(folds)))
+
+
+def collect_clips(
+    motions: Path, *, mocap: Path | None = None, suite: str = "eight", trial_subjects: int = 3, seed: int = 0,
+    fps: float = robot.CONTROL_RATE_HZ, use_mocap: bool = True,
+) -> tuple[dict[str, HumanMotion], dict[str, RobotMotion], dict[str, str]]:
+    """Every readable clip (suite actions, their sampled trials, shared mocap) with its IK ground truth from
+    `motions/<name>.npz` (solved and cached there where missing). Returns humans, robots, skipped clips."""
+    from vpa_drake.retarget.clips import action_clips, load_clips, mocap_clips, trial_clips
+
+    loaders = {}
+    if suite:
+        loaders |= action_clips(suite, seed)
+        if trial_subjects:
+            loaders |= trial_clips(suite, trial_subjects, 1, seed)
+    if use_mocap:
+        loaders |= mocap_clips(mocap)
+    humans, skipped = load_clips(loaders)
+    robots = {}
+    for name, human in tqdm(humans.items(), desc="ground truth", unit="clip"):
+        robots[name] = ground_truth(name, human, Path(motions), fps)
+    return humans, robots, skipped

@@ -1,0 +1,119 @@
+"""Evaluation of the network against the IK ground truth on held-out clips: MPJPE per Table 3 group, the
+ablation, joint-limit violations, feet below ground, and network vs IK throughput on the same frames."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from vpa_drake import robot
+from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.retarget.features import canonical_human, canonical_robot
+from vpa_drake.retarget.feet import sole_heights
+from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.retarget.network import NetRetargeter
+
+# The paper's Table 3 columns -> the G1 keypoints they average (left/right together).
+GROUPS: dict[str, tuple[str, ...]] = {
+    "arm": ("left_shoulder", "right_shoulder"),
+    "forearm": ("left_elbow", "right_elbow"),
+    "hand": ("left_wrist", "right_wrist"),
+    "spine": ("torso",),
+    "hip": ("pelvis",),
+    "up_leg": ("left_hip", "right_hip"),
+    "leg": ("left_knee", "right_knee"),
+    "foot": ("left_ankle", "right_ankle"),
+}
+_KP = {n: i for i, n in enumerate(robot.KEYPOINT_NAMES)}
+LIMITS_LO = np.array([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES])
+LIMITS_HI = np.array([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES])
+
+
+def mpjpe_groups(predicted: np.ndarray, truth: np.ndarray) -> dict[str, float]:
+    """MPJPE (mm) per GROUPS column and overall (mean over the 14 keypoints) of (N, 14, 3) keypoints."""
+    err = np.linalg.norm(predicted - truth, axis=-1) * 1e3
+    out = {g: float(err[:, [_KP[k] for k in ks]].mean()) for g, ks in GROUPS.items()}
+    out["overall"] = float(err.mean())
+    return out
+
+
+def joint_limit_violations(qpos: np.ndarray, tolerance: float = 1e-6) -> int:
+    """Joint values outside robot.POSITION_LIMITS (beyond `tolerance` rad), counted over frames and joints."""
+    j = qpos[:, robot.QPOS_JOINTS]
+    return int(((j < LIMITS_LO - tolerance) | (j > LIMITS_HI + tolerance)).sum())
+
+
+@dataclass(frozen=True)
+class ClipResult:
+    """One held-out clip: network and IK motions of the same frames, and their timings."""
+
+    net: RobotMotion
+    ik: RobotMotion
+    human: HumanMotion
+    net_s: float
+    ik_s: float
+
+
+def evaluate_clip(net: NetRetargeter, ik, human: HumanMotion, fps: float) -> ClipResult:
+    """Retarget one clip with both methods (human resampled once to `fps`, so the frames are the same)."""
+    from vpa_drake.retarget.targets import resample
+
+    human = resample(human, fps)
+    t0 = time.perf_counter()
+    ik_motion, _ = ik.retarget(human)
+    t1 = time.perf_counter()
+    net_motion = net.retarget(human, fps=None)
+    t2 = time.perf_counter()
+    return ClipResult(net_motion, ik_motion, human, t2 - t1, t1 - t0)
+
+
+def network_throughput(net: NetRetargeter, bones: np.ndarray, repeats: int = 5) -> float:
+    """Frames/s of the batched network forward pass D_r(E_h(.)) + FK on `bones` (N, 20, 3), best of `repeats`."""
+    x = torch.as_tensor(bones, dtype=torch.float32)
+    best = np.inf
+    with torch.no_grad():
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            net.net(x)
+            best = min(best, time.perf_counter() - t0)
+    return len(bones) / best
+
+
+def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict[str, NetRetargeter]) -> dict:
+    """The evaluation report (JSON-ready) over held-out clips."""
+    net_kp = np.concatenate([r.net.keypoints for r in results.values()])
+    ik_kp = np.concatenate([r.ik.keypoints for r in results.values()])
+    canon_net = np.concatenate([canonical_robot(r.net.qpos, r.net.keypoints)[0] for r in results.values()])
+    canon_ik = np.concatenate([canonical_robot(r.ik.qpos, r.ik.keypoints)[0] for r in results.values()])
+    bones = np.concatenate([canonical_human(r.human.joints)[0] for r in results.values()])
+    frames = len(net_kp)
+    ablation = {}
+    for name, variant in variants.items():
+        _, _, kp = variant.predict(bones)
+        ablation[name] = mpjpe_groups(kp, canon_ik)["overall"]
+    report = {
+        "clips": sorted(results),
+        "frames": frames,
+        "mpjpe_world_mm": mpjpe_groups(net_kp, ik_kp),
+        "mpjpe_canonical_mm": mpjpe_groups(canon_net, canon_ik),
+        "ablation_canonical_mpjpe_mm": ablation,
+        "joint_limit_violations": {
+            "net": sum(joint_limit_violations(r.net.qpos) for r in results.values()),
+            "ik": sum(joint_limit_violations(r.ik.qpos) for r in results.values()),
+        },
+        "feet": {},
+        "throughput_fps": {
+            "net_batched_forward": network_throughput(net, bones),
+            "net_end_to_end": frames / sum(r.net_s for r in results.values()),
+            "ik": frames / sum(r.ik_s for r in results.values()),
+        },
+    }
+    for method in ("net", "ik"):
+        heights = np.concatenate([sole_heights(getattr(r, method).qpos).min(axis=(1, 2)) for r in results.values()])
+        report["feet"][method] = {"lowest_mm": float(heights.min() * 1e3), "frames_below_1cm": int((heights < -0.01).sum())}
+    tp = report["throughput_fps"]
+    tp["net_over_ik"] = tp["net_batched_forward"] / tp["ik"]
+    return report

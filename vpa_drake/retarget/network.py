@@ -1,0 +1,206 @@
+"""The paper's retargeting network: E_h (human -> latent), E_r (robot -> latent), D_r (latent -> robot).
+
+Each is an MLP with 8 hidden layers of 128 ReLU units. D_r ends in a differentiable-FK head: it outputs the
+23 joint angles (tanh-squashed into robot.POSITION_LIMITS, so limits always hold) and the pelvis tilt,
+and forward kinematics turns them into the 14 keypoints. Inference is D_r(E_h(human)). Poses are in
+canonical body frames (vpa_drake/retarget/features.py).
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch import nn
+
+from vpa_drake import robot
+from vpa_drake.errors import InputError
+from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.retarget.features import (
+    HUMAN_FEATURES,
+    ROBOT_FEATURES,
+    canonical_human,
+    human_heading,
+    tilt_matrix,
+    yaw_rotation,
+)
+from vpa_drake.retarget.losses import LossWeights
+from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.retarget.torch_fk import G1ForwardKinematics
+
+DEFAULT_WEIGHTS = "retarget/retarget_net.pt"  # relative to vpa_drake.paths.models_dir()
+
+
+@dataclass(frozen=True)
+class NetConfig:
+    """Architecture and loss choices; where the paper is ambiguous the choice is stated here.
+
+    Attributes:
+        latent_dim: Latent size. The paper does not state it clearly ("d = 14" is read as the 14 robot
+            keypoints that make a robot pose, not the latent size); 64 is our choice.
+        hidden: Hidden units per layer (paper: 128).
+        layers: Hidden layers per MLP (paper: 8).
+        margin: Triplet margin c (paper: 0.3).
+        normalise_latent: Latents live on the unit sphere, so the margin 0.3 has a fixed meaning.
+        length_unit_m: L2 measures keypoint error in this unit (0.1 m), so L2 and L1 are of similar size.
+        joint_weight: Weight of the joint-angle squared error (rad^2) inside L2.
+        paired_reconstruction: L2 also compares D_r(E_h(human)) with the human pose's IK robot pose (the
+            pairs the ground-truth retargeter made); False = the paper's unsupervised D_r(E_r(robot)) only.
+        paired_robot_prob: Probability that a triplet's robot pose is the IK pair of the anchor human pose
+            (else a random robot pose), so both easy and hard triplets occur.
+        max_tilt_rad: Bound of the pelvis roll/pitch output (tanh-squashed).
+        weights: Eq. 5 weights (9.3, 4.7, 1); a zero weight removes that loss (the ablations).
+    """
+
+    latent_dim: int = 64
+    hidden: int = 128
+    layers: int = 8
+    margin: float = 0.3
+    normalise_latent: bool = True
+    length_unit_m: float = 0.1
+    joint_weight: float = 1.0
+    paired_reconstruction: bool = True
+    paired_robot_prob: float = 0.5
+    max_tilt_rad: float = 1.0
+    weights: LossWeights = field(default_factory=LossWeights)
+
+    @classmethod
+    def from_dict(cls, raw: dict) -> "NetConfig":
+        """Rebuild from `asdict` output (as stored in checkpoints)."""
+        raw = dict(raw)
+        raw["weights"] = LossWeights(**raw.get("weights", {}))
+        return cls(**raw)
+
+
+def mlp(inputs: int, outputs: int, hidden: int, layers: int) -> nn.Sequential:
+    """`layers` hidden layers of `hidden` ReLU units, linear output."""
+    sizes = [inputs] + [hidden] * layers
+    mods: list[nn.Module] = []
+    for a, b in zip(sizes[:-1], sizes[1:]):
+        mods += [nn.Linear(a, b), nn.ReLU()]
+    return nn.Sequential(*mods, nn.Linear(hidden, outputs))
+
+
+def _tilt_matrix_torch(tilt: torch.Tensor) -> torch.Tensor:
+    roll, pitch = tilt[:, 0], tilt[:, 1]
+    cr, sr, cp, sp = torch.cos(roll), torch.sin(roll), torch.cos(pitch), torch.sin(pitch)
+    zero, one = torch.zeros_like(roll), torch.ones_like(roll)
+    rx = torch.stack([torch.stack([one, zero, zero], -1), torch.stack([zero, cr, -sr], -1),
+                      torch.stack([zero, sr, cr], -1)], -2)
+    ry = torch.stack([torch.stack([cp, zero, sp], -1), torch.stack([zero, one, zero], -1),
+                      torch.stack([-sp, zero, cp], -1)], -2)
+    return ry @ rx
+
+
+class RetargetNet(nn.Module):
+    """E_h, E_r, D_r and the FK head."""
+
+    def __init__(self, config: NetConfig = NetConfig()):
+        super().__init__()
+        self.config = config
+        c = config
+        self.E_h = mlp(HUMAN_FEATURES, c.latent_dim, c.hidden, c.layers)
+        self.E_r = mlp(ROBOT_FEATURES, c.latent_dim, c.hidden, c.layers)
+        self.D_r = mlp(c.latent_dim, robot.NUM_JOINTS + 2, c.hidden, c.layers)
+        self.fk = G1ForwardKinematics()
+        lo = torch.tensor([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES], dtype=torch.float32)
+        hi = torch.tensor([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES], dtype=torch.float32)
+        self.register_buffer("joint_mid", (lo + hi) / 2)
+        self.register_buffer("joint_half", (hi - lo) / 2)
+
+    def _latent(self, z: torch.Tensor) -> torch.Tensor:
+        return nn.functional.normalize(z, dim=-1) if self.config.normalise_latent else z
+
+    def encode_human(self, bones: torch.Tensor) -> torch.Tensor:
+        """Canonical unit bone directions (B, 20, 3) -> latent (B, latent_dim)."""
+        return self._latent(self.E_h(bones.reshape(len(bones), -1)))
+
+    def encode_robot(self, keypoints: torch.Tensor) -> torch.Tensor:
+        """Canonical robot keypoints (B, 14, 3) -> latent (B, latent_dim)."""
+        return self._latent(self.E_r(keypoints.reshape(len(keypoints), -1)))
+
+    def decode(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Latent -> (joint angles (B, 23) within limits, pelvis tilt (B, 2), canonical keypoints (B, 14, 3))."""
+        raw = self.D_r(z)
+        joints = self.joint_mid + self.joint_half * torch.tanh(raw[:, : robot.NUM_JOINTS])
+        tilt = self.config.max_tilt_rad * torch.tanh(raw[:, robot.NUM_JOINTS:])
+        return joints, tilt, self.fk(joints, _tilt_matrix_torch(tilt))
+
+    def forward(self, bones: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Inference D_r(E_h(human))."""
+        return self.decode(self.encode_human(bones))
+
+
+def save_checkpoint(path: str | os.PathLike, net: RetargetNet, extra: dict | None = None) -> None:
+    """Weights + config (+ training state) as a torch file that `torch.load(weights_only=True)` reads."""
+    from vpa_drake.fileio import atomic_path
+
+    payload = {"config": asdict(net.config), "state_dict": net.state_dict(), **(extra or {})}
+    with atomic_path(path) as tmp:
+        torch.save(payload, tmp)
+
+
+def load_net(path: str | os.PathLike | None = None) -> tuple[RetargetNet, dict]:
+    """Load a checkpoint (default: the committed weights); returns the net (eval mode) and the raw payload."""
+    from vpa_drake.paths import models_dir
+
+    path = Path(path) if path is not None else models_dir() / DEFAULT_WEIGHTS
+    if not path.is_file():
+        raise InputError(f"{path}: no retargeting network checkpoint (train one with `vpa train-retargeter`)")
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True)
+        net = RetargetNet(NetConfig.from_dict(payload["config"]))
+        net.load_state_dict(payload["state_dict"])
+    except (KeyError, RuntimeError, TypeError, ValueError, pickle.UnpicklingError, EOFError) as err:
+        raise InputError(f"{path}: not a retargeting network checkpoint ({err})") from err
+    return net.eval(), payload
+
+
+class NetRetargeter:
+    """HumanMotion -> RobotMotion with the network (batched over all frames)."""
+
+    def __init__(self, net: RetargetNet):
+        self.net = net.eval()
+
+    @torch.no_grad()
+    def predict(self, bones: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Canonical bone directions (N, 20, 3) -> joints (N, 23), tilt (N, 2), canonical keypoints (N, 14, 3)."""
+        out = self.net(torch.as_tensor(bones, dtype=torch.float32))
+        return tuple(t.numpy().astype(np.float64) for t in out)
+
+    def retarget(self, motion: HumanMotion, *, fps: float | None = robot.CONTROL_RATE_HZ) -> RobotMotion:
+        """Retarget a motion: joints and pelvis tilt from the network, root position (scaled, on the ground) and
+        heading from the human, as in the IK retargeter's targets; a root below ground is lifted."""
+        from vpa_drake.retarget.feet import sole_heights
+        from vpa_drake.retarget.targets import make_targets, resample
+
+        if fps is not None:
+            motion = resample(motion, fps)
+        targets = make_targets(motion)
+        bones, _ = canonical_human(motion.joints)
+        joints, tilt, _ = self.predict(bones)
+        rot = yaw_rotation(human_heading(motion.joints.astype(np.float64))) @ tilt_matrix(tilt)
+        qpos = np.zeros((motion.num_frames, len(robot.QPOS_NAMES)))
+        qpos[:, robot.QPOS_ROOT_POS] = targets.keypoints[:, 0]
+        qpos[:, robot.QPOS_ROOT_QUAT] = _matrix_to_quat(rot)
+        qpos[:, robot.QPOS_JOINTS] = joints
+        qpos[:, 2] += np.maximum(0.0, -sole_heights(qpos).min(axis=(1, 2)))
+        return RobotMotion.from_qpos(qpos, motion.fps, source=f"net retarget of {motion.source}")
+
+
+def load_retargeter(path: str | os.PathLike | None = None) -> NetRetargeter:
+    """The network retargeter from a checkpoint (default: models/retarget/retarget_net.pt)."""
+    return NetRetargeter(load_net(path)[0])
+
+
+def _matrix_to_quat(r: np.ndarray) -> np.ndarray:
+    """Rotation matrices (T, 3, 3) -> unit quaternions wxyz (T, 4), w >= 0."""
+    from scipy.spatial.transform import Rotation
+
+    xyzw = Rotation.from_matrix(r).as_quat()
+    wxyz = np.concatenate([xyzw[:, 3:], xyzw[:, :3]], axis=1)
+    return wxyz * np.where(wxyz[:, :1] < 0, -1.0, 1.0)

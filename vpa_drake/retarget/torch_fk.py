@@ -1,0 +1,99 @@
+"""Differentiable, batched forward kinematics of the G1 in torch (the network's joint-angle -> keypoint head).
+
+The kinematic tree (body offsets, rest rotations, hinge axes) is read from the MJCF through MuJoCo, so it
+always matches `models/g1/g1_23dof.xml`. The pelvis sits at the origin; a pelvis rotation can be given.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import mujoco
+import numpy as np
+import torch
+
+from vpa_drake import robot
+from vpa_drake.paths import models_dir
+
+
+@dataclass(frozen=True)
+class KinematicTree:
+    """Bodies below the pelvis in topological order: parent index (into this list, -1 = pelvis), offset in the
+    parent frame (3,), rest rotation (3, 3), hinge axis (3,) and joint index into robot.JOINT_NAMES (-1 = fixed)."""
+
+    names: tuple[str, ...]
+    parents: tuple[int, ...]
+    offsets: np.ndarray
+    rotations: np.ndarray
+    axes: np.ndarray
+    joints: tuple[int, ...]
+
+
+@lru_cache(maxsize=1)
+def kinematic_tree() -> KinematicTree:
+    """The G1's tree from the MJCF."""
+    model = mujoco.MjModel.from_xml_path(str(models_dir() / robot.MODEL_FILE))
+    name = lambda b: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b)  # noqa: E731
+    pelvis = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "pelvis")
+    order = [b for b in range(model.nbody) if b > pelvis]
+    index = {pelvis: -1} | {b: i for i, b in enumerate(order)}
+    rotations, axes, joints = [], [], []
+    for b in order:
+        mat = np.zeros(9)
+        mujoco.mju_quat2Mat(mat, model.body_quat[b])
+        rotations.append(mat.reshape(3, 3))
+        if model.body_jntnum[b]:
+            j = model.body_jntadr[b]
+            axes.append(model.jnt_axis[j].copy())
+            joints.append(robot.JOINT_INDEX[mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j)])
+        else:
+            axes.append(np.zeros(3))
+            joints.append(-1)
+    return KinematicTree(
+        names=tuple(name(b) for b in order),
+        parents=tuple(index[model.body_parentid[b]] for b in order),
+        offsets=model.body_pos[order].copy(),
+        rotations=np.array(rotations),
+        axes=np.array(axes),
+        joints=tuple(joints),
+    )
+
+
+def _cross_matrix(axis: np.ndarray) -> np.ndarray:
+    x, y, z = axis
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+class G1ForwardKinematics(torch.nn.Module):
+    """joints (B, 23) [, pelvis rotation (B, 3, 3)] -> keypoints (B, 14, 3) relative to the pelvis origin."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        tree = kinematic_tree()
+        self.parents = tree.parents
+        self.joints = tree.joints
+        # Local rotation of body i: rest @ (I + sin(q) K + (1 - cos(q)) K^2) (Rodrigues; K = axis cross matrix),
+        # stored as rest, rest @ K and rest @ K^2 so a forward pass is three broadcast terms per body.
+        k = np.array([_cross_matrix(a) for a in tree.axes])
+        as_buffer = lambda name, value: self.register_buffer(name, torch.tensor(value, dtype=torch.float32))  # noqa: E731
+        as_buffer("offsets", tree.offsets)
+        as_buffer("rest", tree.rotations)
+        as_buffer("rest_k", tree.rotations @ k)
+        as_buffer("rest_k2", tree.rotations @ k @ k)
+        position = {n: i for i, n in enumerate(tree.names)}
+        self.keypoints = [-1 if b == "pelvis" else position[b] for b in robot.KEYPOINT_BODIES.values()]
+
+    def forward(self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None = None) -> torch.Tensor:
+        batch = joints.shape[0]
+        root_r = pelvis_rotation if pelvis_rotation is not None else torch.eye(3, dtype=joints.dtype).expand(batch, 3, 3)
+        root_p = torch.zeros(batch, 3, dtype=joints.dtype)
+        sin, one_minus_cos = torch.sin(joints)[:, :, None, None], 1.0 - torch.cos(joints)[:, :, None, None]
+        rots, poss = [], []
+        for i, (parent, joint) in enumerate(zip(self.parents, self.joints)):
+            pr, pp = (root_r, root_p) if parent < 0 else (rots[parent], poss[parent])
+            local = self.rest[i] if joint < 0 else (
+                self.rest[i] + sin[:, joint] * self.rest_k[i] + one_minus_cos[:, joint] * self.rest_k2[i])
+            rots.append(pr @ local)
+            poss.append(pp + pr @ self.offsets[i])
+        return torch.stack([root_p if k < 0 else poss[k] for k in self.keypoints], dim=1)
