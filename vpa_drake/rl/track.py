@@ -24,7 +24,10 @@ from vpa_drake.rl.mujoco_monitor import MujocoRecorder
 
 
 def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None) -> tuple[dict, dict]:
-    """Track `motion` from t = 0 until it ends or a failure terminates it; (evaluation, extra figures)."""
+    """Track `motion` from t = 0 until it ends or a failure terminates it; (evaluation, extras).
+
+    extras: terminated, terminated_at_s, termination (failure names), log (the RunLog).
+    """
     cfg = dataclasses.replace(env_cfg or EnvConfig(), num_envs=1, nthread=1,
                               randomization=Randomization(enabled=False),
                               episode_length_s=motion.duration_s + 1.0, action_scale=policy.action_scale)
@@ -61,11 +64,11 @@ def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None) -> 
     log = recorder.run_log(wall)
     ended = float(log.times[-1]) if failure is not None else None
     return evaluate_run(log), {"terminated": failure is not None, "terminated_at_s": ended,
-                               "termination": failure}
+                               "termination": failure, "log": log}
 
 
 def track(policy_path: str | Path, motion_path: str | Path, output_dir: str | Path) -> dict:
-    """Evaluate a policy file on a clip in MuJoCo; write OUTPUT/metrics.json and return it.
+    """Evaluate a policy file on a clip in MuJoCo; write OUTPUT/metrics.json (and run_log.npz); return it.
 
     success: the whole clip ran without a termination (fall, tilt, height or keypoint failure);
     fell_at_s: when the run fell or was terminated, else null.
@@ -73,11 +76,13 @@ def track(policy_path: str | Path, motion_path: str | Path, output_dir: str | Pa
     policy = load_policy(policy_path)
     motion = load_clip(motion_path)
     metrics, extra = rollout_policy(policy, motion)
+    log = extra.pop("log")
     metrics.update(simulator="mujoco", policy=str(policy_path), policy_kind=policy.meta["kind"],
                    motion=str(motion_path), clip_duration_s=motion.duration_s,
                    success=bool(metrics["success"] and not extra["terminated"]),
                    fell_at_s=metrics["fell_at_s"] if metrics["fell_at_s"] is not None else extra["terminated_at_s"],
                    **extra)
+    log.save(Path(output_dir) / "run_log.npz")
     write_json_atomic(Path(output_dir) / "metrics.json", metrics)
     return metrics
 
