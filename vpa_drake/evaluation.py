@@ -4,7 +4,7 @@ contact figures, success and the paper's failure modes. Keypoints are robot.KEYP
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import MISSING, dataclass, fields
 
 import numpy as np
 
@@ -65,7 +65,9 @@ class RunLog:
 
     Shapes: times (T,); keypoints, reference_keypoints (T, 14, 3); pelvis_z (T,); pelvis_quat_wxyz (T, 4);
     foot_force_n (T, 2) normal force left/right; support_margin_m (T,) CoP to support edge, NaN without
-    contact; foot_velocity (T, 2, 3) world velocity of each foot.
+    contact; foot_velocity (T, 2, 3) world velocity of each foot. Optional (None in older logs): com (T, 3)
+    centre of mass; cop_xy (T, 2) centre of pressure, NaN without contact; support_polygon_xy (T, V, 2) the
+    support polygon's vertices (counter-clockwise), NaN-padded.
     """
 
     times: np.ndarray
@@ -77,19 +79,23 @@ class RunLog:
     support_margin_m: np.ndarray
     foot_velocity: np.ndarray
     wall_time_s: float
+    com: np.ndarray | None = None
+    cop_xy: np.ndarray | None = None
+    support_polygon_xy: np.ndarray | None = None
 
     def save(self, path) -> None:
         """Write the arrays to `.npz` atomically (notebooks and reports read them back with `load`)."""
-        save_npz_atomic(path, **{f.name: np.asarray(getattr(self, f.name)) for f in fields(self)})
+        save_npz_atomic(path, **{f.name: np.asarray(getattr(self, f.name)) for f in fields(self)
+                                 if getattr(self, f.name) is not None})
 
     @classmethod
     def load(cls, path) -> "RunLog":
-        """Read a RunLog `.npz` (no pickles)."""
+        """Read a RunLog `.npz` (no pickles); optional arrays absent from the file are None."""
         with np.load(path, allow_pickle=False) as data:
-            missing = {f.name for f in fields(cls)} - set(data.files)
+            missing = {f.name for f in fields(cls) if f.default is MISSING} - set(data.files)
             if missing:
                 raise InputError(f"{path}: not a run log, missing arrays {sorted(missing)}")
-            values = {f.name: data[f.name] for f in fields(cls)}
+            values = {f.name: data[f.name] for f in fields(cls) if f.name in data.files}
         values["wall_time_s"] = float(values["wall_time_s"])
         return cls(**values)
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from vpa_drake import robot
 from vpa_drake.evaluation import RunLog
-from vpa_drake.sim.monitors import MIN_CONTACT_FORCE_N, SIDES, convex_hull, support_margin
+from vpa_drake.sim.monitors import MIN_CONTACT_FORCE_N, SIDES, convex_hull, padded_polygon, support_margin
 
 
 def _foot_geoms(model: mujoco.MjModel) -> dict[int, int]:
@@ -26,6 +26,7 @@ class MujocoRecorder:
     _foot_of_geom: dict = field(init=False)
     _keypoint_ids: np.ndarray = field(init=False)
     _foot_ids: list = field(init=False)
+    _root_id: int = field(init=False)
     _samples: dict = field(init=False)
 
     def __post_init__(self) -> None:
@@ -33,7 +34,9 @@ class MujocoRecorder:
         bodies = list(robot.KEYPOINT_BODIES.values())
         self._keypoint_ids = np.array([mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in bodies])
         self._foot_ids = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, robot.FOOT_BODIES[s]) for s in SIDES]
-        self._samples = {k: [] for k in ("times", "keypoints", "reference", "quat", "force", "margin", "foot_v")}
+        self._root_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "pelvis")  # its subtree is the robot
+        self._samples = {k: [] for k in ("times", "keypoints", "reference", "quat", "force", "margin", "foot_v",
+                                         "com", "cop", "polygon")}
 
     def record(self, data: mujoco.MjData, reference_keypoints: np.ndarray) -> None:
         """Sample the current state (after mj_step; contacts and xpos are those of the last step)."""
@@ -52,10 +55,10 @@ class MujocoRecorder:
                 weights.append(fz)
         if points:
             pts, w = np.array(points), np.array(weights)
-            cop = (w[:, None] * pts).sum(axis=0) / w.sum()
-            margin = support_margin(cop, convex_hull(pts))
+            cop, hull = (w[:, None] * pts).sum(axis=0) / w.sum(), convex_hull(pts)
+            margin = support_margin(cop, hull)
         else:
-            margin = float("nan")
+            cop, hull, margin = np.full(2, np.nan), np.zeros((0, 2)), float("nan")
         velocity = np.zeros(6)
         foot_v = []
         for body in self._foot_ids:
@@ -69,6 +72,9 @@ class MujocoRecorder:
         s["force"].append(forces)
         s["margin"].append(margin)
         s["foot_v"].append(np.array(foot_v))
+        s["com"].append(data.subtree_com[self._root_id].copy())
+        s["cop"].append(cop)
+        s["polygon"].append(padded_polygon(hull))
 
     def run_log(self, wall_time_s: float) -> RunLog:
         """The samples so far as a RunLog."""
@@ -83,4 +89,7 @@ class MujocoRecorder:
             support_margin_m=s["margin"],
             foot_velocity=s["foot_v"],
             wall_time_s=wall_time_s,
+            com=s["com"],
+            cop_xy=s["cop"],
+            support_polygon_xy=s["polygon"],
         )

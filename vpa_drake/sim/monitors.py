@@ -19,9 +19,15 @@ from vpa_drake import robot
 from vpa_drake.sim.plant import G1Handles
 
 SIDES = ("left", "right")
+# The support polygon is logged as up to this many hull vertices (NaN padding); four spheres per foot give <= 8.
+SUPPORT_VERTICES = 16
 # ContactMonitor output: normal force per foot (N), centre of pressure (m, world), its signed distance to
-# the support polygon's edge (m, positive inside), and the number of foot contact points.
-CONTACT_FIELDS = ("left_force_n", "right_force_n", "cop_x", "cop_y", "support_margin_m", "num_foot_contacts")
+# the support polygon's edge (m, positive inside), the number of foot contact points, and the support
+# polygon (convex hull of the contact points, counter-clockwise, world xy, NaN-padded).
+CONTACT_FIELDS = (
+    "left_force_n", "right_force_n", "cop_x", "cop_y", "support_margin_m", "num_foot_contacts",
+    *(f"support_{i}_{c}" for i in range(SUPPORT_VERTICES) for c in "xy"),
+)
 # BodyMonitor output: centre of mass (m), pelvis orientation (quaternion wxyz), the 14 keypoints (m), and
 # each foot's world velocity (m/s).
 BODY_FIELDS = (
@@ -143,12 +149,23 @@ class ContactMonitor(LeafSystem):
 
 def foot_contact_vector(forces: dict[str, float], points: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """CONTACT_FIELDS from per-foot normal forces and the weighted foot contact points (N, 2)."""
+    hull = convex_hull(points) if len(points) else np.zeros((0, 2))
     if len(points):
         cop = (weights[:, None] * points).sum(axis=0) / weights.sum()
-        margin = support_margin(cop, convex_hull(points))
+        margin = support_margin(cop, hull)
     else:
         cop, margin = np.full(2, np.nan), float("nan")
-    return np.array([forces["left"], forces["right"], cop[0], cop[1], margin, float(len(points))])
+    return np.concatenate([[forces["left"], forces["right"], cop[0], cop[1], margin, float(len(points))],
+                           padded_polygon(hull).ravel()])
+
+
+def padded_polygon(hull: np.ndarray) -> np.ndarray:
+    """(SUPPORT_VERTICES, 2) hull vertices, NaN-padded; a larger hull keeps every k-th vertex (still convex)."""
+    if len(hull) > SUPPORT_VERTICES:
+        hull = hull[np.linspace(0, len(hull), SUPPORT_VERTICES, endpoint=False).astype(int)]
+    out = np.full((SUPPORT_VERTICES, 2), np.nan)
+    out[: len(hull)] = hull
+    return out
 
 
 class BodyMonitor(LeafSystem):

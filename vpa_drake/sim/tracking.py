@@ -22,7 +22,9 @@ from vpa_drake.evaluation import RunLog, evaluate_run
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.sim.meshcat_io import AddMeshcatRecording, make_meshcat, save_recording, start_recording
 from vpa_drake.sim.metrics import FALL_PELVIS_HEIGHT_M
-from vpa_drake.sim.monitors import BODY_FIELDS, CONTACT_FIELDS, AddMonitors, MonitorLogs, field_slice
+from vpa_drake.sim.monitors import (
+    BODY_FIELDS, CONTACT_FIELDS, SUPPORT_VERTICES, AddMonitors, MonitorLogs, field_slice,
+)
 from vpa_drake.sim.motion_source import AddRobotMotionSource, RobotMotionSource, sample_frame
 from vpa_drake.sim.plant import AddG1, G1Handles, set_robot_state
 from vpa_drake.sim.push import AddPush
@@ -132,4 +134,8 @@ def _run_log(built: TrackingDiagram, context, motion: RobotMotion, wall_s: float
         support_margin_m=contact[:, CONTACT_FIELDS.index("support_margin_m")],
         foot_velocity=feet.reshape(len(times), 2, 3),
         wall_time_s=wall_s,
+        com=bodies[:, field_slice(BODY_FIELDS, "com_x", 3)],
+        cop_xy=contact[:, field_slice(CONTACT_FIELDS, "cop_x", 2)],
+        support_polygon_xy=contact[:, field_slice(CONTACT_FIELDS, "support_0_x", 2 * SUPPORT_VERTICES)].reshape(
+            len(times), SUPPORT_VERTICES, 2),
     )
