@@ -71,9 +71,12 @@ class GroundConfig:
     Attributes:
         min_extent_m: A direction along which the lowest foot travels with at least this standard
             deviation is taken to lie in the ground plane; with none, the camera is assumed level.
+        max_tilt_deg: Such a direction must be within this angle of a level camera's floor; steeper
+            ones (depth noise, the tracker jumping between people) are ignored.
     """
 
     min_extent_m: float = 0.3
+    max_tilt_deg: float = 25.0
 
 
 def world_rotation(joints_cam: np.ndarray, config: GroundConfig = GroundConfig()) -> np.ndarray:
@@ -82,13 +85,15 @@ def world_rotation(joints_cam: np.ndarray, config: GroundConfig = GroundConfig()
     Up starts as the camera's -y (a level camera) and is made perpendicular to every direction in
     which the lowest foot travels far (`min_extent_m`), so a walk fixes the ground plane's tilt.
     """
-    up = np.array([0.0, -1.0, 0.0])
+    level_up = np.array([0.0, -1.0, 0.0])
+    up = level_up.copy()
     feet = joints_cam[:, [JOINT_INDEX[n] for n in FOOT_JOINTS]]
     lowest = feet[np.arange(len(feet)), np.argmin(feet @ up, axis=1)]
     centred = lowest - lowest.mean(axis=0)
     variances, directions = np.linalg.eigh(centred.T @ centred / max(len(lowest), 1))
     for k in np.argsort(variances)[::-1][:2]:
-        if np.sqrt(variances[k]) >= config.min_extent_m:
+        steep = abs(directions[:, k] @ level_up) > np.sin(np.radians(config.max_tilt_deg))
+        if np.sqrt(variances[k]) >= config.min_extent_m and not steep:
             up = up - (up @ directions[:, k]) * directions[:, k]
             up /= np.linalg.norm(up)
     x_axis = np.array([1.0, 0.0, 0.0]) - up[0] * up

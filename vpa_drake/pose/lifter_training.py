@@ -18,15 +18,28 @@ import torch
 from vpa_drake.errors import InputError
 from vpa_drake.pose.lifting import (
     INPUT_INDEX,
+    MIRROR_BONES,
     MIRROR_JOINTS,
     LifterConfig,
     TemporalLifter,
     normalize_keypoints,
     save_lifter,
 )
-from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
+from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, HumanMotion
 
 MOCAP_SUFFIXES = (".bvh", ".c3d", ".npz")
+
+# Pose augmentation: (pivot joint, joints that turn about it), parents before children.
+LIMB_SUBTREES: tuple[tuple[str, tuple[str, ...]], ...] = tuple(
+    item
+    for side in ("left", "right")
+    for item in (
+        (f"{side}_up_leg", (f"{side}_leg", f"{side}_foot", f"{side}_toe_base")),
+        (f"{side}_leg", (f"{side}_foot", f"{side}_toe_base")),
+        (f"{side}_arm", (f"{side}_forearm", f"{side}_hand")),
+        (f"{side}_forearm", (f"{side}_hand",)),
+    )
+)
 
 
 @dataclass(frozen=True)
@@ -39,6 +52,9 @@ class VirtualCameraConfig:
     aim_offset_m: float = 0.4  # the person is off the optical axis by up to this much
     keypoint_noise: float = 0.04  # 2D noise std in units of the body's RMS radius
     scale: tuple[float, float] = (0.85, 1.15)
+    bone_scale: float = 0.1  # every bone (left and right alike) scaled by up to this fraction
+    limb_rotation_deg: float = 60.0  # a limb's subtree turned about its joint by up to this angle ...
+    limb_rotation_probability: float = 0.25  # ... this often per limb, for poses the mocap lacks (sitting)
     static_fraction: float = 0.2  # samples that are one repeated frame (single images)
 
 
@@ -96,6 +112,40 @@ def _look_at(position: np.ndarray, target: np.ndarray, roll: np.ndarray) -> np.n
     return np.stack([c * x + s * y, -s * x + c * y, z], axis=1)
 
 
+def scale_bones(windows: np.ndarray, factors: np.ndarray) -> np.ndarray:
+    """Windows (B, T, 21, 3) with bone b of sample i lengthened by factors[i, b], from the hips out."""
+    out = windows.copy()
+    for b, (parent, child) in enumerate(HUMAN_BONES):
+        p, c = JOINT_INDEX[parent], JOINT_INDEX[child]
+        out[:, :, c] = out[:, :, p] + factors[:, b, None, None] * (windows[:, :, c] - windows[:, :, p])
+    return out
+
+
+def random_rotations(count: int, max_angle: float, rng: np.random.Generator) -> np.ndarray:
+    """(count, 3, 3) rotations about uniformly random axes by uniform angles in [0, max_angle] (Rodrigues)."""
+    axis = rng.normal(size=(count, 3))
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    angle = rng.uniform(0, max_angle, count)[:, None, None]
+    k = np.zeros((count, 3, 3))
+    k[:, [2, 0, 1], [1, 2, 0]] = axis
+    k[:, [1, 2, 0], [2, 0, 1]] = -axis
+    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+
+
+def turn_limbs(windows: np.ndarray, cams: VirtualCameraConfig, rng: np.random.Generator) -> np.ndarray:
+    """Windows (B, T, 21, 3) with random limb subtrees turned about their joints (`LIMB_SUBTREES`)."""
+    out = windows.copy()
+    for pivot, moved in LIMB_SUBTREES:
+        chosen = np.flatnonzero(rng.random(len(out)) < cams.limb_rotation_probability)
+        rotation = random_rotations(len(chosen), np.radians(cams.limb_rotation_deg), rng)
+        idx = [JOINT_INDEX[n] for n in moved]
+        centre = out[chosen][:, :, JOINT_INDEX[pivot], None]
+        out[chosen[:, None, None], np.arange(out.shape[1])[None, :, None], np.array(idx)[None, None]] = (
+            centre + np.einsum("bij,btkj->btki", rotation, out[chosen][:, :, idx] - centre)
+        )
+    return out
+
+
 def sample_batch(
     clips: list[np.ndarray], weights: np.ndarray, batch: int, window: int, cams: VirtualCameraConfig, rng: np.random.Generator
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -111,6 +161,8 @@ def sample_batch(
     windows[static] = windows[static, half : half + 1]
     mirror = rng.random(batch) < 0.5
     windows[mirror] = windows[mirror][:, :, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0])
+    bones = rng.uniform(-cams.bone_scale, cams.bone_scale, (batch, len(HUMAN_BONES)))
+    windows = turn_limbs(scale_bones(windows, 1.0 + 0.5 * (bones + bones[:, list(MIRROR_BONES)])), cams, rng)
     windows *= rng.uniform(*cams.scale, size=(batch, 1, 1, 1))
 
     hips = windows[:, half, JOINT_INDEX["hips"]]

@@ -20,12 +20,18 @@ from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import GroundConfig, PinholeCamera, camera_to_world, solve_root_translation
 from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
 from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, detect_landmarks, track_from_detections
-from vpa_drake.pose.lifting import INPUT_INDEX, enforce_bone_lengths, lift_sequence, load_lifter
+from vpa_drake.pose.lifting import enforce_bone_lengths, lift_sequence, load_lifter
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, HumanMotion
 
 VIDEO_SUFFIXES = (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v")
 IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png", ".bmp", ".webp")
 METHODS = ("lifted", "mediapipe")
+# Joints that place the body in the camera (root translation): the near-rigid torso and the legs; the
+# elbows and wrists are left out, their 3D is the least sure and would make the depth breathe.
+ROOT_JOINTS: tuple[str, ...] = (
+    "left_arm", "right_arm", "left_up_leg", "right_up_leg", "left_leg", "right_leg",
+    "left_foot", "right_foot", "left_toe_base", "right_toe_base",
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -198,7 +204,7 @@ def read_video(
     else:
         world, _ = fill_gaps(track.world, track.found, max_gap)
         relative = world - world[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
-    observed = list(INPUT_INDEX)
+    observed = [JOINT_INDEX[n] for n in ROOT_JOINTS]
     translation = solve_root_translation(relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera)
     joints_cam = one_euro(relative + translation[:, None], source.fps, config.smoothing)
     joints, _ = camera_to_world(joints_cam, config.ground)
@@ -226,11 +232,12 @@ def _draw_2d(frame_bgr: np.ndarray, pixels: np.ndarray) -> np.ndarray:
     return out
 
 
-def _draw_3d(joints: np.ndarray, extent: tuple[np.ndarray, float], size: int) -> np.ndarray:
-    """An oblique orthographic view of one frame's world joints over a ground grid (size x size, BGR)."""
+def _draw_3d(joints: np.ndarray, size: int, radius: float = 1.2) -> np.ndarray:
+    """An oblique orthographic view of one frame's world joints over the ground grid (z = 0) around
+    the hips, `radius` metres each way (size x size, BGR)."""
     import cv2
 
-    centre, radius = extent
+    centre = joints[JOINT_INDEX["hips"]] * np.array([1.0, 1.0, 0.0]) + np.array([0.0, 0.0, 0.8])
     azimuth, elevation = np.radians(35.0), np.radians(20.0)
     right = np.array([np.cos(azimuth), -np.sin(azimuth), 0.0])
     toward = np.array([np.sin(azimuth), np.cos(azimuth), 0.0])
@@ -241,7 +248,7 @@ def _draw_3d(joints: np.ndarray, extent: tuple[np.ndarray, float], size: int) ->
         return np.stack([rel @ right, -(rel @ up)], -1) / radius * (0.45 * size) + size / 2
 
     panel = np.full((size, size, 3), 245, np.uint8)
-    for k in np.linspace(-radius, radius, 9):
+    for k in np.linspace(-radius, radius, 7):
         for a, b in (((k, -radius, 0), (k, radius, 0)), ((-radius, k, 0), (radius, k, 0))):
             pa, pb = to_px(np.array([a, b], float) + np.array([centre[0], centre[1], 0.0]))
             cv2.line(panel, tuple(int(v) for v in pa), tuple(int(v) for v in pb), (200, 200, 200), 1, cv2.LINE_AA)
@@ -252,7 +259,7 @@ def _draw_3d(joints: np.ndarray, extent: tuple[np.ndarray, float], size: int) ->
     return panel
 
 
-def _panel(frame_rgb: np.ndarray, pixels: np.ndarray, joints: np.ndarray, extent: tuple[np.ndarray, float], label: str) -> np.ndarray:
+def _panel(frame_rgb: np.ndarray, pixels: np.ndarray, joints: np.ndarray, label: str) -> np.ndarray:
     """Overlay frame beside the 3D view, both `height` tall, with a label."""
     import cv2
 
@@ -260,7 +267,7 @@ def _panel(frame_rgb: np.ndarray, pixels: np.ndarray, joints: np.ndarray, extent
     frame = cv2.cvtColor(frame_rgb, cv2.COLOR_RGB2BGR)
     overlay = _draw_2d(frame, pixels)
     overlay = cv2.resize(overlay, (int(round(overlay.shape[1] * height / overlay.shape[0])) // 2 * 2, height))
-    panel = np.concatenate([overlay, _draw_3d(joints, extent, height)], axis=1)
+    panel = np.concatenate([overlay, _draw_3d(joints, height)], axis=1)
     cv2.putText(panel, label, (8, 22), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 2, cv2.LINE_AA)
     return panel
 
@@ -280,14 +287,12 @@ def write_overlay_preview(
     source, track = landmark_track(input_path, config, motion.num_frames, progress=False)
     if len(track.found) != motion.num_frames:
         raise InputError(f"{input_path}: has {len(track.found)} frames but the motion has {motion.num_frames}")
-    low, high = motion.joints.reshape(-1, 3).min(0), motion.joints.reshape(-1, 3).max(0)
-    extent = ((low + high) / 2, float(max(np.max(high - low) / 2, 1.0)))
     frames = iter_frames(source, motion.num_frames)
     with atomic_path(preview_path) as tmp:
         if preview_path.suffix.lower() == ".mp4":
             writer = None
             for t, frame in enumerate(frames):
-                panel = _panel(frame, track.pixels[t], motion.joints[t], extent, f"frame {t}")
+                panel = _panel(frame, track.pixels[t], motion.joints[t], f"frame {t}")
                 if writer is None:
                     writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), motion.fps, (panel.shape[1], panel.shape[0]))
                 writer.write(panel)
@@ -295,7 +300,7 @@ def write_overlay_preview(
         else:
             chosen = set(np.unique(np.linspace(0, motion.num_frames - 1, 6).round().astype(int)).tolist())
             panels = [
-                _panel(frame, track.pixels[t], motion.joints[t], extent, f"frame {t}")
+                _panel(frame, track.pixels[t], motion.joints[t], f"frame {t}")
                 for t, frame in enumerate(frames)
                 if t in chosen
             ]
