@@ -145,17 +145,18 @@ def _train(args: argparse.Namespace) -> int:
 
     from vpa_drake.fileio import write_json_atomic
     from vpa_drake.paths import models_dir
-    from vpa_drake.retarget.dataset import build_pairs, collect_clips, split_clips
+    from vpa_drake.retarget.dataset import add_mirrors, build_pairs, collect_clips, split_clips, with_mirrors
     from vpa_drake.retarget.network import DEFAULT_WEIGHTS, save_checkpoint
     from vpa_drake.retarget.train import TrainConfig, ablations, cross_validate, train
 
     humans, robots, skipped = collect_clips(args.motions, mocap=args.mocap, suite=args.suite,
                                             trial_subjects=args.trial_subjects, seed=args.seed)
+    split = split_clips(humans, args.seed)
+    add_mirrors(humans, robots)
     pairs = build_pairs(humans, robots, 50.0)
-    split = split_clips(pairs.clips, args.seed)
     config = TrainConfig(steps=args.steps, seed=args.seed)
-    train_pairs = pairs.subset(split.train)
-    summary = {"clips": len(pairs.clips), "pairs": len(pairs), "train_pairs": len(train_pairs),
+    train_pairs = pairs.subset(with_mirrors(split.train))
+    summary = {"clips": len(split.test) + len(split.train), "train_pairs (with mirrors)": len(train_pairs),
                "test_clips": list(split.test), "skipped": skipped}
     if args.cv_steps:
         summary["cross_validation"] = cross_validate(train_pairs, split.folds,

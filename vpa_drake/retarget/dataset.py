@@ -100,6 +100,22 @@ def split_clips(names, seed: int, test_fraction: float = 0.2, folds: int = 5) ->
     return Split(tuple(sorted(test)), tuple(sorted(rest)), tuple(tuple(sorted(rest[k::folds])) for k in range(folds)))
 
 
+def add_mirrors(humans: dict[str, HumanMotion], robots: dict[str, RobotMotion]) -> None:
+    """Add the mirrored copy of every clip (named `<name>~mirror`) to both dicts, in place."""
+    from vpa_drake.retarget.mirror import MIRROR_SUFFIX, mirror_human, mirror_robot
+
+    for name in [n for n in humans if not n.endswith(MIRROR_SUFFIX)]:
+        humans[name + MIRROR_SUFFIX] = mirror_human(humans[name])
+        robots[name + MIRROR_SUFFIX] = mirror_robot(robots[name])
+
+
+def with_mirrors(names) -> tuple[str, ...]:
+    """Clip names plus their mirrored copies' names."""
+    from vpa_drake.retarget.mirror import MIRROR_SUFFIX
+
+    return (*names, *(n + MIRROR_SUFFIX for n in names))
+
+
 def collect_clips(
     motions: Path, *, mocap: Path | None = None, suite: str = "eight", trial_subjects: int = 3, seed: int = 0,
     fps: float = robot.CONTROL_RATE_HZ, use_mocap: bool = True,

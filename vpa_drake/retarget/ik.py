@@ -1,9 +1,10 @@
 """Optimisation retargeter (the ground truth): per-frame Drake InverseKinematics on the G1, solved by SNOPT.
 
 Per frame: scaled keypoint-position costs for the 14 keypoints, bone-direction costs for the 8 limb bones,
-pelvis/chest orientation costs, foot heading (and flatness in stance) costs, a small cost on the change
-from the previous frame; hard joint limits (box constraints), every sole sphere above z = 0, and stance
-feet pinned in xy where they landed. Warm-started from the previous frame; then the waist and arms are
+pelvis/chest orientation costs, foot heading (and flatness in stance) costs (all as one residual vector
+with slack variables, vpa_drake/retarget/residuals.py), a small cost on the change from the previous
+frame; hard joint limits (box constraints), every sole sphere above z = 0, and stance feet pinned in xy
+where they landed. Warm-started from the previous frame; then the waist and arms are
 smoothed in time (the legs and root stay as solved, so the foot constraints hold exactly).
 """
 
@@ -13,6 +14,7 @@ import time
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
+from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.multibody.plant import MultibodyPlant
@@ -24,6 +26,7 @@ from vpa_drake import robot
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.feet import SIDES, FootMetrics, foot_metrics, sole_spheres
 from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.retarget.residuals import Residuals, Term, body_id
 from vpa_drake.retarget.targets import LIMBS, TargetConfig, Targets, make_targets, resample
 from vpa_drake.sim.plant import _parse_g1, qpos_to_drake_order
 
@@ -119,8 +122,13 @@ class IKRetargeter:
             frame = body(body_name)
             self._limbs.append((frame, pose(frame).rotation().inverse().multiply(rest_kp[child] - rest_kp[parent])))
         self._rest_rotation = {k: pose(f).rotation().inverse() for k, f in self._oriented.items()}
+        self._residuals = Residuals()
+        self._keypoint_ids = [body_id(b) for b in robot.KEYPOINT_BODIES.values()]
+        self._limb_axes = [(body_id(b), v / np.linalg.norm(v)) for (_, _, _, b), (_, v) in zip(LIMBS.values(), self._limbs)]
+        self._oriented_axes = {k: (body_id(ORIENTED_BODIES[k]), self._rest_rotation[k].matrix()) for k in self._oriented}
         self._foot_axes = [(pose(f).rotation().inverse().multiply([1.0, 0, 0]),
                             pose(f).rotation().inverse().multiply([0, 0, 1.0])) for f in self._foot_frames]
+        self._foot_axes_mj = [(body_id(robot.FOOT_BODIES[s]), *axes) for s, axes in zip(SIDES, self._foot_axes)]
         spheres = sole_spheres()
         self._spheres = [spheres.centres[s] for s in SIDES]
         self._sole_centres = [c.mean(axis=0) for c in self._spheres]
@@ -129,6 +137,7 @@ class IKRetargeter:
         self._options = SolverOptions()
         self._options.SetOption(self._solver.id(), "Major optimality tolerance", config.optimality_tolerance)
         self._options.SetOption(self._solver.id(), "Major feasibility tolerance", config.feasibility_tolerance)
+        self._options.SetOption(self._solver.id(), "Verify level", -1)  # no finite-difference gradient check
 
     def to_drake(self, qpos: np.ndarray) -> np.ndarray:
         """A qpos (30,) in robot.QPOS_NAMES order -> Drake's position order."""
@@ -140,6 +149,25 @@ class IKRetargeter:
         out[self._perm] = q
         return out
 
+    def terms(self, targets: Targets, t: int) -> list[Term]:
+        """The tracking terms of frame t (positions, limb directions, body orientations, feet)."""
+        c = self.config
+        out = [Term(b, None, targets.keypoints[t, k], np.sqrt(2 * (c.position_weight + (c.pelvis_weight if k == 0 else 0))))
+               for k, b in enumerate(self._keypoint_ids)]
+        out += [Term(b, axis, d, np.sqrt(c.direction_weight)) for (b, axis), d in zip(self._limb_axes, targets.bone_dirs[t])]
+        for name, (b, rest) in self._oriented_axes.items():
+            target = _rotation(targets.frames[name][t]).matrix()
+            out += [Term(b, rest[:, i], target[:, i], np.sqrt(c.orientation_weight / 2)) for i in range(3)]
+        for k, (b, forward, up) in enumerate(self._foot_axes_mj):
+            out.append(Term(b, forward, targets.foot_forward[t, k], np.sqrt(c.foot_heading_weight)))
+            out.append(Term(b, up, np.array([0.0, 0.0, 1.0]), np.sqrt(c.foot_flat_weight) * float(targets.stance[t, k])))
+        return out
+
+    def _residual(self, q: np.ndarray, terms: list[Term]) -> tuple[np.ndarray, np.ndarray]:
+        """Residuals and their Jacobian with respect to Drake's q."""
+        values, jac = self._residuals.evaluate(self.from_drake(q), terms)
+        return values, jac[:, self._perm]
+
     def solve_frame(
         self, targets: Targets, t: int, q_guess: np.ndarray, pins: dict[int, np.ndarray]
     ) -> tuple[np.ndarray, bool]:
@@ -147,19 +175,26 @@ class IKRetargeter:
         c = self.config
         W = self.plant.world_frame()
         ik = InverseKinematics(self.plant, with_joint_limits=True)
-        for k, frame in enumerate(self._keypoint_frames):
-            w = c.position_weight + (c.pelvis_weight if k == 0 else 0.0)
-            ik.AddPositionCost(W, targets.keypoints[t, k], frame, np.zeros(3), w * np.eye(3))
-        for (frame, vector), direction in zip(self._limbs, targets.bone_dirs[t]):
-            ik.AddAngleBetweenVectorsCost(W, direction, frame, vector, c.direction_weight)
-        for name, frame in self._oriented.items():
-            ik.AddOrientationCost(W, _rotation(targets.frames[name][t]), frame, self._rest_rotation[name],
-                                  c.orientation_weight)
+        prog = ik.get_mutable_prog()
+        terms = self.terms(targets, t)
+        n = len(q_guess)
+        slack = prog.NewContinuousVariables(3 * len(terms), "s")
+
+        def tracking(x: np.ndarray) -> np.ndarray:
+            if x.dtype != object:
+                return self._residual(x[:n], terms)[0] - x[n:]
+            value, dx = ExtractValue(x).ravel(), ExtractGradient(x)
+            r, jac = self._residual(value[:n], terms)
+            grad = np.hstack([jac, -np.eye(len(r))])
+            if dx.shape != grad.shape[1:] * 2 or not np.array_equal(dx, np.eye(len(dx))):
+                grad = grad @ dx  # (SNOPT seeds x with the identity; a small BLAS call under load is slow)
+            return InitializeAutoDiff(r - value[n:], grad).ravel()
+
+        zeros = np.zeros(len(slack))
+        prog.AddConstraint(tracking, zeros, zeros, np.concatenate([ik.q(), slack]), description="tracking")
+        for i in range(0, len(slack), 3):  # small bindings: Drake differentiates each cost over its own variables
+            prog.AddQuadraticCost(np.eye(3), np.zeros(3), slack[i:i + 3], is_convex=True)
         for k, frame in enumerate(self._foot_frames):
-            forward_axis, up_axis = self._foot_axes[k]
-            ik.AddAngleBetweenVectorsCost(W, targets.foot_forward[t, k], frame, forward_axis, c.foot_heading_weight)
-            if targets.stance[t, k]:
-                ik.AddAngleBetweenVectorsCost(W, np.array([0, 0, 1.0]), frame, up_axis, c.foot_flat_weight)
             for centre in self._spheres[k]:
                 ik.AddPositionConstraint(frame, centre, W, np.array([-np.inf, -np.inf, self._radius]),
                                          np.full(3, np.inf))
@@ -167,9 +202,9 @@ class IKRetargeter:
                 tol = np.array([c.stance_tolerance_m, c.stance_tolerance_m, np.inf])
                 xyz = np.array([*pins[k], 0.0])
                 ik.AddPositionConstraint(frame, self._sole_centres[k], W, xyz - tol, xyz + tol)
-        prog = ik.get_mutable_prog()
-        prog.AddQuadraticErrorCost(c.temporal_weight * np.eye(len(q_guess)), q_guess, ik.q())
-        result = self._solver.Solve(prog, q_guess, self._options)
+        prog.AddQuadraticErrorCost(c.temporal_weight * np.eye(n), q_guess, ik.q())
+        guess = np.concatenate([q_guess, self._residual(q_guess, terms)[0]])
+        result = self._solver.Solve(prog, guess, self._options)
         return result.GetSolution(ik.q()), bool(result.is_success())
 
     def sole_xy(self, q: np.ndarray, k: int) -> np.ndarray:

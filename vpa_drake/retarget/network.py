@@ -111,17 +111,27 @@ class RetargetNet(nn.Module):
         hi = torch.tensor([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES], dtype=torch.float32)
         self.register_buffer("joint_mid", (lo + hi) / 2)
         self.register_buffer("joint_half", (hi - lo) / 2)
+        # Input standardisation (set from the training pairs by `set_normalisation`; saved with the weights).
+        for name, size in (("human", HUMAN_FEATURES), ("robot", ROBOT_FEATURES)):
+            self.register_buffer(f"{name}_mean", torch.zeros(size))
+            self.register_buffer(f"{name}_std", torch.ones(size))
+
+    def set_normalisation(self, bones: torch.Tensor, keypoints: torch.Tensor) -> None:
+        """Standardise the encoders' inputs with the training set's per-feature mean and std."""
+        for name, x in (("human", bones.reshape(len(bones), -1)), ("robot", keypoints.reshape(len(keypoints), -1))):
+            getattr(self, f"{name}_mean").copy_(x.mean(0))
+            getattr(self, f"{name}_std").copy_(x.std(0).clamp_min(1e-3))
 
     def _latent(self, z: torch.Tensor) -> torch.Tensor:
         return nn.functional.normalize(z, dim=-1) if self.config.normalise_latent else z
 
     def encode_human(self, bones: torch.Tensor) -> torch.Tensor:
         """Canonical unit bone directions (B, 20, 3) -> latent (B, latent_dim)."""
-        return self._latent(self.E_h(bones.reshape(len(bones), -1)))
+        return self._latent(self.E_h((bones.reshape(len(bones), -1) - self.human_mean) / self.human_std))
 
     def encode_robot(self, keypoints: torch.Tensor) -> torch.Tensor:
         """Canonical robot keypoints (B, 14, 3) -> latent (B, latent_dim)."""
-        return self._latent(self.E_r(keypoints.reshape(len(keypoints), -1)))
+        return self._latent(self.E_r((keypoints.reshape(len(keypoints), -1) - self.robot_mean) / self.robot_std))
 
     def decode(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Latent -> (joint angles (B, 23) within limits, pelvis tilt (B, 2), canonical keypoints (B, 14, 3))."""

@@ -14,7 +14,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from vpa_drake.retarget.dataset import PairSet
+from vpa_drake.retarget.dataset import PairSet, with_mirrors
 from vpa_drake.retarget.losses import bae, latent_consistency, reconstruction, total, triplet
 from vpa_drake.retarget.network import NetConfig, RetargetNet, save_checkpoint
 
@@ -101,6 +101,8 @@ def train(
     run_dir = Path(run_dir)
     gen = torch.Generator().manual_seed(config.seed)
     net = RetargetNet(config.net)
+    data = _tensors(train_pairs)
+    net.set_normalisation(data["bones"], data["robot_keypoints"])
     opt = torch.optim.Adam(net.parameters(), lr=config.lr)
     sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, config.steps, eta_min=config.lr / 20)
     start, history = 0, []
@@ -112,7 +114,6 @@ def train(
         sched.load_state_dict(state["scheduler"])
         gen.set_state(state["generator"])
         start, history = int(state["step"]), list(state["history"])
-    data = _tensors(train_pairs)
     writer = SummaryWriter(str(run_dir))
     net.train()
     bar = tqdm(range(start, config.steps), desc=f"train {run_dir.name}", unit="step", disable=not progress,
@@ -149,10 +150,11 @@ def ablations(config: TrainConfig) -> dict[str, TrainConfig]:
 
 def cross_validate(pairs: PairSet, folds: tuple[tuple[str, ...], ...], config: TrainConfig, run_dir: str | Path,
                    *, progress: bool = True) -> dict:
-    """k-fold CV over clip folds: train on k-1 folds, MPJPE on the held fold; mean and std over folds."""
+    """k-fold CV over clip folds: train on k-1 folds (with their mirrored copies), MPJPE on the held fold's
+    original clips; mean and std over folds."""
     scores = []
     for k, held in enumerate(folds):
-        rest = [n for f in folds if f is not held for n in f]
+        rest = with_mirrors([n for f in folds if f is not held for n in f])
         _, hist = train(pairs.subset(rest), pairs.subset(held), config, Path(run_dir) / f"fold{k}", progress=progress)
         scores.append(hist[-1]["val_mpjpe_mm"])
     return {"fold_mpjpe_mm": scores, "mean_mm": float(np.mean(scores)), "std_mm": float(np.std(scores))}
