@@ -67,7 +67,8 @@ class RunLog:
     foot_force_n (T, 2) normal force left/right; support_margin_m (T,) CoP to support edge, NaN without
     contact; foot_velocity (T, 2, 3) world velocity of each foot. Optional (None in older logs): com (T, 3)
     centre of mass; cop_xy (T, 2) centre of pressure, NaN without contact; support_polygon_xy (T, V, 2) the
-    support polygon's vertices (counter-clockwise), NaN-padded.
+    support polygon's vertices (counter-clockwise), NaN-padded; joint_pos, reference_joint_pos (T, 23)
+    joint angles of the robot and of the reference (robot.JOINT_NAMES).
     """
 
     times: np.ndarray
@@ -82,6 +83,8 @@ class RunLog:
     com: np.ndarray | None = None
     cop_xy: np.ndarray | None = None
     support_polygon_xy: np.ndarray | None = None
+    joint_pos: np.ndarray | None = None
+    reference_joint_pos: np.ndarray | None = None
 
     def save(self, path) -> None:
         """Write the arrays to `.npz` atomically (notebooks and reports read them back with `load`)."""

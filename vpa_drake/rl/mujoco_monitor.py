@@ -36,10 +36,13 @@ class MujocoRecorder:
         self._foot_ids = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, robot.FOOT_BODIES[s]) for s in SIDES]
         self._root_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "pelvis")  # its subtree is the robot
         self._samples = {k: [] for k in ("times", "keypoints", "reference", "quat", "force", "margin", "foot_v",
-                                         "com", "cop", "polygon")}
+                                         "com", "cop", "polygon", "joints", "reference_joints")}
 
-    def record(self, data: mujoco.MjData, reference_keypoints: np.ndarray) -> None:
-        """Sample the current state (after mj_step; contacts and xpos are those of the last step)."""
+    def record(self, data: mujoco.MjData, reference_keypoints: np.ndarray, reference_joint_pos=None) -> None:
+        """Sample the current state (after mj_step; contacts and xpos are those of the last step).
+
+        The data's ctrl must be what was applied: contact forces come from the constraint solve.
+        """
         forces, points, weights = np.zeros(2), [], []
         wrench = np.zeros(6)
         for i in range(data.ncon):
@@ -75,10 +78,13 @@ class MujocoRecorder:
         s["com"].append(data.subtree_com[self._root_id].copy())
         s["cop"].append(cop)
         s["polygon"].append(padded_polygon(hull))
+        s["joints"].append(data.qpos[robot.QPOS_JOINTS].copy())
+        s["reference_joints"].append(None if reference_joint_pos is None else np.asarray(reference_joint_pos, float))
 
     def run_log(self, wall_time_s: float) -> RunLog:
         """The samples so far as a RunLog."""
-        s = {k: np.array(v) for k, v in self._samples.items()}
+        references = self._samples["reference_joints"]
+        s = {k: np.array(v) for k, v in self._samples.items() if k != "reference_joints"}
         return RunLog(
             times=s["times"],
             keypoints=s["keypoints"],
@@ -92,4 +98,6 @@ class MujocoRecorder:
             com=s["com"],
             cop_xy=s["cop"],
             support_polygon_xy=s["polygon"],
+            joint_pos=s["joints"],
+            reference_joint_pos=None if any(r is None for r in references) else np.array(references),
         )

@@ -16,7 +16,7 @@ from pydrake.systems.framework import BasicVector, Context, DiagramBuilder, Leaf
 from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
 from vpa_drake import robot
-from vpa_drake.sim.plant import G1Handles
+from vpa_drake.sim.plant import G1Handles, qpos_to_drake_order
 
 SIDES = ("left", "right")
 # The support polygon is logged as up to this many hull vertices (NaN padding); four spheres per foot give <= 8.
@@ -29,12 +29,13 @@ CONTACT_FIELDS = (
     *(f"support_{i}_{c}" for i in range(SUPPORT_VERTICES) for c in "xy"),
 )
 # BodyMonitor output: centre of mass (m), pelvis orientation (quaternion wxyz), the 14 keypoints (m), and
-# each foot's world velocity (m/s).
+# each foot's world velocity (m/s), the joint angles (rad).
 BODY_FIELDS = (
     "com_x", "com_y", "com_z",
     "pelvis_qw", "pelvis_qx", "pelvis_qy", "pelvis_qz",
     *(f"{k}_{c}" for k in robot.KEYPOINT_NAMES for c in "xyz"),
     *(f"{s}_foot_v{c}" for s in SIDES for c in "xyz"),
+    *robot.JOINT_NAMES,
 )
 # A contact point counts toward the support polygon above this normal force (N).
 MIN_CONTACT_FORCE_N = 1.0
@@ -169,7 +170,7 @@ def padded_polygon(hull: np.ndarray) -> np.ndarray:
 
 
 class BodyMonitor(LeafSystem):
-    """Centre of mass, keypoints and foot velocities from the robot's state.
+    """Centre of mass, pelvis orientation, keypoints, foot velocities and joint angles from the robot's state.
 
     Input port `plant_state`. Output port `bodies` (BODY_FIELDS).
     """
@@ -182,17 +183,21 @@ class BodyMonitor(LeafSystem):
         self._pelvis = plant.GetBodyByName("pelvis", model)
         self._keypoint_bodies = [plant.GetBodyByName(b, model) for b in robot.KEYPOINT_BODIES.values()]
         self._feet = [plant.GetBodyByName(robot.FOOT_BODIES[s], model) for s in SIDES]
+        self._to_drake_q = qpos_to_drake_order(plant, model)
         self._state_input = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states(model))
         self.DeclareVectorOutputPort("bodies", len(BODY_FIELDS), self._calc)
 
     def _calc(self, context: Context, output: BasicVector) -> None:
         plant, ctx = self._plant, self._plant_context
-        plant.SetPositionsAndVelocities(ctx, self._model, self._state_input.Eval(context))
+        state = self._state_input.Eval(context)
+        plant.SetPositionsAndVelocities(ctx, self._model, state)
+        qpos = np.empty(len(self._to_drake_q))
+        qpos[self._to_drake_q] = state[: len(self._to_drake_q)]
         com = plant.CalcCenterOfMassPositionInWorld(ctx, [self._model])
         quat = plant.EvalBodyPoseInWorld(ctx, self._pelvis).rotation().ToQuaternion().wxyz()
         keypoints = [plant.EvalBodyPoseInWorld(ctx, b).translation() for b in self._keypoint_bodies]
         feet_v = [plant.EvalBodySpatialVelocityInWorld(ctx, b).translational() for b in self._feet]
-        output.SetFromVector(np.concatenate([com, quat, *keypoints, *feet_v]))
+        output.SetFromVector(np.concatenate([com, quat, *keypoints, *feet_v, qpos[robot.QPOS_JOINTS]]))
 
 
 @dataclass(frozen=True)

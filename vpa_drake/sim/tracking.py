@@ -124,10 +124,11 @@ def _run_log(built: TrackingDiagram, context, motion: RobotMotion, wall_s: float
     keypoints = bodies[:, field_slice(BODY_FIELDS, f"{robot.KEYPOINT_NAMES[0]}_x", 3 * len(robot.KEYPOINT_NAMES))]
     keypoints = keypoints.reshape(len(times), -1, 3)
     feet = bodies[:, field_slice(BODY_FIELDS, "left_foot_vx", 6)]
+    reference = [sample_frame(motion, t) for t in times]
     return RunLog(
         times=times,
         keypoints=keypoints,
-        reference_keypoints=np.stack([sample_frame(motion, t)[2] for t in times]),
+        reference_keypoints=np.stack([frame[2] for frame in reference]),
         pelvis_z=keypoints[:, robot.KEYPOINT_NAMES.index("pelvis"), 2],
         pelvis_quat_wxyz=bodies[:, field_slice(BODY_FIELDS, "pelvis_qw", 4)],
         foot_force_n=contact[:, field_slice(CONTACT_FIELDS, "left_force_n", 2)],
@@ -138,4 +139,6 @@ def _run_log(built: TrackingDiagram, context, motion: RobotMotion, wall_s: float
         cop_xy=contact[:, field_slice(CONTACT_FIELDS, "cop_x", 2)],
         support_polygon_xy=contact[:, field_slice(CONTACT_FIELDS, "support_0_x", 2 * SUPPORT_VERTICES)].reshape(
             len(times), SUPPORT_VERTICES, 2),
+        joint_pos=bodies[:, field_slice(BODY_FIELDS, robot.JOINT_NAMES[0], robot.NUM_JOINTS)],
+        reference_joint_pos=np.stack([frame[0][robot.QPOS_JOINTS] for frame in reference]),
     )
