@@ -81,9 +81,12 @@ def build_tracking_diagram(
 
 def run_drake_tracking(
     motion: RobotMotion, make_controller: ControllerFactory, scenario: Scenario, *,
-    html_path: str | Path | None = None,
+    html_path: str | Path | None = None, decorate: Callable[[object], None] | None = None,
 ) -> tuple[dict, RunLog]:
-    """Simulate tracking `motion` from its first frame; return the evaluation and the run's log."""
+    """Simulate tracking `motion` from its first frame; return the evaluation and the run's log.
+
+    With a recording, `decorate(meshcat)` may add animated objects (e.g. a human skeleton) before it is saved.
+    """
     built = build_tracking_diagram(motion, make_controller, scenario)
     plant, model = built.g1.plant, built.g1.model
     simulator = Simulator(built.diagram)
@@ -111,6 +114,8 @@ def run_drake_tracking(
     wall_s = time.perf_counter() - start
     log = _run_log(built, context, motion, wall_s)
     if built.visualizer is not None and html_path is not None:
+        if decorate is not None:
+            decorate(built.meshcat)
         save_recording(built.visualizer, built.meshcat, html_path)
     return evaluate_run(log), log
 

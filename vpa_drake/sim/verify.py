@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 from tqdm import tqdm
@@ -37,13 +38,14 @@ def suite_motions(suite: str) -> dict[str, RobotMotion]:
     return {p.stem: RobotMotion.load(p) for p in paths}
 
 
-def run_drake(policy_path: str | Path, motion: RobotMotion, scenario: Scenario, html_path: Path | None):
+def run_drake(policy_path: str | Path, motion: RobotMotion, scenario: Scenario, html_path: Path | None,
+              decorate: Callable[[object], None] | None = None):
     """Drake run of the policy on one clip: (evaluation, RunLog)."""
     from vpa_drake.sim.policy_system import StudentPolicySystem
     from vpa_drake.sim.tracking import run_drake_tracking
 
     return run_drake_tracking(motion, lambda g1: StudentPolicySystem(policy_path, g1.plant, g1.model), scenario,
-                              html_path=html_path)
+                              html_path=html_path, decorate=decorate)
 
 
 def run_mujoco(policy_path: str | Path, motion: RobotMotion):
@@ -69,6 +71,25 @@ def verify(
     record: bool = True,
 ) -> dict:
     """Run every action of the suite in the chosen simulators; write report.json/report.md; return the report."""
+    motions = suite_motions(suite)
+    if actions:
+        missing = set(actions) - set(motions)
+        if missing:
+            raise InputError(f"actions not in suite {suite!r}: {sorted(missing)}")
+        motions = {k: v for k, v in motions.items() if k in actions}
+    return verify_motions(policy_path, motions, title=f"{suite} suite", simulators=simulators,
+                          output_dir=output_dir, scenario=scenario, record=record)
+
+
+def verify_motions(
+    policy_path: str | Path, motions: dict[str, RobotMotion], *, title: str,
+    simulators: tuple[str, ...] = SIMULATORS, output_dir: str | Path, scenario: Scenario | None = None,
+    record: bool = True, decorate: Callable[[str, object], None] | None = None,
+) -> dict:
+    """Verify named reference motions; write report.json/report.md in output_dir; return the report.
+
+    `decorate(name, meshcat)`, if given, adds to each Drake recording before it is saved (e.g. the human).
+    """
     unknown = set(simulators) - set(SIMULATORS)
     if unknown or "drake" not in simulators:
         raise InputError(f"--simulators must include drake and be among {SIMULATORS}, got {list(simulators)}")
@@ -77,17 +98,12 @@ def verify(
     policy = load_policy(policy_path)  # refuse a bad file before any work
     output_dir = Path(output_dir)
     scenario = dataclasses.replace(scenario or Scenario(), record_meshcat=record)
-    motions = suite_motions(suite)
-    if actions:
-        missing = set(actions) - set(motions)
-        if missing:
-            raise InputError(f"actions not in suite {suite!r}: {sorted(missing)}")
-        motions = {k: v for k, v in motions.items() if k in actions}
     results = {}
-    for name, motion in tqdm(motions.items(), desc=f"verify {suite}", unit="action"):
+    for name, motion in tqdm(motions.items(), desc=f"verify {title}", unit="action"):
         entry = {"clip_duration_s": motion.duration_s}
         html = output_dir / f"{name}_drake.html" if record else None
-        entry["drake"], log = run_drake(policy_path, motion, scenario, html)
+        hook = None if decorate is None else (lambda meshcat, name=name: decorate(name, meshcat))
+        entry["drake"], log = run_drake(policy_path, motion, scenario, html, hook)
         log.save(output_dir / f"{name}_drake_log.npz")
         if html is not None:
             entry["drake"]["meshcat_html"] = html.name
@@ -99,9 +115,9 @@ def verify(
         entry.update(verdict(entry["drake"]))
         results[name] = entry
     report = {
+        "title": title,
         "policy": str(policy_path),
         "policy_kind": policy.meta.get("kind"),
-        "suite": suite,
         "simulators": list(simulators),
         "scenario": dataclasses.asdict(scenario),
         "created": time.strftime("%Y-%m-%d %H:%M:%S"),
@@ -133,7 +149,7 @@ def report_markdown(report: dict) -> str:
     """The report as a page a person reads: verdicts first, then the figures."""
     s, sims = report["summary"], report["simulators"]
     lines = [
-        f"# Verification report: {report['suite']} suite",
+        f"# Verification report: {report['title']}",
         "",
         f"Policy `{report['policy']}` ({report['policy_kind']}); simulators: {', '.join(sims)}; "
         f"{report['created']}.",

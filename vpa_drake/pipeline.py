@@ -1,0 +1,129 @@
+"""The main job end to end: video or mocap -> HumanMotion -> G1 RobotMotion (network) -> policy in Drake.
+
+`run_pipeline` does it for one input file, `run_demo` for the construction suite's eight actions (embedded:
+no shared data, no download). Each writes its intermediate motions, report.json / report.md, Meshcat
+recordings with the human skeleton beside the robot, and plots.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from rich.console import Console
+
+from vpa_drake.errors import InputError
+from vpa_drake.evaluation import RunLog
+from vpa_drake.paths import models_dir
+from vpa_drake.plots import write_run_plots
+from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.retarget.motion import RobotMotion
+
+DEFAULT_POLICY = "policy/student_policy.pt"  # under models/
+# The skeleton is drawn this far to the robot's left in recordings (m).
+SKELETON_OFFSET_M = np.array([0.0, 1.0, 0.0])
+
+
+def default_policy() -> Path:
+    """The committed student policy."""
+    return models_dir() / DEFAULT_POLICY
+
+
+def _skeleton_decorator(humans: dict[str, HumanMotion]):
+    """A `decorate(name, meshcat)` hook drawing each action's human (robot-scaled, beside it) in its recording."""
+    from vpa_drake.retarget.targets import make_targets
+    from vpa_drake.sim.skeleton import animate_skeleton
+
+    def decorate(name: str, meshcat) -> None:
+        human = humans[name]
+        scale = make_targets(human).scale
+        joints = scale * human.joints.astype(np.float64) + SKELETON_OFFSET_M
+        animate_skeleton(meshcat, joints, np.arange(human.num_frames) / human.fps)
+
+    return decorate
+
+
+def verify_humans(
+    humans: dict[str, HumanMotion], output_dir: Path, *, title: str, policy: str | Path | None,
+    simulators: tuple[str, ...], console: Console,
+) -> dict:
+    """Retarget each human motion with the network, verify the policy on it, write motions, report and plots."""
+    from vpa_drake.retarget.network import load_retargeter
+    from vpa_drake.sim.verify import verify_motions
+
+    policy = Path(policy) if policy is not None else default_policy()
+    if not policy.is_file():
+        raise InputError(f"policy not found: {policy} (train one with `vpa train student`, or pass --policy)")
+    with console.status("retargeting (network)"):
+        retargeter = load_retargeter()
+        robots: dict[str, RobotMotion] = {}
+        for name, human in humans.items():
+            robots[name] = retargeter.retarget(human)
+            robots[name].save(output_dir / f"{name}_robot_motion.npz")
+    console.print(f"[green]retargeted[/green] {len(robots)} motion(s) to the G1 at 50 fps")
+    report = verify_motions(policy, robots, title=title, simulators=simulators, output_dir=output_dir,
+                            decorate=_skeleton_decorator(humans))
+    for name in robots:
+        write_run_plots(RunLog.load(output_dir / f"{name}_drake_log.npz"), output_dir / f"{name}_plots.png",
+                        title=f"{name} in Drake: {report['actions'][name]['verdict']}")
+    return report
+
+
+def verdict_line(report: dict) -> str:
+    """One sentence per action: passes in Drake, or which check failed and when."""
+    lines = []
+    for name, r in report["actions"].items():
+        if r["verdict"] == "pass":
+            lines.append(f"{name}: passes in Drake (MPJPE {r['drake']['mpjpe_mm']:.1f} mm)")
+        else:
+            lines.append(f"{name}: FAILS in Drake: {r['failure']} at {r['at_s']:.2f} s")
+    return "\n".join(lines)
+
+
+def run_pipeline(
+    input_path: str | Path, output_dir: str | Path, *, policy: str | Path | None = None,
+    simulators: tuple[str, ...] = ("drake",), kind: str | None = None, fov_deg: float | None = None,
+    console: Console | None = None,
+) -> dict:
+    """Video / image / BVH / C3D / npz -> verified report in output_dir."""
+    from vpa_drake.pose.readers import motion_kind, read_motion
+
+    console = console or Console()
+    input_path, output_dir = Path(input_path), Path(output_dir)
+    if not input_path.exists():
+        raise InputError(f"input not found: {input_path}")
+    options = {"fov_deg": fov_deg} if fov_deg is not None and motion_kind(input_path, kind) == "video" else {}
+    console.rule(f"vpa run {input_path.name}")
+    console.print("[bold]1/3 pose[/bold]: human motion from the input")
+    human = read_motion(input_path, kind=kind, **options)
+    name = input_path.stem
+    human.save(output_dir / f"{name}_human_motion.npz")
+    console.print(f"[green]pose[/green] {human.num_frames} frames at {human.fps:.1f} fps ({human.duration_s:.1f} s)")
+    console.print("[bold]2/3 retarget[/bold] and [bold]3/3 verify[/bold] in Drake")
+    report = verify_humans({name: human}, output_dir, title=input_path.name, policy=policy,
+                           simulators=simulators, console=console)
+    console.print(verdict_line(report))
+    return report
+
+
+def run_demo(
+    output_dir: str | Path, *, policy: str | Path | None = None, simulators: tuple[str, ...] = ("drake",),
+    seed: int = 0, console: Console | None = None,
+) -> dict:
+    """The eight construction actions, generated here (no shared data), retargeted and verified in Drake."""
+    from vpa_drake.actions import suite
+
+    console = console or Console()
+    output_dir = Path(output_dir)
+    console.rule("vpa demo: the eight construction actions")
+    with console.status("generating the eight actions"):
+        humans = suite("eight", seed=seed, real=False)
+    for name, human in humans.items():
+        human.save(output_dir / f"{name}_human_motion.npz")
+    console.print(f"[green]generated[/green] {len(humans)} human motions")
+    report = verify_humans(humans, output_dir, title="demo: eight construction actions", policy=policy,
+                           simulators=simulators, console=console)
+    console.print(verdict_line(report))
+    s = report["summary"]
+    console.print(f"[bold]{s['passed']}/{s['actions']} actions pass in Drake[/bold]; report: {output_dir}/report.md")
+    return report
