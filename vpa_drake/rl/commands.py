@@ -51,10 +51,14 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _curves(args: argparse.Namespace) -> int:
-    from vpa_drake.rl.curves import plot_curves
+    import json
+
+    from vpa_drake.rl.curves import milestones, plot_curves
 
     plot_curves(args.run_dir, args.output)
     print(f"wrote {args.output}")
+    for m in milestones(args.run_dir):
+        print(json.dumps(m))
     return 0
 
 

@@ -19,6 +19,34 @@ PANELS = (
 )
 
 
+# Milestones: mean training episode length (s, smoothed over 10 iterations) first reaching each value.
+EPISODE_LENGTH_MILESTONES_S = (1.0, 1.5, 2.0, 3.0, 4.0, 5.0)
+
+
+def _rows(run_dir: str | Path) -> list[dict]:
+    log = Path(run_dir) / "progress.jsonl"
+    if not log.is_file():
+        raise InputError(f"no progress.jsonl in {run_dir}")
+    rows = [json.loads(line) for line in log.read_text().splitlines() if line]
+    if not rows:
+        raise InputError(f"{log} is empty")
+    return rows
+
+
+def milestones(run_dir: str | Path, window: int = 10) -> list[dict]:
+    """Samples and wall time at which the smoothed episode length first reached each milestone."""
+    rows = [r for r in _rows(run_dir) if r.get("episode_length_s") is not None]
+    out, k = [], 0
+    for i in range(len(rows)):
+        recent = [r["episode_length_s"] for r in rows[max(0, i - window + 1): i + 1]]
+        mean = sum(recent) / len(recent)
+        while k < len(EPISODE_LENGTH_MILESTONES_S) and mean >= EPISODE_LENGTH_MILESTONES_S[k]:
+            out.append({"episode_length_s": EPISODE_LENGTH_MILESTONES_S[k], "iteration": rows[i]["iteration"],
+                        "samples": rows[i]["samples"], "wall_min": round(rows[i]["wall_s"] / 60, 1)})
+            k += 1
+    return out
+
+
 def plot_curves(run_dir: str | Path, output: str | Path) -> None:
     """Plot the run's progress.jsonl into `output` (PNG)."""
     import matplotlib
@@ -26,12 +54,7 @@ def plot_curves(run_dir: str | Path, output: str | Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    log = Path(run_dir) / "progress.jsonl"
-    if not log.is_file():
-        raise InputError(f"no progress.jsonl in {run_dir}")
-    rows = [json.loads(line) for line in log.read_text().splitlines() if line]
-    if not rows:
-        raise InputError(f"{log} is empty")
+    rows = _rows(run_dir)
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5))
     for ax, (key, label, scale) in zip(axes.flat, PANELS):
         pts = [(r["samples"] / 1e6, r[key] * scale) for r in rows if r.get(key) is not None]
