@@ -2,10 +2,12 @@
 
 import numpy as np
 import pytest
+import torch
 
 from vpa_drake.cli import main
 from vpa_drake.pose.motion import HUMAN_JOINTS, HumanMotion
 from vpa_drake.retarget import RobotMotion
+from vpa_drake.retarget.network import NetConfig, RetargetNet, save_checkpoint
 
 
 def test_retarget_command_writes_a_robot_motion(walk, tmp_path):
@@ -16,6 +18,16 @@ def test_retarget_command_writes_a_robot_motion(walk, tmp_path):
     motion = RobotMotion.load(tmp_path / "r.npz")
     assert motion.num_frames == 6 and motion.fps == 50.0
     assert (tmp_path / "rep.json").is_file()
+
+
+def test_retarget_command_with_the_network_and_a_preview(walk, tmp_path):
+    torch.manual_seed(0)
+    save_checkpoint(tmp_path / "net.pt", RetargetNet(NetConfig(hidden=16, layers=2, latent_dim=8)))
+    walk.save(tmp_path / "h.npz")
+    assert main(["retarget", str(tmp_path / "h.npz"), "-o", str(tmp_path / "r.npz"), "--method", "net",
+                 "--weights", str(tmp_path / "net.pt"), "--preview", str(tmp_path / "p.html")]) == 0
+    assert RobotMotion.load(tmp_path / "r.npz").num_frames == walk.num_frames
+    assert (tmp_path / "p.html").stat().st_size > 10_000
 
 
 def _write(path, joints, names=HUMAN_JOINTS):

@@ -32,7 +32,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     p = subparsers.add_parser("train-retargeter", help="train the paper's retargeting network on IK pairs")
     _add_data_args(p)
-    p.add_argument("--steps", type=int, default=3000)
+    p.add_argument("--steps", type=int, default=4000)
     p.add_argument("--run", type=Path, default=Path("runs/retarget"), help="TensorBoard logs and checkpoints")
     p.add_argument("--output", type=Path, default=None, help="weights (default models/retarget/retarget_net.pt)")
     p.add_argument("--resume", action="store_true", help="continue from the run's checkpoint")
@@ -141,6 +141,8 @@ def _retarget_all(args: argparse.Namespace) -> int:
 
 def _train(args: argparse.Namespace) -> int:
     import dataclasses
+
+    import torch
     import json
 
     from vpa_drake.fileio import write_json_atomic
@@ -149,6 +151,7 @@ def _train(args: argparse.Namespace) -> int:
     from vpa_drake.retarget.network import DEFAULT_WEIGHTS, save_checkpoint
     from vpa_drake.retarget.train import TrainConfig, ablations, cross_validate, train
 
+    torch.set_num_threads(1)
     humans, robots, skipped = collect_clips(args.motions, mocap=args.mocap, suite=args.suite,
                                             trial_subjects=args.trial_subjects, seed=args.seed)
     split = split_clips(humans, args.seed)
@@ -176,6 +179,7 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace) -> int:
+    import torch
     from rich.console import Console
     from rich.table import Table
 
@@ -186,6 +190,7 @@ def _eval(args: argparse.Namespace) -> int:
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
     from vpa_drake.retarget.network import NetRetargeter, load_net
 
+    torch.set_num_threads(1)  # the machine is shared; throughput is per core
     net, payload = load_net(args.weights)
     test = list(payload.get("split_test", []))
     if not test:

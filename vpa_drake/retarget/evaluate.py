@@ -70,8 +70,9 @@ def evaluate_clip(net: NetRetargeter, ik, human: HumanMotion, fps: float) -> Cli
     return ClipResult(net_motion, ik_motion, human, t2 - t1, t1 - t0)
 
 
-def network_throughput(net: NetRetargeter, bones: np.ndarray, repeats: int = 5) -> float:
-    """Frames/s of the batched network forward pass D_r(E_h(.)) + FK on `bones` (N, 20, 3), best of `repeats`."""
+def network_throughput(net: NetRetargeter, bones: np.ndarray, repeats: int = 20) -> float:
+    """Frames/s of the batched network forward pass D_r(E_h(.)) + FK on `bones` (N, 20, 3), best of `repeats`
+    (the best run is the one least disturbed by other work on the shared machine)."""
     x = torch.as_tensor(bones, dtype=torch.float32)
     best = np.inf
     with torch.no_grad():

@@ -47,7 +47,8 @@ class NetConfig:
         margin: Triplet margin c (paper: 0.3).
         normalise_latent: Latents live on the unit sphere, so the margin 0.3 has a fixed meaning.
         length_unit_m: L2 measures keypoint error in this unit (0.1 m), so L2 and L1 are of similar size.
-        joint_weight: Weight of the joint-angle squared error (rad^2) inside L2.
+        joint_weight: Weight of the joint-angle and tilt squared error (rad^2) inside L2 (0.1 beat 1 in short runs:
+            the keypoints matter, the angles only disambiguate).
         paired_reconstruction: L2 also compares D_r(E_h(human)) with the human pose's IK robot pose (the
             pairs the ground-truth retargeter made); False = the paper's unsupervised D_r(E_r(robot)) only.
         paired_robot_prob: Probability that a triplet's robot pose is the IK pair of the anchor human pose
@@ -62,7 +63,7 @@ class NetConfig:
     margin: float = 0.3
     normalise_latent: bool = True
     length_unit_m: float = 0.1
-    joint_weight: float = 1.0
+    joint_weight: float = 0.1
     paired_reconstruction: bool = True
     paired_robot_prob: float = 0.5
     max_tilt_rad: float = 1.0

@@ -26,7 +26,7 @@ class TrainConfig:
     Attributes:
         steps: Optimiser steps.
         batch: Anchor poses per step.
-        lr: Adam learning rate (cosine-decayed to lr / 20).
+        lr: Adam learning rate (cosine-decayed to lr / 20); 3e-3 beat 1e-3 in short runs.
         seed: Seeds initialisation, sampling and triplets.
         eval_every: Steps between validation MPJPE evaluations.
         checkpoint_every: Steps between checkpoints.
@@ -36,7 +36,7 @@ class TrainConfig:
 
     steps: int = 3000
     batch: int = 256
-    lr: float = 1e-3
+    lr: float = 3e-3
     seed: int = 0
     eval_every: int = 250
     checkpoint_every: int = 500
