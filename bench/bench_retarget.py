@@ -56,6 +56,7 @@ def main() -> int:
             "frames_120fps": report.frames,
             "ik_fps_120": report.frames / (t1 - t0),
             "ik_fps_fast_path_50": fast_motion.num_frames / (t2 - t1),
+            "ik_source_fps_fast_path": report.frames / (t2 - t1),  # 120 fps input frames per second, 50 fps path
             "failed": len(report.failed_frames),
             "lowest_foot_mm": report.feet.lowest_m * 1e3,
             "stance_slide_mm_per_frame_mean": report.feet.slide_mm_per_frame_mean,
@@ -65,18 +66,20 @@ def main() -> int:
     net_fps = network_throughput(net, all_bones)
     ik_frames = sum(r["frames_120fps"] for r in rows.values())
     ik_fps = ik_frames / sum(r["frames_120fps"] / r["ik_fps_120"] for r in rows.values())
-    result = {"clips": rows, "ik_fps_120": ik_fps, "net_batched_fps": net_fps, "net_over_ik": net_fps / ik_fps,
+    fast_fps = ik_frames / sum(r["frames_120fps"] / r["ik_source_fps_fast_path"] for r in rows.values())
+    result = {"clips": rows, "ik_fps_120": ik_fps, "ik_source_fps_fast_path": fast_fps, "net_batched_fps": net_fps, "net_over_ik": net_fps / ik_fps,
               "frames": int(ik_frames)}
     write_json_atomic(args.output, result)
 
-    table = Table("walk (120 fps)", "frames", "IK fps", "IK fps (50 fps path)", "failed", "lowest foot mm",
-                  "slide mm/frame mean", "max")
+    table = Table("walk (120 fps)", "frames", "IK fps", "50 fps path: out fps", "120 fps in/s", "failed",
+                  "lowest foot mm", "slide mm/frame mean", "max")
     for name, r in rows.items():
         table.add_row(name, str(r["frames_120fps"]), f"{r['ik_fps_120']:.1f}", f"{r['ik_fps_fast_path_50']:.1f}",
-                      str(r["failed"]), f"{r['lowest_foot_mm']:.1f}", f"{r['stance_slide_mm_per_frame_mean']:.2f}",
+                      f"{r['ik_source_fps_fast_path']:.1f}", str(r["failed"]), f"{r['lowest_foot_mm']:.1f}", f"{r['stance_slide_mm_per_frame_mean']:.2f}",
                       f"{r['stance_slide_mm_per_frame_max']:.2f}")
     console = Console()
     console.print(table)
+    console.print(f"IK at 120 fps: {ik_fps:.1f} frames/s; 50 fps path: {fast_fps:.1f} input frames/s")
     console.print(f"network batched: {net_fps:,.0f} frames/s vs IK {ik_fps:.1f} frames/s "
                   f"({net_fps / ik_fps:,.0f}x), {ik_frames} frames; wrote {args.output}")
     return 0

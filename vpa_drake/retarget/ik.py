@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import asdict, dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
@@ -163,6 +164,12 @@ class IKRetargeter:
             out.append(Term(b, up, np.array([0.0, 0.0, 1.0]), np.sqrt(c.foot_flat_weight) * float(targets.stance[t, k])))
         return out
 
+    @staticmethod
+    @lru_cache(maxsize=4)
+    def _tracking_pattern(rows: int, n: int) -> list[tuple[int, int]]:
+        """Non-zeros of d(r(q) - s)/d(q, s): dense in q, the identity in s."""
+        return [(i, j) for i in range(rows) for j in range(n)] + [(i, n + i) for i in range(rows)]
+
     def _residual(self, q: np.ndarray, terms: list[Term]) -> tuple[np.ndarray, np.ndarray]:
         """Residuals and their Jacobian with respect to Drake's q."""
         values, jac = self._residuals.evaluate(self.from_drake(q), terms)
@@ -191,7 +198,8 @@ class IKRetargeter:
             return InitializeAutoDiff(r - value[n:], grad).ravel()
 
         zeros = np.zeros(len(slack))
-        prog.AddConstraint(tracking, zeros, zeros, np.concatenate([ik.q(), slack]), description="tracking")
+        binding = prog.AddConstraint(tracking, zeros, zeros, np.concatenate([ik.q(), slack]), description="tracking")
+        binding.evaluator().SetGradientSparsityPattern(self._tracking_pattern(len(slack), n))
         for i in range(0, len(slack), 3):  # small bindings: Drake differentiates each cost over its own variables
             prog.AddQuadraticCost(np.eye(3), np.zeros(3), slack[i:i + 3], is_convex=True)
         for k, frame in enumerate(self._foot_frames):
