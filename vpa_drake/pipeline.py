@@ -19,7 +19,7 @@ from vpa_drake.plots import write_run_plots
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.motion import RobotMotion
 
-DEFAULT_POLICY = "policy/student_policy.pt"  # under models/
+DEFAULT_POLICY = "policy/student.pt"  # under models/
 # The skeleton is drawn this far to the robot's left in recordings (m).
 SKELETON_OFFSET_M = np.array([0.0, 1.0, 0.0])
 

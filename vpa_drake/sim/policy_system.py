@@ -92,6 +92,9 @@ class StudentPolicySystem(LeafSystem):
     def __init__(self, policy_path: str | Path, plant: MultibodyPlant, model: ModelInstanceIndex):
         super().__init__()
         self._path = Path(policy_path)
+        # One env at 50 Hz gains nothing from intra-op threads, and they contend with the simulator (and any
+        # training run) for cores: measured 0.5x real time with torch's default threads vs 2.3x with one.
+        torch.set_num_threads(1)
         self._policy = load_policy(self._path)
         check_policy_against_plant(self._policy, plant, model, self._path)
         self._action_clip = float(self._policy.meta.get("action_clip", EnvConfig().action_clip))
