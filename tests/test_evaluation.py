@@ -10,6 +10,7 @@ from vpa_drake.evaluation import (
     UNSTABLE_RECOVERY,
     edge_excursions,
     failure_mode,
+    recoveries,
     tracking_metrics,
 )
 
@@ -37,16 +38,21 @@ def test_wrong_keypoint_count_is_refused():
         tracking_metrics(np.zeros((3, 13, 3)), np.zeros((3, 13, 3)))
 
 
+def test_cop_edge_excursions_count_separate_visits():
+    once = np.array([0.05, 0.03, 0.0, -0.01, -0.02, -0.05, np.nan, np.nan])
+    twice = np.array([0.05, -0.01, 0.02, 0.03, -0.01, -0.05, np.nan, np.nan])
+    assert edge_excursions(once) == 1 and edge_excursions(twice) == 2
+
+
 def test_failure_modes():
     times = np.arange(10) * 0.1
-    once = np.array([0.05, 0.03, 0.0, -0.01, -0.02, -0.05, np.nan, np.nan, np.nan, np.nan])
-    twice = np.array([0.05, -0.01, 0.02, 0.03, -0.01, -0.05, np.nan, np.nan, np.nan, np.nan])
-    assert edge_excursions(once) == 1 and edge_excursions(twice) == 2
-    assert failure_mode(times, None, None, once) is None
-    assert failure_mode(times, 6, None, once) == LOSS_OF_BALANCE
-    assert failure_mode(times, 6, None, twice) == UNSTABLE_RECOVERY
-    assert failure_mode(times, None, 3, once) == TRACKING_BREAKDOWN
-    assert failure_mode(times, 6, 4, once) == LOSS_OF_BALANCE  # the breakdown was the fall starting
+    steady_then_fall = np.array([0.05, 0.06, 0.08, 0.1, 0.2, 0.3, 0.6, 0.8, 0.9, 0.9])
+    recovered_then_fall = np.array([0.05, 0.3, 0.2, 0.1, 0.2, 0.3, 0.6, 0.8, 0.9, 0.9])
+    assert recoveries(steady_then_fall) == 0 and recoveries(recovered_then_fall) == 1
+    assert failure_mode(times, None, None, steady_then_fall) is None
+    assert failure_mode(times, 7, 6, steady_then_fall) == LOSS_OF_BALANCE  # the breakdown was the fall starting
+    assert failure_mode(times, 7, 6, recovered_then_fall) == UNSTABLE_RECOVERY
+    assert failure_mode(times, None, 6, steady_then_fall) == TRACKING_BREAKDOWN
 
 
 def test_run_log_round_trips_through_npz(tmp_path):

@@ -51,6 +51,10 @@ def tracking_metrics(actual: np.ndarray, reference: np.ndarray) -> dict:
 CONTACT_FORCE_N = 20.0
 # The CoP counts as at the support edge below this margin (m).
 EDGE_MARGIN_M = 0.0
+# The robot is disturbed when its mean keypoint deviation exceeds the first (m), and has recovered when it
+# comes back under the second.
+DISTURBED_DEVIATION_M = 0.25
+RECOVERED_DEVIATION_M = 0.15
 # A tracking breakdown followed by a fall within this time (s) is the fall's doing, not a breakdown.
 FALL_GRACE_S = 0.5
 # Failure modes named in the verdict (the paper's three).
@@ -109,18 +113,29 @@ def edge_excursions(margin: np.ndarray) -> int:
     return int(np.count_nonzero(at_edge[1:] & ~at_edge[:-1]) + int(at_edge[0]))
 
 
-def failure_mode(times: np.ndarray, fell_index: int | None, breakdown_index: int | None, margin: np.ndarray):
+def recoveries(deviation: np.ndarray) -> int:
+    """How often the mean keypoint deviation (T,) rose past DISTURBED and came back under RECOVERED."""
+    count, disturbed = 0, False
+    for d in deviation:
+        if not disturbed and d > DISTURBED_DEVIATION_M:
+            disturbed = True
+        elif disturbed and d < RECOVERED_DEVIATION_M:
+            disturbed, count = False, count + 1
+    return count
+
+
+def failure_mode(times: np.ndarray, fell_index: int | None, breakdown_index: int | None, deviation: np.ndarray):
     """Name the failure, or None for a success.
 
     Tracking breakdown: the mean keypoint deviation passed 0.5 m with no fall within FALL_GRACE_S after.
-    A fall after a single excursion of the CoP to the support edge is a loss of balance; a fall after the
-    CoP came back from the edge and reached it again (two or more excursions) is an unstable recovery.
+    Unstable recovery: a fall after the robot had been disturbed (deviation over 0.25 m) and recovered
+    (back under 0.15 m) at least once. Loss of balance: any other fall.
     """
     if fell_index is None and breakdown_index is None:
         return None
     if breakdown_index is not None and (fell_index is None or times[fell_index] > times[breakdown_index] + FALL_GRACE_S):
         return TRACKING_BREAKDOWN
-    return UNSTABLE_RECOVERY if edge_excursions(margin[: fell_index + 1]) >= 2 else LOSS_OF_BALANCE
+    return UNSTABLE_RECOVERY if recoveries(deviation[: fell_index + 1]) >= 1 else LOSS_OF_BALANCE
 
 
 def evaluate_run(log: RunLog) -> dict:
@@ -133,7 +148,7 @@ def evaluate_run(log: RunLog) -> dict:
     in_contact = log.foot_force_n > CONTACT_FORCE_N  # (T, 2)
     slip_speed = np.linalg.norm(log.foot_velocity[..., :2], axis=-1)  # (T, 2)
     dt = np.diff(log.times, prepend=log.times[0])
-    mode = failure_mode(log.times, fell, breakdown, log.support_margin_m)
+    mode = failure_mode(log.times, fell, breakdown, deviation)
     margins = log.support_margin_m[: stop + 1]
     return {
         **tracking_metrics(log.keypoints[: stop + 1], log.reference_keypoints[: stop + 1]),
@@ -143,6 +158,7 @@ def evaluate_run(log: RunLog) -> dict:
         "fell_at_s": None if fell is None else float(log.times[fell]),
         "tracking_breakdown_at_s": None if breakdown is None else float(log.times[breakdown]),
         "min_support_margin_m": float(np.nanmin(margins)) if np.isfinite(margins).any() else None,
+        "cop_edge_excursions": edge_excursions(margins),
         "foot_slip_m": float((slip_speed * in_contact * dt[:, None])[: stop + 1].sum()),
         "peak_contact_force_n": float(log.foot_force_n.sum(axis=1).max()),
         "duration_s": float(log.times[-1]),
