@@ -67,15 +67,16 @@ def main() -> int:
     ik_frames = sum(r["frames_120fps"] for r in rows.values())
     ik_fps = ik_frames / sum(r["frames_120fps"] / r["ik_fps_120"] for r in rows.values())
     fast_fps = ik_frames / sum(r["frames_120fps"] / r["ik_source_fps_fast_path"] for r in rows.values())
-    result = {"clips": rows, "ik_fps_120": ik_fps, "ik_source_fps_fast_path": fast_fps, "net_batched_fps": net_fps, "net_over_ik": net_fps / ik_fps,
-              "frames": int(ik_frames)}
+    result = {"clips": rows, "ik_fps_120": ik_fps, "ik_source_fps_fast_path": fast_fps, "net_batched_fps": net_fps,
+              "net_over_ik": net_fps / ik_fps, "frames": int(ik_frames)}
     write_json_atomic(args.output, result)
 
     table = Table("walk (120 fps)", "frames", "IK fps", "50 fps path: out fps", "120 fps in/s", "failed",
                   "lowest foot mm", "slide mm/frame mean", "max")
     for name, r in rows.items():
         table.add_row(name, str(r["frames_120fps"]), f"{r['ik_fps_120']:.1f}", f"{r['ik_fps_fast_path_50']:.1f}",
-                      f"{r['ik_source_fps_fast_path']:.1f}", str(r["failed"]), f"{r['lowest_foot_mm']:.1f}", f"{r['stance_slide_mm_per_frame_mean']:.2f}",
+                      f"{r['ik_source_fps_fast_path']:.1f}", str(r["failed"]), f"{r['lowest_foot_mm']:.1f}",
+                      f"{r['stance_slide_mm_per_frame_mean']:.2f}",
                       f"{r['stance_slide_mm_per_frame_max']:.2f}")
     console = Console()
     console.print(table)

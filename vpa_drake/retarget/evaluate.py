@@ -114,7 +114,8 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
     }
     for method in ("net", "ik"):
         heights = np.concatenate([sole_heights(getattr(r, method).qpos).min(axis=(1, 2)) for r in results.values()])
-        report["feet"][method] = {"lowest_mm": float(heights.min() * 1e3), "frames_below_1cm": int((heights < -0.01).sum())}
+        report["feet"][method] = {"lowest_mm": float(heights.min() * 1e3),
+                                  "frames_below_1cm": int((heights < -0.01).sum())}
     tp = report["throughput_fps"]
     tp["net_over_ik"] = tp["net_batched_forward"] / tp["ik"]
     return report

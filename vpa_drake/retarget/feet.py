@@ -36,7 +36,8 @@ def _model() -> tuple[mujoco.MjModel, dict[str, np.ndarray], dict[str, int]]:
 def sole_spheres() -> SoleSpheres:
     """The foot contact spheres as the MJCF defines them."""
     model, geoms, _ = _model()
-    return SoleSpheres({s: model.geom_pos[g].copy() for s, g in geoms.items()}, float(model.geom_size[geoms["left"][0], 0]))
+    radius = float(model.geom_size[geoms["left"][0], 0])
+    return SoleSpheres({s: model.geom_pos[g].copy() for s, g in geoms.items()}, radius)
 
 
 def sole_heights(qpos: np.ndarray) -> np.ndarray:
@@ -85,7 +86,8 @@ class FootMetrics:
 
 
 def foot_metrics(qpos: np.ndarray, stance: np.ndarray) -> FootMetrics:
-    """Clearance and stance slide of `qpos` (T, 30) given stance flags (T, 2) (a step counts if both ends are stance)."""
+    """Clearance and stance slide of `qpos` (T, 30) given stance flags (T, 2); a step counts if both of its
+    frames are stance."""
     heights = sole_heights(qpos).min(axis=2)
     centres = sole_centres(qpos)
     step = np.linalg.norm(np.diff(centres[..., :2], axis=0), axis=-1)

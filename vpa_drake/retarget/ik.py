@@ -109,27 +109,25 @@ class IKRetargeter:
         self.plant = plant
         self._context = plant.CreateDefaultContext()
         self._perm = qpos_to_drake_order(plant, model)  # drake_q = qpos[perm]
-        body = lambda name: plant.GetBodyByName(name, model).body_frame()  # noqa: E731
-        self._keypoint_frames = [body(b) for b in robot.KEYPOINT_BODIES.values()]
-        self._foot_frames = [body(robot.FOOT_BODIES[s]) for s in SIDES]
-        self._oriented = {k: body(b) for k, b in ORIENTED_BODIES.items()}
+        self._foot_frames = [plant.GetBodyByName(robot.FOOT_BODIES[s], model).body_frame() for s in SIDES]
+        # Rest geometry (zero joints, root at the origin) fixes the body-frame axes the tracking terms turn.
         rest_qpos = np.zeros(len(robot.QPOS_NAMES))
         rest_qpos[3] = 1.0
         plant.SetPositions(self._context, rest_qpos[self._perm])
-        pose = lambda f: f.CalcPoseInWorld(self._context)  # noqa: E731
-        rest_kp = {n: pose(f).translation() for n, f in zip(robot.KEYPOINT_NAMES, self._keypoint_frames)}
-        self._limbs = []  # (frame, bone vector in that frame)
-        for child, (parent, _, _, body_name) in LIMBS.items():
-            frame = body(body_name)
-            self._limbs.append((frame, pose(frame).rotation().inverse().multiply(rest_kp[child] - rest_kp[parent])))
-        self._rest_rotation = {k: pose(f).rotation().inverse() for k, f in self._oriented.items()}
-        self._residuals = Residuals()
+        bodies = map(plant.get_body, plant.GetBodyIndices(model))
+        rest_pose = {b.name(): b.EvalPoseInWorld(self._context) for b in bodies}
+        rest_kp = {n: rest_pose[b].translation() for n, b in robot.KEYPOINT_BODIES.items()}
+        in_body = lambda name, v: rest_pose[name].rotation().inverse().multiply(v)  # noqa: E731
         self._keypoint_ids = [body_id(b) for b in robot.KEYPOINT_BODIES.values()]
-        self._limb_axes = [(body_id(b), v / np.linalg.norm(v)) for (_, _, _, b), (_, v) in zip(LIMBS.values(), self._limbs)]
-        self._oriented_axes = {k: (body_id(ORIENTED_BODIES[k]), self._rest_rotation[k].matrix()) for k in self._oriented}
-        self._foot_axes = [(pose(f).rotation().inverse().multiply([1.0, 0, 0]),
-                            pose(f).rotation().inverse().multiply([0, 0, 1.0])) for f in self._foot_frames]
-        self._foot_axes_mj = [(body_id(robot.FOOT_BODIES[s]), *axes) for s, axes in zip(SIDES, self._foot_axes)]
+        self._limb_axes = []  # (body, unit bone vector in that body's frame)
+        for child, (parent, _, _, name) in LIMBS.items():
+            v = in_body(name, rest_kp[child] - rest_kp[parent])
+            self._limb_axes.append((body_id(name), v / np.linalg.norm(v)))
+        self._oriented_axes = {k: (body_id(b), rest_pose[b].rotation().inverse().matrix())
+                               for k, b in ORIENTED_BODIES.items()}
+        self._foot_axes = [(body_id(b), in_body(b, [1.0, 0, 0]), in_body(b, [0, 0, 1.0]))
+                           for b in (robot.FOOT_BODIES[s] for s in SIDES)]
+        self._residuals = Residuals()
         spheres = sole_spheres()
         self._spheres = [spheres.centres[s] for s in SIDES]
         self._sole_centres = [c.mean(axis=0) for c in self._spheres]
@@ -153,15 +151,18 @@ class IKRetargeter:
     def terms(self, targets: Targets, t: int) -> list[Term]:
         """The tracking terms of frame t (positions, limb directions, body orientations, feet)."""
         c = self.config
-        out = [Term(b, None, targets.keypoints[t, k], np.sqrt(2 * (c.position_weight + (c.pelvis_weight if k == 0 else 0))))
-               for k, b in enumerate(self._keypoint_ids)]
-        out += [Term(b, axis, d, np.sqrt(c.direction_weight)) for (b, axis), d in zip(self._limb_axes, targets.bone_dirs[t])]
+        weights = [c.position_weight + (c.pelvis_weight if k == 0 else 0.0) for k in range(len(self._keypoint_ids))]
+        out = [Term(b, None, targets.keypoints[t, k], np.sqrt(2 * w))
+               for k, (b, w) in enumerate(zip(self._keypoint_ids, weights))]
+        out += [Term(b, axis, d, np.sqrt(c.direction_weight))
+                for (b, axis), d in zip(self._limb_axes, targets.bone_dirs[t])]
         for name, (b, rest) in self._oriented_axes.items():
             target = _rotation(targets.frames[name][t]).matrix()
             out += [Term(b, rest[:, i], target[:, i], np.sqrt(c.orientation_weight / 2)) for i in range(3)]
-        for k, (b, forward, up) in enumerate(self._foot_axes_mj):
+        for k, (b, forward, up) in enumerate(self._foot_axes):
             out.append(Term(b, forward, targets.foot_forward[t, k], np.sqrt(c.foot_heading_weight)))
-            out.append(Term(b, up, np.array([0.0, 0.0, 1.0]), np.sqrt(c.foot_flat_weight) * float(targets.stance[t, k])))
+            flat = np.sqrt(c.foot_flat_weight) * float(targets.stance[t, k])  # stance feet only
+            out.append(Term(b, up, np.array([0.0, 0.0, 1.0]), flat))
         return out
 
     @staticmethod
@@ -193,8 +194,8 @@ class IKRetargeter:
             value, dx = ExtractValue(x).ravel(), ExtractGradient(x)
             r, jac = self._residual(value[:n], terms)
             grad = np.hstack([jac, -np.eye(len(r))])
-            if dx.shape != grad.shape[1:] * 2 or not np.array_equal(dx, np.eye(len(dx))):
-                grad = grad @ dx  # (SNOPT seeds x with the identity; a small BLAS call under load is slow)
+            if dx.shape != (grad.shape[1],) * 2 or not np.array_equal(dx, np.eye(len(dx))):
+                grad = grad @ dx  # SNOPT seeds x with the identity: skip the product (slow BLAS under load)
             return InitializeAutoDiff(r - value[n:], grad).ravel()
 
         zeros = np.zeros(len(slack))

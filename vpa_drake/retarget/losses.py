@@ -1,4 +1,5 @@
-"""The paper's losses: BAE (Eq. 1), triplet (Eq. 2), reconstruction (Eq. 3), latent consistency (Eq. 4), total (Eq. 5)."""
+"""The paper's losses: BAE (Eq. 1), triplet (Eq. 2), reconstruction (Eq. 3), latent consistency (Eq. 4),
+total (Eq. 5)."""
 
 from __future__ import annotations
 

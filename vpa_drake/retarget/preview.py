@@ -45,6 +45,10 @@ def write_preview(motion: RobotMotion, human: HumanMotion, path: str | os.PathLi
     source = builder.AddSystem(TrajectorySource(traj))
     builder.Connect(source.get_output_port(), puppet.qpos_input)
     meshcat = make_meshcat()
+    # Frame the whole path from the robot's right side (the skeleton walks beside it, on its left).
+    centre = qpos[:, :3].mean(axis=0) + HUMAN_OFFSET_M / 2
+    extent = float(np.ptp(qpos[:, :2], axis=0).max())
+    meshcat.SetCameraPose(centre + np.array([0.0, -2.5 - 0.6 * extent, 0.8]), centre)
     visualizer = AddMeshcatRecording(builder, puppet.scene_graph, meshcat, fps=motion.fps)
     diagram = builder.Build()
     start_recording(visualizer)

@@ -76,17 +76,16 @@ class G1ForwardKinematics(torch.nn.Module):
         # Local rotation of body i: rest @ (I + sin(q) K + (1 - cos(q)) K^2) (Rodrigues; K = axis cross matrix),
         # stored as rest, rest @ K and rest @ K^2 so a forward pass is three broadcast terms per body.
         k = np.array([_cross_matrix(a) for a in tree.axes])
-        as_buffer = lambda name, value: self.register_buffer(name, torch.tensor(value, dtype=torch.float32))  # noqa: E731
-        as_buffer("offsets", tree.offsets)
-        as_buffer("rest", tree.rotations)
-        as_buffer("rest_k", tree.rotations @ k)
-        as_buffer("rest_k2", tree.rotations @ k @ k)
+        for name, value in (("offsets", tree.offsets), ("rest", tree.rotations), ("rest_k", tree.rotations @ k),
+                            ("rest_k2", tree.rotations @ k @ k)):
+            self.register_buffer(name, torch.tensor(value, dtype=torch.float32))
         position = {n: i for i, n in enumerate(tree.names)}
         self.keypoints = [-1 if b == "pelvis" else position[b] for b in robot.KEYPOINT_BODIES.values()]
 
     def forward(self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None = None) -> torch.Tensor:
         batch = joints.shape[0]
-        root_r = pelvis_rotation if pelvis_rotation is not None else torch.eye(3, dtype=joints.dtype).expand(batch, 3, 3)
+        identity = torch.eye(3, dtype=joints.dtype).expand(batch, 3, 3)
+        root_r = pelvis_rotation if pelvis_rotation is not None else identity
         root_p = torch.zeros(batch, 3, dtype=joints.dtype)
         sin, one_minus_cos = torch.sin(joints)[:, :, None, None], 1.0 - torch.cos(joints)[:, :, None, None]
         rots, poss = [], []

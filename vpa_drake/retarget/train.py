@@ -45,7 +45,8 @@ class TrainConfig:
 
 
 def _tensors(pairs: PairSet) -> dict[str, torch.Tensor]:
-    return {k: torch.as_tensor(getattr(pairs, k)) for k in ("bones", "human_keypoints", "robot_keypoints", "joints", "tilt")}
+    names = ("bones", "human_keypoints", "robot_keypoints", "joints", "tilt")
+    return {k: torch.as_tensor(getattr(pairs, k)) for k in names}
 
 
 def losses(net: RetargetNet, data: dict[str, torch.Tensor], index: torch.Tensor, gen: torch.Generator) -> dict:
