@@ -40,7 +40,7 @@ def test_triplet_is_zero_when_the_margin_holds_and_has_gradients_otherwise():
     near, far = torch.tensor([[0.9, 0.1]]), torch.tensor([[-1.0, 0.0]])
     assert float(triplet(a, near, far, 0.3).detach()) == 0.0
     loss = triplet(a, far, near, 0.3)
-    assert float(loss) > 0.3
+    assert float(loss.detach()) > 0.3
     loss.backward()
     assert a.grad.abs().sum() > 0
 

@@ -1,4 +1,13 @@
-"""Humanoid-PoseNet part 2: human-to-G1 retargeting."""
+"""Humanoid-PoseNet part 2: human-to-G1 retargeting.
+
+Public API:
+- `RobotMotion` (motion.py): the G1 reference-motion format.
+- `IKRetargeter(IKConfig()).retarget(human) -> (RobotMotion, IKReport)` (ik.py): the Drake/SNOPT ground truth.
+- `load_retargeter(path=None).retarget(human) -> RobotMotion` (network.py): the paper's network.
+- `make_targets`, `resample` (targets.py); `foot_metrics`, `sole_heights` (feet.py).
+- `vpa_drake.sim.retargeter_system.RetargeterSystem`: the network as a Drake LeafSystem.
+Heavy modules are imported on use; only RobotMotion is imported here.
+"""
 
 from vpa_drake.retarget.motion import RobotMotion
 
