@@ -47,11 +47,12 @@ def test_triplet_is_zero_when_the_margin_holds_and_has_gradients_otherwise():
 
 def test_reconstruction_and_latent_consistency_are_zero_for_equal_inputs_with_gradients():
     x = torch.randn(4, 14, 3, requires_grad=True)
-    assert float(reconstruction(x, x.detach(), 0.1)) == 0.0
+    assert float(reconstruction(x, x.detach(), 0.1).detach()) == 0.0
     assert float(latent_consistency(x.detach().flatten(1), x.detach().flatten(1))) == 0.0
     rec = reconstruction(x, torch.zeros(4, 14, 3), 0.1)
     lat = latent_consistency(x.flatten(1), torch.zeros(4, 42))
     loss = total(torch.tensor(0.5), rec, lat)
     loss.backward()
-    assert float(rec) > 0 and float(lat) > 0 and x.grad.abs().sum() > 0
-    assert np.isclose(float(loss), 9.3 * 0.5 + 4.7 * float(rec) + float(lat), rtol=1e-5)
+    rec, lat, loss = float(rec.detach()), float(lat.detach()), float(loss.detach())
+    assert rec > 0 and lat > 0 and x.grad.abs().sum() > 0
+    assert np.isclose(loss, 9.3 * 0.5 + 4.7 * rec + lat, rtol=1e-5)
