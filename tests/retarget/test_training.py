@@ -40,7 +40,7 @@ def test_every_loss_term_has_gradients_on_real_pairs():
         terms = losses(net, tensors, torch.arange(16), torch.Generator().manual_seed(0))
         terms[name].backward()
         grads = [p.grad.abs().sum() for p in net.parameters() if p.grad is not None]
-        assert float(terms[name]) >= 0 and sum(grads) > 0, name
+        assert float(terms[name].detach()) >= 0 and sum(grads) > 0, name
 
 
 def test_split_is_seeded_by_clip_and_disjoint():
