@@ -87,6 +87,11 @@ class MujocoBackend:
             torque=self.sensors[:, SENSOR_TORQUE],
         )
 
+    @property
+    def ctrl(self) -> np.ndarray:
+        """The joint targets held during the last step (N, 23)."""
+        return self._control[:, -1]
+
     def step(self, ctrl: np.ndarray) -> None:
         """Hold joint targets `ctrl` (N, 23) for one control period (`substeps` physics steps)."""
         self._control[:] = np.asarray(ctrl, dtype=np.float64)[:, None, :]
@@ -104,6 +109,7 @@ class MujocoBackend:
         for k, i in enumerate(env_ids):
             data.time, data.qpos[:], data.qvel[:], data.qacc_warmstart[:] = 0.0, qpos[k], qvel[k], 0.0
             data.ctrl[:] = qpos[k][robot.QPOS_JOINTS]
+            self._control[i] = data.ctrl
             mujoco.mj_forward(self.models[i], data)
             mujoco.mj_getState(self.models[i], data, self.full[i], self.spec)
             self.sensors[i] = data.sensordata

@@ -9,6 +9,7 @@ import numpy as np
 
 from vpa_drake import robot
 from vpa_drake.evaluation import RunLog
+from vpa_drake.sim.metrics import FALL_PELVIS_HEIGHT_M
 from vpa_drake.sim.monitors import MIN_CONTACT_FORCE_N, SIDES, convex_hull, padded_polygon, support_margin
 
 
@@ -35,6 +36,7 @@ class MujocoRecorder:
         self._keypoint_ids = np.array([mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in bodies])
         self._foot_ids = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, robot.FOOT_BODIES[s]) for s in SIDES]
         self._root_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "pelvis")  # its subtree is the robot
+        self._pelvis_index = robot.KEYPOINT_NAMES.index("pelvis")
         self._samples = {k: [] for k in ("times", "keypoints", "reference", "quat", "force", "margin", "foot_v",
                                          "com", "cop", "polygon", "joints", "reference_joints")}
 
@@ -80,6 +82,12 @@ class MujocoRecorder:
         s["polygon"].append(padded_polygon(hull))
         s["joints"].append(data.qpos[robot.QPOS_JOINTS].copy())
         s["reference_joints"].append(None if reference_joint_pos is None else np.asarray(reference_joint_pos, float))
+
+    def samples_since_fall(self) -> int | None:
+        """Samples recorded since the pelvis first dropped below the fall height, or None if it has not."""
+        low = np.flatnonzero(np.array([k[self._pelvis_index, 2] for k in self._samples["keypoints"]])
+                             < FALL_PELVIS_HEIGHT_M)
+        return None if len(low) == 0 else len(self._samples["keypoints"]) - int(low[0])
 
     def run_log(self, wall_time_s: float) -> RunLog:
         """The samples so far as a RunLog."""

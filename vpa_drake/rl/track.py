@@ -14,7 +14,9 @@ from pathlib import Path
 import mujoco
 import torch
 
+from vpa_drake import robot
 from vpa_drake.evaluation import evaluate_run
+from vpa_drake.sim.tracking import AFTER_FALL_S
 from vpa_drake.fileio import write_json_atomic
 from vpa_drake.rl.clips import load_clip
 from vpa_drake.rl.config import EnvConfig, Randomization
@@ -23,10 +25,13 @@ from vpa_drake.rl.export import Policy, load_policy
 from vpa_drake.rl.mujoco_monitor import MujocoRecorder
 
 
-def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None) -> tuple[dict, dict]:
+def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None, *,
+                   through_terminations: bool = False) -> tuple[dict, dict]:
     """Track `motion` from t = 0 until it ends or a failure terminates it; (evaluation, extras).
 
-    extras: terminated, terminated_at_s, termination (failure names), log (the RunLog).
+    extras: terminated, terminated_at_s, termination (failure names), log (the RunLog). With
+    `through_terminations` the run ignores the training env's terminations and, like the Drake verification,
+    goes on until the clip ends or AFTER_FALL_S after a fall (the shared evaluation then judges it).
     """
     cfg = dataclasses.replace(env_cfg or EnvConfig(), num_envs=1, nthread=1,
                               randomization=Randomization(enabled=False),
@@ -42,6 +47,7 @@ def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None) -> 
 
     def record() -> None:
         mujoco.mj_setState(backend.models[0], data, backend.full[0], backend.spec)
+        data.ctrl[:] = backend.ctrl[0]  # FULLPHYSICS has no ctrl: without it the contact forces are wrong
         mujoco.mj_forward(backend.models[0], data)
         recorder.record(data, env.reference().keypoints[0].numpy())
 
@@ -53,6 +59,10 @@ def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None) -> 
             action = policy(torch.cat([obs[g] for g in policy.input_groups], dim=-1))
             _, _, done, extras = env.step(action)
             record()
+            if through_terminations:
+                if bool(extras["time_outs"][0]) or _fallen_for(recorder, AFTER_FALL_S):
+                    break
+                continue
             if bool(done[0]):
                 if not bool(extras["time_outs"][0]):
                     failure = [k.removeprefix("/termination/") for k, v in extras["log"].items()
@@ -65,6 +75,12 @@ def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None) -> 
     ended = float(log.times[-1]) if failure is not None else None
     return evaluate_run(log), {"terminated": failure is not None, "terminated_at_s": ended,
                                "termination": failure, "log": log}
+
+
+def _fallen_for(recorder: MujocoRecorder, seconds: float) -> bool:
+    """The recorded pelvis has been below the fall height for `seconds`."""
+    samples = recorder.samples_since_fall()
+    return samples is not None and samples * robot.CONTROL_PERIOD_S >= seconds
 
 
 def track(policy_path: str | Path, motion_path: str | Path, output_dir: str | Path) -> dict:

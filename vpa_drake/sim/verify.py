@@ -53,8 +53,8 @@ def run_mujoco(policy_path: str | Path, motion: RobotMotion):
     from vpa_drake.rl.export import load_policy
     from vpa_drake.rl.track import rollout_policy
 
-    evaluation, extra = rollout_policy(load_policy(policy_path), motion)
-    return evaluation, extra.get("log")
+    evaluation, extra = rollout_policy(load_policy(policy_path), motion, through_terminations=True)
+    return evaluation, extra["log"]
 
 
 def verdict(drake: dict) -> dict:
