@@ -24,9 +24,12 @@ DEFAULT_POLICY = "policy/student.pt"  # under models/
 SKELETON_OFFSET_M = np.array([0.0, 1.0, 0.0])
 
 
-def default_policy() -> Path:
-    """The committed student policy."""
-    return models_dir() / DEFAULT_POLICY
+def resolve_policy(policy: str | Path | None) -> Path:
+    """The policy file to verify (default: the committed student); a missing one is an error before any work."""
+    path = Path(policy) if policy is not None else models_dir() / DEFAULT_POLICY
+    if not path.is_file():
+        raise InputError(f"policy not found: {path} (train one with `vpa train student`, or pass --policy)")
+    return path
 
 
 def _skeleton_decorator(humans: dict[str, HumanMotion]):
@@ -44,16 +47,13 @@ def _skeleton_decorator(humans: dict[str, HumanMotion]):
 
 
 def verify_humans(
-    humans: dict[str, HumanMotion], output_dir: Path, *, title: str, policy: str | Path | None,
+    humans: dict[str, HumanMotion], output_dir: Path, *, title: str, policy: Path,
     simulators: tuple[str, ...], console: Console,
 ) -> dict:
     """Retarget each human motion with the network, verify the policy on it, write motions, report and plots."""
     from vpa_drake.retarget.network import load_retargeter
     from vpa_drake.sim.verify import verify_motions
 
-    policy = Path(policy) if policy is not None else default_policy()
-    if not policy.is_file():
-        raise InputError(f"policy not found: {policy} (train one with `vpa train student`, or pass --policy)")
     with console.status("retargeting (network)"):
         retargeter = load_retargeter()
         robots: dict[str, RobotMotion] = {}
@@ -90,6 +90,7 @@ def run_pipeline(
 
     console = console or Console()
     input_path, output_dir = Path(input_path), Path(output_dir)
+    policy = resolve_policy(policy)
     if not input_path.exists():
         raise InputError(f"input not found: {input_path}")
     options = {"fov_deg": fov_deg} if fov_deg is not None and motion_kind(input_path, kind) == "video" else {}
@@ -115,6 +116,7 @@ def run_demo(
 
     console = console or Console()
     output_dir = Path(output_dir)
+    policy = resolve_policy(policy)
     console.rule("vpa demo: the eight construction actions")
     with console.status("generating the eight actions"):
         humans = suite("eight", seed=seed, real=False)

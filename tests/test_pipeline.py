@@ -1,0 +1,69 @@
+"""`vpa run` and `vpa demo` end to end on real inputs (a zero policy keeps the Drake runs short)."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from vpa_drake.actions import make_action
+from vpa_drake.cli import main
+
+from sim.test_policy_system import ZeroPolicy, write_policy
+
+
+@pytest.fixture(scope="module")
+def zero_policy(tmp_path_factory) -> str:
+    return write_policy(tmp_path_factory.mktemp("policy") / "zero.pt", module=ZeroPolicy())
+
+
+def assert_complete_run(out: Path, name: str) -> dict:
+    report = json.loads((out / "report.json").read_text())
+    for suffix in ("_human_motion.npz", "_robot_motion.npz", "_drake.html", "_drake_log.npz", "_plots.png"):
+        assert (out / f"{name}{suffix}").is_file(), suffix
+    assert (out / "report.md").read_text().startswith("# Verification report")
+    return report
+
+
+def test_run_on_a_generated_human_motion_without_shared_data(zero_policy, tmp_path):
+    source = tmp_path / "pipe_carry.npz"
+    make_action("pipe_carry", seed=1, real=False).save(source)
+    assert main(["run", str(source), "--policy", zero_policy, "--output", str(tmp_path / "out")]) == 0
+    report = assert_complete_run(tmp_path / "out", "pipe_carry")
+    assert report["actions"]["pipe_carry"]["verdict"] == "fail"  # a zero policy cannot carry a pipe
+
+
+@pytest.mark.parametrize("relative", ["mocap/bvh/131_01.bvh", "mocap/c3d/MAC_Walk1.c3d",
+                                      "mocap/omomo/sub3_largebox_003.npz"])
+def test_run_on_shared_mocap(zero_policy, shared_data, tmp_path, relative):
+    path = shared_data / relative
+    assert main(["run", str(path), "--policy", zero_policy, "--output", str(tmp_path)]) == 0
+    assert_complete_run(tmp_path, path.stem)
+
+
+@pytest.mark.parametrize("relative", ["video/walk_side_whitebg.mp4", "video/sports2d_walk_jump.mp4",
+                                      "video/pose2sim_single_person/videos/cam01.mp4"])
+def test_run_on_shared_videos(zero_policy, shared_data, tmp_path, relative):
+    path = shared_data / relative
+    assert main(["run", str(path), "--policy", zero_policy, "--output", str(tmp_path)]) == 0
+    assert_complete_run(tmp_path, path.stem)
+
+
+def test_run_on_a_corrupt_video_fails_clearly_and_writes_no_report(zero_policy, tmp_path, capsys):
+    bad = tmp_path / "broken.mp4"
+    bad.write_bytes(b"\x00\x01 not a video" * 100)
+    assert main(["run", str(bad), "--policy", zero_policy, "--output", str(tmp_path / "out")]) == 2
+    assert "broken.mp4" in capsys.readouterr().err
+    assert not (tmp_path / "out" / "report.json").exists()
+
+
+def test_run_with_a_missing_policy_is_a_clear_error(tmp_path, capsys):
+    source = tmp_path / "flag.npz"
+    make_action("flagger_signaling", real=False).save(source)
+    assert main(["run", str(source), "--policy", str(tmp_path / "none.pt"), "--output", str(tmp_path / "o")]) == 2
+    assert "none.pt" in capsys.readouterr().err
+
+
+def test_demo_runs_the_eight_actions(zero_policy, tmp_path):
+    assert main(["demo", "--policy", zero_policy, "--output", str(tmp_path)]) == 0
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert len(report["actions"]) == 8 and report["summary"]["passed"] == 0
