@@ -158,6 +158,7 @@ def evaluate_run(log: RunLog) -> dict:
         "fell_at_s": None if fell is None else float(log.times[fell]),
         "tracking_breakdown_at_s": None if breakdown is None else float(log.times[breakdown]),
         "min_support_margin_m": float(np.nanmin(margins)) if np.isfinite(margins).any() else None,
+        "support_margin_p5_m": float(np.nanpercentile(margins, 5)) if np.isfinite(margins).any() else None,
         "cop_edge_excursions": edge_excursions(margins),
         "foot_slip_m": float((slip_speed * in_contact * dt[:, None])[: stop + 1].sum()),
         "peak_contact_force_n": float(log.foot_force_n.sum(axis=1).max()),

@@ -160,17 +160,18 @@ def report_markdown(report: dict) -> str:
         "",
         "| action | verdict | failure (time) | Drake MPJPE mm | root-rel. mm | "
         + ("MuJoCo MPJPE mm | gap mm | " if "mujoco" in sims else "")
-        + "min CoP margin mm | foot slip m | peak force N | RTF |",
+        + "CoP margin mm: min / 5th pct | foot slip m | peak force N | RTF |",
         "|---|---|---|---|---|" + ("---|---|" if "mujoco" in sims else "") + "---|---|---|---|",
     ]
     for name, r in report["actions"].items():
         d = r["drake"]
         failure = "" if r["failure"] is None else f"{r['failure']} ({_fmt(r['at_s'], 2)} s)"
-        margin = None if d["min_support_margin_m"] is None else 1000 * d["min_support_margin_m"]
+        margin = "–" if d["min_support_margin_m"] is None else (
+            f"{1000 * d['min_support_margin_m']:.1f} / {1000 * d['support_margin_p5_m']:.1f}")
         row = [name, r["verdict"].upper(), failure, _fmt(d["mpjpe_mm"]), _fmt(d["mpjpe_root_relative_mm"])]
         if "mujoco" in sims:
             row += [_fmt(r["mujoco"]["mpjpe_mm"]), _fmt(r["drake_minus_mujoco_mpjpe_mm"])]
-        row += [_fmt(margin), _fmt(d["foot_slip_m"], 3), _fmt(d["peak_contact_force_n"], 0), _fmt(d["realtime_factor"])]
+        row += [margin, _fmt(d["foot_slip_m"], 3), _fmt(d["peak_contact_force_n"], 0), _fmt(d["realtime_factor"])]
         lines.append("| " + " | ".join(row) + " |")
     groups = list(robot.KEYPOINT_GROUPS)
     lines += ["", "## MPJPE per joint group (mm), the paper's Table 4 columns", "",
