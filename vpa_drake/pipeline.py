@@ -20,8 +20,6 @@ from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.motion import RobotMotion
 
 DEFAULT_POLICY = "policy/student.pt"  # under models/
-# The skeleton is drawn this far to the robot's left in recordings (m).
-SKELETON_OFFSET_M = np.array([0.0, 1.0, 0.0])
 
 
 def resolve_policy(policy: str | Path | None) -> Path:
@@ -35,7 +33,7 @@ def resolve_policy(policy: str | Path | None) -> Path:
 def _skeleton_decorator(humans: dict[str, HumanMotion]):
     """A `decorate(name, meshcat)` hook drawing each action's human (robot-scaled, beside it) in its recording."""
     from vpa_drake.retarget.targets import make_targets
-    from vpa_drake.sim.skeleton import animate_skeleton
+    from vpa_drake.sim.skeleton import SKELETON_OFFSET_M, animate_skeleton
 
     def decorate(name: str, meshcat) -> None:
         human = humans[name]

@@ -29,7 +29,7 @@ from vpa_drake.retarget.feet import SIDES, FootMetrics, foot_metrics, sole_spher
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.residuals import Residuals, Term, body_id
 from vpa_drake.retarget.targets import LIMBS, TargetConfig, Targets, make_targets, resample
-from vpa_drake.sim.plant import _parse_g1, qpos_to_drake_order
+from vpa_drake.sim.plant import parse_g1, qpos_to_drake_order
 
 # Human body frame -> G1 body whose orientation follows it.
 ORIENTED_BODIES = {"pelvis": "pelvis", "chest": "torso_link"}
@@ -104,7 +104,7 @@ class IKRetargeter:
     def __init__(self, config: IKConfig = IKConfig()):
         self.config = config
         plant = MultibodyPlant(0.0)
-        model = _parse_g1(plant)
+        model = parse_g1(plant)
         plant.Finalize()
         self.plant = plant
         self._context = plant.CreateDefaultContext()

@@ -69,7 +69,7 @@ def AddG1(builder: DiagramBuilder, scenario: Scenario) -> G1Handles:
         contact_model="hydroelastic_with_fallback" if hydro else "point",
     )
     plant, scene_graph = AddMultibodyPlant(config, builder)
-    model = _parse_g1(plant)
+    model = parse_g1(plant)
     _add_ground(plant, scenario.friction, hydro)
     if hydro:
         _use_hydroelastic_feet(plant, scene_graph, scenario)
@@ -83,7 +83,7 @@ def AddG1(builder: DiagramBuilder, scenario: Scenario) -> G1Handles:
     return G1Handles(plant, scene_graph, model)
 
 
-def _parse_g1(plant: MultibodyPlant) -> ModelInstanceIndex:
+def parse_g1(plant: MultibodyPlant) -> ModelInstanceIndex:
     """Parse models/g1/g1_23dof.xml into the plant."""
     drake_logger = logging.getLogger("drake")
     drop = _DropWarning()

@@ -21,7 +21,7 @@ from vpa_drake import robot
 from vpa_drake.pose.motion import HUMAN_JOINTS
 from vpa_drake.retarget.features import canonical_human, human_heading, yaw_rotation
 from vpa_drake.retarget.network import NetRetargeter
-from vpa_drake.sim.plant import _parse_g1, qpos_to_drake_order
+from vpa_drake.sim.plant import parse_g1, qpos_to_drake_order
 
 HUMAN_POSE_SIZE = 3 * len(HUMAN_JOINTS)
 KEYPOINTS_SIZE = 3 * len(robot.KEYPOINT_NAMES)
@@ -79,7 +79,7 @@ def AddG1Puppet(builder: DiagramBuilder, scene_graph: SceneGraph | None = None) 
     scene_graph = scene_graph or builder.AddSystem(SceneGraph())
     plant = MultibodyPlant(0.0)
     plant.RegisterAsSourceForSceneGraph(scene_graph)
-    model = _parse_g1(plant)
+    model = parse_g1(plant)
     plant.Finalize()
     perm = qpos_to_drake_order(plant, model)
     reorder = builder.AddSystem(MatrixGain(np.eye(len(robot.QPOS_NAMES))[perm]))

@@ -9,6 +9,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
 
 HUMAN_COLOUR = Rgba(0.2, 0.5, 0.9, 1.0)
+# Recordings draw the human this far to the robot's left (m), so the two do not overlap.
+SKELETON_OFFSET_M = np.array([0.0, 1.0, 0.0])
 
 
 def bone_transform(a: np.ndarray, b: np.ndarray) -> RigidTransform:
