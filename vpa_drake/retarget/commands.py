@@ -186,7 +186,8 @@ def _eval(args: argparse.Namespace) -> int:
     from vpa_drake.errors import InputError
     from vpa_drake.fileio import write_json_atomic
     from vpa_drake.retarget.dataset import collect_clips
-    from vpa_drake.retarget.evaluate import GROUPS, evaluate_clip, summarise
+    from vpa_drake.retarget.evaluate import evaluate_clip, summarise
+    from vpa_drake.robot import KEYPOINT_GROUPS as GROUPS
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
     from vpa_drake.retarget.network import NetRetargeter, load_net
 

@@ -11,33 +11,20 @@ import torch
 
 from vpa_drake import robot
 from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.evaluation import tracking_metrics
 from vpa_drake.retarget.features import canonical_human, canonical_robot
 from vpa_drake.retarget.feet import sole_heights
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.network import NetRetargeter
 
-# The paper's Table 3 columns -> the G1 keypoints they average (left/right together).
-GROUPS: dict[str, tuple[str, ...]] = {
-    "arm": ("left_shoulder", "right_shoulder"),
-    "forearm": ("left_elbow", "right_elbow"),
-    "hand": ("left_wrist", "right_wrist"),
-    "spine": ("torso",),
-    "hip": ("pelvis",),
-    "up_leg": ("left_hip", "right_hip"),
-    "leg": ("left_knee", "right_knee"),
-    "foot": ("left_ankle", "right_ankle"),
-}
-_KP = {n: i for i, n in enumerate(robot.KEYPOINT_NAMES)}
 LIMITS_LO = np.array([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES])
 LIMITS_HI = np.array([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES])
 
 
 def mpjpe_groups(predicted: np.ndarray, truth: np.ndarray) -> dict[str, float]:
-    """MPJPE (mm) per GROUPS column and overall (mean over the 14 keypoints) of (N, 14, 3) keypoints."""
-    err = np.linalg.norm(predicted - truth, axis=-1) * 1e3
-    out = {g: float(err[:, [_KP[k] for k in ks]].mean()) for g, ks in GROUPS.items()}
-    out["overall"] = float(err.mean())
-    return out
+    """MPJPE (mm) per robot.KEYPOINT_GROUPS column and overall (mean over the 14 keypoints), (N, 14, 3) inputs."""
+    metrics = tracking_metrics(predicted, truth)
+    return {**metrics["mpjpe_by_group_mm"], "overall": metrics["mpjpe_mm"]}
 
 
 def joint_limit_violations(qpos: np.ndarray, tolerance: float = 1e-6) -> int:

@@ -30,6 +30,14 @@ def AddMeshcatRecording(
     return MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, params)
 
 
+def AddScenarioRecording(builder: DiagramBuilder, scene_graph: SceneGraph, *, record: bool, fps: float):
+    """(visualizer, meshcat) recording the run when `record`, else (None, None)."""
+    if not record:
+        return None, None
+    meshcat = make_meshcat()
+    return AddMeshcatRecording(builder, scene_graph, meshcat, fps=fps), meshcat
+
+
 def start_recording(visualizer: MeshcatVisualizer) -> None:
     """Record frames without streaming them live (cheaper; the HTML replays them)."""
     visualizer.StartRecording(set_transforms_while_recording=False)

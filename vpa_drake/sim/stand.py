@@ -15,7 +15,7 @@ from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 from vpa_drake import robot
 from vpa_drake.fileio import write_json_atomic
 from vpa_drake.sim.balance_system import StandBalanceSystem
-from vpa_drake.sim.meshcat_io import AddMeshcatRecording, make_meshcat, save_recording, start_recording
+from vpa_drake.sim.meshcat_io import AddScenarioRecording, save_recording, start_recording
 from vpa_drake.sim.metrics import stand_metrics
 from vpa_drake.sim.plant import AddG1, G1Handles, qpos_to_drake_order
 from vpa_drake.sim.scenario import Scenario
@@ -49,10 +49,8 @@ def build_stand_diagram(scenario: Scenario) -> StandDiagram:
     g1 = AddG1(builder, scenario)
     AddStandController(builder, g1)
     state_log = LogVectorOutput(g1.plant.get_state_output_port(g1.model), builder, LOG_PERIOD_S)
-    visualizer = meshcat = None
-    if scenario.record_meshcat:
-        meshcat = make_meshcat()
-        visualizer = AddMeshcatRecording(builder, g1.scene_graph, meshcat, fps=scenario.recording_fps)
+    visualizer, meshcat = AddScenarioRecording(builder, g1.scene_graph, record=scenario.record_meshcat,
+                                               fps=scenario.recording_fps)
     return StandDiagram(builder.Build(), g1, state_log, visualizer, meshcat)
 
 

@@ -20,7 +20,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus, Leaf
 from vpa_drake import robot
 from vpa_drake.evaluation import RunLog, evaluate_run
 from vpa_drake.retarget.motion import RobotMotion
-from vpa_drake.sim.meshcat_io import AddMeshcatRecording, make_meshcat, save_recording, start_recording
+from vpa_drake.sim.meshcat_io import AddScenarioRecording, save_recording, start_recording
 from vpa_drake.sim.metrics import FALL_PELVIS_HEIGHT_M
 from vpa_drake.sim.monitors import (
     BODY_FIELDS, CONTACT_FIELDS, SUPPORT_VERTICES, AddMonitors, MonitorLogs, field_slice,
@@ -72,10 +72,8 @@ def build_tracking_diagram(
     AddController(builder, g1, source, make_controller(g1))
     AddPush(builder, g1, scenario.push)
     logs = AddMonitors(builder, g1)
-    visualizer = meshcat = None
-    if scenario.record_meshcat:
-        meshcat = make_meshcat()
-        visualizer = AddMeshcatRecording(builder, g1.scene_graph, meshcat, fps=scenario.recording_fps)
+    visualizer, meshcat = AddScenarioRecording(builder, g1.scene_graph, record=scenario.record_meshcat,
+                                               fps=scenario.recording_fps)
     return TrackingDiagram(builder.Build(), g1, source, logs, visualizer, meshcat)
 
 
