@@ -33,16 +33,9 @@ def test_run_on_a_generated_human_motion_without_shared_data(zero_policy, tmp_pa
 
 
 @pytest.mark.parametrize("relative", ["mocap/bvh/131_01.bvh", "mocap/c3d/MAC_Walk1.c3d",
-                                      "mocap/omomo/sub3_largebox_003.npz"])
-def test_run_on_shared_mocap(zero_policy, shared_data, tmp_path, relative):
-    path = shared_data / relative
-    assert main(["run", str(path), "--policy", zero_policy, "--output", str(tmp_path)]) == 0
-    assert_complete_run(tmp_path, path.stem)
-
-
-@pytest.mark.parametrize("relative", ["video/walk_side_whitebg.mp4", "video/sports2d_walk_jump.mp4",
-                                      "video/pose2sim_single_person/videos/cam01.mp4"])
-def test_run_on_shared_videos(zero_policy, shared_data, tmp_path, relative):
+                                      "mocap/omomo/sub3_largebox_003.npz", "video/walk_side_whitebg.mp4",
+                                      "video/sports2d_walk_jump.mp4", "video/pose2sim_single_person/videos/cam01.mp4"])
+def test_run_on_shared_mocap_and_videos(zero_policy, shared_data, tmp_path, relative):
     path = shared_data / relative
     assert main(["run", str(path), "--policy", zero_policy, "--output", str(tmp_path)]) == 0
     assert_complete_run(tmp_path, path.stem)
