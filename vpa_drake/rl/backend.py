@@ -7,6 +7,7 @@ persistent thread pool (the GIL is released inside), one MjModel per env so doma
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import mujoco
@@ -14,10 +15,10 @@ import numpy as np
 from mujoco import rollout
 
 from vpa_drake import robot
-from vpa_drake.rl.mujoco_model import body_ids, control_substeps, load_model
+from vpa_drake.rl.mujoco_model import control_substeps, load_model
 from vpa_drake.sim.scenario import MujocoPhysics
 
-# Sensor blocks appended to the model, in sensordata order: name -> (sensor type, bodies, width per body).
+# Name prefixes of the sensors appended to the model (sensordata order: keypoints, foot velocities, torques).
 KEYPOINT_SENSOR = "kp_"
 FOOT_VEL_SENSOR = "footvel_"
 FEET = (robot.FOOT_BODIES["left"], robot.FOOT_BODIES["right"])
@@ -60,7 +61,7 @@ class MujocoBackend:
         self.base = load_model(physics, edit=add_env_sensors)
         self.substeps = control_substeps(physics)
         self.num_envs = num_envs
-        self.models = [_copy_model(self.base) for _ in range(num_envs)]
+        self.models = [copy.deepcopy(self.base) for _ in range(num_envs)]  # randomised separately
         self.datas = [mujoco.MjData(self.base) for _ in range(max(nthread, 1))]
         self.pool = rollout.Rollout(nthread=nthread)
         self.spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
@@ -71,7 +72,8 @@ class MujocoBackend:
         self._control = np.zeros((num_envs, self.substeps, self.base.nu))
         self._out_state = np.zeros((num_envs, self.substeps, self.nstate))
         self._out_sensors = np.zeros((num_envs, self.substeps, self.base.nsensordata))
-        self._qpos = slice(1, 1 + self.base.nq)  # FULLPHYSICS: time, qpos, qvel, ...
+        # Columns of qpos and qvel in the FULLPHYSICS state rows (time, qpos, qvel, ...).
+        self._qpos = slice(1, 1 + self.base.nq)
         self._qvel = slice(1 + self.base.nq, 1 + self.base.nq + self.base.nv)
         self._robot_bodies = np.arange(1, self.base.nbody)  # every body but the world
 
@@ -138,13 +140,3 @@ class MujocoBackend:
     def close(self) -> None:
         """Stop the thread pool."""
         self.pool.close()
-
-
-def _copy_model(model: mujoco.MjModel) -> mujoco.MjModel:
-    """An independent copy of a compiled model (its arrays can be randomised separately)."""
-    import copy
-
-    return copy.deepcopy(model)
-
-
-__all__ = ["MujocoBackend", "PhysicsState", "add_env_sensors", "body_ids"]
