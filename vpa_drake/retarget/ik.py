@@ -12,10 +12,9 @@ from __future__ import annotations
 
 import time
 from dataclasses import asdict, dataclass, field
-from functools import lru_cache
 
 import numpy as np
-from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
+from pydrake.autodiffutils import ExtractValue, InitializeAutoDiff
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.multibody.plant import MultibodyPlant
@@ -27,7 +26,7 @@ from vpa_drake import robot
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.feet import SIDES, FootMetrics, foot_metrics, sole_spheres
 from vpa_drake.retarget.motion import RobotMotion
-from vpa_drake.retarget.residuals import Residuals, Term, body_id
+from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id
 from vpa_drake.retarget.targets import LIMBS, TargetConfig, Targets, make_targets, resample
 from vpa_drake.sim.plant import parse_g1, qpos_to_drake_order
 
@@ -99,7 +98,11 @@ class IKReport:
 
 
 class IKRetargeter:
-    """Per-frame Drake IK of the G1 (a kinematics-only MultibodyPlant parsed from models/g1)."""
+    """Per-frame Drake IK of the G1 (a kinematics-only MultibodyPlant parsed from models/g1).
+
+    One MathematicalProgram is built here and reused for every frame: a frame only updates the tracking
+    targets (read by the residual callback), the temporal cost's centre and the stance pins' bounds.
+    """
 
     def __init__(self, config: IKConfig = IKConfig()):
         self.config = config
@@ -109,34 +112,112 @@ class IKRetargeter:
         self.plant = plant
         self._context = plant.CreateDefaultContext()
         self._perm = qpos_to_drake_order(plant, model)  # drake_q = qpos[perm]
-        self._foot_frames = [plant.GetBodyByName(robot.FOOT_BODIES[s], model).body_frame() for s in SIDES]
-        # Rest geometry (zero joints, root at the origin) fixes the body-frame axes the tracking terms turn.
-        rest_qpos = np.zeros(len(robot.QPOS_NAMES))
-        rest_qpos[3] = 1.0
-        plant.SetPositions(self._context, rest_qpos[self._perm])
-        bodies = map(plant.get_body, plant.GetBodyIndices(model))
-        rest_pose = {b.name(): b.EvalPoseInWorld(self._context) for b in bodies}
-        rest_kp = {n: rest_pose[b].translation() for n, b in robot.KEYPOINT_BODIES.items()}
-        in_body = lambda name, v: rest_pose[name].rotation().inverse().multiply(v)  # noqa: E731
-        self._keypoint_ids = [body_id(b) for b in robot.KEYPOINT_BODIES.values()]
-        self._limb_axes = []  # (body, unit bone vector in that body's frame)
-        for child, (parent, _, _, name) in LIMBS.items():
-            v = in_body(name, rest_kp[child] - rest_kp[parent])
-            self._limb_axes.append((body_id(name), v / np.linalg.norm(v)))
-        self._oriented_axes = {k: (body_id(b), rest_pose[b].rotation().inverse().matrix())
-                               for k, b in ORIENTED_BODIES.items()}
-        self._foot_axes = [(body_id(b), in_body(b, [1.0, 0, 0]), in_body(b, [0, 0, 1.0]))
-                           for b in (robot.FOOT_BODIES[s] for s in SIDES)]
-        self._residuals = Residuals()
         spheres = sole_spheres()
-        self._spheres = [spheres.centres[s] for s in SIDES]
-        self._sole_centres = [c.mean(axis=0) for c in self._spheres]
         self._radius = spheres.radius
+        layout, self._num_tracking = self._layout(model, spheres)
+        self._residuals = Residuals(layout)
+        self._targets = np.zeros((len(layout.bodies), 3))  # this frame's; the foot points' stay 0
+        self._sqrt_weights = np.ones(len(layout.bodies))
+        self._build_program()
         self._solver = SnoptSolver()
         self._options = SolverOptions()
-        self._options.SetOption(self._solver.id(), "Major optimality tolerance", config.optimality_tolerance)
-        self._options.SetOption(self._solver.id(), "Major feasibility tolerance", config.feasibility_tolerance)
-        self._options.SetOption(self._solver.id(), "Verify level", -1)  # no finite-difference gradient check
+        for name, value in (("Major optimality tolerance", config.optimality_tolerance),
+                            ("Major feasibility tolerance", config.feasibility_tolerance),
+                            ("Verify level", -1)):  # -1: no finite-difference gradient check
+            self._options.SetOption(self._solver.id(), name, value)
+
+    def _layout(self, model, spheres) -> tuple[TermLayout, int]:
+        """The residual's terms and how many of them track: keypoint positions, limb directions, pelvis/chest
+        orientation axes, foot forward and up axes; then the points the foot constraints hold: every sole
+        sphere centre (left, right), each sole's centre. The rest pose (zero joints) fixes the body axes."""
+        plant, context = self.plant, self._context
+        rest_qpos = np.zeros(len(robot.QPOS_NAMES))
+        rest_qpos[3] = 1.0
+        plant.SetPositions(context, rest_qpos[self._perm])
+        rest_pose = {b.name(): b.EvalPoseInWorld(context) for b in map(plant.get_body, plant.GetBodyIndices(model))}
+        rest_kp = {n: rest_pose[b].translation() for n, b in robot.KEYPOINT_BODIES.items()}
+
+        def in_body(name: str, v) -> np.ndarray:
+            u = rest_pose[name].rotation().inverse().multiply(np.asarray(v, float))
+            return u / np.linalg.norm(u)
+
+        feet = [robot.FOOT_BODIES[s] for s in SIDES]
+        directions = [(name, in_body(name, rest_kp[child] - rest_kp[parent]))
+                      for child, (parent, _, _, name) in LIMBS.items()]
+        directions += [(b, in_body(b, np.eye(3)[i])) for b in ORIENTED_BODIES.values() for i in range(3)]
+        directions += [(b, in_body(b, axis)) for b in feet for axis in ([1.0, 0, 0], [0, 0, 1.0])]
+        points = [(b, np.zeros(3)) for b in robot.KEYPOINT_BODIES.values()]
+        foot_points = [(b, c) for b, s in zip(feet, SIDES) for c in spheres.centres[s]]
+        foot_points += [(b, spheres.centres[s].mean(axis=0)) for b, s in zip(feet, SIDES)]
+        terms = points + directions + foot_points
+        rotational = [False] * len(points) + [True] * len(directions) + [False] * len(foot_points)
+        layout = TermLayout(np.array([body_id(b) for b, _ in terms]), np.array([a for _, a in terms]),
+                            np.array(rotational))
+        return layout, len(points) + len(directions)
+
+    def frame_terms(self, targets: Targets, t: int) -> tuple[np.ndarray, np.ndarray]:
+        """Frame t's tracking-term targets (m, 3) and square-root weights (m,), in the order of `_layout`."""
+        c = self.config
+        stance = targets.stance[t].astype(float)
+        orient = [_rotation(targets.frames[name][t]).matrix().T for name in ORIENTED_BODIES]
+        feet = [v for k in range(2) for v in (targets.foot_forward[t, k], np.array([0.0, 0.0, 1.0]))]
+        goal = np.concatenate([targets.keypoints[t], targets.bone_dirs[t], *orient, feet])
+        nk, nl = targets.keypoints.shape[1], targets.bone_dirs.shape[1]
+        weights = np.concatenate([
+            np.sqrt(2 * (c.position_weight + np.eye(nk)[0] * c.pelvis_weight)),
+            np.full(nl, np.sqrt(c.direction_weight)),
+            np.full(3 * len(ORIENTED_BODIES), np.sqrt(c.orientation_weight / 2)),
+            np.sqrt([c.foot_heading_weight, c.foot_flat_weight * stance[0],  # flat: stance feet only
+                     c.foot_heading_weight, c.foot_flat_weight * stance[1]]),
+        ])
+        return goal, weights
+
+    def _build_program(self) -> None:
+        """The reusable program: joint limits and unit quaternion (InverseKinematics), one constraint
+        [r(q) - s = 0; sole sphere heights >= radius; stance sole centres' xy in their pin boxes], the cost
+        1/2 |s|^2 on the slack s and the temporal cost. The foot rows are in the residual callback too: one
+        MuJoCo FK per evaluation instead of one Drake Jacobian per point."""
+        ik = InverseKinematics(self.plant, with_joint_limits=True)
+        prog = ik.get_mutable_prog()
+        n, tracking = len(self._perm), 3 * self._num_tracking
+        spheres = self._num_tracking + np.arange(len(self._targets) - self._num_tracking - 2)
+        soles = spheres[-1] + 1 + np.arange(2)
+        self._rows = np.concatenate([np.arange(tracking), 3 * spheres + 2, (3 * soles[:, None] + [0, 1]).ravel()])
+        self._q = ik.q()
+        self._slack = prog.NewContinuousVariables(tracking, "s")
+        self._lower = np.concatenate([np.zeros(tracking), np.full(len(spheres), self._radius), np.full(4, -np.inf)])
+        self._upper = np.concatenate([np.zeros(tracking), np.full(len(spheres) + 4, np.inf)])
+        binding = prog.AddConstraint(self._constraint, self._lower, self._upper,
+                                     np.concatenate([self._q, self._slack]), description="tracking and feet")
+        self._feet = binding.evaluator()
+        q_pattern = self._residuals.pattern()[self._rows][:, self._perm]
+        self._feet.SetGradientSparsityPattern([(int(i), int(j)) for i, j in zip(*np.nonzero(q_pattern))]
+                                              + [(i, n + i) for i in range(tracking)])
+        self._grad = np.zeros((len(self._rows), n + tracking))  # d(rows)/d(q, s): -I in s, the q block per call
+        self._grad[:tracking, n:] = -np.eye(tracking)
+        prog.AddQuadraticCost(np.eye(tracking), np.zeros(tracking), self._slack, is_convex=True)
+        self._temporal = prog.AddQuadraticCost(np.eye(n), np.zeros(n), self._q, is_convex=True).evaluator()
+        self._prog = prog
+
+    def _residual(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """This frame's constraint rows (slack not subtracted) and their Jacobian with respect to Drake's q."""
+        values, jac = self._residuals.evaluate(self.from_drake(q), self._targets, self._sqrt_weights)
+        return values[self._rows], jac[self._rows][:, self._perm]
+
+    def _constraint(self, x: np.ndarray) -> np.ndarray:
+        """The constraint rows at x = (q, s); for AutoDiffXd input with the exact gradient (SNOPT seeds x with
+        the identity)."""
+        n, m = len(self._perm), len(self._slack)
+        if x.dtype != object:
+            values = self._residual(x[:n])[0]
+            values[:m] -= x[n:]
+            return values
+        if x[0].derivatives().shape != (len(x),):
+            raise ValueError("IK constraint: expected x seeded with the identity gradient")
+        value = ExtractValue(x).ravel()
+        values, self._grad[:, :n] = self._residual(value[:n])
+        values[:m] -= value[n:]
+        return InitializeAutoDiff(values, self._grad).ravel()
 
     def to_drake(self, qpos: np.ndarray) -> np.ndarray:
         """A qpos (30,) in robot.QPOS_NAMES order -> Drake's position order."""
@@ -148,78 +229,31 @@ class IKRetargeter:
         out[self._perm] = q
         return out
 
-    def terms(self, targets: Targets, t: int) -> list[Term]:
-        """The tracking terms of frame t (positions, limb directions, body orientations, feet)."""
-        c = self.config
-        weights = [c.position_weight + (c.pelvis_weight if k == 0 else 0.0) for k in range(len(self._keypoint_ids))]
-        out = [Term(b, None, targets.keypoints[t, k], np.sqrt(2 * w))
-               for k, (b, w) in enumerate(zip(self._keypoint_ids, weights))]
-        out += [Term(b, axis, d, np.sqrt(c.direction_weight))
-                for (b, axis), d in zip(self._limb_axes, targets.bone_dirs[t])]
-        for name, (b, rest) in self._oriented_axes.items():
-            target = _rotation(targets.frames[name][t]).matrix()
-            out += [Term(b, rest[:, i], target[:, i], np.sqrt(c.orientation_weight / 2)) for i in range(3)]
-        for k, (b, forward, up) in enumerate(self._foot_axes):
-            out.append(Term(b, forward, targets.foot_forward[t, k], np.sqrt(c.foot_heading_weight)))
-            flat = np.sqrt(c.foot_flat_weight) * float(targets.stance[t, k])  # stance feet only
-            out.append(Term(b, up, np.array([0.0, 0.0, 1.0]), flat))
-        return out
-
-    @staticmethod
-    @lru_cache(maxsize=4)
-    def _tracking_pattern(rows: int, n: int) -> list[tuple[int, int]]:
-        """Non-zeros of d(r(q) - s)/d(q, s): dense in q, the identity in s."""
-        return [(i, j) for i in range(rows) for j in range(n)] + [(i, n + i) for i in range(rows)]
-
-    def _residual(self, q: np.ndarray, terms: list[Term]) -> tuple[np.ndarray, np.ndarray]:
-        """Residuals and their Jacobian with respect to Drake's q."""
-        values, jac = self._residuals.evaluate(self.from_drake(q), terms)
-        return values, jac[:, self._perm]
-
     def solve_frame(
-        self, targets: Targets, t: int, q_guess: np.ndarray, pins: dict[int, np.ndarray]
+        self, targets: Targets, t: int, q_guess: np.ndarray, pins: dict[int, np.ndarray],
+        start: np.ndarray | None = None,
     ) -> tuple[np.ndarray, bool]:
-        """Solve frame `t` from `q_guess` (Drake order); `pins`: foot index -> sole-centre xy held in stance."""
+        """Solve frame `t` near `q_guess` (Drake order; the temporal cost's centre), starting SNOPT from `start`
+        (default `q_guess`); `pins`: foot index -> sole-centre xy held in stance."""
         c = self.config
-        W = self.plant.world_frame()
-        ik = InverseKinematics(self.plant, with_joint_limits=True)
-        prog = ik.get_mutable_prog()
-        terms = self.terms(targets, t)
-        n = len(q_guess)
-        slack = prog.NewContinuousVariables(3 * len(terms), "s")
-
-        def tracking(x: np.ndarray) -> np.ndarray:
-            if x.dtype != object:
-                return self._residual(x[:n], terms)[0] - x[n:]
-            value, dx = ExtractValue(x).ravel(), ExtractGradient(x)
-            r, jac = self._residual(value[:n], terms)
-            grad = np.hstack([jac, -np.eye(len(r))])
-            if dx.shape != (grad.shape[1],) * 2 or not np.array_equal(dx, np.eye(len(dx))):
-                grad = grad @ dx  # SNOPT seeds x with the identity: skip the product (slow BLAS under load)
-            return InitializeAutoDiff(r - value[n:], grad).ravel()
-
-        zeros = np.zeros(len(slack))
-        binding = prog.AddConstraint(tracking, zeros, zeros, np.concatenate([ik.q(), slack]), description="tracking")
-        binding.evaluator().SetGradientSparsityPattern(self._tracking_pattern(len(slack), n))
-        for i in range(0, len(slack), 3):  # small bindings: Drake differentiates each cost over its own variables
-            prog.AddQuadraticCost(np.eye(3), np.zeros(3), slack[i:i + 3], is_convex=True)
-        for k, frame in enumerate(self._foot_frames):
-            for centre in self._spheres[k]:
-                ik.AddPositionConstraint(frame, centre, W, np.array([-np.inf, -np.inf, self._radius]),
-                                         np.full(3, np.inf))
-            if k in pins:
-                tol = np.array([c.stance_tolerance_m, c.stance_tolerance_m, np.inf])
-                xyz = np.array([*pins[k], 0.0])
-                ik.AddPositionConstraint(frame, self._sole_centres[k], W, xyz - tol, xyz + tol)
-        prog.AddQuadraticErrorCost(c.temporal_weight * np.eye(n), q_guess, ik.q())
-        guess = np.concatenate([q_guess, self._residual(q_guess, terms)[0]])
-        result = self._solver.Solve(prog, guess, self._options)
-        return result.GetSolution(ik.q()), bool(result.is_success())
+        m = self._num_tracking
+        self._targets[:m], self._sqrt_weights[:m] = self.frame_terms(targets, t)
+        w = c.temporal_weight  # w |q - q_guess|^2 = 1/2 q'(2w I)q - 2w q_guess'q + w |q_guess|^2
+        self._temporal.UpdateCoefficients(2 * w * np.eye(len(q_guess)), -2 * w * q_guess, w * q_guess @ q_guess)
+        lower, upper = self._lower.copy(), self._upper.copy()
+        for k, xy in pins.items():
+            rows = slice(len(lower) - 4 + 2 * k, len(lower) - 2 + 2 * k)
+            lower[rows], upper[rows] = xy - c.stance_tolerance_m, xy + c.stance_tolerance_m
+        self._feet.set_bounds(lower, upper)
+        start = q_guess if start is None else start
+        guess = np.concatenate([start, self._residual(start)[0][:len(self._slack)]])
+        result = self._solver.Solve(self._prog, guess, self._options)
+        return result.GetSolution(self._q), bool(result.is_success())
 
     def sole_xy(self, q: np.ndarray, k: int) -> np.ndarray:
         """World xy of foot k's sole centre at Drake configuration q."""
-        self.plant.SetPositions(self._context, q)
-        return self._foot_frames[k].CalcPoseInWorld(self._context).multiply(self._sole_centres[k])[:2]
+        values = self._residual(q)[0]
+        return values[len(values) - 4 + 2 * k: len(values) - 2 + 2 * k]
 
     def initial_guess(self, targets: Targets) -> np.ndarray:
         """Default pose at the first frame's pelvis target and heading (Drake order)."""
@@ -247,7 +281,9 @@ class IKRetargeter:
                 if not targets.stance[t, k]:
                     anchors.pop(k, None)
             guess = q
-            q, ok[t] = self.solve_frame(targets, t, guess, anchors)
+            # constant-velocity start from the last two solved frames: fewer SNOPT iterations, same optimum
+            start = 2 * q - solved[t - 2] if t >= 2 and ok[t - 2:t].all() else q
+            q, ok[t] = self.solve_frame(targets, t, guess, anchors, start)
             if not ok[t]:  # one retry from a fresh guess before calling the frame failed
                 q, ok[t] = self.solve_frame(targets, t, self.initial_guess(targets) if t == 0 else guess, {})
             for k in range(2):

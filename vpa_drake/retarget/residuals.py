@@ -6,6 +6,8 @@ QP step sees the exact Jacobian of r and converges like Gauss-Newton (~10 evalua
   position    w |p - t|^2          -> sqrt(2 w) (p - t)
   direction   c (1 - cos angle)    -> sqrt(c) (R v - d)            (|R v - d|^2 = 2 (1 - cos))
   orientation c (1 - cos angle)    -> sqrt(c / 2) (R e_i - T e_i)  (sum_i |.|^2 = 4 (1 - cos))
+All terms are evaluated at once with numpy from MuJoCo's motion subspaces (no per-term Python loop), since
+the residual is called several times per frame.
 """
 
 from __future__ import annotations
@@ -31,52 +33,81 @@ def body_id(name: str) -> int:
 
 
 @dataclass(frozen=True)
-class Term:
-    """One vector residual sqrt_weight * (R_body @ axis - target) (rotation terms, axis set) or
-    sqrt_weight * (p_body - target) (position terms, axis None)."""
+class TermLayout:
+    """The fixed structure of the residual: term i is sqrt_weight_i * (R_body_i @ axis_i - target_i) where
+    rotational_i (a direction), else sqrt_weight_i * (p_body_i + R_body_i @ axis_i - target_i) (a point fixed
+    in the body at offset axis_i).
 
-    body: int
-    axis: np.ndarray | None
-    target: np.ndarray
-    sqrt_weight: float
+    Attributes:
+        bodies: (n,) MuJoCo body ids.
+        axes: (n, 3) body-frame unit vectors (direction terms) or point offsets (position terms).
+        rotational: (n,) bool, True for direction terms.
+    """
+
+    bodies: np.ndarray
+    axes: np.ndarray
+    rotational: np.ndarray
+
+
+def _chain_mask(model: mujoco.MjModel) -> np.ndarray:
+    """(nbody, nv) bool: dof j moves body b (its joint is on b or one of b's ancestors)."""
+    mask = np.zeros((model.nbody, model.nv), dtype=bool)
+    for b in range(1, model.nbody):
+        mask[b] = mask[model.body_parentid[b]]
+        mask[b, model.dof_bodyid == b] = True
+    return mask
+
+
+class Residuals:
+    """Evaluates a TermLayout's residuals and their Jacobian with respect to qpos (robot.QPOS_NAMES order, 30)."""
+
+    def __init__(self, layout: TermLayout) -> None:
+        self.model = _model()
+        self.data = mujoco.MjData(self.model)
+        self.layout = layout
+        self._mask = _chain_mask(self.model)[layout.bodies][:, :, None]  # (n, nv, 1)
+
+    def pattern(self) -> np.ndarray:
+        """(3n, 30) bool: the qpos entries each residual row can depend on (the root and its body's chain)."""
+        chain = self._mask[:, :, 0]
+        out = np.ones((len(chain), len(robot.QPOS_NAMES)), dtype=bool)
+        out[:, 7:] = chain[:, 6:]
+        return np.repeat(out, 3, axis=0)
+
+    def evaluate(self, qpos: np.ndarray, targets: np.ndarray, sqrt_weights: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """(values (3n,), Jacobian (3n, 30)) at `qpos` for per-term targets (n, 3) and weights (n,)."""
+        m, d, lay = self.model, self.data, self.layout
+        d.qpos[:] = qpos
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        rot = d.xmat[lay.bodies].reshape(-1, 3, 3)
+        axes_world = np.einsum("nij,nj->ni", rot, lay.axes)
+        points = d.xpos[lay.bodies] + axes_world
+        current = np.where(lay.rotational[:, None], axes_world, points)
+        values = (sqrt_weights[:, None] * (current - targets)).ravel()
+        ang, lin = d.cdof[None, :, :3], d.cdof[None, :, 3:]  # (1, nv, 3): MuJoCo's mj_jac, all terms at once
+        offset = (points - d.subtree_com[m.body_rootid[lay.bodies]])[:, None, :]
+        jac_point = lin + _cross_last(ang, offset)  # d(position)/d(velocity), (n, nv, 3)
+        jac_axis = _cross_last(ang, axes_world[:, None, :])  # d(R axis)/d(velocity)
+        jac_vel = np.where(lay.rotational[:, None, None], jac_axis, jac_point) * self._mask
+        jac_vel = (sqrt_weights[:, None, None] * jac_vel).transpose(0, 2, 1).reshape(len(values), m.nv)
+        w, v = qpos[3], qpos[4:7]
+        # body-frame angular velocity = E @ d(quat)/dt for a unit quaternion (w, v)
+        quat_map = 2.0 * np.column_stack([-v, w * np.eye(3) - _cross(v)])
+        jac = np.empty((len(values), len(robot.QPOS_NAMES)))
+        jac[:, 0:3] = jac_vel[:, 0:3]
+        jac[:, 3:7] = jac_vel[:, 3:6] @ quat_map
+        jac[:, 7:] = jac_vel[:, 6:]
+        return values, jac
 
 
 def _cross(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
-class Residuals:
-    """Evaluates stacked Terms and their Jacobian with respect to qpos (robot.QPOS_NAMES order, 30)."""
-
-    def __init__(self) -> None:
-        self.model = _model()
-        self.data = mujoco.MjData(self.model)
-        self._jacp = np.zeros((3, self.model.nv))
-        self._jacr = np.zeros((3, self.model.nv))
-
-    def evaluate(self, qpos: np.ndarray, terms: list[Term]) -> tuple[np.ndarray, np.ndarray]:
-        """(values (3 * len(terms),), Jacobian (3 * len(terms), 30)) at `qpos`."""
-        d = self.data
-        d.qpos[:] = qpos
-        mujoco.mj_kinematics(self.model, d)
-        mujoco.mj_comPos(self.model, d)
-        w, v = qpos[3], qpos[4:7]
-        # body-frame angular velocity = E @ d(quat)/dt for a unit quaternion (w, v)
-        quat_map = 2.0 * np.column_stack([-v, w * np.eye(3) - _cross(v)])
-        values = np.empty(3 * len(terms))
-        jac_vel = np.empty((3 * len(terms), self.model.nv))
-        for i, term in enumerate(terms):
-            mujoco.mj_jacBody(self.model, d, self._jacp, self._jacr, term.body)
-            rows = slice(3 * i, 3 * i + 3)
-            if term.axis is None:
-                values[rows] = term.sqrt_weight * (d.xpos[term.body] - term.target)
-                jac_vel[rows] = term.sqrt_weight * self._jacp
-            else:
-                u = d.xmat[term.body].reshape(3, 3) @ term.axis
-                values[rows] = term.sqrt_weight * (u - term.target)
-                jac_vel[rows] = -term.sqrt_weight * (_cross(u) @ self._jacr)
-        jac = np.empty((len(values), len(robot.QPOS_NAMES)))
-        jac[:, 0:3] = jac_vel[:, 0:3]
-        jac[:, 3:7] = jac_vel[:, 3:6] @ quat_map
-        jac[:, 7:] = jac_vel[:, 6:]
-        return values, jac
+def _cross_last(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b over the last axis, broadcast (np.cross is several times slower on these small arrays)."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
