@@ -64,7 +64,7 @@ class IKConfig:
     temporal_weight: float = 0.05
     stance_tolerance_m: float = 2.5e-4
     optimality_tolerance: float = 1e-3
-    feasibility_tolerance: float = 1e-6
+    feasibility_tolerance: float = 1e-4
     smoothing_sigma_s: float = 0.02
     targets: TargetConfig = field(default_factory=TargetConfig)
 
@@ -282,8 +282,8 @@ class IKRetargeter:
                     anchors.pop(k, None)
             guess = q
             # constant-velocity start from the last two solved frames: fewer SNOPT iterations, same optimum
-            start = 2 * q - solved[t - 2] if t >= 2 and ok[t - 2:t].all() else q
-            q, ok[t] = self.solve_frame(targets, t, guess, anchors, start)
+            q_start = 2 * q - solved[t - 2] if t >= 2 and ok[t - 2:t].all() else q
+            q, ok[t] = self.solve_frame(targets, t, guess, anchors, q_start)
             if not ok[t]:  # one retry from a fresh guess before calling the frame failed
                 q, ok[t] = self.solve_frame(targets, t, self.initial_guess(targets) if t == 0 else guess, {})
             for k in range(2):

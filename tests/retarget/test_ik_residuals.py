@@ -1,0 +1,31 @@
+"""The IK's vectorised residual Jacobian matches finite differences (positions, offset points, directions)."""
+
+import numpy as np
+
+from vpa_drake import robot
+from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id
+
+
+def test_residual_jacobian_matches_finite_differences():
+    rng = np.random.default_rng(0)
+    names = ["pelvis", "left_ankle_roll_link", "right_elbow_link", "torso_link"]
+    layout = TermLayout(np.array([body_id(n) for n in names * 2]),
+                        np.vstack([rng.normal(size=(4, 3)) * 0.1, np.eye(3), [[0.0, 0.6, 0.8]]]),
+                        np.array([False] * 4 + [True] * 4))
+    res = Residuals(layout)
+    targets, weights = rng.normal(size=(8, 3)), rng.uniform(0.5, 2.0, 8)
+    qpos = robot.default_qpos()
+    qpos[robot.QPOS_ROOT_QUAT] = rng.normal(size=4)
+    qpos[robot.QPOS_ROOT_QUAT] /= np.linalg.norm(qpos[robot.QPOS_ROOT_QUAT])
+    qpos[robot.QPOS_JOINTS] += rng.uniform(-0.3, 0.3, len(robot.JOINT_NAMES))
+    values, jac = res.evaluate(qpos, targets, weights)
+    eps = 1e-6
+    numeric = np.empty_like(jac)
+    for j in range(len(qpos)):
+        step = np.zeros(len(qpos))
+        step[j] = eps
+        numeric[:, j] = (res.evaluate(qpos + step, targets, weights)[0]
+                         - res.evaluate(qpos - step, targets, weights)[0]) / (2 * eps)
+    assert values.shape == (24,) and np.abs(values).max() > 0.1
+    assert np.abs(jac - numeric).max() < 1e-5
+    assert not jac[~res.pattern()].any()  # rows depend only on the root and their body's chain
