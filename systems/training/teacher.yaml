@@ -2,6 +2,7 @@
 env:
   motions:
     - "models/motions/eight/*.npz"
+    - "models/motions/eight_net/*.npz"
     - "../shared/data/mocap/omomo/sub3_largebox_003_g1_reference.npz"
   num_envs: 256
 seed: 0
