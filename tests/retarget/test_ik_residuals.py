@@ -29,3 +29,14 @@ def test_residual_jacobian_matches_finite_differences():
     assert values.shape == (24,) and np.abs(values).max() > 0.1
     assert np.abs(jac - numeric).max() < 1e-5
     assert not jac[~res.pattern()].any()  # rows depend only on the root and their body's chain
+
+
+def test_targets_of_a_very_short_clip():
+    """Five frames at 120 fps (shorter than the stance smoothing window) still give stance targets."""
+    from vpa_drake.actions import make_action
+    from vpa_drake.pose.motion import HumanMotion
+    from vpa_drake.retarget.targets import make_targets
+
+    motion = make_action("pipe_carry", real=False)
+    short = HumanMotion(motion.joints[:5], 120.0, motion.confidence[:5], "short")
+    assert make_targets(short).stance.shape == (5, 2)

@@ -164,7 +164,7 @@ def body_frame(joints: np.ndarray, name: str) -> np.ndarray:
 def detect_stance(joints: np.ndarray, fps: float, config: TargetConfig) -> np.ndarray:
     """(T, 2) bool: each foot (left, right) in stance when its ankle/toe midpoint is slow."""
     out = np.zeros((len(joints), 2), dtype=bool)
-    window = max(1, int(round(config.smooth_speed_s * fps)))
+    window = min(len(joints), max(1, int(round(config.smooth_speed_s * fps))))  # short clips: a shorter window
     min_len = max(1, int(round(config.stance_min_s * fps)))
     structure = np.ones(min_len, dtype=bool)
     for k, side in enumerate(SIDES):
