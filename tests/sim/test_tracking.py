@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from pydrake.systems.framework import DiagramBuilder
 
 from vpa_drake import robot
 from vpa_drake.evaluation import LOSS_OF_BALANCE
@@ -11,7 +12,11 @@ from vpa_drake.sim.motion_source import ReferencePDController, RobotMotionSource
 from vpa_drake.sim.plant import AddG1
 from vpa_drake.sim.scenario import Scenario
 from vpa_drake.sim.tracking import run_drake_tracking
-from pydrake.systems.framework import DiagramBuilder
+
+
+def balancing(g1) -> StandBalanceSystem:
+    """The stand controller, made for the diagram's plant."""
+    return StandBalanceSystem(g1.plant, g1.model)
 
 
 @pytest.fixture(scope="module")
@@ -49,10 +54,6 @@ def test_motion_source_interpolates_and_holds_the_last_frame(standing_motion):
         "reference_qpos", "reference_qvel", "reference_keypoints"}
 
 
-def balancing(g1) -> StandBalanceSystem:
-    return StandBalanceSystem(g1.plant, g1.model)
-
-
 def test_a_hard_push_topples_the_standing_robot(standing_motion):
     from vpa_drake.sim.scenario import Push
 
@@ -62,8 +63,6 @@ def test_a_hard_push_topples_the_standing_robot(standing_motion):
 
 
 def test_hand_payload_adds_its_weight_to_the_feet():
-    from pydrake.systems.framework import DiagramBuilder as Builder
-
-    plain, loaded = (AddG1(Builder(), Scenario(hand_payload_kg=kg)) for kg in (0.0, 2.0))
+    plain, loaded = (AddG1(DiagramBuilder(), Scenario(hand_payload_kg=kg)) for kg in (0.0, 2.0))
     masses = [g.plant.CalcTotalMass(g.plant.CreateDefaultContext()) for g in (plain, loaded)]
     assert masses[1] - masses[0] == pytest.approx(2.0)
