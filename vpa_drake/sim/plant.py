@@ -34,15 +34,23 @@ from vpa_drake import robot
 from vpa_drake.paths import models_dir
 from vpa_drake.sim.scenario import Scenario
 
-# Drake's MJCF parser warns that contype/conaffinity are not implemented; AddG1 filters self-collision itself.
-_IGNORED_PARSER_WARNING = "collision filter groups are not yet implemented"
+# Drake warnings that do not apply here: the MJCF parser's note that contype/conaffinity are not implemented
+# (AddG1 filters self-collision itself), and the note that a half-space ground gives no deformable contact
+# data (the model has no deformable bodies).
+_IGNORED_WARNINGS = (
+    "collision filter groups are not yet implemented",
+    "half spaces are not currently supported for deformable contact",
+)
 
 
-class _DropWarning(logging.Filter):
-    """Drops the one parser warning AddG1 handles explicitly."""
+class _DropWarnings(logging.Filter):
+    """Drops the Drake warnings listed in _IGNORED_WARNINGS."""
 
     def filter(self, record: logging.LogRecord) -> bool:
-        return _IGNORED_PARSER_WARNING not in record.getMessage()
+        return not any(text in record.getMessage() for text in _IGNORED_WARNINGS)
+
+
+logging.getLogger("drake").addFilter(_DropWarnings())
 
 
 @dataclass(frozen=True)
@@ -85,13 +93,7 @@ def AddG1(builder: DiagramBuilder, scenario: Scenario) -> G1Handles:
 
 def parse_g1(plant: MultibodyPlant) -> ModelInstanceIndex:
     """Parse models/g1/g1_23dof.xml into the plant."""
-    drake_logger = logging.getLogger("drake")
-    drop = _DropWarning()
-    drake_logger.addFilter(drop)
-    try:
-        (model,) = Parser(plant).AddModels(str(models_dir() / robot.MODEL_FILE))
-    finally:
-        drake_logger.removeFilter(drop)
+    (model,) = Parser(plant).AddModels(str(models_dir() / robot.MODEL_FILE))
     return model
 
 
