@@ -147,7 +147,7 @@ class StudentPolicySystem(LeafSystem):
         first = context.get_discrete_state(self._steps).get_value()[0] == 0
         history = None if first else context.get_discrete_state(self._history).get_value().reshape(
             O.STUDENT_HISTORY, _PROPRIO)
-        prev_action = context.get_discrete_state(self._prev_action).get_value()
+        prev_action = np.array(context.get_discrete_state(self._prev_action).get_value())  # writable for torch
         groups, history = observation_groups(qpos, qvel, prev_action, ref, history, self._policy.input_groups)
         return groups, history, ref
 
