@@ -55,13 +55,14 @@ def _cop_in_polygon(ax, log: RunLog) -> None:
     if log.cop_xy is None or log.support_polygon_xy is None:
         ax.text(0.5, 0.5, "no CoP logged", ha="center", transform=ax.transAxes)
         return
-    for i in np.linspace(0, len(log.times) - 1, 6).astype(int):
+    for i in np.linspace(0, len(log.times) - 1, 24).astype(int):
         poly = log.support_polygon_xy[i]
         poly = poly[np.isfinite(poly).all(axis=1)]
-        if len(poly) >= 3:
+        if len(poly) >= 2:  # two points: the foot rests on an edge
             closed = np.vstack([poly, poly[:1]])
             ax.plot(closed[:, 0], closed[:, 1], color="0.6", lw=0.8)
     ok = np.isfinite(log.cop_xy).all(axis=1)
     points = ax.scatter(log.cop_xy[ok, 0], log.cop_xy[ok, 1], c=log.times[ok], s=4, cmap="viridis")
-    plt.colorbar(points, ax=ax, label="time (s)")
-    ax.set(xlabel="x (m)", ylabel="y (m)", title="CoP (dots) in support polygons (grey)", aspect="equal")
+    plt.colorbar(points, ax=ax, label="time (s)", shrink=0.6)
+    ax.set(xlabel="x (m)", ylabel="y (m)", title="CoP (dots) in support polygons (grey)")
+    ax.set_aspect("equal", adjustable="datalim")  # a long walk widens the y range instead of flattening the plot
