@@ -50,8 +50,13 @@ def save_recording(visualizer: MeshcatVisualizer, meshcat: Meshcat, path: str | 
     write_text_atomic(path, meshcat.StaticHtml())
 
 
-def screenshot_html(html: str | os.PathLike, png: str | os.PathLike, *, size: tuple[int, int] = (900, 700)) -> None:
-    """Render a saved Meshcat HTML to PNG with headless Chromium (Debian's `chromium`; software GL)."""
+def screenshot_html(
+    html: str | os.PathLike, png: str | os.PathLike, *, size: tuple[int, int] = (900, 700), after_ms: int = 8000
+) -> None:
+    """Render a saved Meshcat HTML to PNG with headless Chromium (Debian's `chromium`; software GL).
+
+    `after_ms` of page time pass first: the recording plays meanwhile, so a shorter wait shows an earlier frame.
+    """
     import shutil
     import subprocess
     import tempfile
@@ -64,7 +69,7 @@ def screenshot_html(html: str | os.PathLike, png: str | os.PathLike, *, size: tu
         subprocess.run(
             [browser, "--headless", "--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader",
              "--disable-background-networking", "--disable-component-update", "--no-first-run",
-             f"--user-data-dir={profile}", f"--window-size={size[0]},{size[1]}", "--virtual-time-budget=8000",
+             f"--user-data-dir={profile}", f"--window-size={size[0]},{size[1]}", f"--virtual-time-budget={after_ms}",
              f"--screenshot={Path(png).resolve()}", Path(html).resolve().as_uri()],
             check=True, capture_output=True, timeout=120,
         )
