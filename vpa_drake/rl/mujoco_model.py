@@ -11,11 +11,6 @@ from vpa_drake import robot
 from vpa_drake.paths import models_dir
 from vpa_drake.sim.scenario import MujocoPhysics
 
-# Named slices of MuJoCo's free-joint velocity (qvel): world-frame linear, then body-frame angular.
-QVEL_ROOT_LINEAR = slice(0, 3)
-QVEL_ROOT_ANGULAR_BODY = slice(3, 6)
-QVEL_JOINTS = slice(6, 6 + robot.NUM_JOINTS)
-
 
 def control_substeps(physics: MujocoPhysics) -> int:
     """Physics steps per control step (control period / time step, which must divide evenly)."""

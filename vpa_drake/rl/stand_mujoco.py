@@ -11,7 +11,7 @@ import numpy as np
 from vpa_drake import robot
 from vpa_drake.balance import stand_targets
 from vpa_drake.fileio import write_json_atomic
-from vpa_drake.rl.mujoco_model import QVEL_ROOT_ANGULAR_BODY, control_substeps, load_model
+from vpa_drake.rl.mujoco_model import control_substeps, load_model
 from vpa_drake.sim.metrics import stand_metrics
 from vpa_drake.sim.scenario import Scenario
 
@@ -31,7 +31,7 @@ def run_stand_mujoco(scenario: Scenario, output_dir: str | Path) -> dict:
     start = time.perf_counter()
     for _ in range(steps):
         data.ctrl[:], tilt_integral = stand_targets(
-            data.qpos[robot.QPOS_ROOT_QUAT], data.qvel[QVEL_ROOT_ANGULAR_BODY], tilt_integral, robot.CONTROL_PERIOD_S
+            data.qpos[robot.QPOS_ROOT_QUAT], data.qvel[robot.QVEL_ROOT_ANGULAR_BODY], tilt_integral, robot.CONTROL_PERIOD_S
         )
         mujoco.mj_step(model, data, nstep=substeps)
         times.append(data.time)
