@@ -15,7 +15,9 @@ from vpa_drake.sim.monitors import (
 )
 from vpa_drake.sim.plant import AddG1, qpos_to_drake_order
 from vpa_drake.sim.scenario import Scenario
-from vpa_drake.sim.stand import AddStandController, initial_positions
+from vpa_drake.sim.motion_source import AddRobotMotionSource
+from vpa_drake.sim.stand import initial_positions, make_stand_controller, standing_motion
+from vpa_drake.sim.tracking import AddController
 
 SQUARE = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0.5, 0.5]])
 
@@ -35,7 +37,7 @@ def test_standing_robot_weight_rests_on_both_feet_with_cop_inside(contact_model)
     scenario = Scenario(contact_model=contact_model, record_meshcat=False)
     builder = DiagramBuilder()
     g1 = AddG1(builder, scenario)
-    AddStandController(builder, g1)
+    AddController(builder, g1, AddRobotMotionSource(builder, standing_motion(scenario)), make_stand_controller(g1))
     logs = AddMonitors(builder, g1)
     simulator = Simulator(builder.Build())
     context = simulator.get_mutable_context()

@@ -23,7 +23,7 @@ def bone_transform(a: np.ndarray, b: np.ndarray) -> RigidTransform:
 
 
 def animate_skeleton(
-    meshcat: Meshcat, joints: np.ndarray, times: np.ndarray, *, prefix: str = "/human", colour: Rgba = HUMAN_COLOUR
+    meshcat: Meshcat, joints: np.ndarray, times: np.ndarray, *, prefix: str = "human", colour: Rgba = HUMAN_COLOUR
 ) -> None:
     """Add a skeleton to the recording being made. joints: (T, 21, 3) world positions; times: (T,) s."""
     lengths = np.median(np.linalg.norm(
