@@ -29,8 +29,9 @@ def main() -> None:
     parser.add_argument("--envs", type=int, default=256)
     parser.add_argument("--steps", type=int, default=96)
     parser.add_argument("--nthread", type=int, default=2)
+    parser.add_argument("--torch-threads", type=int, default=1)
     args = parser.parse_args()
-    torch.set_num_threads(1)
+    torch.set_num_threads(args.torch_threads)
     from rsl_rl.algorithms import PPO
 
     cfg = TrainConfig(env=EnvConfig(motions=["models/motions/eight/*.npz"], num_envs=args.envs, nthread=args.nthread))
@@ -63,7 +64,7 @@ def main() -> None:
     samples = args.envs * args.steps
     physics = samples / physics_s[0]
     result = {
-        "envs": args.envs, "steps": args.steps, "nthread": args.nthread,
+        "envs": args.envs, "steps": args.steps, "nthread": args.nthread, "torch_threads": args.torch_threads,
         "physics_env_steps_per_s": round(physics),
         "policy_in_loop_env_steps_per_s": round(samples / loop_s),
         "ratio": round(samples / loop_s / physics, 3),

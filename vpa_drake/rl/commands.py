@@ -38,8 +38,8 @@ def _train(args: argparse.Namespace) -> int:
     from vpa_drake.rl.config import load_config
     from vpa_drake.rl.train import train
 
-    torch.set_num_threads(1)
     cfg = load_config(args.config)
+    torch.set_num_threads(cfg.torch_threads)
     if args.max_iterations is not None:
         cfg.max_iterations = args.max_iterations
     if args.run_dir:

@@ -143,6 +143,9 @@ class TrainConfig:
     distill: DistillConfig = field(default_factory=DistillConfig)
     model: ModelConfig = field(default_factory=ModelConfig)
     seed: int = 0
+    # torch threads for policy inference and the update (the physics has its own, env.nthread; the two never
+    # run at once). 2 on this 2-core machine: +22 % training samples/s over 1 (bench/bench_rl_env.py).
+    torch_threads: int = 2
     # Iterations to run in this invocation (a resumed run continues up to this total).
     max_iterations: int = 100000
     # Checkpoint (latest.pt, overwritten) every this many seconds of wall time.
