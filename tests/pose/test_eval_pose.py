@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from vpa_drake.cli import main as vpa
-from vpa_drake.pose.evaluation import H36M_TO_HUMAN, joint_errors, procrustes_align
+from vpa_drake.pose.evaluation import H36M_TO_HUMAN, blend_world_landmarks, joint_errors, procrustes_align
+from vpa_drake.pose.motion import JOINT_INDEX
 
 
 def test_procrustes_undoes_a_similarity_transform() -> None:
@@ -31,13 +32,28 @@ def test_root_aligned_error_ignores_translation_only() -> None:
     np.testing.assert_allclose(joint_errors(bent, target, procrustes=False)[0], [0, 0, 0.1], atol=1e-12)
 
 
+def test_blend_aligns_world_landmarks_before_averaging() -> None:
+    rng = np.random.default_rng(1)
+    lifted = rng.normal(0, 0.3, (2, 21, 3))
+    lifted -= lifted[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
+    angle = 1.1
+    rotation = np.array([[1, 0, 0], [0, np.cos(angle), -np.sin(angle)], [0, np.sin(angle), np.cos(angle)]])
+    world = 0.8 * lifted @ rotation.T  # the same pose, turned and shrunk: the blend is the lifted pose
+    np.testing.assert_allclose(blend_world_landmarks(lifted, world), lifted, atol=1e-9)
+    other = world.copy()
+    other[:, JOINT_INDEX["left_hand"]] += 0.2
+    moved = blend_world_landmarks(lifted, other) - lifted
+    assert 0.05 < np.linalg.norm(moved[:, JOINT_INDEX["left_hand"]], axis=-1).max() < 0.2  # about half of 0.2 / 0.8
+    np.testing.assert_allclose(moved[:, JOINT_INDEX["neck"]], 0.0, atol=0.05)  # torso stays the lifter's
+
+
 def test_eval_pose_h36m_table_and_json(shared_data: Path, tmp_path: Path) -> None:
     out = tmp_path / "eval.json"
     code = vpa(["eval-pose", "--h36m", str(shared_data / "images" / "h36m"), "--videos", "", "-o", str(out)])
     assert code == 0
     report = json.loads(out.read_text())
     methods = report["h36m"]["methods"]
-    assert set(methods) == {"mediapipe", "lifted"}
+    assert set(methods) == {"mediapipe", "lifted", "blend"}
     for result in methods.values():
         assert set(result["per_joint_pa_mpjpe_mm"]) == set(H36M_TO_HUMAN.values())
         assert 0 < result["pa_mpjpe_mm"] <= result["mpjpe_mm"] < 500

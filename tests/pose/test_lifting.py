@@ -7,9 +7,16 @@ import pytest
 import torch
 
 from vpa_drake.pose.camera import PinholeCamera
-from vpa_drake.pose.lifter_training import VirtualCameraConfig, mpjpe_loss, sample_batch
+from vpa_drake.pose.lifter_training import (
+    KeypointNoiseConfig,
+    TrainingPoses,
+    VirtualCameraConfig,
+    mpjpe_loss,
+    sample_batch,
+)
 from vpa_drake.pose.lifting import (
     LIFTER_INPUT_JOINTS,
+    MIRROR_JOINTS,
     LifterConfig,
     TemporalLifter,
     enforce_bone_lengths,
@@ -63,11 +70,25 @@ def test_single_frame_and_sequence_lifting_are_hip_relative() -> None:
         np.testing.assert_allclose(lifted[:, JOINT_INDEX["hips"]], 0.0, atol=1e-6)
 
 
+def test_flip_averaged_lifting_is_mirror_equivariant() -> None:
+    torch.manual_seed(2)
+    model = TemporalLifter(LifterConfig(channels=32)).eval()
+    camera = PinholeCamera.from_fov(640, 480, 60.0)
+    points = synthetic_clip(9) + np.array([0.3, 4.0, 0.0])
+    camera_frame = np.stack([points[..., 0], -points[..., 2] + 1.0, points[..., 1]], axis=-1)
+    mirrored = camera_frame[:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0])
+    direct = lift_sequence(model, camera.project(camera_frame), camera)
+    of_mirror = lift_sequence(model, camera.project(mirrored), camera)
+    np.testing.assert_allclose(of_mirror, direct[:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0]), atol=1e-5)
+    assert np.abs(lift_sequence(model, camera.project(camera_frame), camera, flip=False) - direct).max() > 1e-4
+
+
 def test_loss_decreases_on_a_tiny_batch() -> None:
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
     config = LifterConfig(channels=64, dropout=0.0)
-    inputs, targets = sample_batch([synthetic_clip()], np.ones(1), 16, config.receptive_field, VirtualCameraConfig(), rng)
+    poses = TrainingPoses([synthetic_clip()], np.ones(1))
+    inputs, targets = sample_batch(poses, 16, config.receptive_field, VirtualCameraConfig(), KeypointNoiseConfig(), rng)
     assert inputs.shape == (16, 27, len(LIFTER_INPUT_JOINTS), 2) and targets.shape == (16, len(HUMAN_JOINTS), 3)
     model = TemporalLifter(config)
     optimizer = torch.optim.Adam(model.parameters(), lr=1e-3)

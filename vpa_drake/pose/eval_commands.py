@@ -35,6 +35,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     e.add_argument("--h36m", default=f"{SHARED_DATA}/images/h36m", help="folder with test_h36m_body3d.npz and cameras.json")
     e.add_argument("--videos", default=f"{SHARED_DATA}/video", help="folder of .mp4 videos for bone stability ('' to skip)")
+    e.add_argument("--pose2sim", default="", help="Pose2Sim folder (calibration/*.qca.txt, videos/camNN.mp4): score the "
+                   f"monocular estimate of --reference-view against the multi-view triangulation, e.g. {SHARED_DATA}/video/pose2sim_single_person")
+    e.add_argument("--reference-view", dest="reference_view", default="cam01", help="the Pose2Sim view scored monocularly")
     e.add_argument("--lifter", help="lifter checkpoint (default: the committed models/pose/lifter.pt)")
     e.add_argument("--fov-deg", dest="fov_deg", type=float, default=60.0, help="camera field of view for the videos")
     e.add_argument("-o", "--output", default="eval_pose.json", help="JSON report (written atomically)")
@@ -77,11 +80,37 @@ def run_eval_pose(args: argparse.Namespace) -> int:
         video_dir=Path(args.videos) if args.videos else None,
         lifter_path=Path(args.lifter) if args.lifter else None,
         fov_deg=args.fov_deg,
+        pose2sim_dir=Path(args.pose2sim) if args.pose2sim else None,
+        reference_view=args.reference_view,
     )
     report = evaluate(config)
     console = Console()
-    methods = report["h36m"]["methods"]
-    table = Table(title=f"Human3.6M, {len(report['h36m']['frames'])} frames (mm; MPJPE root-aligned | PA-MPJPE)")
+    titles = {"h36m": f"Human3.6M, {len(report['h36m']['frames'])} frames"}
+    if "pose2sim" in report:
+        p2s = report["pose2sim"]
+        titles["pose2sim"] = f"Pose2Sim {p2s['reference_view']} vs {len(p2s['views'])}-view triangulation, {p2s['scored_frames']} frames"
+    for section, title in titles.items():
+        console.print(_error_table(report[section]["methods"], f"{title} (mm; MPJPE root-aligned | PA-MPJPE)"))
+    if "bone_length_cv" in report:
+        bones = Table(title="bone-length coefficient of variation over each video (mean | max over bones)")
+        bones.add_column("video")
+        video_methods = list(next(iter(report["bone_length_cv"].values())))
+        for method in video_methods:
+            bones.add_column(f"{method} mean", justify="right")
+            bones.add_column(f"{method} max", justify="right")
+        for video, per in report["bone_length_cv"].items():
+            bones.add_row(video, *[f"{per[m][k]:.1%}" for m in video_methods for k in ("mean_cv", "max_cv")])
+        console.print(bones)
+    write_json_atomic(args.output, report)
+    console.print(f"wrote {args.output}")
+    return 0
+
+
+def _error_table(methods: dict, title: str):
+    """Per-joint and overall MPJPE | PA-MPJPE of every method, side by side."""
+    from rich.table import Table
+
+    table = Table(title=title)
     table.add_column("joint")
     for method in methods:
         table.add_column(f"{method} MPJPE", justify="right")
@@ -89,16 +118,4 @@ def run_eval_pose(args: argparse.Namespace) -> int:
     for joint in next(iter(methods.values()))["per_joint_mpjpe_mm"]:
         table.add_row(joint, *[f"{m[k][joint]:.1f}" for m in methods.values() for k in ("per_joint_mpjpe_mm", "per_joint_pa_mpjpe_mm")])
     table.add_row("[b]all", *[f"[b]{m[k]:.1f}" for m in methods.values() for k in ("mpjpe_mm", "pa_mpjpe_mm")])
-    console.print(table)
-    if "bone_length_cv" in report:
-        bones = Table(title="bone-length coefficient of variation over each video (mean | max over bones)")
-        bones.add_column("video")
-        for method in methods:
-            bones.add_column(f"{method} mean", justify="right")
-            bones.add_column(f"{method} max", justify="right")
-        for video, per in report["bone_length_cv"].items():
-            bones.add_row(video, *[f"{per[m][k]:.1%}" for m in methods for k in ("mean_cv", "max_cv")])
-        console.print(bones)
-    write_json_atomic(args.output, report)
-    console.print(f"wrote {args.output}")
-    return 0
+    return table

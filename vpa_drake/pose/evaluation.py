@@ -6,19 +6,25 @@ head-top are left out: our skeleton places spine/thorax/neck/head elsewhere, so 
 measure the definition, not the estimate. MPJPE is root-aligned (pelvis on pelvis, no rotation, the
 H36M protocol-1 style, pelvis included); PA-MPJPE first aligns scale, rotation and translation
 (Procrustes), per frame.
+
+Pose2Sim (`--pose2sim`): the 4 calibrated views are triangulated (MediaPipe 2D per view, robust DLT,
+`multiview.py`) into a 3D reference in the reference view's camera frame, and the monocular estimate of
+that view is scored against it over the same 13 joints, on the frames where all of them triangulate.
+The reference inherits MediaPipe's joint definitions (its hips, ankles, ...), so part of the error is
+definition, not estimate.
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
-from vpa_drake.pose.lifting import enforce_bone_lengths, lift_sequence, load_lifter
+from vpa_drake.pose.lifting import INPUT_INDEX, enforce_bone_lengths, lift_sequence, load_lifter
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
 
 H36M_TO_HUMAN: dict[int, str] = {
@@ -36,7 +42,12 @@ H36M_TO_HUMAN: dict[int, str] = {
     15: "right_forearm",
     16: "right_hand",
 }
-METHOD_LABELS = {"mediapipe": "MediaPipe world landmarks", "lifted": "ours (lifter + bone lengths)"}
+METHOD_LABELS = {
+    "mediapipe": "MediaPipe world landmarks",
+    "lifted": "ours (lifter + bone lengths)",
+    "blend": "ours + MediaPipe world landmarks, averaged",
+}
+BLEND_WEIGHT = 0.5  # the lifter's share in "blend" (fixed a priori, not tuned)
 
 
 @dataclass(frozen=True)
@@ -47,7 +58,10 @@ class EvalConfig:
     video_dir: Path | None = None
     lifter_path: Path | None = None
     fov_deg: float = 60.0
-    methods: tuple[str, ...] = field(default=("mediapipe", "lifted"))
+    methods: tuple[str, ...] = field(default=("mediapipe", "lifted", "blend"))
+    pose2sim_dir: Path | None = None  # calibration/*.qca.txt and videos/<camera>.mp4
+    reference_view: str = "cam01"
+    max_frames: int | None = None  # per Pose2Sim view (None: all)
 
 
 def procrustes_align(prediction: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -79,6 +93,29 @@ def _camera(cameras: dict, image_name: str) -> PinholeCamera:
     return PinholeCamera(float(cam["f"][0][0]), float(cam["f"][1][0]), float(cam["c"][0][0]), float(cam["c"][1][0]))
 
 
+def blend_world_landmarks(lifted: np.ndarray, world: np.ndarray, weight: float = BLEND_WEIGHT) -> np.ndarray:
+    """Per frame, MediaPipe's hip-relative world landmarks (T, 21, 3) similarity-aligned onto the lifted
+    joints over the limbs and averaged with them (`weight` = the lifter's share); torso from the lifter."""
+    limbs = [JOINT_INDEX["hips"], *INPUT_INDEX]
+    out = lifted.copy()
+    for t in range(len(lifted)):
+        aligned = procrustes_align(world[t, limbs], lifted[t, limbs])
+        out[t, limbs] = weight * lifted[t, limbs] + (1.0 - weight) * aligned
+    return out - out[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
+
+
+def predict(track, camera: PinholeCamera, lifter, methods: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """Hip-relative camera-frame joints (T, 21, 3) of a gap-free landmark track, per method."""
+    weights = track.visibility.mean(axis=1)
+    world = track.world - track.world[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
+    out = {"mediapipe": world}
+    if lifter is not None:
+        lifted = lift_sequence(lifter, track.pixels, camera)
+        out["lifted"] = enforce_bone_lengths(lifted, weights)
+        out["blend"] = enforce_bone_lengths(blend_world_landmarks(lifted, world), weights)
+    return {m: out[m] for m in methods}
+
+
 def h36m_predictions(h36m_dir: Path, lifter_path: Path | None, methods: tuple[str, ...]) -> tuple[dict[str, np.ndarray], np.ndarray, list[str]]:
     """Hip-relative camera-frame predictions (N, 21, 3) per method, ground truth (N, 13, 3) in metres
     over `H36M_TO_HUMAN` joints, and the image names."""
@@ -91,29 +128,25 @@ def h36m_predictions(h36m_dir: Path, lifter_path: Path | None, methods: tuple[st
         names = [str(n) for n in data["imgname"]]
         truth = data["S"][:, list(H36M_TO_HUMAN), :3]
     cameras = json.loads((h36m_dir / "cameras.json").read_text())
-    lifter = load_lifter(lifter_path) if "lifted" in methods else None
+    lifter = load_lifter(lifter_path) if set(methods) - {"mediapipe"} else None
     predictions: dict[str, list[np.ndarray]] = {m: [] for m in methods}
     for name in names:
         _, track = landmark_track(h36m_dir / name, VideoPoseConfig(), progress=False)
         if not track.found[0]:
             raise InputError(f"{name}: MediaPipe found no person")
-        if "mediapipe" in methods:
-            predictions["mediapipe"].append(track.world[0] - track.world[0, JOINT_INDEX["hips"]])
-        if lifter is not None:
-            lifted = lift_sequence(lifter, track.pixels, _camera(cameras, name))
-            predictions["lifted"].append(enforce_bone_lengths(lifted, np.ones(1))[0])
+        for method, joints in predict(track, _camera(cameras, name), lifter, methods).items():
+            predictions[method].append(joints[0])
     return {m: np.stack(p) for m, p in predictions.items()}, truth, names
 
 
-def evaluate_h36m(config: EvalConfig) -> dict:
-    """MPJPE and PA-MPJPE (mm), overall and per joint, for each method on the H36M frames."""
-    predictions, truth, names = h36m_predictions(config.h36m_dir, config.lifter_path, config.methods)
+def score(predictions: dict[str, np.ndarray], truth: np.ndarray) -> dict:
+    """MPJPE and PA-MPJPE (mm) per method over the `H36M_TO_HUMAN` joints, overall, per frame and per joint."""
     ours = [JOINT_INDEX[n] for n in H36M_TO_HUMAN.values()]
-    result: dict = {"frames": names, "joint_mapping": {str(k): v for k, v in H36M_TO_HUMAN.items()}, "methods": {}}
+    result = {}
     for method, pred in predictions.items():
         root = joint_errors(pred[:, ours], truth, procrustes=False) * 1000
         pa = joint_errors(pred[:, ours], truth, procrustes=True) * 1000
-        result["methods"][method] = {
+        result[method] = {
             "label": METHOD_LABELS[method],
             "mpjpe_mm": round(float(root.mean()), 1),
             "pa_mpjpe_mm": round(float(pa.mean()), 1),
@@ -124,14 +157,73 @@ def evaluate_h36m(config: EvalConfig) -> dict:
     return result
 
 
+def evaluate_h36m(config: EvalConfig) -> dict:
+    """MPJPE and PA-MPJPE (mm), overall and per joint, for each method on the H36M frames."""
+    predictions, truth, names = h36m_predictions(config.h36m_dir, config.lifter_path, config.methods)
+    return {"frames": names, "joint_mapping": {str(k): v for k, v in H36M_TO_HUMAN.items()}, "methods": score(predictions, truth)}
+
+
+def evaluate_pose2sim(config: EvalConfig) -> dict:
+    """The reference view's monocular estimates scored against the multi-view triangulation (mm)."""
+    from vpa_drake.pose.multiview import read_qualisys, triangulate
+    from vpa_drake.pose.video import VideoPoseConfig, landmark_track
+
+    folder = Path(config.pose2sim_dir)
+    calibrations = sorted((folder / "calibration").glob("*.qca.txt"))
+    if not calibrations:
+        raise InputError(f"{folder}: no calibration/*.qca.txt")
+    cameras = read_qualisys(calibrations[0])
+    if config.reference_view not in cameras:
+        raise InputError(f"{folder}: reference view {config.reference_view!r} not in the calibration ({', '.join(cameras)})")
+    tracks = {}
+    for name in cameras:
+        video = folder / "videos" / f"{name}.mp4"
+        if not video.is_file():
+            raise InputError(f"{video}: the video of calibrated camera {name} is missing")
+        tracks[name] = landmark_track(video, VideoPoseConfig(), config.max_frames, progress=False)[1]
+    frames = min(len(t.found) for t in tracks.values())
+    projections = np.stack([cameras[n].projection for n in tracks])
+    pixels = np.stack([t.pixels[:frames] for t in tracks.values()])
+    visibility = np.stack([t.visibility[:frames] * t.found[:frames, None] for t in tracks.values()])
+    ours = [JOINT_INDEX[n] for n in H36M_TO_HUMAN.values()]
+    points, valid = triangulate(projections, pixels[:, :, ours], visibility[:, :, ours])
+    reference = cameras[config.reference_view]
+    seen = valid.all(axis=1) & tracks[config.reference_view].found[:frames]
+    if not seen.any():
+        raise InputError(f"{folder}: no frame where all {len(ours)} joints triangulate")
+    track = tracks[config.reference_view]
+    lifter = load_lifter(config.lifter_path) if set(config.methods) - {"mediapipe"} else None
+    predictions = predict(_frames(track, frames), reference.pinhole, lifter, config.methods)
+    truth = reference.to_camera(points[seen])
+    return {
+        "reference_view": config.reference_view,
+        "frames": int(frames),
+        "scored_frames": int(seen.sum()),
+        "views": list(tracks),
+        "methods": score({m: p[seen] for m, p in predictions.items()}, truth),
+    }
+
+
+def _frames(track, frames: int):
+    """The first `frames` frames of a landmark track, gaps filled (the lifter needs a gap-free track)."""
+    from vpa_drake.pose.filtering import fill_gaps
+
+    found = track.found[:frames]
+    if not found.any():
+        raise InputError("the reference view shows no person")
+    pixels, _ = fill_gaps(track.pixels[:frames], found, frames)
+    world, _ = fill_gaps(track.world[:frames], found, frames)
+    return replace(track, pixels=pixels, world=world, visibility=track.visibility[:frames] * found[:, None], found=found)
+
+
 def bone_stability(videos: list[Path], config: EvalConfig, max_frames: int | None = None) -> dict:
     """Coefficient of variation of every bone's length over each video (confident frames), per method."""
-    from vpa_drake.pose.video import read_video
+    from vpa_drake.pose.video import METHODS, read_video
 
     result: dict = {}
     for video in videos:
         per_method = {}
-        for method in config.methods:
+        for method in [m for m in config.methods if m in METHODS]:
             motion = read_video(video, fov_deg=config.fov_deg, method=method, progress=False, max_frames=max_frames, lifter_path=config.lifter_path)
             seen = motion.confidence.mean(axis=1) > 0.5
             lengths = motion.bone_lengths()[seen if seen.any() else slice(None)]
@@ -149,6 +241,8 @@ def bone_stability(videos: list[Path], config: EvalConfig, max_frames: int | Non
 def evaluate(config: EvalConfig) -> dict:
     """The full `vpa eval-pose` report."""
     report = {"h36m": evaluate_h36m(config)}
+    if config.pose2sim_dir is not None:
+        report["pose2sim"] = evaluate_pose2sim(config)
     if config.video_dir is not None:
         videos = sorted(Path(config.video_dir).glob("*.mp4"))
         if not videos:

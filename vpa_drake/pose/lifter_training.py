@@ -1,10 +1,13 @@
-"""Train the temporal lifter on 2D projections of real mocap seen from random virtual cameras.
+"""Train the temporal lifter on 2D projections of 3D poses seen from random virtual cameras.
 
-Every sample: a window of a mocap clip (resampled to `fps`), optionally mirrored, scaled and frozen into
-one repeated frame (single images), viewed by a random pinhole camera around the person, projected
-to 2D with noise, normalized like video keypoints; the target is the centre frame's 21 joints in that
-camera's frame relative to the hips. Only a handful of clips exist, so the cameras, mirroring and scale
-carry the variety. One seed drives the sampling, the initialization and dropout.
+The poses: windows of the real mocap clips (resampled to `fps`), of the action catalogue's generated
+trials (`vpa_drake.actions`: squats, bends, lifts, carries), and procedurally composed poses
+(`synthetic_poses`: sitting, kneeling, squatting, reaching, arms raised) on mocap torsos and bone lengths.
+Every window is optionally mirrored, scaled, frozen into one repeated frame (single images), viewed by a
+random pinhole camera around the person and projected to 2D with MediaPipe-like errors (per-sample noise
+level, larger at wrists and ankles, occasional gross outliers, landmark definitions offset from the mocap
+joint centres), normalized like video keypoints; the target is the centre frame's 21 joints in that
+camera's frame relative to the hips. One seed drives the sampling, the initialization and dropout.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ import torch
 from vpa_drake.errors import InputError
 from vpa_drake.pose.lifting import (
     INPUT_INDEX,
+    LIFTER_INPUT_JOINTS,
     MIRROR_BONES,
     MIRROR_JOINTS,
     LifterConfig,
@@ -25,7 +29,8 @@ from vpa_drake.pose.lifting import (
     normalize_keypoints,
     save_lifter,
 )
-from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, HumanMotion
+from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX, HumanMotion
+from vpa_drake.pose.synthetic_poses import Donors, make_donors, synthetic_windows
 
 MOCAP_SUFFIXES = (".bvh", ".c3d", ".npz")
 
@@ -47,15 +52,48 @@ class VirtualCameraConfig:
     """Ranges of the random cameras (uniform)."""
 
     distance_m: tuple[float, float] = (2.0, 8.0)
-    elevation_deg: tuple[float, float] = (-10.0, 35.0)
+    elevation_deg: tuple[float, float] = (-10.0, 45.0)  # eye-level lab cameras to high site cameras
     roll_deg: float = 5.0
     aim_offset_m: float = 0.4  # the person is off the optical axis by up to this much
-    keypoint_noise: float = 0.04  # 2D noise std in units of the body's RMS radius
     scale: tuple[float, float] = (0.85, 1.15)
     bone_scale: float = 0.1  # every bone (left and right alike) scaled by up to this fraction
     limb_rotation_deg: float = 60.0  # a limb's subtree turned about its joint by up to this angle ...
     limb_rotation_probability: float = 0.25  # ... this often per limb, for poses the mocap lacks (sitting)
     static_fraction: float = 0.2  # samples that are one repeated frame (single images)
+
+
+@dataclass(frozen=True)
+class KeypointNoiseConfig:
+    """2D errors like MediaPipe's, in units of the body's RMS radius unless stated."""
+
+    std: float = 0.04  # mean 2D noise std ...
+    level: tuple[float, float] = (0.3, 1.7)  # ... times a per-sample factor (clean and noisy detections)
+    distal_factor: float = 1.5  # wrists, ankles and toes are noisier
+    outlier_probability: float = 0.04  # per joint and sample: a gross error held over the window
+    outlier_std: float = 0.3
+    definition_offset_m: float = 0.02  # per joint and sample: the landmark is not the mocap joint centre
+
+
+@dataclass(frozen=True)
+class PoseMixConfig:
+    """Where the training poses come from (fractions of every batch; the rest is real mocap)."""
+
+    synthetic_fraction: float = 0.35
+    action_fraction: float = 0.2
+    moving_fraction: float = 0.5  # synthetic windows that move between two poses instead of holding one
+    action_subjects: int = 3  # generated trials per catalogue action (one repetition each)
+    donors_per_clip: int = 200  # upright mocap frames per clip lending torsos to the synthetic poses
+
+
+@dataclass(frozen=True)
+class TrainingPoses:
+    """Everything a batch is drawn from: clips (mocap and actions) with sampling weights, and donors."""
+
+    clips: list[np.ndarray]
+    weights: np.ndarray
+    donors: Donors | None = None
+    synthetic_fraction: float = 0.0
+    moving_fraction: float = 0.5
 
 
 @dataclass(frozen=True)
@@ -71,9 +109,11 @@ class TrainLifterConfig:
     fps: float = 30.0
     seed: int = 0
     threads: int = 1
-    validation_fraction: float = 0.1  # the last part of every clip, never trained on
+    validation_fraction: float = 0.1  # the last part of every mocap clip, never trained on
     lifter: LifterConfig = field(default_factory=LifterConfig)
     cameras: VirtualCameraConfig = field(default_factory=VirtualCameraConfig)
+    noise: KeypointNoiseConfig = field(default_factory=KeypointNoiseConfig)
+    mix: PoseMixConfig = field(default_factory=PoseMixConfig)
 
 
 def resample(motion: HumanMotion, fps: float) -> np.ndarray:
@@ -146,17 +186,38 @@ def turn_limbs(windows: np.ndarray, cams: VirtualCameraConfig, rng: np.random.Ge
     return out
 
 
-def sample_batch(
-    clips: list[np.ndarray], weights: np.ndarray, batch: int, window: int, cams: VirtualCameraConfig, rng: np.random.Generator
-) -> tuple[np.ndarray, np.ndarray]:
-    """Inputs (B, window, 14, 2) and targets (B, 21, 3) from random windows seen by random cameras."""
-    half = window // 2
-    picks = rng.choice(len(clips), size=batch, p=weights)
-    windows = np.empty((batch, window, *clips[0].shape[1:]))
-    for b, k in enumerate(picks):
-        clip = clips[k]
+def action_clips(subjects: int, seed: int) -> list[np.ndarray]:
+    """Generated trials of every catalogue action (parametric: the same on every machine), joints (T, 21, 3)."""
+    from vpa_drake.actions import catalogue, trials
+
+    return [m.joints.astype(np.float32) for name in catalogue().actions
+            for m in trials(name, subjects=subjects, reps=1, seed=seed, real=False).values()]  # fmt: skip
+
+
+DISTAL = np.array([n.endswith(("_hand", "_foot", "_toe_base")) for n in LIFTER_INPUT_JOINTS])
+
+
+def pose_windows(poses: TrainingPoses, batch: int, window: int, rng: np.random.Generator) -> np.ndarray:
+    """World windows (batch, window, 21, 3): random clip windows, and composed poses for a fraction."""
+    synthetic = rng.random(batch) < (poses.synthetic_fraction if poses.donors is not None else 0.0)
+    windows = np.empty((batch, window, len(HUMAN_JOINTS), 3))
+    for b, k in zip(np.flatnonzero(~synthetic), rng.choice(len(poses.clips), size=int((~synthetic).sum()), p=poses.weights)):
+        clip = poses.clips[k]
         start = rng.integers(0, len(clip) - window + 1)
         windows[b] = clip[start : start + window]
+    if synthetic.any():
+        windows[synthetic] = synthetic_windows(poses.donors, int(synthetic.sum()), window, poses.moving_fraction, rng)
+    return windows
+
+
+def view_windows(
+    windows: np.ndarray, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """Augment world windows (B, T, 21, 3), view them by random cameras: inputs (B, T, 14, 2) with 2D
+    errors, targets (B, 21, 3) = the centre frame in the camera frame relative to the hips."""
+    batch, window = windows.shape[:2]
+    half = window // 2
+    windows = windows.copy()
     static = rng.random(batch) < cams.static_fraction
     windows[static] = windows[static, half : half + 1]
     mirror = rng.random(batch) < 0.5
@@ -175,17 +236,44 @@ def sample_batch(
     rotation = _look_at(position, target, np.radians(rng.uniform(-cams.roll_deg, cams.roll_deg, batch)))
     camera = np.einsum("bij,btkj->btki", rotation, windows - position[:, None, None])
 
-    image = camera[:, :, INPUT_INDEX, :2] / camera[:, :, INPUT_INDEX, 2:3]
-    inputs = normalize_keypoints(image)
-    inputs += rng.normal(0.0, cams.keypoint_noise, inputs.shape)
+    seen = camera[:, :, INPUT_INDEX] + rng.normal(0.0, noise.definition_offset_m, (batch, 1, len(INPUT_INDEX), 3))
+    inputs = normalize_keypoints(seen[..., :2] / seen[..., 2:3])
+    std = noise.std * rng.uniform(*noise.level, (batch, 1, 1, 1)) * np.where(DISTAL, noise.distal_factor, 1.0)[:, None]
+    inputs += rng.normal(0.0, 1.0, inputs.shape) * std
+    outliers = rng.random((batch, 1, len(INPUT_INDEX), 1)) < noise.outlier_probability
+    inputs += outliers * rng.normal(0.0, noise.outlier_std, (batch, 1, len(INPUT_INDEX), 2))
     centre = camera[:, half]
     targets = centre - centre[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
     return inputs.astype(np.float32), targets.astype(np.float32)
 
 
+def sample_batch(
+    poses: TrainingPoses, batch: int, window: int, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """Inputs (B, window, 14, 2) and targets (B, 21, 3): random poses seen by random cameras."""
+    return view_windows(pose_windows(poses, batch, window, rng), cams, noise, rng)
+
+
 def mpjpe_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     """Mean per-joint position error (metres)."""
     return torch.linalg.norm(prediction - target, dim=-1).mean()
+
+
+def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple[TrainingPoses, list[np.ndarray], list[str], list[str]]:
+    """The training poses (mocap heads, action trials, donors) and the held-out mocap tails, used, skipped."""
+    clips, used, skipped = load_clips(config.mocap_dir, config.fps)
+    window = config.lifter.receptive_field
+    cut = [max(window, int(len(c) * (1 - config.validation_fraction))) for c in clips]
+    train = [c[:n] for c, n in zip(clips, cut) if n >= window]
+    held = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
+    mix = config.mix
+    actions = [c for c in action_clips(mix.action_subjects, config.seed) if len(c) >= window] if mix.action_fraction > 0 else []
+    mocap_weights = np.sqrt([len(c) for c in train])
+    share = mix.action_fraction / (1.0 - mix.synthetic_fraction) if actions else 0.0
+    weights = np.concatenate([(1.0 - share) * mocap_weights / mocap_weights.sum(), np.full(len(actions), share / max(len(actions), 1))])
+    donors = make_donors(train, mix.donors_per_clip, rng) if mix.synthetic_fraction > 0 else None
+    poses = TrainingPoses(train + actions, weights, donors, mix.synthetic_fraction, mix.moving_fraction)
+    return poses, held or train, used + [f"vpa_drake.actions: {len(actions)} generated trials"], skipped
 
 
 def train_lifter(config: TrainLifterConfig, progress: bool = True) -> dict:
@@ -196,27 +284,25 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True) -> dict:
     torch.set_num_threads(config.threads)
     torch.manual_seed(config.seed)
     rng = np.random.default_rng(config.seed)
-    clips, used, skipped = load_clips(config.mocap_dir, config.fps)
+    poses, held, used, skipped = training_poses(config, rng)
     window = config.lifter.receptive_field
-    cut = [max(window, int(len(c) * (1 - config.validation_fraction))) for c in clips]
-    train = [c[:n] for c, n in zip(clips, cut) if n >= window]
-    held = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
-    weights = np.sqrt([len(c) for c in train])
-    weights /= weights.sum()
-    val_weights = np.full(len(held), 1.0 / len(held)) if held else None
-    val_inputs, val_targets = sample_batch(
-        held or train, val_weights if held else weights, 1024, window, config.cameras, np.random.default_rng(config.seed + 1)
-    )
+    val_rng = np.random.default_rng(config.seed + 1)
+    validation = {
+        "mocap": sample_batch(TrainingPoses(held, np.full(len(held), 1.0 / len(held))), 1024, window, config.cameras, config.noise, val_rng),
+    }
+    if poses.donors is not None:
+        composed = TrainingPoses(held, np.full(len(held), 1.0 / len(held)), poses.donors, 1.0, poses.moving_fraction)
+        validation["synthetic"] = sample_batch(composed, 1024, window, config.cameras, config.noise, val_rng)
 
     model = TemporalLifter(config.lifter)
     optimizer = torch.optim.AdamW(model.parameters(), lr=config.learning_rate, weight_decay=1e-4)
     schedule = torch.optim.lr_scheduler.OneCycleLR(optimizer, config.learning_rate, total_steps=config.steps)
     writer = SummaryWriter(str(config.log_dir))
-    val_mm = float("nan")
+    val_mm = {name: float("nan") for name in validation}
     bar = tqdm(range(config.steps), desc="train-lifter", disable=not progress)
     for step in bar:
         model.train()
-        inputs, targets = sample_batch(train, weights, config.batch_size, window, config.cameras, rng)
+        inputs, targets = sample_batch(poses, config.batch_size, window, config.cameras, config.noise, rng)
         loss = mpjpe_loss(model(torch.from_numpy(inputs))[:, 0], torch.from_numpy(targets))
         optimizer.zero_grad()
         loss.backward()
@@ -226,15 +312,17 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True) -> dict:
         if step % 200 == 0 or step == config.steps - 1:
             model.eval()
             with torch.no_grad():
-                val_mm = 1000 * mpjpe_loss(model(torch.from_numpy(val_inputs))[:, 0], torch.from_numpy(val_targets)).item()
-            writer.add_scalar("val/mpjpe_mm", val_mm, step)
-        bar.set_postfix(train_mm=f"{1000 * loss.item():.0f}", val_mm=f"{val_mm:.0f}")
+                for name, (x, y) in validation.items():
+                    val_mm[name] = 1000 * mpjpe_loss(model(torch.from_numpy(x))[:, 0], torch.from_numpy(y)).item()
+                    writer.add_scalar(f"val/{name}_mpjpe_mm", val_mm[name], step)
+        bar.set_postfix(train_mm=f"{1000 * loss.item():.0f}", **{f"val_{k}_mm": f"{v:.0f}" for k, v in val_mm.items()})
     writer.close()
     summary = {
         "steps": config.steps,
         "seed": config.seed,
         "final_train_mpjpe_mm": round(1000 * loss.item(), 1),
-        "held_out_mpjpe_mm": round(val_mm, 1),
+        "held_out_mpjpe_mm": round(val_mm["mocap"], 1),
+        "held_out_synthetic_mpjpe_mm": round(val_mm.get("synthetic", float("nan")), 1),
         "clips": used,
         "skipped": skipped,
         "config": {k: str(v) for k, v in asdict(config).items()},

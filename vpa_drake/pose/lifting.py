@@ -40,6 +40,7 @@ MIRROR_JOINTS: tuple[int, ...] = tuple(JOINT_INDEX[_mirror_name(n)] for n in HUM
 MIRROR_BONES: tuple[int, ...] = tuple(
     HUMAN_BONES.index((_mirror_name(p), _mirror_name(c))) for p, c in HUMAN_BONES
 )
+MIRROR_INPUT: tuple[int, ...] = tuple(LIFTER_INPUT_JOINTS.index(_mirror_name(n)) for n in LIFTER_INPUT_JOINTS)
 DEFAULT_WEIGHTS = "pose/lifter.pt"
 
 
@@ -123,17 +124,22 @@ def load_lifter(path: str | os.PathLike | None = None) -> TemporalLifter:
     return model.eval()
 
 
-def lift_sequence(model: TemporalLifter, pixels: np.ndarray, camera: PinholeCamera) -> np.ndarray:
+def lift_sequence(model: TemporalLifter, pixels: np.ndarray, camera: PinholeCamera, flip: bool = True) -> np.ndarray:
     """Lift a gap-free 2D track (T, 21, 2) in pixels to hip-relative camera-frame joints (T, 21, 3).
 
     The ends are padded by repeating the first and last frames, so any T >= 1 works (one image too).
+    `flip`: also lift the mirror image (x -> -x, left <-> right) and average it, mirrored back, with the
+    direct estimate (test-time flip augmentation, as in VideoPose3D).
     """
     half = model.config.receptive_field // 2
     keypoints = normalize_keypoints(camera.normalize(pixels[:, INPUT_INDEX]))
-    padded = np.concatenate([keypoints[:1].repeat(half, 0), keypoints, keypoints[-1:].repeat(half, 0)])
+    views = [keypoints, keypoints[:, list(MIRROR_INPUT)] * np.array([-1.0, 1.0])] if flip else [keypoints]
+    padded = np.stack([np.concatenate([k[:1].repeat(half, 0), k, k[-1:].repeat(half, 0)]) for k in views])
     with torch.no_grad():
-        out = model(torch.from_numpy(padded.astype(np.float32))[None])[0].numpy()
-    return out - out[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
+        out = model(torch.from_numpy(padded.astype(np.float32))).numpy()
+    if flip:
+        out = 0.5 * (out[0] + out[1][:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0]))[None]
+    return out[0] - out[0][:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
 
 
 def enforce_bone_lengths(joints: np.ndarray, weights: np.ndarray) -> np.ndarray:

@@ -1,0 +1,95 @@
+"""Multi-view reference: Qualisys calibration reading, robust triangulation, `vpa eval-pose --pose2sim`."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from vpa_drake.cli import main as vpa
+from vpa_drake.errors import InputError
+from vpa_drake.pose.multiview import TriangulationConfig, read_qualisys, triangulate
+
+CAMERA_XML = """<camera serial="{name}">
+  <fov_video bottom="959" left="0" right="639" top="0"/>
+  <transform r11="{r[0][0]}" r12="{r[0][1]}" r13="{r[0][2]}" r21="{r[1][0]}" r22="{r[1][1]}" r23="{r[1][2]}"
+             r31="{r[2][0]}" r32="{r[2][1]}" r33="{r[2][2]}" x="{x}" y="{y}" z="1500"/>
+  <intrinsic centerPointU="20480" centerPointV="30720" focalLengthU="51200" focalLengthV="51200"/>
+</camera>"""
+
+
+def _qualisys_file(path: Path, count: int = 3) -> None:
+    """Cameras on a 3 m circle at 1.5 m height, looking at the origin; Qualisys convention (looking along -z)."""
+    cameras = []
+    for k in range(count):
+        yaw = 2 * np.pi * k / count
+        centre = np.array([3 * np.cos(yaw), 3 * np.sin(yaw), 1.5])
+        forward = -centre / np.linalg.norm(centre)
+        right = np.cross(forward, [0, 0, 1.0])
+        right /= np.linalg.norm(right)
+        down = np.cross(forward, right)
+        m = np.stack([right, -down, -forward])  # OpenCV rows (right, down, forward) with y and z flipped
+        cameras.append(CAMERA_XML.format(name=f"cam{k + 1:02d}", r=m.tolist(), x=1000 * centre[0], y=1000 * centre[1]))
+    path.write_text(f"<calibration><cameras>{''.join(cameras)}</cameras></calibration>")
+
+
+def test_calibration_convention_and_triangulation(tmp_path: Path) -> None:
+    _qualisys_file(tmp_path / "calib.qca.txt")
+    cameras = read_qualisys(tmp_path / "calib.qca.txt")
+    assert list(cameras) == ["cam01", "cam02", "cam03"]
+    cam = cameras["cam01"]
+    assert cam.size == (640, 960) and cam.intrinsics[0, 0] == 800 and cam.intrinsics[1, 2] == 480
+    np.testing.assert_allclose(cam.to_camera(np.zeros(3)), [0, 0, np.hypot(3, 1.5)], atol=1e-9)  # origin dead ahead
+    assert cam.to_camera(np.array([0, 0, 2.5]))[1] < 0  # higher in the world is up (-y) in the image
+
+    rng = np.random.default_rng(0)
+    points = rng.uniform(-0.5, 0.5, (5, 4, 3)) + np.array([0, 0, 1.0])
+    projections = np.stack([c.projection for c in cameras.values()])
+    homogeneous = np.concatenate([points, np.ones((5, 4, 1))], -1)
+    pixels = np.einsum("vij,tkj->vtki", projections, homogeneous)
+    pixels = pixels[..., :2] / pixels[..., 2:]
+    visibility = np.ones(pixels.shape[:-1])
+    pixels[2, 0, 0] += 200.0  # a gross 2D error in one view: dropped, the other two still agree
+    visibility[1, 1, 1] = 0.0  # an unseen joint: triangulated from the two other views
+    found, valid = triangulate(projections, pixels, visibility)
+    assert found.shape == points.shape and valid.all()
+    np.testing.assert_allclose(found, points, atol=1e-6)
+    visibility[:2, 2, 2] = 0.0  # one view left: not valid
+    assert not triangulate(projections, pixels, visibility, TriangulationConfig())[1][2, 2]
+
+
+def test_bad_calibration_is_a_clear_error(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.qca.txt"
+    bad.write_text("<calibration><cameras><camera serial='c1'><transform r11='1'/></camera>")
+    with pytest.raises(InputError, match="not a readable Qualisys"):
+        read_qualisys(bad)
+    bad.write_text("<calibration><cameras><camera serial='c1'><transform r11='1'/></camera></cameras></calibration>")
+    with pytest.raises(InputError, match="missing <intrinsic>, <fov_video>"):
+        read_qualisys(bad)
+
+
+def test_shared_pose2sim_calibration_faces_the_force_plate(shared_data: Path) -> None:
+    folder = shared_data / "video" / "pose2sim_single_person"
+    cameras = read_qualisys(next((folder / "calibration").glob("*.qca.txt")))
+    assert len(cameras) == 4
+    for cam in cameras.values():
+        assert cam.size == (1088, 1920)
+        assert 2.0 < cam.to_camera(np.array([0.0, 0.0, 1.0]))[2] < 6.0  # the origin area is in front, metres away
+
+
+def test_eval_pose_pose2sim(shared_data: Path, tmp_path: Path) -> None:
+    out = tmp_path / "eval.json"
+    folder = shared_data / "video" / "pose2sim_single_person"
+    from vpa_drake.pose.evaluation import EvalConfig, evaluate_pose2sim
+
+    report = evaluate_pose2sim(EvalConfig(h36m_dir=tmp_path, pose2sim_dir=folder, max_frames=4))
+    assert report["views"] == ["cam01", "cam02", "cam03", "cam04"] and 1 <= report["scored_frames"] <= 4
+    for method in report["methods"].values():
+        assert 0 < method["pa_mpjpe_mm"] < 300 and 0 < method["mpjpe_mm"] < 600
+    with pytest.raises(InputError, match="reference view 'cam09'"):
+        evaluate_pose2sim(EvalConfig(h36m_dir=tmp_path, pose2sim_dir=folder, reference_view="cam09", max_frames=2))
+    assert vpa(["eval-pose", "--h36m", str(tmp_path), "--videos", "", "--pose2sim", str(folder), "-o", str(out)]) == 2
+    assert not out.exists()  # the H36M folder is bad: clear error, no partial report
+    json.dumps(report)

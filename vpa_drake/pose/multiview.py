@@ -1,0 +1,156 @@
+"""A multi-view 3D reference: calibrated cameras (Qualisys `.qca.txt`) and robust DLT triangulation of 2D
+keypoints, to score a monocular estimate from one of the views.
+
+Calibration convention, as Pose2Sim converts Qualisys files: the `transform` rotation M (rows r1., r2.,
+r3.) and the camera position t (mm) give world -> camera R = diag(1, -1, -1) M and translation -R t / 1000
+(OpenCV camera: x right, y down, z forward); focal length and principal point are in sub-pixel units
+(/64), the principal point relative to the video window's top-left corner. Lens distortion is ignored
+(undistorting the MediaPipe keypoints of the shared Pose2Sim views changed the median reprojection
+residual by under 0.1 px).
+"""
+
+from __future__ import annotations
+
+import os
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from vpa_drake.errors import InputError
+from vpa_drake.pose.camera import PinholeCamera
+
+SUBPIXELS = 64.0
+QUALISYS_TO_OPENCV = np.diag([1.0, -1.0, -1.0])
+
+
+@dataclass(frozen=True)
+class CalibratedCamera:
+    """One calibrated view: intrinsics (3, 3) in pixels, world -> camera rotation (3, 3) and translation
+    (3,) in metres, image size (width, height)."""
+
+    name: str
+    intrinsics: np.ndarray
+    rotation: np.ndarray
+    translation: np.ndarray
+    size: tuple[int, int]
+
+    @property
+    def projection(self) -> np.ndarray:
+        """The 3x4 projection matrix K [R | t]."""
+        return self.intrinsics @ np.hstack([self.rotation, self.translation[:, None]])
+
+    @property
+    def pinhole(self) -> PinholeCamera:
+        k = self.intrinsics
+        return PinholeCamera(float(k[0, 0]), float(k[1, 1]), float(k[0, 2]), float(k[1, 2]))
+
+    def to_camera(self, points: np.ndarray) -> np.ndarray:
+        """World points (..., 3) in this camera's frame."""
+        return points @ self.rotation.T + self.translation
+
+
+def _number(element: ET.Element, key: str, where: str) -> float:
+    value = element.get(key)
+    if value is None:
+        raise InputError(f"{where}: <{element.tag}> lacks the attribute {key!r}")
+    try:
+        return float(value)
+    except ValueError:
+        raise InputError(f"{where}: <{element.tag}> attribute {key}={value!r} is not a number") from None
+
+
+def read_qualisys(path: str | os.PathLike) -> dict[str, CalibratedCamera]:
+    """The cameras of a Qualisys XML calibration (`.qca.txt`), keyed by serial (e.g. "cam01")."""
+    path = Path(path)
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as err:
+        raise InputError(f"{path}: not a readable Qualisys calibration ({err})") from None
+    cameras = {}
+    for tag in root.findall("cameras/camera"):
+        name = tag.get("serial", f"camera{len(cameras) + 1}")
+        where = f"{path} camera {name}"
+        parts = {key: tag.find(key) for key in ("transform", "intrinsic", "fov_video")}
+        missing = [key for key, element in parts.items() if element is None]
+        if missing:
+            raise InputError(f"{where}: missing <{'>, <'.join(missing)}>")
+        tr, it, fov = parts["transform"], parts["intrinsic"], parts["fov_video"]
+        m = np.array([[_number(tr, f"r{i}{j}", where) for j in (1, 2, 3)] for i in (1, 2, 3)])
+        position = np.array([_number(tr, k, where) for k in "xyz"]) / 1000.0
+        left, top = _number(fov, "left", where), _number(fov, "top", where)
+        size = (int(_number(fov, "right", where) - left + 1), int(_number(fov, "bottom", where) - top + 1))
+        k = np.array([
+            [_number(it, "focalLengthU", where) / SUBPIXELS, 0.0, _number(it, "centerPointU", where) / SUBPIXELS - left],
+            [0.0, _number(it, "focalLengthV", where) / SUBPIXELS, _number(it, "centerPointV", where) / SUBPIXELS - top],
+            [0.0, 0.0, 1.0],
+        ])  # fmt: skip
+        rotation = QUALISYS_TO_OPENCV @ m
+        if abs(np.linalg.det(rotation) - 1.0) > 1e-3:
+            raise InputError(f"{where}: the transform's rotation matrix is not a rotation")
+        cameras[name] = CalibratedCamera(name, k, rotation, -rotation @ position, size)
+    if len(cameras) < 2:
+        raise InputError(f"{path}: needs at least 2 cameras, found {len(cameras)}")
+    return cameras
+
+
+@dataclass(frozen=True)
+class TriangulationConfig:
+    """Which 2D observations count, and when a view is dropped as an outlier."""
+
+    min_visibility: float = 0.3
+    max_reprojection_px: float = 40.0
+    min_views: int = 2
+
+
+def _dlt(projections: np.ndarray, pixels: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Weighted DLT: projections (V, 3, 4), pixels (V, N, 2), weights (V, N) -> points (N, 3)."""
+    rows_u = pixels[..., 0, None] * projections[:, None, 2] - projections[:, None, 0]
+    rows_v = pixels[..., 1, None] * projections[:, None, 2] - projections[:, None, 1]
+    system = np.concatenate([weights[..., None] * rows_u, weights[..., None] * rows_v]).transpose(1, 0, 2)
+    homogeneous = np.linalg.svd(system)[2][:, -1]
+    return homogeneous[:, :3] / homogeneous[:, 3:]
+
+
+def reprojection_errors(projections: np.ndarray, points: np.ndarray, pixels: np.ndarray) -> np.ndarray:
+    """Pixel distance (V, N) between each view's observation (V, N, 2) and the projected points (N, 3)."""
+    projected = np.einsum("vij,nj->vni", projections, np.concatenate([points, np.ones((len(points), 1))], -1))
+    return np.linalg.norm(projected[..., :2] / projected[..., 2:] - pixels, axis=-1)
+
+
+def triangulate(
+    projections: np.ndarray, pixels: np.ndarray, visibility: np.ndarray, config: TriangulationConfig = TriangulationConfig()
+) -> tuple[np.ndarray, np.ndarray]:
+    """3D points (..., 3) from V views' pixels (V, ..., 2) and visibility (V, ...), and a validity mask.
+
+    Views below `min_visibility` are left out; then, while a point's worst view reprojects further than
+    `max_reprojection_px` and more than `min_views` views remain, the view whose removal leaves the
+    smallest worst residual is dropped (a least-squares fit spreads one gross error over all views, so
+    the worst view is not necessarily the wrong one). A point is valid when at least `min_views` views
+    remain, all within the limit.
+    """
+    shape = pixels.shape[1:-1]
+    flat_px = pixels.reshape(len(pixels), -1, 2)
+    weights = np.where(visibility.reshape(len(pixels), -1) >= config.min_visibility, 1.0, 0.0)
+    weights *= np.isfinite(flat_px).all(-1)
+    flat_px = np.nan_to_num(flat_px)
+
+    def worst(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        points = _dlt(projections, flat_px, w)
+        return points, np.where(w > 0, reprojection_errors(projections, points, flat_px), 0.0).max(0)
+
+    points, error = worst(weights)
+    for _ in range(len(pixels) - config.min_views):
+        bad = (error > config.max_reprojection_px) & ((weights > 0).sum(0) > config.min_views)
+        if not bad.any():
+            break
+        trials = [worst(np.where(np.arange(len(pixels))[:, None] == v, 0.0, weights)) for v in range(len(pixels))]
+        leave_out = np.stack([np.where(weights[v] > 0, e, np.inf) for v, (_, e) in enumerate(trials)])
+        view = leave_out.argmin(0)
+        columns = np.flatnonzero(bad)
+        weights[view[columns], columns] = 0.0
+        points[columns] = np.stack([p for p, _ in trials])[view[columns], columns]
+        error[columns] = leave_out[view[columns], columns]
+    valid = ((weights > 0).sum(0) >= config.min_views) & (error <= config.max_reprojection_px)
+    return points.reshape(*shape, 3), valid.reshape(shape)
