@@ -1,5 +1,6 @@
-"""Retargeting bench on the shared BVH walks: IK frame rate, lowest foot, stance slide at 120 fps, and the
-network's batched throughput on the same frames (same run).
+"""Retargeting bench on the shared BVH walks: IK frame rate (Newton SQP, and SNOPT as the reference, same
+run), their keypoint agreement, lowest foot, stance slide at 120 fps, and the network's batched throughput on
+the same frames.
 
     nice -n 10 python bench/bench_retarget.py [--seconds 2] [--output out/bench_retarget.json]
 
@@ -10,6 +11,7 @@ per frame at 120 fps) are quoted from the project's retargeting issue, not measu
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from pathlib import Path
 
@@ -39,6 +41,7 @@ def main() -> int:
     args = parser.parse_args()
     torch.set_num_threads(1)
     native = IKRetargeter(IKConfig(fps=None))  # solve at the clip's own 120 fps
+    snopt = IKRetargeter(IKConfig(fps=None, solver="snopt"))  # the reference solver, same frames
     fast = IKRetargeter(IKConfig())  # the fast path: resampled to 50 fps
     net = NetRetargeter(load_net()[0])
     rows, bones = {}, []
@@ -47,14 +50,21 @@ def main() -> int:
         n = min(full.num_frames, int(args.seconds * full.fps))
         human = HumanMotion(full.joints[:n], full.fps, full.confidence[:n], full.source)
         t0 = time.perf_counter()
-        _, report = native.retarget(human)
+        motion, report = native.retarget(human)
         t1 = time.perf_counter()
         fast_motion, _ = fast.retarget(human)
         t2 = time.perf_counter()
+        reference, snopt_report = snopt.retarget(human)
+        t3 = time.perf_counter()
         bones.append(canonical_human(human.joints)[0])
+        gap = np.linalg.norm(motion.keypoints - reference.keypoints, axis=-1) * 1e3
         rows[name] = {
             "frames_120fps": report.frames,
             "ik_fps_120": report.frames / (t1 - t0),
+            "snopt_fps_120": report.frames / (t3 - t2),
+            "keypoints_vs_snopt_mm_mean": float(gap.mean()),
+            "keypoints_vs_snopt_mm_max": float(gap.max()),
+            "snopt_failed": len(snopt_report.failed_frames),
             "ik_fps_fast_path_50": fast_motion.num_frames / (t2 - t1),
             "ik_source_fps_fast_path": report.frames / (t2 - t1),  # 120 fps input frames per second, 50 fps path
             "failed": len(report.failed_frames),
@@ -66,21 +76,30 @@ def main() -> int:
     net_fps = network_throughput(net, all_bones)
     ik_frames = sum(r["frames_120fps"] for r in rows.values())
     ik_fps = ik_frames / sum(r["frames_120fps"] / r["ik_fps_120"] for r in rows.values())
+    snopt_fps = ik_frames / sum(r["frames_120fps"] / r["snopt_fps_120"] for r in rows.values())
     fast_fps = ik_frames / sum(r["frames_120fps"] / r["ik_source_fps_fast_path"] for r in rows.values())
-    result = {"clips": rows, "ik_fps_120": ik_fps, "ik_source_fps_fast_path": fast_fps, "net_batched_fps": net_fps,
-              "net_over_ik": net_fps / ik_fps, "frames": int(ik_frames)}
+    gap_mean = sum(r["keypoints_vs_snopt_mm_mean"] * r["frames_120fps"] for r in rows.values()) / ik_frames
+    gap_max = max(r["keypoints_vs_snopt_mm_max"] for r in rows.values())
+    result = {"clips": rows, "ik_fps_120": ik_fps, "snopt_fps_120": snopt_fps, "ik_over_snopt": ik_fps / snopt_fps,
+              "keypoints_vs_snopt_mm_mean": gap_mean, "keypoints_vs_snopt_mm_max": gap_max,
+              "ik_source_fps_fast_path": fast_fps, "net_batched_fps": net_fps, "net_over_ik": net_fps / ik_fps,
+              "frames": int(ik_frames), "load_average": os.getloadavg()}
     write_json_atomic(args.output, result)
 
-    table = Table("walk (120 fps)", "frames", "IK fps", "50 fps path: out fps", "120 fps in/s", "failed",
-                  "lowest foot mm", "slide mm/frame mean", "max")
+    table = Table("walk (120 fps)", "frames", "IK fps", "SNOPT fps", "vs SNOPT mm mean/max", "50 fps path: out fps",
+                  "120 fps in/s", "failed", "lowest foot mm", "slide mm/frame mean", "max")
     for name, r in rows.items():
-        table.add_row(name, str(r["frames_120fps"]), f"{r['ik_fps_120']:.1f}", f"{r['ik_fps_fast_path_50']:.1f}",
+        table.add_row(name, str(r["frames_120fps"]), f"{r['ik_fps_120']:.1f}", f"{r['snopt_fps_120']:.1f}",
+                      f"{r['keypoints_vs_snopt_mm_mean']:.3f} / {r['keypoints_vs_snopt_mm_max']:.2f}",
+                      f"{r['ik_fps_fast_path_50']:.1f}",
                       f"{r['ik_source_fps_fast_path']:.1f}", str(r["failed"]), f"{r['lowest_foot_mm']:.1f}",
                       f"{r['stance_slide_mm_per_frame_mean']:.2f}",
                       f"{r['stance_slide_mm_per_frame_max']:.2f}")
     console = Console()
     console.print(table)
-    console.print(f"IK at 120 fps: {ik_fps:.1f} frames/s; 50 fps path: {fast_fps:.1f} input frames/s")
+    console.print(f"IK at 120 fps: {ik_fps:.1f} frames/s (SNOPT {snopt_fps:.1f}, {ik_fps / snopt_fps:.1f}x; keypoints "
+                  f"{gap_mean:.3f} mm mean, {gap_max:.2f} mm max from SNOPT's); 50 fps path: {fast_fps:.1f} "
+                  f"input frames/s; load average {result['load_average'][0]:.1f}")
     console.print(f"network batched: {net_fps:,.0f} frames/s vs IK {ik_fps:.1f} frames/s "
                   f"({net_fps / ik_fps:,.0f}x), {ik_frames} frames; wrote {args.output}")
     return 0

@@ -37,6 +37,22 @@ def test_ik_follows_the_scaled_targets_and_pins_stance_feet(solved):
     assert report.feet.slide_mm_per_frame_max < 1.0  # stance pins hold (50 fps)
 
 
+def test_newton_solver_matches_snopt(solved):
+    """The default solver and the SNOPT reference reach the same poses (the same problem, same frames)."""
+    short, motion, report = solved
+    assert IKConfig().solver == "newton"
+    reference, snopt_report = IKRetargeter(IKConfig(fps=None, solver="snopt")).retarget(short)
+    assert snopt_report.failed_frames == ()
+    gap = np.linalg.norm(motion.keypoints - reference.keypoints, axis=-1)
+    assert gap.mean() < 1e-3 and gap.max() < 5e-3  # within 1 mm on average
+    assert report.feet.lowest_m >= snopt_report.feet.lowest_m - 1e-4
+
+
+def test_an_unknown_solver_is_a_clear_error():
+    with pytest.raises(InputError, match="unknown IK solver"):
+        IKRetargeter(IKConfig(solver="ipopt"))
+
+
 def test_ik_output_round_trips_through_npz(solved, tmp_path):
     _, motion, _ = solved
     motion.save(tmp_path / "ik.npz")

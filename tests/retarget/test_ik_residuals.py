@@ -40,3 +40,40 @@ def test_targets_of_a_very_short_clip():
     motion = make_action("pipe_carry", real=False)
     short = HumanMotion(motion.joints[:5], 120.0, motion.confidence[:5], "short")
     assert make_targets(short).stance.shape == (5, 2)
+
+
+def test_curvature_gives_newtons_hessian():
+    """J'J + curvature(J, r) is the Hessian of 1/2 |r|^2 along mj_integratePos steps (finite differences)."""
+    import mujoco
+
+    rng = np.random.default_rng(1)
+    names = ["pelvis", "left_ankle_roll_link", "right_wrist_roll_link", "torso_link"]
+    layout = TermLayout(np.array([body_id(n) for n in names * 2]),
+                        np.vstack([rng.normal(size=(4, 3)) * 0.1, np.eye(3), [[0.0, 0.6, 0.8]]]),
+                        np.array([False] * 4 + [True] * 4))
+    res = Residuals(layout)
+    targets, weights = rng.normal(size=(8, 3)), rng.uniform(0.5, 2.0, 8)
+    qpos = robot.default_qpos()
+    qpos[robot.QPOS_ROOT_QUAT] = rng.normal(size=4)
+    qpos[robot.QPOS_ROOT_QUAT] /= np.linalg.norm(qpos[robot.QPOS_ROOT_QUAT])
+    qpos[robot.QPOS_JOINTS] += rng.uniform(-0.3, 0.3, len(robot.JOINT_NAMES))
+
+    def gradient(q):
+        values, jac = res.evaluate(q, targets, weights, velocity=True)
+        return jac.T @ values
+
+    values, jac = res.evaluate(qpos, targets, weights, velocity=True)
+    curvature = res.curvature(jac, values)
+    hessian = jac.T @ jac + curvature
+    eps, nv = 1e-6, res.model.nv
+    numeric = np.empty((nv, nv))
+    for k in range(nv):
+        ends = []
+        for sign in (1.0, -1.0):
+            q = qpos.copy()
+            mujoco.mj_integratePos(res.model, q, sign * eps * np.eye(nv)[k], 1.0)
+            ends.append(gradient(q))
+        numeric[:, k] = (ends[0] - ends[1]) / (2 * eps)
+    numeric = 0.5 * (numeric + numeric.T)  # the symmetric part: the Hessian on the tangent space
+    assert np.abs(curvature).max() > 0.1  # the second-order term matters here
+    assert np.abs(hessian - numeric).max() < 1e-6

@@ -1,4 +1,4 @@
-"""Optimisation retargeter (the ground truth): per-frame Drake InverseKinematics on the G1, solved by SNOPT.
+"""Optimisation retargeter (the ground truth): per-frame inverse kinematics of the G1, solved by Newton SQP.
 
 Per frame: scaled keypoint-position costs for the 14 keypoints, bone-direction costs for the 8 limb bones,
 pelvis/chest orientation costs, foot heading (and flatness in stance) costs (all as one residual vector
@@ -6,6 +6,12 @@ with slack variables, vpa_drake/retarget/residuals.py), a small cost on the chan
 frame; hard joint limits (box constraints), every sole sphere above z = 0, and stance feet pinned in xy
 where they landed. Warm-started from the previous frame; then the waist and arms are
 smoothed in time (the legs and root stay as solved, so the foot constraints hold exactly).
+
+Two solvers of the same problem (IKConfig.solver): "newton" (default) linearises the residual and the foot
+constraints at each iterate, takes the exact Hessian of the Lagrangian, and solves the small QP exactly with
+numpy (vpa_drake/retarget/qp.py), stepping on the configuration manifold: 2-3 iterations a frame at 120 fps;
+"snopt" solves it as one Drake InverseKinematics program with SNOPT, the reference (its per-solve overhead,
+~3 ms, is most of a frame's time: Newton is 5-8x faster, same optima; see BENCHMARKS.md, Retargeting).
 """
 
 from __future__ import annotations
@@ -13,6 +19,7 @@ from __future__ import annotations
 import time
 from dataclasses import asdict, dataclass, field
 
+import mujoco
 import numpy as np
 from pydrake.autodiffutils import ExtractValue, InitializeAutoDiff
 from pydrake.math import RotationMatrix
@@ -23,15 +30,20 @@ from scipy.ndimage import gaussian_filter1d
 from tqdm import tqdm
 
 from vpa_drake import robot
+from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.feet import SIDES, FootMetrics, foot_metrics, sole_spheres
 from vpa_drake.retarget.motion import RobotMotion
-from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id
+from vpa_drake.retarget.qp import solve_qp
+from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id, quat_velocity_map
 from vpa_drake.retarget.targets import LIMBS, TargetConfig, Targets, make_targets, resample
 from vpa_drake.sim.plant import parse_g1, qpos_to_drake_order
 
 # Human body frame -> G1 body whose orientation follows it.
 ORIENTED_BODIES = {"pelvis": "pelvis", "chest": "torso_link"}
+SOLVERS = ("newton", "snopt")
+JOINT_LOWER = np.array([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES])
+JOINT_UPPER = np.array([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES])
 
 
 @dataclass(frozen=True)
@@ -48,8 +60,13 @@ class IKConfig:
         foot_flat_weight: Stance foot sole-parallel-to-ground cost weight.
         temporal_weight: Cost on the squared change of the configuration from the previous frame.
         stance_tolerance_m: Half-width of the box pinning a stance sole centre's xy.
+        solver: One of SOLVERS: "newton" (default, SQP with numpy QPs) or "snopt" (Drake InverseKinematics).
+        step_tolerance: The Newton iteration stops after an accepted, lightly damped step with no coordinate
+            above this (m or rad): it converges quadratically, so the error left is of the order of its square.
+        max_iterations: Newton iterations (rejected steps included) before a frame counts as failed.
         optimality_tolerance: SNOPT major optimality tolerance (1e-3 is ~5x faster than 1e-6, same poses to <1 mm).
-        feasibility_tolerance: SNOPT major feasibility tolerance (constraints hold to this).
+        feasibility_tolerance: The foot constraints hold to this (m): SNOPT's major feasibility tolerance, and
+            Newton's acceptance of its last iterate (summed over the rows).
         smoothing_sigma_s: Gaussian smoothing of the solved waist and arm joints (s); 0 = none.
         targets: How targets and stance are derived from the human motion.
     """
@@ -63,6 +80,9 @@ class IKConfig:
     foot_flat_weight: float = 5.0
     temporal_weight: float = 0.05
     stance_tolerance_m: float = 2.5e-4
+    solver: str = "newton"
+    step_tolerance: float = 1e-3
+    max_iterations: int = 30
     optimality_tolerance: float = 1e-3
     feasibility_tolerance: float = 1e-4
     smoothing_sigma_s: float = 0.02
@@ -77,7 +97,7 @@ class IKReport:
         frames: Frames solved.
         fps: Solve rate.
         failed_frames: Indices whose solve failed (filled by interpolation from solved neighbours).
-        solve_ms_per_frame: Mean SNOPT time per frame (ms), program building included.
+        solve_ms_per_frame: Mean solve time per frame (ms).
         scale: G1 / human leg length.
         feet: Ground clearance and stance slide of the output.
     """
@@ -98,13 +118,15 @@ class IKReport:
 
 
 class IKRetargeter:
-    """Per-frame Drake IK of the G1 (a kinematics-only MultibodyPlant parsed from models/g1).
+    """Per-frame IK of the G1 (rest geometry from a kinematics-only MultibodyPlant parsed from models/g1).
 
-    One MathematicalProgram is built here and reused for every frame: a frame only updates the tracking
-    targets (read by the residual callback), the temporal cost's centre and the stance pins' bounds.
+    Every frame's problem has the same structure: only the tracking targets (read by the residual), the
+    temporal cost's centre and the stance pins' bounds change. Configurations are qpos (robot.QPOS_NAMES order).
     """
 
     def __init__(self, config: IKConfig = IKConfig()):
+        if config.solver not in SOLVERS:
+            raise InputError(f"unknown IK solver {config.solver!r}; expected one of {SOLVERS}")
         self.config = config
         plant = MultibodyPlant(0.0)
         model = parse_g1(plant)
@@ -113,18 +135,20 @@ class IKRetargeter:
         self._context = plant.CreateDefaultContext()
         self._perm = qpos_to_drake_order(plant, model)  # drake_q = qpos[perm]
         spheres = sole_spheres()
-        self._radius = spheres.radius
         layout, self._num_tracking = self._layout(model, spheres)
         self._residuals = Residuals(layout)
         self._targets = np.zeros((len(layout.bodies), 3))  # this frame's; the foot points' stay 0
         self._sqrt_weights = np.ones(len(layout.bodies))
-        self._build_program()
-        self._solver = SnoptSolver()
-        self._options = SolverOptions()
-        for name, value in (("Major optimality tolerance", config.optimality_tolerance),
-                            ("Major feasibility tolerance", config.feasibility_tolerance),
-                            ("Verify level", -1)):  # -1: no finite-difference gradient check
-            self._options.SetOption(self._solver.id(), name, value)
+        tracking = 3 * self._num_tracking
+        sphere_terms = self._num_tracking + np.arange(len(self._targets) - self._num_tracking - 2)
+        soles = sphere_terms[-1] + 1 + np.arange(2)
+        # residual rows used: tracking, sole sphere heights, stance sole centres' xy
+        self._rows = np.concatenate([np.arange(tracking), 3 * sphere_terms + 2, (3 * soles[:, None] + [0, 1]).ravel()])
+        self._foot_lower = np.concatenate([np.full(len(sphere_terms), spheres.radius), np.full(4, -np.inf)])
+        self._foot_upper = np.full(len(sphere_terms) + 4, np.inf)
+        self._solve = {"newton": self._solve_newton, "snopt": self._solve_snopt}[config.solver]
+        if config.solver == "snopt":
+            self._build_program()
 
     def _layout(self, model, spheres) -> tuple[TermLayout, int]:
         """The residual's terms and how many of them track: keypoint positions, limb directions, pelvis/chest
@@ -173,21 +197,17 @@ class IKRetargeter:
         return goal, weights
 
     def _build_program(self) -> None:
-        """The reusable program: joint limits and unit quaternion (InverseKinematics), one constraint
+        """The reusable SNOPT program: joint limits and unit quaternion (InverseKinematics), one constraint
         [r(q) - s = 0; sole sphere heights >= radius; stance sole centres' xy in their pin boxes], the cost
         1/2 |s|^2 on the slack s and the temporal cost. The foot rows are in the residual callback too: one
         MuJoCo FK per evaluation instead of one Drake Jacobian per point."""
         ik = InverseKinematics(self.plant, with_joint_limits=True)
         prog = ik.get_mutable_prog()
         n, tracking = len(self._perm), 3 * self._num_tracking
-        spheres = self._num_tracking + np.arange(len(self._targets) - self._num_tracking - 2)
-        soles = spheres[-1] + 1 + np.arange(2)
-        self._rows = np.concatenate([np.arange(tracking), 3 * spheres + 2, (3 * soles[:, None] + [0, 1]).ravel()])
         self._q = ik.q()
         self._slack = prog.NewContinuousVariables(tracking, "s")
-        self._lower = np.concatenate([np.zeros(tracking), np.full(len(spheres), self._radius), np.full(4, -np.inf)])
-        self._upper = np.concatenate([np.zeros(tracking), np.full(len(spheres) + 4, np.inf)])
-        binding = prog.AddConstraint(self._constraint, self._lower, self._upper,
+        binding = prog.AddConstraint(self._constraint, np.concatenate([np.zeros(tracking), self._foot_lower]),
+                                     np.concatenate([np.zeros(tracking), self._foot_upper]),
                                      np.concatenate([self._q, self._slack]), description="tracking and feet")
         self._feet = binding.evaluator()
         q_pattern = self._residuals.pattern()[self._rows][:, self._perm]
@@ -198,26 +218,111 @@ class IKRetargeter:
         prog.AddQuadraticCost(np.eye(tracking), np.zeros(tracking), self._slack, is_convex=True)
         self._temporal = prog.AddQuadraticCost(np.eye(n), np.zeros(n), self._q, is_convex=True).evaluator()
         self._prog = prog
+        self._snopt = SnoptSolver()
+        self._options = SolverOptions()
+        for name, value in (("Major optimality tolerance", self.config.optimality_tolerance),
+                            ("Major feasibility tolerance", self.config.feasibility_tolerance),
+                            ("Verify level", -1)):  # -1: no finite-difference gradient check
+            self._options.SetOption(self._snopt.id(), name, value)
 
-    def _residual(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """This frame's constraint rows (slack not subtracted) and their Jacobian with respect to Drake's q."""
-        values, jac = self._residuals.evaluate(self.from_drake(q), self._targets, self._sqrt_weights)
-        return values[self._rows], jac[self._rows][:, self._perm]
+    def _residual(self, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """This frame's rows (tracking, sphere heights, sole xy) at qpos and their Jacobian (qpos order)."""
+        values, jac = self._residuals.evaluate(qpos, self._targets, self._sqrt_weights)
+        return values[self._rows], jac[self._rows]
 
     def _constraint(self, x: np.ndarray) -> np.ndarray:
-        """The constraint rows at x = (q, s); for AutoDiffXd input with the exact gradient (SNOPT seeds x with
-        the identity)."""
+        """SNOPT's constraint rows at x = (Drake q, s); for AutoDiffXd input with the exact gradient (SNOPT seeds
+        x with the identity)."""
         n, m = len(self._perm), len(self._slack)
         if x.dtype != object:
-            values = self._residual(x[:n])[0]
+            values = self._residual(self.from_drake(x[:n]))[0]
             values[:m] -= x[n:]
             return values
         if x[0].derivatives().shape != (len(x),):
             raise ValueError("IK constraint: expected x seeded with the identity gradient")
         value = ExtractValue(x).ravel()
-        values, self._grad[:, :n] = self._residual(value[:n])
+        values, jac = self._residual(self.from_drake(value[:n]))
+        self._grad[:, :n] = jac[:, self._perm]
         values[:m] -= value[n:]
         return InitializeAutoDiff(values, self._grad).ravel()
+
+    def _solve_snopt(self, guess: np.ndarray, start: np.ndarray, lower: np.ndarray, upper: np.ndarray
+                     ) -> tuple[np.ndarray, bool]:
+        """One SNOPT solve of the program (qpos in and out)."""
+        w, q_guess = self.config.temporal_weight, self.to_drake(guess)
+        # w |q - q_guess|^2 = 1/2 q'(2w I)q - 2w q_guess'q + w |q_guess|^2
+        self._temporal.UpdateCoefficients(2 * w * np.eye(len(q_guess)), -2 * w * q_guess, w * q_guess @ q_guess)
+        zeros = np.zeros(len(self._slack))
+        self._feet.set_bounds(np.concatenate([zeros, lower]), np.concatenate([zeros, upper]))
+        initial = np.concatenate([self.to_drake(start), self._residual(start)[0][:len(self._slack)]])
+        result = self._snopt.Solve(self._prog, initial, self._options)
+        return self.from_drake(result.GetSolution(self._q)), bool(result.is_success())
+
+    def _solve_newton(self, guess: np.ndarray, start: np.ndarray, lower: np.ndarray, upper: np.ndarray
+                      ) -> tuple[np.ndarray, bool]:
+        """SQP on 1/2 |r(q)|^2 + w |q - guess|^2 with the foot rows linearised as inequalities and the joint
+        limits as bounds: each step is the exact solution of that QP in the tangent space, with the exact
+        Hessian of the Lagrangian (the Gauss-Newton J'J plus the residuals' and active foot rows' curvature,
+        shifted to positive definite), and q moves along it (mj_integratePos keeps the quaternion unit). A step
+        must lower the L1 merit (cost plus a penalty times the foot rows' violation), else it is retried with
+        Levenberg-Marquardt damping. Converged when a lightly damped step is below step_tolerance with the
+        foot rows held to feasibility_tolerance (m)."""
+        c = self.config
+        model, m, rows = self._residuals.model, 3 * self._num_tracking, self._rows
+        finite_lo, finite_hi = np.isfinite(lower), np.isfinite(upper)
+        tangent = np.eye(len(start), model.nv, -1)  # d qpos / d qvel: identity but for the quaternion block
+        tangent[:3, :3] = np.eye(3)
+        joint_normals = np.vstack([np.eye(model.nv)[6:], -np.eye(model.nv)[6:]])
+        weights = np.zeros(3 * len(self._targets))  # per residual row: its value (tracking), -multiplier (feet)
+
+        def evaluate(q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
+            values, jac = self._residuals.evaluate(q, self._targets, self._sqrt_weights, velocity=True)
+            feet = values[rows[m:]]
+            violation = np.maximum(lower - feet, 0.0).sum() + np.maximum(feet - upper, 0.0).sum()
+            cost = 0.5 * values[:m] @ values[:m] + c.temporal_weight * (q - guess) @ (q - guess)
+            return values, jac, feet, cost, violation
+
+        q = start.copy()  # a unit quaternion within the limits (a constant-velocity start may leave them)
+        q[3:7] /= np.linalg.norm(q[3:7])
+        q[7:] = np.clip(q[7:], JOINT_LOWER, JOINT_UPPER)
+        values, jac, feet, cost, violation = evaluate(q)
+        damping, penalty = 0.0, 0.0
+        foot_multipliers = np.zeros(len(lower))
+        for _ in range(c.max_iterations):
+            tangent[3:7, 3:6] = quat_velocity_map(q[3:7]).T / 4
+            jr, jf = jac[:m], jac[rows[m:]]
+            weights[:m], weights[rows[m:]] = values[:m], foot_multipliers
+            hessian = (jr.T @ jr + 2 * c.temporal_weight * tangent.T @ tangent
+                       + self._residuals.curvature(jac, weights))
+            hessian = _positive_definite(hessian)
+            gradient = jr.T @ values[:m] + 2 * c.temporal_weight * tangent.T @ (q - guess)
+            normals = np.vstack([joint_normals, jf[finite_lo], -jf[finite_hi]])
+            bounds = np.concatenate([JOINT_LOWER - q[7:], q[7:] - JOINT_UPPER, (lower - feet)[finite_lo],
+                                     (feet - upper)[finite_hi]])
+            solution = solve_qp(hessian + damping * np.diag(np.diag(hessian)), gradient, normals, bounds)
+            if solution is None:
+                return q, False
+            step, multipliers = solution
+            trial = q.copy()
+            mujoco.mj_integratePos(model, trial, step, 1.0)
+            trial[7:] = np.clip(trial[7:], JOINT_LOWER, JOINT_UPPER)
+            trial_values, trial_jac, trial_feet, trial_cost, trial_violation = evaluate(trial)
+            # L1 merit: a penalty above the multipliers makes the QP step a descent direction (Powell)
+            penalty = max(penalty, 2.0 * multipliers.max(initial=0.0))
+            better = trial_cost + penalty * trial_violation <= cost + penalty * violation
+            converged = np.abs(step).max() < c.step_tolerance and damping <= 1.0
+            if better or converged:
+                q, values, jac, feet = trial, trial_values, trial_jac, trial_feet
+                cost, violation = trial_cost, trial_violation
+                # Lagrangian weights of the foot rows: -y on lower-bound rows, +y on upper-bound rows
+                y = multipliers[len(joint_normals):]
+                foot_multipliers[:] = 0.0
+                foot_multipliers[finite_lo] -= y[:finite_lo.sum()]
+                foot_multipliers[finite_hi] += y[finite_lo.sum():]
+            if converged:
+                return q, violation <= c.feasibility_tolerance
+            damping = (damping / 10.0 if damping > 1e-6 else 0.0) if better else max(10.0 * damping, 1e-3)
+        return q, False
 
     def to_drake(self, qpos: np.ndarray) -> np.ndarray:
         """A qpos (30,) in robot.QPOS_NAMES order -> Drake's position order."""
@@ -233,36 +338,30 @@ class IKRetargeter:
         self, targets: Targets, t: int, q_guess: np.ndarray, pins: dict[int, np.ndarray],
         start: np.ndarray | None = None,
     ) -> tuple[np.ndarray, bool]:
-        """Solve frame `t` near `q_guess` (Drake order; the temporal cost's centre), starting SNOPT from `start`
-        (default `q_guess`); `pins`: foot index -> sole-centre xy held in stance."""
+        """Solve frame `t` near `q_guess` (qpos; the temporal cost's centre), starting from `start` (default
+        `q_guess`); `pins`: foot index -> sole-centre xy held in stance."""
         c = self.config
         m = self._num_tracking
         self._targets[:m], self._sqrt_weights[:m] = self.frame_terms(targets, t)
-        w = c.temporal_weight  # w |q - q_guess|^2 = 1/2 q'(2w I)q - 2w q_guess'q + w |q_guess|^2
-        self._temporal.UpdateCoefficients(2 * w * np.eye(len(q_guess)), -2 * w * q_guess, w * q_guess @ q_guess)
-        lower, upper = self._lower.copy(), self._upper.copy()
+        lower, upper = self._foot_lower.copy(), self._foot_upper.copy()
         for k, xy in pins.items():
             rows = slice(len(lower) - 4 + 2 * k, len(lower) - 2 + 2 * k)
             lower[rows], upper[rows] = xy - c.stance_tolerance_m, xy + c.stance_tolerance_m
-        self._feet.set_bounds(lower, upper)
-        start = q_guess if start is None else start
-        guess = np.concatenate([start, self._residual(start)[0][:len(self._slack)]])
-        result = self._solver.Solve(self._prog, guess, self._options)
-        return result.GetSolution(self._q), bool(result.is_success())
+        return self._solve(q_guess, q_guess if start is None else start, lower, upper)
 
-    def sole_xy(self, q: np.ndarray, k: int) -> np.ndarray:
-        """World xy of foot k's sole centre at Drake configuration q."""
-        values = self._residual(q)[0]
+    def sole_xy(self, qpos: np.ndarray, k: int) -> np.ndarray:
+        """World xy of foot k's sole centre at qpos."""
+        values = self._residual(qpos)[0]
         return values[len(values) - 4 + 2 * k: len(values) - 2 + 2 * k]
 
     def initial_guess(self, targets: Targets) -> np.ndarray:
-        """Default pose at the first frame's pelvis target and heading (Drake order)."""
+        """Default pose at the first frame's pelvis target and heading (qpos)."""
         qpos = robot.default_qpos()
         qpos[robot.QPOS_ROOT_POS] = targets.keypoints[0, 0]
         forward = targets.frames["pelvis"][0][:, 0]
         yaw = np.arctan2(forward[1], forward[0])
         qpos[robot.QPOS_ROOT_QUAT] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
-        return self.to_drake(qpos)
+        return qpos
 
     def retarget(self, motion: HumanMotion, *, progress: bool = False) -> tuple[RobotMotion, IKReport]:
         """Retarget a whole motion (resampled to config.fps first); failed frames are listed in the report."""
@@ -281,7 +380,7 @@ class IKRetargeter:
                 if not targets.stance[t, k]:
                     anchors.pop(k, None)
             guess = q
-            # constant-velocity start from the last two solved frames: fewer SNOPT iterations, same optimum
+            # constant-velocity start from the last two solved frames: fewer iterations, same optimum
             q_start = 2 * q - solved[t - 2] if t >= 2 and ok[t - 2:t].all() else q
             q, ok[t] = self.solve_frame(targets, t, guess, anchors, q_start)
             if not ok[t]:  # one retry from a fresh guess before calling the frame failed
@@ -293,14 +392,22 @@ class IKRetargeter:
             if not ok[t]:
                 q = guess
         ms = (time.perf_counter() - start) / T * 1e3
-        qpos = np.array([self.from_drake(s) for s in solved])
-        qpos = _fill_failed(qpos, ok)
+        qpos = _fill_failed(solved, ok)
         qpos = _smooth(qpos, c.smoothing_sigma_s * motion.fps)
         failed = tuple(int(i) for i in np.flatnonzero(~ok))
         note = f" ({len(failed)} failed frames interpolated)" if failed else ""
         out = RobotMotion.from_qpos(qpos, motion.fps, source=f"ik retarget of {motion.source}{note}")
         report = IKReport(T, motion.fps, failed, ms, targets.scale, foot_metrics(out.qpos, targets.stance))
         return out, report
+
+
+def _positive_definite(matrix: np.ndarray, floor: float = 1e-6) -> np.ndarray:
+    """A symmetric matrix, shifted by a multiple of I where needed so that its smallest eigenvalue >= floor."""
+    try:
+        np.linalg.cholesky(matrix - floor * np.eye(len(matrix)))
+        return matrix
+    except np.linalg.LinAlgError:
+        return matrix + (floor - np.linalg.eigvalsh(matrix)[0]) * np.eye(len(matrix))
 
 
 def _rotation(matrix: np.ndarray) -> RotationMatrix:

@@ -65,18 +65,28 @@ class Residuals:
         self.model = _model()
         self.data = mujoco.MjData(self.model)
         self.layout = layout
-        self._mask = _chain_mask(self.model)[layout.bodies][:, :, None]  # (n, nv, 1)
+        self._mask = _chain_mask(self.model)[layout.bodies]  # (n, nv)
+        self._row_mask = np.repeat(self._mask, 3, axis=0).astype(float)  # (3n, nv)
+        self._point_rows = np.kron(~layout.rotational[:, None], np.eye(3))  # (3n, 3): picks lin for point terms
+        body = self.model.dof_bodyid
+        chain = _chain_mask(self.model)
+        self._ancestor = chain[body].T & (body[:, None] != body[None, :])  # [j, k]: dof j moves dof k's body
+        free = self.model.jnt_type[self.model.dof_jntid] == mujoco.mjtJoint.mjJNT_FREE
+        turns = ~free | (np.arange(self.model.nv) - self.model.jnt_dofadr[self.model.dof_jntid] >= 3)
+        self._same_body = (body[:, None] == body[None, :]) & turns[:, None] & turns[None, :]  # turning dofs
 
     def pattern(self) -> np.ndarray:
         """(3n, 30) bool: the qpos entries each residual row can depend on (the root and its body's chain)."""
-        chain = self._mask[:, :, 0]
+        chain = self._mask
         out = np.ones((len(chain), len(robot.QPOS_NAMES)), dtype=bool)
         out[:, 7:] = chain[:, 6:]
         return np.repeat(out, 3, axis=0)
 
-    def evaluate(self, qpos: np.ndarray, targets: np.ndarray, sqrt_weights: np.ndarray
+    def evaluate(self, qpos: np.ndarray, targets: np.ndarray, sqrt_weights: np.ndarray, *, velocity: bool = False
                  ) -> tuple[np.ndarray, np.ndarray]:
-        """(values (3n,), Jacobian (3n, 30)) at `qpos` for per-term targets (n, 3) and weights (n,)."""
+        """(values (3n,), Jacobian) at `qpos` for per-term targets (n, 3) and weights (n,). The Jacobian is with
+        respect to qpos (3n, 30), or with `velocity` to MuJoCo's qvel (3n, 29: world-frame root velocity,
+        body-frame angular velocity, joints; the tangent that mj_integratePos steps along)."""
         m, d, lay = self.model, self.data, self.layout
         d.qpos[:] = qpos
         mujoco.mj_kinematics(m, d)
@@ -86,28 +96,48 @@ class Residuals:
         points = d.xpos[lay.bodies] + axes_world
         current = np.where(lay.rotational[:, None], axes_world, points)
         values = (sqrt_weights[:, None] * (current - targets)).ravel()
-        ang, lin = d.cdof[None, :, :3], d.cdof[None, :, 3:]  # (1, nv, 3): MuJoCo's mj_jac, all terms at once
-        offset = (points - d.subtree_com[m.body_rootid[lay.bodies]])[:, None, :]
-        jac_point = lin + _cross_last(ang, offset)  # d(position)/d(velocity), (n, nv, 3)
-        jac_axis = _cross_last(ang, axes_world[:, None, :])  # d(R axis)/d(velocity)
-        jac_vel = np.where(lay.rotational[:, None, None], jac_axis, jac_point) * self._mask
-        jac_vel = (sqrt_weights[:, None, None] * jac_vel).transpose(0, 2, 1).reshape(len(values), m.nv)
-        w, v = qpos[3], qpos[4:7]
-        # body-frame angular velocity = E @ d(quat)/dt for a unit quaternion (w, v)
-        quat_map = 2.0 * np.column_stack([-v, w * np.eye(3) - _cross(v)])
+        # MuJoCo's mj_jac for all terms at once from the motion subspaces cdof = (ang, lin) (nv, 6):
+        # d(point)/dv = lin - [offset]x ang, d(R axis)/dv = -[axis]x ang
+        offset = points - d.subtree_com[m.body_rootid[lay.bodies]]
+        lever = np.where(lay.rotational[:, None], axes_world, offset)
+        jac_vel = np.hstack([_skew_stack(lever), self._point_rows]) @ d.cdof.T  # (3n, nv), term-major rows
+        jac_vel *= self._row_mask * np.repeat(sqrt_weights, 3)[:, None]
+        if velocity:
+            return values, jac_vel
         jac = np.empty((len(values), len(robot.QPOS_NAMES)))
         jac[:, 0:3] = jac_vel[:, 0:3]
-        jac[:, 3:7] = jac_vel[:, 3:6] @ quat_map
+        jac[:, 3:7] = jac_vel[:, 3:6] @ quat_velocity_map(qpos[3:7])
         jac[:, 7:] = jac_vel[:, 6:]
         return values, jac
+
+
+    def curvature(self, jac_vel: np.ndarray, weights: np.ndarray) -> np.ndarray:
+        """sum_i weights_i * d^2 x_i / dv^2 (nv, nv) for the residual rows x_i of the last `evaluate` (its
+        velocity Jacobian (3n, nv), weights (3n,)); the second-order term of Newton's Hessian (weights = the
+        residual values) or of a Lagrangian (weights = -multipliers). Uses d^2 x / dv_j dv_k = a_j x dx/dv_k
+        where dof j moves dof k's body (a_j: j's angular motion axis), symmetrised within a body."""
+        n = len(weights) // 3
+        blocks = _skew_stack(weights.reshape(n, 3)).reshape(n, 3, 3).transpose(1, 0, 2).reshape(3, 3 * n)
+        g = self.data.cdof[:, :3] @ (blocks @ jac_vel)  # [j, k] = a_j . sum_i dx_i/dv_k x w_i
+        upper = g * self._ancestor
+        return upper + upper.T + 0.5 * (g + g.T) * self._same_body
+
+
+def quat_velocity_map(quat: np.ndarray) -> np.ndarray:
+    """E (3, 4) of a unit quaternion wxyz: body-frame angular velocity = E @ d(quat)/dt, and
+    d(quat)/dt = E.T @ angular velocity / 4."""
+    w, v = quat[0], quat[1:]
+    return 2.0 * np.column_stack([-v, w * np.eye(3) - _cross(v)])
 
 
 def _cross(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
-def _cross_last(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b over the last axis, broadcast (np.cross is several times slower on these small arrays)."""
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+def _skew_stack(v: np.ndarray) -> np.ndarray:
+    """(n, 3) -> (3n, 3): the rows of -[v_i]x stacked, so that (-[v_i]x) @ a is rows 3i..3i+2 of the product."""
+    out = np.zeros((len(v), 3, 3))
+    out[:, 0, 1], out[:, 0, 2] = v[:, 2], -v[:, 1]
+    out[:, 1, 0], out[:, 1, 2] = -v[:, 2], v[:, 0]
+    out[:, 2, 0], out[:, 2, 1] = v[:, 1], -v[:, 0]
+    return out.reshape(-1, 3)
