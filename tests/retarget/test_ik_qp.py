@@ -38,6 +38,11 @@ def test_unconstrained_minimum_when_no_row_binds():
     assert np.allclose(x, [1.0, 1.0]) and not y.any()
 
 
+def test_no_rows_is_the_unconstrained_minimum():
+    x, y = solve_qp(2.0 * np.eye(3), np.array([2.0, -4.0, 0.0]), np.zeros((0, 3)), np.zeros(0))
+    assert np.allclose(x, [-1.0, 2.0, 0.0]) and y.shape == (0,)
+
+
 def test_infeasible_rows_are_reported():
     rows = np.array([[1.0, 0.0], [-1.0, 0.0]])  # x0 >= 1 and x0 <= -1
     assert solve_qp(np.eye(2), np.zeros(2), rows, np.array([1.0, 1.0])) is None

@@ -1,8 +1,8 @@
 """Optimisation retargeter (the ground truth): per-frame inverse kinematics of the G1, solved by Newton SQP.
 
 Per frame: scaled keypoint-position costs for the 14 keypoints, bone-direction costs for the 8 limb bones,
-pelvis/chest orientation costs, foot heading (and flatness in stance) costs (all as one residual vector
-with slack variables, vpa_drake/retarget/residuals.py), a small cost on the change from the previous
+pelvis/chest orientation costs, foot heading (and flatness in stance) costs (all as one residual vector,
+vpa_drake/retarget/residuals.py), a small cost on the change from the previous
 frame; hard joint limits (box constraints), every sole sphere above z = 0, and stance feet pinned in xy
 where they landed. Warm-started from the previous frame; then the waist and arms are
 smoothed in time (the legs and root stay as solved, so the foot constraints hold exactly).
@@ -10,8 +10,9 @@ smoothed in time (the legs and root stay as solved, so the foot constraints hold
 Two solvers of the same problem (IKConfig.solver): "newton" (default) linearises the residual and the foot
 constraints at each iterate, takes the exact Hessian of the Lagrangian, and solves the small QP exactly with
 numpy (vpa_drake/retarget/qp.py), stepping on the configuration manifold: 2-3 iterations a frame at 120 fps;
-"snopt" solves it as one Drake InverseKinematics program with SNOPT, the reference (its per-solve overhead,
-~3 ms, is most of a frame's time: Newton is 5-8x faster, same optima; see BENCHMARKS.md, Retargeting).
+"snopt" solves it as one Drake InverseKinematics program with SNOPT (the residual as r(q) - s = 0 on slack
+variables s), the reference: its per-solve overhead, ~3 ms, is most of a frame's time; Newton is 5-8x
+faster at the same optima (BENCHMARKS.md, Retargeting).
 """
 
 from __future__ import annotations

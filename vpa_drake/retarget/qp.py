@@ -25,8 +25,8 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, normals: np.ndarray, bou
     duals = np.zeros(0)
     for _ in range(max_steps):
         slack = normals @ x - bounds
-        p = int(np.argmin(slack))
-        if slack[p] >= -tolerance:
+        p = int(np.argmin(slack)) if len(slack) else -1
+        if p < 0 or slack[p] >= -tolerance:
             multipliers = np.zeros(len(bounds))
             multipliers[active] = duals
             return x, multipliers
