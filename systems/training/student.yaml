@@ -7,6 +7,8 @@ env:
   num_envs: 256
 distill:
   teacher_checkpoint: runs/teacher/latest.pt
+  # Start from the committed student (then keep distilling from the current teacher).
+  student_init: models/policy/checkpoints/student_latest.pt
 seed: 0
 run_dir: runs/student
 checkpoint_every_s: 180

@@ -10,7 +10,7 @@ from vpa_drake.errors import InputError
 from vpa_drake.rl.config import EnvConfig, PPOConfig, TrainConfig, load_config
 from vpa_drake.rl.export import load_policy
 from vpa_drake.rl.track import track
-from vpa_drake.rl.train import train
+from vpa_drake.rl.train import build, train
 
 
 def tiny(run_dir, iterations: int) -> TrainConfig:
@@ -48,6 +48,13 @@ def test_student_distills_and_exports_a_policy_that_refuses_a_wrong_joint_order(
     cfg.distill.num_steps_per_env = 4
     cfg.distill.gradient_length = 2
     train(cfg, "student", show_progress=False)
+    # A new distillation can start from that student's weights (after a teacher fine-tune).
+    again = tiny(tmp_path / "student2", 0)
+    again.distill = cfg.distill
+    again.distill.student_init = str(tmp_path / "student" / "latest.pt")
+    _, alg = build(again, "student")
+    trained = torch.load(tmp_path / "student" / "latest.pt", weights_only=True)["alg"]["student_state_dict"]
+    assert all(torch.equal(v, alg.student.state_dict()[k]) for k, v in trained.items())
     policy_path = tmp_path / "student" / "student_policy.pt"
     policy = load_policy(policy_path)
     assert policy.input_groups == ("history", "proprioception", "targets")

@@ -120,6 +120,9 @@ class DistillConfig:
     """DAgger distillation: the student acts, the teacher labels, loss ||a_s - a_t||^2."""
 
     teacher_checkpoint: str = "runs/teacher/latest.pt"
+    # A student checkpoint whose student network (not its teacher, optimizer or env) starts a new distillation,
+    # e.g. after the teacher was fine-tuned; "" starts from random weights. Ignored by --resume.
+    student_init: str = ""
     num_steps_per_env: int = 24
     num_learning_epochs: int = 2
     gradient_length: int = 12

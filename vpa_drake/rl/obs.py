@@ -61,8 +61,13 @@ def _keypoint_error(x: ObsInputs) -> torch.Tensor:
     return _heading_frame(x.root_quat, x.ref.keypoints - x.keypoints).flatten(1)
 
 
-def _target_keypoints(x: ObsInputs) -> torch.Tensor:
-    return _heading_frame(x.ref.root_quat, x.ref.keypoints - x.ref.root_pos[:, None, :]).flatten(1)
+def _target_keypoints_from_robot(x: ObsInputs) -> torch.Tensor:
+    """Reference keypoints relative to the robot's own root, in its heading frame (OmniH2O-style).
+
+    Relative to the robot, not to the reference root: so a policy without privileged input still sees when
+    it has drifted from the reference in the world (deployment needs a root position estimate: odometry
+    or motion capture)."""
+    return _heading_frame(x.root_quat, x.ref.keypoints - x.root_pos[:, None, :]).flatten(1)
 
 
 def _target_rpy_height(x: ObsInputs) -> torch.Tensor:
@@ -93,7 +98,7 @@ OBS_TERMS: tuple[ObsTerm, ...] = (
     ObsTerm("roll_pitch_yaw", "proprioception", 3, lambda x: quat.roll_pitch_yaw(x.root_quat)),
     # motion targets
     ObsTerm("target_joint_pos", "targets", _J, lambda x: x.ref.joint_pos - DEFAULT_JOINT_POS),
-    ObsTerm("target_keypoints", "targets", _K, _target_keypoints),
+    ObsTerm("target_keypoints_from_robot", "targets", _K, _target_keypoints_from_robot),
     ObsTerm("target_root_lin_vel", "targets", 3,
             lambda x: quat.rotate_inverse(x.ref.root_quat, x.ref.root_lin_vel)),
     ObsTerm("target_root_ang_vel", "targets", 3, lambda x: x.ref.root_ang_vel),

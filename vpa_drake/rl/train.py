@@ -86,7 +86,8 @@ def _load(path: Path) -> dict:
 
 
 def build(cfg: TrainConfig, kind: str) -> tuple[TrackingEnv, PPO | Distillation]:
-    """The env and the algorithm (the student's teacher loaded from cfg.distill.teacher_checkpoint)."""
+    """The env and the algorithm (the student's teacher from cfg.distill.teacher_checkpoint, its start from
+    cfg.distill.student_init when set)."""
     torch.manual_seed(cfg.seed)
     env = TrackingEnv(cfg.env, load_clips(cfg.env.motions), seed=cfg.seed)
     rcfg = rsl_config(cfg, kind)
@@ -95,6 +96,8 @@ def build(cfg: TrainConfig, kind: str) -> tuple[TrackingEnv, PPO | Distillation]
     if kind == "student":
         teacher = _load(Path(cfg.distill.teacher_checkpoint))
         alg.load(teacher["alg"], {"teacher": True}, strict=True)
+        if cfg.distill.student_init:
+            alg.load(_load(Path(cfg.distill.student_init))["alg"], {"student": True}, strict=True)
     return env, alg
 
 
