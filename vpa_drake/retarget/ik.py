@@ -263,8 +263,10 @@ class IKRetargeter:
                       ) -> tuple[np.ndarray, bool]:
         """SQP on 1/2 |r(q)|^2 + w |q - guess|^2 with the foot rows linearised as inequalities and the joint
         limits as bounds: each step is the exact solution of that QP in the tangent space, with the exact
-        Hessian of the Lagrangian (the Gauss-Newton J'J plus the residuals' and active foot rows' curvature,
-        shifted to positive definite), and q moves along it (mj_integratePos keeps the quaternion unit). A step
+        Hessian of the Lagrangian (the Gauss-Newton J'J plus the residuals' and active foot rows' curvature)
+        where it is positive definite (near a solution: quadratic convergence), else J'J (far from one, as
+        from a cold start: Gauss-Newton's choice of minimum is SNOPT's), and q moves along it
+        (mj_integratePos keeps the quaternion unit). A step
         must lower the L1 merit (cost plus a penalty times the foot rows' violation), else it is retried with
         Levenberg-Marquardt damping. Converged when a lightly damped step is below step_tolerance with the
         foot rows held to feasibility_tolerance (m)."""
@@ -293,9 +295,9 @@ class IKRetargeter:
             tangent[3:7, 3:6] = quat_velocity_map(q[3:7]).T / 4
             jr, jf = jac[:m], jac[rows[m:]]
             weights[:m], weights[rows[m:]] = values[:m], foot_multipliers
-            hessian = (jr.T @ jr + 2 * c.temporal_weight * tangent.T @ tangent
-                       + self._residuals.curvature(jac, weights))
-            hessian = _positive_definite(hessian)
+            hessian = jr.T @ jr + 2 * c.temporal_weight * tangent.T @ tangent  # Gauss-Newton: positive definite
+            newton = hessian + self._residuals.curvature(jac, weights)
+            hessian = newton if _positive_definite(newton) else hessian
             gradient = jr.T @ values[:m] + 2 * c.temporal_weight * tangent.T @ (q - guess)
             normals = np.vstack([joint_normals, jf[finite_lo], -jf[finite_hi]])
             bounds = np.concatenate([JOINT_LOWER - q[7:], q[7:] - JOINT_UPPER, (lower - feet)[finite_lo],
@@ -402,13 +404,13 @@ class IKRetargeter:
         return out, report
 
 
-def _positive_definite(matrix: np.ndarray, floor: float = 1e-6) -> np.ndarray:
-    """A symmetric matrix, shifted by a multiple of I where needed so that its smallest eigenvalue >= floor."""
+def _positive_definite(matrix: np.ndarray) -> bool:
+    """Whether a symmetric matrix is positive definite (has a Cholesky factor)."""
     try:
-        np.linalg.cholesky(matrix - floor * np.eye(len(matrix)))
-        return matrix
+        np.linalg.cholesky(matrix)
+        return True
     except np.linalg.LinAlgError:
-        return matrix + (floor - np.linalg.eigvalsh(matrix)[0]) * np.eye(len(matrix))
+        return False
 
 
 def _rotation(matrix: np.ndarray) -> RotationMatrix:
