@@ -1,4 +1,7 @@
-"""The network: FK head matches MuJoCo, joint limits always hold, checkpoints and outputs round-trip exactly."""
+"""The network: FK head matches MuJoCo, joint limits always hold, checkpoints and outputs round-trip exactly, the
+limb stage aligns the limbs, the evaluation's per-clip breakdown."""
+
+from dataclasses import asdict, replace
 
 import numpy as np
 import pytest
@@ -9,8 +12,18 @@ from vpa_drake.errors import InputError
 from vpa_drake.kinematics import keypoints_from_qpos
 from vpa_drake.paths import models_dir
 from vpa_drake.retarget import RobotMotion
+from vpa_drake.retarget.evaluate import ClipResult, per_clip
 from vpa_drake.retarget.features import canonical_human, yaw_rotation
-from vpa_drake.retarget.network import DEFAULT_WEIGHTS, NetConfig, NetRetargeter, RetargetNet, load_net, save_checkpoint
+from vpa_drake.retarget.network import (
+    DEFAULT_WEIGHTS,
+    LIMB_CHAINS,
+    LimbStageConfig,
+    NetConfig,
+    NetRetargeter,
+    RetargetNet,
+    load_net,
+    save_checkpoint,
+)
 from vpa_drake.retarget.torch_fk import G1ForwardKinematics
 
 LO = np.array([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES])
@@ -81,3 +94,61 @@ def test_committed_weights_load_and_retarget(walk):
         pytest.skip("no committed network weights yet")
     motion = NetRetargeter(load_net(path)[0]).retarget(walk)
     assert motion.num_frames > 0 and np.isfinite(motion.qpos).all()
+
+
+def _bone_residual_mm(bones: np.ndarray, keypoints: np.ndarray, limbs: tuple[str, ...]) -> float:
+    """Mean distance (mm) of the limb stage's aligned keypoints from root + bone directions x G1 lengths."""
+    from vpa_drake.pose.motion import HUMAN_BONES
+    from vpa_drake.retarget.network import LIMB_CHAINS
+    from vpa_drake.retarget.targets import robot_rest
+
+    rest, kp, bone = robot_rest().keypoints, robot.KEYPOINT_NAMES.index, HUMAN_BONES.index
+    errors = []
+    for limb in limbs:
+        for _, chain in LIMB_CHAINS[limb]:
+            point = keypoints[:, kp(chain[0][0])]
+            for a, b, human in chain:
+                point = point + bones[:, bone(human)] * np.linalg.norm(rest[b] - rest[a])
+                errors.append(np.linalg.norm(keypoints[:, kp(b)] - point, axis=-1))
+    return float(np.mean(errors) * 1e3)
+
+
+def test_limb_stage_aligns_the_limbs_within_joint_limits(walk):
+    path = models_dir() / DEFAULT_WEIGHTS
+    if not path.is_file():
+        pytest.skip("no committed network weights yet")
+    trained = load_net(path)[0]
+    raw = RetargetNet(replace(trained.config, limb_stage=LimbStageConfig(limbs=())))
+    raw.load_state_dict(trained.state_dict())
+    bones = canonical_human(walk.joints)[0]
+    j_raw, _, kp_raw = NetRetargeter(raw).predict(bones)
+    j, _, kp = NetRetargeter(trained).predict(bones)
+    limbs = trained.config.limb_stage.limbs
+    assert _bone_residual_mm(bones, kp, limbs) < 0.3 * _bone_residual_mm(bones, kp_raw, limbs)
+    assert (j >= LO - 1e-9).all() and (j <= HI + 1e-9).all()
+    moved = np.abs(j - j_raw).max(axis=0) > 1e-6
+    chain_joints = {robot.JOINT_INDEX[n] for limb in limbs for joints, _ in LIMB_CHAINS[limb] for n in joints}
+    assert moved.any() and {int(i) for i in np.flatnonzero(moved)} <= chain_joints  # waist, ankles, wrists: the net's
+
+
+def test_limb_stage_config_round_trips_and_rejects_unknown_limbs():
+    config = NetConfig(limb_stage=LimbStageConfig(limbs=("leg",), iterations=3))
+    assert NetConfig.from_dict(asdict(config)) == config
+    old = asdict(NetConfig())
+    del old["limb_stage"]  # a checkpoint saved before the stage existed gets the default stage
+    assert NetConfig.from_dict(old).limb_stage == LimbStageConfig()
+    with pytest.raises(InputError, match="unknown limb-stage limbs"):
+        RetargetNet(NetConfig(hidden=8, layers=1, limb_stage=LimbStageConfig(limbs=("tail",))))
+
+
+def test_per_clip_breakdown_names_the_clip_that_carries_the_error(walk):
+    motion = NetRetargeter(small_net()).retarget(walk)
+    shifted = motion.qpos.copy()
+    shifted[:, 0] += 0.05  # 50 mm off in x, same canonical pose
+    results = {"good": ClipResult(motion, motion, walk, 1.0, 1.0),
+               "off": ClipResult(RobotMotion.from_qpos(shifted, motion.fps), motion, walk, 1.0, 1.0)}
+    rows = per_clip(results)
+    assert rows["good"]["mpjpe_world_mm"]["overall"] == pytest.approx(0.0, abs=1e-9)
+    assert rows["off"]["mpjpe_world_mm"]["overall"] == pytest.approx(50.0, abs=1e-3)
+    assert rows["off"]["mpjpe_canonical_mm"]["overall"] == pytest.approx(0.0, abs=1e-3)
+    assert rows["off"]["frames"] == motion.num_frames

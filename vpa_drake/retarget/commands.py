@@ -209,13 +209,21 @@ def _eval(args: argparse.Namespace) -> int:
 
     console = Console()
     table = Table("MPJPE (mm)", *GROUPS, "overall", title=f"held-out: {len(test)} clips, {report['frames']} frames")
-    for frame in ("world", "canonical"):
+    for frame in ("world", "canonical", "canonical_raw_net"):
         row = report[f"mpjpe_{frame}_mm"]
-        table.add_row(frame, *(f"{row[g]:.1f}" for g in (*GROUPS, "overall")))
+        table.add_row(frame.replace("_", " "), *(f"{row[g]:.1f}" for g in (*GROUPS, "overall")))
     console.print(table)
+    clips = Table("held-out clip", "frames", "world", "canonical", "worst group (world)", title="MPJPE (mm) per clip")
+    for name, row in report["per_clip"].items():
+        world = row["mpjpe_world_mm"]
+        worst = max(GROUPS, key=world.get)
+        clips.add_row(name, str(row["frames"]), f"{world['overall']:.1f}",
+                      f"{row['mpjpe_canonical_mm']['overall']:.1f}", f"{worst} {world[worst]:.1f}")
+    console.print(clips)
     if variants:
         ab = Table("ablation (canonical MPJPE mm)", *report["ablation_canonical_mpjpe_mm"])
-        ab.add_row("", *(f"{v:.1f}" for v in report["ablation_canonical_mpjpe_mm"].values()))
+        for label, key in (("with limb stage", ""), ("raw network", "_raw_net")):
+            ab.add_row(label, *(f"{v:.1f}" for v in report[f"ablation_canonical_mpjpe{key}_mm"].values()))
         console.print(ab)
     console.print({k: report[k] for k in ("joint_limit_violations", "feet", "throughput_fps")})
     console.print(f"wrote {args.output}")

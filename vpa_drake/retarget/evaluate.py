@@ -1,5 +1,6 @@
-"""Evaluation of the network against the IK ground truth on held-out clips: MPJPE per Table 3 group, the
-ablation, joint-limit violations, feet below ground, and network vs IK throughput on the same frames."""
+"""Evaluation of the network against the IK ground truth on held-out clips: MPJPE per Table 3 group (per clip
+too; with the limb stage, and of D_r(E_h(.)) alone), the ablation, joint-limit violations, feet below ground,
+and network vs IK throughput on the same frames."""
 
 from __future__ import annotations
 
@@ -57,17 +58,34 @@ def evaluate_clip(net: NetRetargeter, ik, human: HumanMotion, fps: float) -> Cli
     return ClipResult(net_motion, ik_motion, human, t2 - t1, t1 - t0)
 
 
-def network_throughput(net: NetRetargeter, bones: np.ndarray, repeats: int = 20) -> float:
-    """Frames/s of the batched network forward pass D_r(E_h(.)) + FK on `bones` (N, 20, 3), best of `repeats`
-    (the best run is the one least disturbed by other work on the shared machine)."""
+def network_throughput(net: NetRetargeter, bones: np.ndarray, *, stage: bool = True, repeats: int = 20) -> float:
+    """Frames/s of the batched network on `bones` (N, 20, 3): D_r(E_h(.)) + FK, with the limb stage unless
+    `stage` is False; best of `repeats` (the best run is the one least disturbed by other work on the machine)."""
     x = torch.as_tensor(bones, dtype=torch.float32)
+    run = net.net.infer if stage else net.net
     best = np.inf
     with torch.no_grad():
         for _ in range(repeats):
             t0 = time.perf_counter()
-            net.net(x)
+            run(x)
             best = min(best, time.perf_counter() - t0)
     return len(bones) / best
+
+
+@torch.no_grad()
+def raw_keypoints(net: NetRetargeter, bones: np.ndarray) -> np.ndarray:
+    """Canonical keypoints of D_r(E_h(.)) alone (no limb stage), (N, 14, 3)."""
+    return net.net(torch.as_tensor(bones, dtype=torch.float32))[2].numpy().astype(np.float64)
+
+
+def per_clip(results: dict[str, ClipResult]) -> dict[str, dict]:
+    """Per held-out clip: frames and the world / canonical MPJPE (mm) per group, to show which clips carry the error."""
+    out = {}
+    for name, r in sorted(results.items()):
+        out[name] = {"frames": r.net.num_frames, "mpjpe_world_mm": mpjpe_groups(r.net.keypoints, r.ik.keypoints),
+                     "mpjpe_canonical_mm": mpjpe_groups(canonical_robot(r.net.qpos, r.net.keypoints)[0],
+                                                        canonical_robot(r.ik.qpos, r.ik.keypoints)[0])}
+    return out
 
 
 def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict[str, NetRetargeter]) -> dict:
@@ -78,16 +96,19 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
     canon_ik = np.concatenate([canonical_robot(r.ik.qpos, r.ik.keypoints)[0] for r in results.values()])
     bones = np.concatenate([canonical_human(r.human.joints)[0] for r in results.values()])
     frames = len(net_kp)
-    ablation = {}
+    ablation, ablation_raw = {}, {}
     for name, variant in variants.items():
-        _, _, kp = variant.predict(bones)
-        ablation[name] = mpjpe_groups(kp, canon_ik)["overall"]
+        ablation[name] = mpjpe_groups(variant.predict(bones)[2], canon_ik)["overall"]
+        ablation_raw[name] = mpjpe_groups(raw_keypoints(variant, bones), canon_ik)["overall"]
     report = {
         "clips": sorted(results),
         "frames": frames,
         "mpjpe_world_mm": mpjpe_groups(net_kp, ik_kp),
         "mpjpe_canonical_mm": mpjpe_groups(canon_net, canon_ik),
+        "mpjpe_canonical_raw_net_mm": mpjpe_groups(raw_keypoints(net, bones), canon_ik),
+        "per_clip": per_clip(results),
         "ablation_canonical_mpjpe_mm": ablation,
+        "ablation_canonical_mpjpe_raw_net_mm": ablation_raw,
         "joint_limit_violations": {
             "net": sum(joint_limit_violations(r.net.qpos) for r in results.values()),
             "ik": sum(joint_limit_violations(r.ik.qpos) for r in results.values()),
@@ -95,6 +116,7 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
         "feet": {},
         "throughput_fps": {
             "net_batched_forward": network_throughput(net, bones),
+            "net_batched_forward_raw": network_throughput(net, bones, stage=False),
             "net_end_to_end": frames / sum(r.net_s for r in results.values()),
             "ik": frames / sum(r.ik_s for r in results.values()),
         },

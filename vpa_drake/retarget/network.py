@@ -2,8 +2,11 @@
 
 Each is an MLP with 8 hidden layers of 128 ReLU units. D_r ends in a differentiable-FK head: it outputs the
 23 joint angles (tanh-squashed into robot.POSITION_LIMITS, so limits always hold) and the pelvis tilt,
-and forward kinematics turns them into the 14 keypoints. Inference is D_r(E_h(human)). Poses are in
-canonical body frames (vpa_drake/retarget/features.py).
+and forward kinematics turns them into the 14 keypoints. Inference is D_r(E_h(human)), then the limb stage:
+a batched IK step of the issue's "14 keypoints -> 23 joint angles" that moves each limb's four joints (hip
+pitch/roll/yaw + knee, shoulder pitch/roll/yaw + elbow) a few damped Gauss-Newton steps so its two distal
+keypoints lie along the human's bone directions at the G1's bone lengths (the IK's bone-direction rule),
+starting from the network's angles. Poses are in canonical body frames (vpa_drake/retarget/features.py).
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ from torch import nn
 
 from vpa_drake import robot
 from vpa_drake.errors import InputError
-from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.pose.motion import HUMAN_BONES, HumanMotion
 from vpa_drake.retarget.features import (
     HUMAN_FEATURES,
     ROBOT_FEATURES,
@@ -33,6 +36,39 @@ from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.torch_fk import G1ForwardKinematics
 
 DEFAULT_WEIGHTS = "retarget/retarget_net.pt"  # relative to vpa_drake.paths.models_dir()
+
+# The limb stage's chains: limb -> per side (the four joints it moves, the two bones it aligns as (G1 parent
+# keypoint, G1 child keypoint, human bone)). The chains share no joint and no aligned keypoint.
+LIMB_CHAINS: dict[str, tuple[tuple[tuple[str, ...], tuple[tuple[str, str, tuple[str, str]], ...]], ...]] = {
+    "leg": tuple(((f"{s}_hip_pitch_joint", f"{s}_hip_roll_joint", f"{s}_hip_yaw_joint", f"{s}_knee_joint"),
+                  ((f"{s}_hip", f"{s}_knee", (f"{s}_up_leg", f"{s}_leg")),
+                   (f"{s}_knee", f"{s}_ankle", (f"{s}_leg", f"{s}_foot")))) for s in ("left", "right")),
+    "arm": tuple(((f"{s}_shoulder_pitch_joint", f"{s}_shoulder_roll_joint", f"{s}_shoulder_yaw_joint",
+                   f"{s}_elbow_joint"),
+                  ((f"{s}_shoulder", f"{s}_elbow", (f"{s}_arm", f"{s}_forearm")),
+                   (f"{s}_elbow", f"{s}_wrist", (f"{s}_forearm", f"{s}_hand")))) for s in ("left", "right")),
+}
+
+
+@dataclass(frozen=True)
+class LimbStageConfig:
+    """The limb stage after D_r(E_h(.)) (inference only; training and the losses never see it).
+
+    Chosen with the 5-fold CV on the training clips (BENCHMARKS.md, Retargeting): the network's limbs are
+    where its error is (legs and feet most: the triplet-trained latent keeps the pose class, not the exact
+    angles), and the human bone directions it was given fix them directly.
+
+    Attributes:
+        limbs: Keys of LIMB_CHAINS to align; () = the raw network output.
+        iterations: Damped Gauss-Newton steps (finite-difference Jacobian, one FK pass per joint of a chain).
+        damping: Levenberg damping (m^2 per rad^2): keeps each step a small correction of the network's angles.
+        fd_step_rad: Finite-difference step of the Jacobian.
+    """
+
+    limbs: tuple[str, ...] = ("leg", "arm")
+    iterations: int = 2
+    damping: float = 1e-4
+    fd_step_rad: float = 1e-3
 
 
 @dataclass(frozen=True)
@@ -55,6 +91,7 @@ class NetConfig:
             (else a random robot pose), so both easy and hard triplets occur.
         max_tilt_rad: Bound of the pelvis roll/pitch output (tanh-squashed).
         weights: Eq. 5 weights (9.3, 4.7, 1); a zero weight removes that loss (the ablations).
+        limb_stage: The inference-time limb stage (checkpoints saved before it existed get the default).
     """
 
     latent_dim: int = 64
@@ -68,12 +105,15 @@ class NetConfig:
     paired_robot_prob: float = 0.5
     max_tilt_rad: float = 1.0
     weights: LossWeights = field(default_factory=LossWeights)
+    limb_stage: LimbStageConfig = field(default_factory=LimbStageConfig)
 
     @classmethod
     def from_dict(cls, raw: dict) -> "NetConfig":
         """Rebuild from `asdict` output (as stored in checkpoints)."""
         raw = dict(raw)
         raw["weights"] = LossWeights(**raw.get("weights", {}))
+        stage = dict(raw.get("limb_stage", {}))
+        raw["limb_stage"] = LimbStageConfig(**stage | {"limbs": tuple(stage.get("limbs", LimbStageConfig.limbs))})
         return cls(**raw)
 
 
@@ -116,6 +156,7 @@ class RetargetNet(nn.Module):
         for name, size in (("human", HUMAN_FEATURES), ("robot", ROBOT_FEATURES)):
             self.register_buffer(f"{name}_mean", torch.zeros(size))
             self.register_buffer(f"{name}_std", torch.ones(size))
+        self._stage = _stage_tables(config.limb_stage.limbs)
 
     def set_normalisation(self, bones: torch.Tensor, keypoints: torch.Tensor) -> None:
         """Standardise the encoders' inputs with the training set's per-feature mean and std."""
@@ -142,8 +183,65 @@ class RetargetNet(nn.Module):
         return joints, tilt, self.fk(joints, _tilt_matrix_torch(tilt))
 
     def forward(self, bones: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Inference D_r(E_h(human))."""
+        """D_r(E_h(human)): the raw network (what training and the losses use)."""
         return self.decode(self.encode_human(bones))
+
+    def infer(self, bones: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Inference: D_r(E_h(human)), then the limb stage (joints stay within limits)."""
+        joints, tilt, keypoints = self(bones)
+        if self._stage is None:
+            return joints, tilt, keypoints
+        return self.align_limbs(bones, joints, tilt, keypoints)
+
+    def align_limbs(self, bones: torch.Tensor, joints: torch.Tensor, tilt: torch.Tensor, keypoints: torch.Tensor
+                    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """The limb stage: damped Gauss-Newton on each chain's joints so its distal keypoints sit at the chain's
+        root keypoint (from the network) plus the human bone directions times the G1 bone lengths. A step costs
+        5 FK passes: 4 for the finite-difference Jacobian (one per joint slot, all chains at once: they are
+        independent) and 1 for the new keypoints."""
+        c = self.config.limb_stage
+        joint_index, root, bone, length, child = self._stage  # (C, 4), (C,), (C, 2), (C, 2), (C, 2)
+        batch, chains, slots = len(joints), len(root), joint_index.shape[1]
+        target = keypoints[:, root, None] + torch.cumsum(bones.reshape(batch, -1, 3)[:, bone] * length[:, :, None],
+                                                         dim=2)  # (B, C, 2, 3)
+        rotation = _tilt_matrix_torch(tilt)
+        damping = c.damping * torch.eye(slots, dtype=joints.dtype)
+        inside = self.joint_half[joint_index] * (1 - 1e-5)  # float32 limits rounded outwards must not be left
+        lo, hi = self.joint_mid[joint_index] - inside, self.joint_mid[joint_index] + inside
+        for _ in range(c.iterations):
+            trial = joints[None].repeat(slots, 1, 1)
+            for k in range(slots):
+                trial[k][:, joint_index[:, k]] += c.fd_step_rad
+            moved = self.fk(trial.reshape(-1, robot.NUM_JOINTS), rotation.repeat(slots, 1, 1))
+            moved = moved.reshape(slots, batch, -1, 3)[:, :, child]  # (slots, B, C, 2, 3)
+            jac = ((moved - keypoints[None, :, child]) / c.fd_step_rad).permute(1, 2, 3, 4, 0)
+            jac = jac.reshape(batch, chains, 6, slots)
+            residual = (keypoints[:, child] - target).reshape(batch, chains, 6, 1)
+            step = torch.linalg.solve(jac.transpose(-1, -2) @ jac + damping, jac.transpose(-1, -2) @ residual)
+            joints = joints.clone()
+            joints[:, joint_index] = torch.minimum(torch.maximum(joints[:, joint_index] - step[..., 0], lo), hi)
+            keypoints = self.fk(joints, rotation)
+        return joints, tilt, keypoints
+
+
+def _stage_tables(limbs: tuple[str, ...]) -> tuple[torch.Tensor, ...] | None:
+    """Index tables of the limb stage's chains: joints (C, 4), root keypoint (C,), human bones (C, 2), G1 bone
+    lengths (C, 2), aligned keypoints (C, 2); None without limbs."""
+    from vpa_drake.retarget.targets import robot_rest
+
+    unknown = sorted(set(limbs) - set(LIMB_CHAINS))
+    if unknown:
+        raise InputError(f"unknown limb-stage limbs {unknown}; expected some of {sorted(LIMB_CHAINS)}")
+    chains = [chain for limb in limbs for chain in LIMB_CHAINS[limb]]
+    if not chains:
+        return None
+    kp, rest, bone_index = {n: i for i, n in enumerate(robot.KEYPOINT_NAMES)}, robot_rest().keypoints, {
+        b: i for i, b in enumerate(HUMAN_BONES)}
+    return (torch.tensor([[robot.JOINT_INDEX[j] for j in joints] for joints, _ in chains]),
+            torch.tensor([kp[bones[0][0]] for _, bones in chains]),
+            torch.tensor([[bone_index[h] for _, _, h in bones] for _, bones in chains]),
+            torch.tensor([[float(np.linalg.norm(rest[b] - rest[a])) for a, b, _ in bones] for _, bones in chains]),
+            torch.tensor([[kp[b] for _, b, _ in bones] for _, bones in chains]))
 
 
 def save_checkpoint(path: str | os.PathLike, net: RetargetNet, extra: dict | None = None) -> None:
@@ -179,8 +277,9 @@ class NetRetargeter:
 
     @torch.no_grad()
     def predict(self, bones: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Canonical bone directions (N, 20, 3) -> joints (N, 23), tilt (N, 2), canonical keypoints (N, 14, 3)."""
-        out = self.net(torch.as_tensor(bones, dtype=torch.float32))
+        """Canonical bone directions (N, 20, 3) -> joints (N, 23), tilt (N, 2), canonical keypoints (N, 14, 3)
+        (the network and its limb stage)."""
+        out = self.net.infer(torch.as_tensor(bones, dtype=torch.float32))
         return tuple(t.numpy().astype(np.float64) for t in out)
 
     def retarget(self, motion: HumanMotion, *, fps: float | None = robot.CONTROL_RATE_HZ) -> RobotMotion:

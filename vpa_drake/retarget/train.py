@@ -77,10 +77,11 @@ def losses(net: RetargetNet, data: dict[str, torch.Tensor], index: torch.Tensor,
 
 
 @torch.no_grad()
-def mpjpe_mm(net: RetargetNet, pairs: PairSet) -> float:
-    """Mean keypoint error (mm) of D_r(E_h(human)) vs the IK robot keypoints, canonical frames."""
+def mpjpe_mm(net: RetargetNet, pairs: PairSet, *, stage: bool = False) -> float:
+    """Mean keypoint error (mm) of D_r(E_h(human)) (then the limb stage if `stage`) vs the IK robot keypoints,
+    canonical frames."""
     net.eval()
-    _, _, kp = net(torch.as_tensor(pairs.bones))
+    _, _, kp = (net.infer if stage else net)(torch.as_tensor(pairs.bones))
     net.train()
     return float((kp - torch.as_tensor(pairs.robot_keypoints)).norm(dim=-1).mean() * 1e3)
 
@@ -152,10 +153,14 @@ def ablations(config: TrainConfig) -> dict[str, TrainConfig]:
 def cross_validate(pairs: PairSet, folds: tuple[tuple[str, ...], ...], config: TrainConfig, run_dir: str | Path,
                    *, progress: bool = True) -> dict:
     """k-fold CV over clip folds: train on k-1 folds (with their mirrored copies), MPJPE on the held fold's
-    original clips; mean and std over folds."""
-    scores = []
+    original clips, of the raw network and with the limb stage; mean and std over folds."""
+    raw, staged = [], []
     for k, held in enumerate(folds):
         rest = with_mirrors([n for f in folds if f is not held for n in f])
-        _, hist = train(pairs.subset(rest), pairs.subset(held), config, Path(run_dir) / f"fold{k}", progress=progress)
-        scores.append(hist[-1]["val_mpjpe_mm"])
-    return {"fold_mpjpe_mm": scores, "mean_mm": float(np.mean(scores)), "std_mm": float(np.std(scores))}
+        net, hist = train(pairs.subset(rest), pairs.subset(held), config, Path(run_dir) / f"fold{k}",
+                          progress=progress)
+        raw.append(hist[-1]["val_mpjpe_mm"])
+        staged.append(mpjpe_mm(net, pairs.subset(held), stage=True))
+    return {"fold_mpjpe_mm": raw, "mean_mm": float(np.mean(raw)), "std_mm": float(np.std(raw)),
+            "fold_mpjpe_limb_stage_mm": staged, "limb_stage_mean_mm": float(np.mean(staged)),
+            "limb_stage_std_mm": float(np.std(staged))}
