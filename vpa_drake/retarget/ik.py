@@ -65,6 +65,8 @@ class IKConfig:
         step_tolerance: The Newton iteration stops after an accepted, lightly damped step with no coordinate
             above this (m or rad): it converges quadratically, so the error left is of the order of its square.
         max_iterations: Newton iterations (rejected steps included) before a frame counts as failed.
+        gauss_newton_iterations: Iterations that take the Gauss-Newton Hessian where Newton's is indefinite
+            (from a far start it picks SNOPT's minimum); later ones take Newton's, shifted to definite.
         optimality_tolerance: SNOPT major optimality tolerance (1e-3 is ~5x faster than 1e-6, same poses to <1 mm).
         feasibility_tolerance: The foot constraints hold to this (m): SNOPT's major feasibility tolerance, and
             Newton's acceptance of its last iterate (summed over the rows).
@@ -84,6 +86,7 @@ class IKConfig:
     solver: str = "newton"
     step_tolerance: float = 1e-3
     max_iterations: int = 30
+    gauss_newton_iterations: int = 5
     optimality_tolerance: float = 1e-3
     feasibility_tolerance: float = 1e-4
     smoothing_sigma_s: float = 0.02
@@ -264,12 +267,12 @@ class IKRetargeter:
         """SQP on 1/2 |r(q)|^2 + w |q - guess|^2 with the foot rows linearised as inequalities and the joint
         limits as bounds: each step is the exact solution of that QP in the tangent space, with the exact
         Hessian of the Lagrangian (the Gauss-Newton J'J plus the residuals' and active foot rows' curvature)
-        where it is positive definite (near a solution: quadratic convergence), else J'J (far from one, as
-        from a cold start: Gauss-Newton's choice of minimum is SNOPT's), and q moves along it
-        (mj_integratePos keeps the quaternion unit). A step
-        must lower the L1 merit (cost plus a penalty times the foot rows' violation), else it is retried with
-        Levenberg-Marquardt damping. Converged when a lightly damped step is below step_tolerance with the
-        foot rows held to feasibility_tolerance (m)."""
+        where it is positive definite (near a solution: quadratic convergence), else for the first
+        gauss_newton_iterations J'J (far from a solution, as from a cold start, Gauss-Newton's choice of
+        minimum is SNOPT's), then Newton's shifted to definite (where Gauss-Newton crawls), and q moves along it
+        (mj_integratePos keeps the quaternion unit). A step must lower the L1 merit (cost plus a penalty times
+        the foot rows' violation), else it is retried with Levenberg-Marquardt damping. Converged when a
+        lightly damped step is below step_tolerance with the foot rows held to feasibility_tolerance (m)."""
         c = self.config
         model, m, rows = self._residuals.model, 3 * self._num_tracking, self._rows
         finite_lo, finite_hi = np.isfinite(lower), np.isfinite(upper)
@@ -291,13 +294,16 @@ class IKRetargeter:
         values, jac, feet, cost, violation = evaluate(q)
         damping, penalty = 0.0, 0.0
         foot_multipliers = np.zeros(len(lower))
-        for _ in range(c.max_iterations):
+        for iteration in range(c.max_iterations):
             tangent[3:7, 3:6] = quat_velocity_map(q[3:7]).T / 4
             jr, jf = jac[:m], jac[rows[m:]]
             weights[:m], weights[rows[m:]] = values[:m], foot_multipliers
             hessian = jr.T @ jr + 2 * c.temporal_weight * tangent.T @ tangent  # Gauss-Newton: positive definite
             newton = hessian + self._residuals.curvature(jac, weights)
-            hessian = newton if _positive_definite(newton) else hessian
+            if _positive_definite(newton):
+                hessian = newton
+            elif iteration >= c.gauss_newton_iterations:  # Gauss-Newton crawls here: Newton, shifted
+                hessian = newton + (1e-6 - np.linalg.eigvalsh(newton)[0]) * np.eye(model.nv)
             gradient = jr.T @ values[:m] + 2 * c.temporal_weight * tangent.T @ (q - guess)
             normals = np.vstack([joint_normals, jf[finite_lo], -jf[finite_hi]])
             bounds = np.concatenate([JOINT_LOWER - q[7:], q[7:] - JOINT_UPPER, (lower - feet)[finite_lo],
