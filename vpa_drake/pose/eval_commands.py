@@ -14,7 +14,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "train-lifter",
         help="train the temporal 2D->3D pose lifter on mocap seen by random virtual cameras",
         description="Train the VideoPose3D-style lifter on 2D projections of every mocap file under "
-        "--mocap (BVH, C3D, named-joint npz). Logs to TensorBoard, writes a checkpoint atomically.",
+        "--mocap (BVH, C3D, named-joint npz), the action catalogue's generated trials and composed poses "
+        "(sitting, kneeling, ...) on mocap torsos. Logs to TensorBoard, writes a checkpoint atomically.",
     )
     t.add_argument("--mocap", default=f"{SHARED_DATA}/mocap", help="folder of mocap files (searched recursively)")
     t.add_argument("-o", "--output", default="models/pose/lifter.pt", help="checkpoint path")

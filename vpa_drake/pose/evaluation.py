@@ -24,7 +24,8 @@ import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
-from vpa_drake.pose.lifting import INPUT_INDEX, enforce_bone_lengths, lift_sequence, load_lifter
+from vpa_drake.pose.landmarks import LandmarkTrack
+from vpa_drake.pose.lifting import INPUT_INDEX, TemporalLifter, enforce_bone_lengths, lift_sequence, load_lifter
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
 
 H36M_TO_HUMAN: dict[int, str] = {
@@ -104,7 +105,7 @@ def blend_world_landmarks(lifted: np.ndarray, world: np.ndarray, weight: float =
     return out - out[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
 
 
-def predict(track, camera: PinholeCamera, lifter, methods: tuple[str, ...]) -> dict[str, np.ndarray]:
+def predict(track: LandmarkTrack, camera: PinholeCamera, lifter: TemporalLifter | None, methods: tuple[str, ...]) -> dict[str, np.ndarray]:
     """Hip-relative camera-frame joints (T, 21, 3) of a gap-free landmark track, per method."""
     weights = track.visibility.mean(axis=1)
     world = track.world - track.world[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
@@ -204,7 +205,7 @@ def evaluate_pose2sim(config: EvalConfig) -> dict:
     }
 
 
-def _frames(track, frames: int):
+def _frames(track: LandmarkTrack, frames: int) -> LandmarkTrack:
     """The first `frames` frames of a landmark track, gaps filled (the lifter needs a gap-free track)."""
     from vpa_drake.pose.filtering import fill_gaps
 
