@@ -36,10 +36,12 @@ def resize_video(source: Path, target: Path, size: tuple[int, int], frames: int)
 
 
 def main() -> None:
+    from vpa_drake.pose.methods import METHODS
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--video", type=Path, default=DEFAULT_VIDEO)
     parser.add_argument("--frames", type=int, default=230)
-    parser.add_argument("--method", default="lifted", choices=("lifted", "mediapipe"))
+    parser.add_argument("--method", default="blend", choices=METHODS)
     args = parser.parse_args()
 
     import torch

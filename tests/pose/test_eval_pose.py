@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from vpa_drake.cli import main as vpa
-from vpa_drake.pose.evaluation import H36M_TO_HUMAN, blend_world_landmarks, joint_errors, procrustes_align
+from vpa_drake.pose.evaluation import H36M_TO_HUMAN, joint_errors
+from vpa_drake.pose.methods import blend_world_landmarks, procrustes_align
 from vpa_drake.pose.motion import JOINT_INDEX
 
 

@@ -25,7 +25,8 @@ import numpy as np
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
 from vpa_drake.pose.landmarks import LandmarkTrack
-from vpa_drake.pose.lifting import INPUT_INDEX, TemporalLifter, enforce_bone_lengths, lift_sequence, load_lifter
+from vpa_drake.pose.lifting import TemporalLifter, load_lifter
+from vpa_drake.pose.methods import METHOD_LABELS, hip_relative_joints, procrustes_align
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
 
 H36M_TO_HUMAN: dict[int, str] = {
@@ -43,12 +44,6 @@ H36M_TO_HUMAN: dict[int, str] = {
     15: "right_forearm",
     16: "right_hand",
 }
-METHOD_LABELS = {
-    "mediapipe": "MediaPipe world landmarks",
-    "lifted": "ours (lifter + bone lengths)",
-    "blend": "ours + MediaPipe world landmarks, averaged",
-}
-BLEND_WEIGHT = 0.5  # the lifter's share in "blend" (fixed a priori, not tuned)
 
 
 @dataclass(frozen=True)
@@ -63,19 +58,6 @@ class EvalConfig:
     pose2sim_dir: Path | None = None  # calibration/*.qca.txt and videos/<camera>.mp4
     reference_view: str = "cam01"
     max_frames: int | None = None  # per Pose2Sim view (None: all)
-
-
-def procrustes_align(prediction: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """The similarity transform of `prediction` (J, 3) that best fits `target` (J, 3), applied."""
-    mu_p, mu_t = prediction.mean(0), target.mean(0)
-    p, t = prediction - mu_p, target - mu_t
-    u, s, vt = np.linalg.svd(p.T @ t)
-    d = np.sign(np.linalg.det(u @ vt))
-    s[-1] *= d
-    u[:, -1] *= d
-    rotation = u @ vt
-    scale = s.sum() / (p**2).sum()
-    return scale * p @ rotation + mu_t
 
 
 def joint_errors(prediction: np.ndarray, target: np.ndarray, *, procrustes: bool) -> np.ndarray:
@@ -94,27 +76,9 @@ def _camera(cameras: dict, image_name: str) -> PinholeCamera:
     return PinholeCamera(float(cam["f"][0][0]), float(cam["f"][1][0]), float(cam["c"][0][0]), float(cam["c"][1][0]))
 
 
-def blend_world_landmarks(lifted: np.ndarray, world: np.ndarray, weight: float = BLEND_WEIGHT) -> np.ndarray:
-    """Per frame, MediaPipe's hip-relative world landmarks (T, 21, 3) similarity-aligned onto the lifted
-    joints over the limbs and averaged with them (`weight` = the lifter's share); torso from the lifter."""
-    limbs = [JOINT_INDEX["hips"], *INPUT_INDEX]
-    out = lifted.copy()
-    for t in range(len(lifted)):
-        aligned = procrustes_align(world[t, limbs], lifted[t, limbs])
-        out[t, limbs] = weight * lifted[t, limbs] + (1.0 - weight) * aligned
-    return out - out[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
-
-
 def predict(track: LandmarkTrack, camera: PinholeCamera, lifter: TemporalLifter | None, methods: tuple[str, ...]) -> dict[str, np.ndarray]:
     """Hip-relative camera-frame joints (T, 21, 3) of a gap-free landmark track, per method."""
-    weights = track.visibility.mean(axis=1)
-    world = track.world - track.world[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
-    out = {"mediapipe": world}
-    if lifter is not None:
-        lifted = lift_sequence(lifter, track.pixels, camera)
-        out["lifted"] = enforce_bone_lengths(lifted, weights)
-        out["blend"] = enforce_bone_lengths(blend_world_landmarks(lifted, world), weights)
-    return {m: out[m] for m in methods}
+    return hip_relative_joints(methods, track.pixels, track.world, track.visibility.mean(axis=1), camera, lifter)
 
 
 def h36m_predictions(h36m_dir: Path, lifter_path: Path | None, methods: tuple[str, ...]) -> tuple[dict[str, np.ndarray], np.ndarray, list[str]]:

@@ -1,9 +1,9 @@
 """RGB video, image folders and single images -> HumanMotion, and an overlay preview to check by eye.
 
 Pipeline: BlazePose 2D + world landmarks per frame (`landmarks.py`) -> short gaps interpolated, frames
-with no person get confidence 0 (`filtering.py`) -> hip-relative 3D from the lifting network (method
-"lifted", with per-clip bone lengths) or MediaPipe's world landmarks (method "mediapipe", the baseline)
--> root translation from the 2D joints and a pinhole camera of `fov_deg` (`camera.py`) -> One-Euro
+with no person get confidence 0 (`filtering.py`) -> hip-relative 3D by one of `methods.py`'s methods
+("blend" of the lifting network and MediaPipe's world landmarks, the default; "lifted"; "mediapipe", the
+baseline) -> root translation from the 2D joints and a pinhole camera of `fov_deg` (`camera.py`) -> One-Euro
 smoothing -> world frame from the feet: z up, ground at z = 0.
 """
 
@@ -20,12 +20,12 @@ from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import GroundConfig, PinholeCamera, camera_to_world, solve_root_translation
 from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
 from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, detect_landmarks, track_from_detections
-from vpa_drake.pose.lifting import enforce_bone_lengths, lift_sequence, load_lifter
+from vpa_drake.pose.lifting import load_lifter
+from vpa_drake.pose.methods import METHODS, hip_relative_joints
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, HumanMotion
 
 VIDEO_SUFFIXES = (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v")
 IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png", ".bmp", ".webp")
-METHODS = ("lifted", "mediapipe")
 # Joints that place the body in the camera (root translation): the near-rigid torso and the legs; the
 # elbows and wrists are left out, their 3D is the least sure and would make the depth breathe.
 ROOT_JOINTS: tuple[str, ...] = (
@@ -176,7 +176,7 @@ def read_video(
     path: str | os.PathLike,
     *,
     fov_deg: float = 60.0,
-    method: str = "lifted",
+    method: str = "blend",
     progress: bool = True,
     max_frames: int | None = None,
     config: VideoPoseConfig = VideoPoseConfig(),
@@ -184,8 +184,9 @@ def read_video(
 ) -> HumanMotion:
     """Human motion from a video file, an image folder (a frame sequence) or one image.
 
-    `fov_deg` is the camera's field of view across the longer image side; `method` is "lifted" (the
-    project's lifting network) or "mediapipe" (MediaPipe's world landmarks, the baseline). Raises
+    `fov_deg` is the camera's field of view across the longer image side; `method` is one of
+    `methods.METHODS`: "blend" (the lifting network averaged with MediaPipe's world landmarks), "lifted" or
+    "mediapipe" (the baseline). Raises
     InputError for an unreadable or empty input, or when no frame shows a person.
     """
     if method not in METHODS:
@@ -199,11 +200,9 @@ def read_video(
     pixels, _ = fill_gaps(track.pixels, track.found, max_gap)
     confidence = track.visibility * track.found[:, None]
     camera = PinholeCamera.from_fov(*source.size, fov_deg)
-    if method == "lifted":
-        relative = enforce_bone_lengths(lift_sequence(load_lifter(lifter_path), pixels, camera), confidence.mean(axis=1))
-    else:
-        world, _ = fill_gaps(track.world, track.found, max_gap)
-        relative = world - world[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
+    world, _ = fill_gaps(track.world, track.found, max_gap)
+    lifter = None if method == "mediapipe" else load_lifter(lifter_path)
+    relative = hip_relative_joints((method,), pixels, world, confidence.mean(axis=1), camera, lifter)[method]
     observed = [JOINT_INDEX[n] for n in ROOT_JOINTS]
     translation = solve_root_translation(relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera)
     joints_cam = one_euro(relative + translation[:, None], source.fps, config.smoothing)
