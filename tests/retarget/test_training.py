@@ -1,4 +1,5 @@
-"""Training: the losses fall on real pairs, checkpoints resume, the clip split is seeded and disjoint."""
+"""Training: the losses fall on real pairs, checkpoints resume, the clip split is seeded and disjoint, the CV scores
+the raw network and the limb stage."""
 
 import torch
 
@@ -7,7 +8,7 @@ from vpa_drake.paths import models_dir
 from vpa_drake.retarget import RobotMotion
 from vpa_drake.retarget.dataset import add_mirrors, build_pairs, split_clips
 from vpa_drake.retarget.network import NetConfig, RetargetNet
-from vpa_drake.retarget.train import TrainConfig, losses, train
+from vpa_drake.retarget.train import TrainConfig, cross_validate, losses, train
 
 CONFIG = TrainConfig(steps=30, batch=32, eval_every=10, checkpoint_every=10,
                      net=NetConfig(hidden=32, layers=2, latent_dim=16))
@@ -49,3 +50,15 @@ def test_split_is_seeded_by_clip_and_disjoint():
     assert a == b and a.test != c.test
     assert len(a.test) == 4 and not set(a.test) & set(a.train)
     assert sorted(n for f in a.folds for n in f) == sorted(a.train) and len(a.folds) == 5
+
+
+def test_cross_validation_scores_the_raw_network_and_the_limb_stage(tmp_path):
+    actions = ("concrete_block_carry", "pipe_carry", "wheelbarrow_pushing", "wood_panel_carry", "flagger_signaling")
+    humans = {a: make_action(a, 0) for a in actions}
+    robots = {a: RobotMotion.load(models_dir() / "motions" / "eight" / f"{a}.npz") for a in actions}
+    add_mirrors(humans, robots)
+    data = build_pairs(humans, robots, 50.0)
+    folds = tuple((a,) for a in actions)
+    result = cross_validate(data, folds, CONFIG, tmp_path / "cv", progress=False)
+    assert len(result["fold_mpjpe_mm"]) == len(result["fold_mpjpe_limb_stage_mm"]) == 5
+    assert result["limb_stage_mean_mm"] < result["mean_mm"]  # the stage aligns even an undertrained net's limbs
