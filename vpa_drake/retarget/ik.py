@@ -9,9 +9,9 @@ smoothed in time (the legs and root stay as solved, so the foot constraints hold
 
 Two solvers of the same problem (IKConfig.solver): "newton" (default) linearises the residual and the foot
 constraints at each iterate, takes the exact Hessian of the Lagrangian, and solves the small QP exactly with
-numpy (vpa_drake/retarget/qp.py), stepping on the configuration manifold: 2-3 iterations a frame at 120 fps;
+numpy (vpa_drake/retarget/qp.py), stepping on the configuration manifold: 1-3 QPs a frame at 120 fps;
 "snopt" solves it as one Drake InverseKinematics program with SNOPT (the residual as r(q) - s = 0 on slack
-variables s), the reference: its per-solve overhead, ~3 ms, is most of a frame's time; Newton is 5-8x
+variables s), the reference: its per-solve overhead, ~3 ms, is most of a frame's time; Newton is 4-7x
 faster at the same optima (BENCHMARKS.md, Retargeting).
 """
 
