@@ -7,21 +7,16 @@ from pydrake.systems.framework import DiagramBuilder
 from vpa_drake import robot
 from vpa_drake.evaluation import LOSS_OF_BALANCE
 from vpa_drake.retarget import RobotMotion
-from vpa_drake.sim.balance_system import StandBalanceSystem
 from vpa_drake.sim.motion_source import ReferencePDController, RobotMotionSource, sample_frame
 from vpa_drake.sim.plant import AddG1
+from vpa_drake.sim import stand
 from vpa_drake.sim.scenario import Scenario
 from vpa_drake.sim.tracking import run_drake_tracking
 
 
-def balancing(g1) -> StandBalanceSystem:
-    """The stand controller, made for the diagram's plant."""
-    return StandBalanceSystem(g1.plant, g1.model)
-
-
 @pytest.fixture(scope="module")
 def standing_motion() -> RobotMotion:
-    return RobotMotion.from_qpos(np.tile(robot.default_qpos(), (150, 1)), fps=50.0, source="stand 3 s")
+    return stand.standing_motion(Scenario(duration_s=3.0, drop_height_m=0.0))
 
 
 def test_plain_pd_on_the_reference_falls_and_is_reported_as_loss_of_balance(standing_motion):
@@ -34,7 +29,7 @@ def test_plain_pd_on_the_reference_falls_and_is_reported_as_loss_of_balance(stan
 
 
 def test_balancing_controller_passes_with_small_error_and_records(standing_motion, tmp_path):
-    result, _ = run_drake_tracking(standing_motion, balancing, Scenario(), html_path=tmp_path / "run.html")
+    result, _ = run_drake_tracking(standing_motion, stand.make_stand_controller, Scenario(), html_path=tmp_path / "run.html")
     assert result["success"] and result["failure_mode"] is None
     assert result["mpjpe_mm"] < 40.0
     assert result["min_support_margin_m"] > 0.0
@@ -58,7 +53,7 @@ def test_a_hard_push_topples_the_standing_robot(standing_motion):
     from vpa_drake.sim.scenario import Push
 
     pushed = Scenario(record_meshcat=False, push=Push(start_s=1.0, duration_s=0.1, force_n=150.0))
-    result, _ = run_drake_tracking(standing_motion, balancing, pushed)
+    result, _ = run_drake_tracking(standing_motion, stand.make_stand_controller, pushed)
     assert result["fell"] and result["fell_at_s"] > 1.0
 
 

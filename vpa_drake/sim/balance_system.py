@@ -34,10 +34,6 @@ class StandBalanceSystem(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(robot.CONTROL_PERIOD_S, 0.0, self._update)
         self.DeclareStateOutputPort("desired_state", self._desired)
 
-    def plant_state_input_port(self):
-        """The robot state input."""
-        return self._state_input
-
     def _update(self, context: Context, discrete_state: DiscreteValues) -> EventStatus:
         state = self._state_input.Eval(context)
         quat = state[self._quat]
