@@ -48,6 +48,9 @@ POSITION_LIMITS: dict[str, tuple[float, float]] = {
     **{f"{s}_shoulder_yaw_joint": (-2.618, 2.618) for s in ("left", "right")},
     **{f"{s}_elbow_joint": (-1.0472, 2.0944) for s in ("left", "right")},
 }
+# The same limits as vectors in JOINT_NAMES order (rad).
+POSITION_LOWER = np.array([POSITION_LIMITS[n][0] for n in JOINT_NAMES])
+POSITION_UPPER = np.array([POSITION_LIMITS[n][1] for n in JOINT_NAMES])
 
 
 def _by_kind(values: dict[str, float]) -> dict[str, float]:

@@ -6,18 +6,23 @@ from vpa_drake import robot
 from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id
 
 
-def test_residual_jacobian_matches_finite_differences():
-    rng = np.random.default_rng(0)
-    names = ["pelvis", "left_ankle_roll_link", "right_elbow_link", "torso_link"]
+def random_problem(seed: int, names: list[str]):
+    """Residuals over four point and four direction terms on `names`, random targets and weights, and a
+    random configuration near the default pose."""
+    rng = np.random.default_rng(seed)
     layout = TermLayout(np.array([body_id(n) for n in names * 2]),
                         np.vstack([rng.normal(size=(4, 3)) * 0.1, np.eye(3), [[0.0, 0.6, 0.8]]]),
                         np.array([False] * 4 + [True] * 4))
-    res = Residuals(layout)
     targets, weights = rng.normal(size=(8, 3)), rng.uniform(0.5, 2.0, 8)
     qpos = robot.default_qpos()
     qpos[robot.QPOS_ROOT_QUAT] = rng.normal(size=4)
     qpos[robot.QPOS_ROOT_QUAT] /= np.linalg.norm(qpos[robot.QPOS_ROOT_QUAT])
     qpos[robot.QPOS_JOINTS] += rng.uniform(-0.3, 0.3, len(robot.JOINT_NAMES))
+    return Residuals(layout), targets, weights, qpos
+
+
+def test_residual_jacobian_matches_finite_differences():
+    res, targets, weights, qpos = random_problem(0, ["pelvis", "left_ankle_roll_link", "right_elbow_link", "torso_link"])
     values, jac = res.evaluate(qpos, targets, weights)
     eps = 1e-6
     numeric = np.empty_like(jac)
@@ -46,17 +51,8 @@ def test_curvature_gives_newtons_hessian():
     """J'J + curvature(J, r) is the Hessian of 1/2 |r|^2 along mj_integratePos steps (finite differences)."""
     import mujoco
 
-    rng = np.random.default_rng(1)
-    names = ["pelvis", "left_ankle_roll_link", "right_wrist_roll_link", "torso_link"]
-    layout = TermLayout(np.array([body_id(n) for n in names * 2]),
-                        np.vstack([rng.normal(size=(4, 3)) * 0.1, np.eye(3), [[0.0, 0.6, 0.8]]]),
-                        np.array([False] * 4 + [True] * 4))
-    res = Residuals(layout)
-    targets, weights = rng.normal(size=(8, 3)), rng.uniform(0.5, 2.0, 8)
-    qpos = robot.default_qpos()
-    qpos[robot.QPOS_ROOT_QUAT] = rng.normal(size=4)
-    qpos[robot.QPOS_ROOT_QUAT] /= np.linalg.norm(qpos[robot.QPOS_ROOT_QUAT])
-    qpos[robot.QPOS_JOINTS] += rng.uniform(-0.3, 0.3, len(robot.JOINT_NAMES))
+    res, targets, weights, qpos = random_problem(1, ["pelvis", "left_ankle_roll_link", "right_wrist_roll_link",
+                                                     "torso_link"])
 
     def gradient(q):
         values, jac = res.evaluate(q, targets, weights, velocity=True)

@@ -26,8 +26,8 @@ from vpa_drake.retarget.network import (
 )
 from vpa_drake.retarget.torch_fk import G1ForwardKinematics
 
-LO = np.array([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES])
-HI = np.array([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES])
+LO = robot.POSITION_LOWER
+HI = robot.POSITION_UPPER
 
 
 def small_net() -> RetargetNet:

@@ -18,8 +18,6 @@ from vpa_drake.retarget.feet import sole_heights
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.network import NetRetargeter
 
-LIMITS_LO = np.array([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES])
-LIMITS_HI = np.array([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES])
 
 
 def mpjpe_groups(predicted: np.ndarray, truth: np.ndarray) -> dict[str, float]:
@@ -31,7 +29,7 @@ def mpjpe_groups(predicted: np.ndarray, truth: np.ndarray) -> dict[str, float]:
 def joint_limit_violations(qpos: np.ndarray, tolerance: float = 1e-6) -> int:
     """Joint values outside robot.POSITION_LIMITS (beyond `tolerance` rad), counted over frames and joints."""
     j = qpos[:, robot.QPOS_JOINTS]
-    return int(((j < LIMITS_LO - tolerance) | (j > LIMITS_HI + tolerance)).sum())
+    return int(((j < robot.POSITION_LOWER - tolerance) | (j > robot.POSITION_UPPER + tolerance)).sum())
 
 
 @dataclass(frozen=True)

@@ -43,8 +43,6 @@ from vpa_drake.sim.plant import parse_g1, qpos_to_drake_order
 # Human body frame -> G1 body whose orientation follows it.
 ORIENTED_BODIES = {"pelvis": "pelvis", "chest": "torso_link"}
 SOLVERS = ("newton", "snopt")
-JOINT_LOWER = np.array([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES])
-JOINT_UPPER = np.array([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES])
 
 
 @dataclass(frozen=True)
@@ -290,7 +288,7 @@ class IKRetargeter:
 
         q = start.copy()  # a unit quaternion within the limits (a constant-velocity start may leave them)
         q[3:7] /= np.linalg.norm(q[3:7])
-        q[7:] = np.clip(q[7:], JOINT_LOWER, JOINT_UPPER)
+        q[7:] = np.clip(q[7:], robot.POSITION_LOWER, robot.POSITION_UPPER)
         values, jac, feet, cost, violation = evaluate(q)
         damping, penalty = 0.0, 0.0
         foot_multipliers = np.zeros(len(lower))
@@ -306,7 +304,7 @@ class IKRetargeter:
                 hessian = newton + (1e-6 - np.linalg.eigvalsh(newton)[0]) * np.eye(model.nv)
             gradient = jr.T @ values[:m] + 2 * c.temporal_weight * tangent.T @ (q - guess)
             normals = np.vstack([joint_normals, jf[finite_lo], -jf[finite_hi]])
-            bounds = np.concatenate([JOINT_LOWER - q[7:], q[7:] - JOINT_UPPER, (lower - feet)[finite_lo],
+            bounds = np.concatenate([robot.POSITION_LOWER - q[7:], q[7:] - robot.POSITION_UPPER, (lower - feet)[finite_lo],
                                      (feet - upper)[finite_hi]])
             solution = solve_qp(hessian + damping * np.diag(np.diag(hessian)), gradient, normals, bounds)
             if solution is None:
@@ -314,7 +312,7 @@ class IKRetargeter:
             step, multipliers = solution
             trial = q.copy()
             mujoco.mj_integratePos(model, trial, step, 1.0)
-            trial[7:] = np.clip(trial[7:], JOINT_LOWER, JOINT_UPPER)
+            trial[7:] = np.clip(trial[7:], robot.POSITION_LOWER, robot.POSITION_UPPER)
             trial_values, trial_jac, trial_feet, trial_cost, trial_violation = evaluate(trial)
             # L1 merit: a penalty above the multipliers makes the QP step a descent direction (Powell)
             penalty = max(penalty, 2.0 * multipliers.max(initial=0.0))

@@ -148,8 +148,8 @@ class RetargetNet(nn.Module):
         self.E_r = mlp(ROBOT_FEATURES, c.latent_dim, c.hidden, c.layers)
         self.D_r = mlp(c.latent_dim, robot.NUM_JOINTS + 2, c.hidden, c.layers)
         self.fk = G1ForwardKinematics()
-        lo = torch.tensor([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES], dtype=torch.float32)
-        hi = torch.tensor([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES], dtype=torch.float32)
+        lo = torch.tensor(robot.POSITION_LOWER, dtype=torch.float32)
+        hi = torch.tensor(robot.POSITION_UPPER, dtype=torch.float32)
         self.register_buffer("joint_mid", (lo + hi) / 2)
         self.register_buffer("joint_half", (hi - lo) / 2)
         # Input standardisation (set from the training pairs by `set_normalisation`; saved with the weights).

@@ -66,11 +66,11 @@ class Residuals:
         self.model = _model()
         self.data = mujoco.MjData(self.model)
         self.layout = layout
-        self._mask = _chain_mask(self.model)[layout.bodies]  # (n, nv)
+        chain = _chain_mask(self.model)
+        self._mask = chain[layout.bodies]  # (n, nv)
         self._row_mask = np.repeat(self._mask, 3, axis=0).astype(float)  # (3n, nv)
         self._point_rows = np.kron(~layout.rotational[:, None], np.eye(3))  # (3n, 3): picks lin for point terms
         body = self.model.dof_bodyid
-        chain = _chain_mask(self.model)
         self._ancestor = chain[body].T & (body[:, None] != body[None, :])  # [j, k]: dof j moves dof k's body
         free = self.model.jnt_type[self.model.dof_jntid] == mujoco.mjtJoint.mjJNT_FREE
         turns = ~free | (np.arange(self.model.nv) - self.model.jnt_dofadr[self.model.dof_jntid] >= 3)
@@ -110,7 +110,6 @@ class Residuals:
         jac[:, 3:7] = jac_vel[:, 3:6] @ quat_velocity_map(qpos[3:7])
         jac[:, 7:] = jac_vel[:, 6:]
         return values, jac
-
 
     def curvature(self, jac_vel: np.ndarray, weights: np.ndarray) -> np.ndarray:
         """sum_i weights_i * d^2 x_i / dv^2 (nv, nv) for the residual rows x_i of the last `evaluate` (its

@@ -109,8 +109,8 @@ class RewardInputs:
 
 def soft_limits(fraction: float) -> tuple[torch.Tensor, torch.Tensor]:
     """Lower/upper soft joint limits: the centred `fraction` of each joint's range."""
-    lo = torch.tensor([robot.POSITION_LIMITS[n][0] for n in robot.JOINT_NAMES])
-    hi = torch.tensor([robot.POSITION_LIMITS[n][1] for n in robot.JOINT_NAMES])
+    lo = torch.tensor(robot.POSITION_LOWER, dtype=torch.float32)
+    hi = torch.tensor(robot.POSITION_UPPER, dtype=torch.float32)
     mid, half = (lo + hi) / 2, (hi - lo) / 2 * fraction
     return mid - half, mid + half
 
