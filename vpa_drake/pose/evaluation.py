@@ -26,7 +26,7 @@ from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
 from vpa_drake.pose.landmarks import LandmarkTrack
 from vpa_drake.pose.lifting import TemporalLifter, load_lifter
-from vpa_drake.pose.methods import METHOD_LABELS, hip_relative_joints, procrustes_align
+from vpa_drake.pose.methods import METHOD_LABELS, hip_relative_joints, needs_lifter, procrustes_align
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
 
 H36M_TO_HUMAN: dict[int, str] = {
@@ -93,7 +93,7 @@ def h36m_predictions(h36m_dir: Path, lifter_path: Path | None, methods: tuple[st
         names = [str(n) for n in data["imgname"]]
         truth = data["S"][:, list(H36M_TO_HUMAN), :3]
     cameras = json.loads((h36m_dir / "cameras.json").read_text())
-    lifter = load_lifter(lifter_path) if set(methods) - {"mediapipe"} else None
+    lifter = load_lifter(lifter_path) if needs_lifter(methods) else None
     predictions: dict[str, list[np.ndarray]] = {m: [] for m in methods}
     for name in names:
         _, track = landmark_track(h36m_dir / name, VideoPoseConfig(), progress=False)
@@ -157,7 +157,7 @@ def evaluate_pose2sim(config: EvalConfig) -> dict:
     if not seen.any():
         raise InputError(f"{folder}: no frame where all {len(ours)} joints triangulate")
     track = tracks[config.reference_view]
-    lifter = load_lifter(config.lifter_path) if set(config.methods) - {"mediapipe"} else None
+    lifter = load_lifter(config.lifter_path) if needs_lifter(config.methods) else None
     predictions = predict(_frames(track, frames), reference.pinhole, lifter, config.methods)
     truth = reference.to_camera(points[seen])
     return {
@@ -183,12 +183,12 @@ def _frames(track: LandmarkTrack, frames: int) -> LandmarkTrack:
 
 def bone_stability(videos: list[Path], config: EvalConfig, max_frames: int | None = None) -> dict:
     """Coefficient of variation of every bone's length over each video (confident frames), per method."""
-    from vpa_drake.pose.video import METHODS, read_video
+    from vpa_drake.pose.video import read_video
 
     result: dict = {}
     for video in videos:
         per_method = {}
-        for method in [m for m in config.methods if m in METHODS]:
+        for method in config.methods:
             motion = read_video(video, fov_deg=config.fov_deg, method=method, progress=False, max_frames=max_frames, lifter_path=config.lifter_path)
             seen = motion.confidence.mean(axis=1) > 0.5
             lengths = motion.bone_lengths()[seen if seen.any() else slice(None)]

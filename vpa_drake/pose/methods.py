@@ -26,6 +26,11 @@ BLEND_WEIGHT = 0.5  # the lifter's share in "blend" (fixed a priori, not tuned)
 _HIPS = JOINT_INDEX["hips"]
 
 
+def needs_lifter(methods: tuple[str, ...]) -> bool:
+    """Whether any of `methods` runs the lifting network (all but the MediaPipe baseline)."""
+    return bool(set(methods) - {"mediapipe"})
+
+
 def procrustes_align(prediction: np.ndarray, target: np.ndarray) -> np.ndarray:
     """The similarity transform of `prediction` (J, 3) that best fits `target` (J, 3), applied."""
     mu_p, mu_t = prediction.mean(0), target.mean(0)
@@ -61,7 +66,7 @@ def hip_relative_joints(
         raise InputError(f"unknown pose method {unknown[0]!r}; choose one of {METHODS}")
     world = world - world[:, _HIPS : _HIPS + 1]
     out = {"mediapipe": world} if "mediapipe" in methods else {}
-    if {"lifted", "blend"} & set(methods):
+    if needs_lifter(methods):
         if lifter is None:
             raise ValueError("the lifted and blend methods need a lifter")
         lifted = lift_sequence(lifter, pixels, camera)

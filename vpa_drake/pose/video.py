@@ -21,7 +21,7 @@ from vpa_drake.pose.camera import GroundConfig, PinholeCamera, camera_to_world, 
 from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
 from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, detect_landmarks, track_from_detections
 from vpa_drake.pose.lifting import load_lifter
-from vpa_drake.pose.methods import METHODS, hip_relative_joints
+from vpa_drake.pose.methods import METHODS, hip_relative_joints, needs_lifter
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, HumanMotion
 
 VIDEO_SUFFIXES = (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v")
@@ -201,7 +201,7 @@ def read_video(
     confidence = track.visibility * track.found[:, None]
     camera = PinholeCamera.from_fov(*source.size, fov_deg)
     world, _ = fill_gaps(track.world, track.found, max_gap)
-    lifter = None if method == "mediapipe" else load_lifter(lifter_path)
+    lifter = load_lifter(lifter_path) if needs_lifter((method,)) else None
     relative = hip_relative_joints((method,), pixels, world, confidence.mean(axis=1), camera, lifter)[method]
     observed = [JOINT_INDEX[n] for n in ROOT_JOINTS]
     translation = solve_root_translation(relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera)

@@ -19,7 +19,6 @@ from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.network import NetRetargeter
 
 
-
 def mpjpe_groups(predicted: np.ndarray, truth: np.ndarray) -> dict[str, float]:
     """MPJPE (mm) per robot.KEYPOINT_GROUPS column and overall (mean over the 14 keypoints), (N, 14, 3) inputs."""
     metrics = tracking_metrics(predicted, truth)
