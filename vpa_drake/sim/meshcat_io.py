@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import os
 
 from pydrake.geometry import Meshcat, MeshcatParams, MeshcatVisualizer, MeshcatVisualizerParams, Role, SceneGraph
@@ -16,21 +15,9 @@ CAMERA_POSITION = (2.2, -2.2, 1.4)
 CAMERA_TARGET = (0.0, 0.0, 0.7)
 
 
-@functools.cache
-def _server() -> Meshcat:
-    return Meshcat(MeshcatParams(host="localhost"))
-
-
 def make_meshcat() -> Meshcat:
-    """The process's Meshcat server (localhost only), emptied and looking at the robot.
-
-    One server per process, reused: `vpa verify` records many runs one after another, and a fresh server per
-    run would open a port and a thread each time. Each recording starts from an empty scene.
-    """
-    meshcat = _server()
-    meshcat.Delete()  # everything under /drake: the robot, the human skeleton, markers
-    meshcat.DeleteRecording()
-    meshcat.DeleteAddedControls()
+    """A Meshcat server that listens on localhost only, looking at the robot."""
+    meshcat = Meshcat(MeshcatParams(host="localhost"))
     meshcat.SetCameraPose(CAMERA_POSITION, CAMERA_TARGET)
     return meshcat
 
