@@ -1,11 +1,12 @@
-"""Env steps/s of the G1 tracking env: raw physics limit vs the full loop with the teacher policy, same run.
+"""Env steps/s of the G1 tracking env: raw physics limit vs the training rollout with the teacher policy, same run.
 
-The rollout phase of training (rsl_rl PPO `act` = actor sample + critic value, `TrackingEnv.step`,
-`process_env_step`) runs for --steps control steps; the time spent inside the physics backend
-(`mujoco.rollout` over all envs) is timed separately on the very same steps, so the physics limit is that of
-the same model in the same states. Then one PPO update on that rollout is timed. Usage:
+A rollout is training's (rsl_rl PPO `act` = actor sample + critic value, `TrackingEnv.step`,
+`process_env_step`, then `compute_returns`). Every physics call of the rollouts is recorded (state and joint
+targets) and replayed alone afterwards: the physics limit is that of the same model in the same states, timed
+without the policy's work around it (timing the physics inside the loop, as this bench did before, counts the
+caches the torch work evicts as physics and flatters the ratio). Then one PPO update is timed. Usage:
 
-    python bench/bench_rl_env.py [--envs 256] [--steps 96]
+    python bench/bench_rl_env.py [--envs 256] [--steps 96] [--repeats 2]
 """
 
 from __future__ import annotations
@@ -16,12 +17,23 @@ import io
 import json
 import time
 
+import numpy as np
 import torch
 
+from vpa_drake.rl.backend import MujocoBackend
 from vpa_drake.rl.config import EnvConfig, TrainConfig
-from vpa_drake.rl.env import TrackingEnv
-from vpa_drake.rl.clips import load_clips
-from vpa_drake.rl.train import rsl_config
+from vpa_drake.rl.train import build
+
+
+def _replay_s(backend: MujocoBackend, calls: list[tuple[np.ndarray, np.ndarray]]) -> float:
+    """Seconds the recorded physics calls take alone, each from its recorded state."""
+    total = 0.0
+    for state, ctrl in calls:
+        backend.full[:] = state
+        t = time.perf_counter()
+        MujocoBackend.step(backend, ctrl)  # the class's method: the instance's records
+        total += time.perf_counter() - t
+    return total
 
 
 def main() -> None:
@@ -30,47 +42,55 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=96)
     parser.add_argument("--nthread", type=int, default=2)
     parser.add_argument("--torch-threads", type=int, default=1)
+    parser.add_argument("--repeats", type=int, default=2, help="rollouts timed")
     args = parser.parse_args()
-    torch.set_num_threads(args.torch_threads)
-    from rsl_rl.algorithms import PPO
-
-    cfg = TrainConfig(env=EnvConfig(motions=["models/motions/eight/*.npz"], num_envs=args.envs, nthread=args.nthread))
+    cfg = TrainConfig(env=EnvConfig(num_envs=args.envs, nthread=args.nthread))
     cfg.ppo.num_steps_per_env = args.steps
-    env = TrackingEnv(cfg.env, load_clips(cfg.env.motions), seed=0)
     with contextlib.redirect_stdout(io.StringIO()):  # rsl_rl prints the models
-        alg = PPO.construct_algorithm(env.get_observations(), env, rsl_config(cfg, "teacher"), "cpu")
-    physics_s = [0.0]
-    backend_step = env.backend.step
+        env, alg = build(cfg, "teacher")
+    torch.set_num_threads(args.torch_threads)
+    backend, calls = env.backend, []
 
-    def timed_step(ctrl):
-        t0 = time.perf_counter()
-        backend_step(ctrl)
-        physics_s[0] += time.perf_counter() - t0
+    def recorded(ctrl):
+        calls.append((backend.full.copy(), np.array(ctrl, dtype=np.float64)))
+        MujocoBackend.step(backend, ctrl)
 
-    env.backend.step = timed_step
+    backend.step = recorded
+    alg.train_mode()
+    samples = args.envs * args.steps
+    runs: list[tuple[float, float]] = []
     obs = env.get_observations()
-    t = time.perf_counter()
+    for _ in range(args.repeats):
+        calls.clear()
+        with torch.inference_mode():
+            t = time.perf_counter()
+            for _ in range(args.steps):
+                obs, rewards, dones, extras = env.step(alg.act(obs))
+                alg.process_env_step(obs, rewards, dones, extras)
+            alg.compute_returns(obs)
+            loop_s = time.perf_counter() - t
+            state = env.state_dict()
+            physics_s = _replay_s(backend, calls)
+            env.load_state_dict(state)
+        obs = env.get_observations()
+        runs.append((loop_s, physics_s))
+        alg.storage.clear()
     with torch.inference_mode():
         for _ in range(args.steps):
-            actions = alg.act(obs)
-            obs, rewards, dones, extras = env.step(actions)
+            obs, rewards, dones, extras = env.step(alg.act(obs))
             alg.process_env_step(obs, rewards, dones, extras)
         alg.compute_returns(obs)
-    loop_s = time.perf_counter() - t
     t = time.perf_counter()
     alg.update()
     update_s = time.perf_counter() - t
     env.close()
-    samples = args.envs * args.steps
-    physics = samples / physics_s[0]
-    result = {
-        "envs": args.envs, "steps": args.steps, "nthread": args.nthread, "torch_threads": args.torch_threads,
-        "physics_env_steps_per_s": round(physics),
-        "policy_in_loop_env_steps_per_s": round(samples / loop_s),
-        "ratio": round(samples / loop_s / physics, 3),
-        "ppo_update_s": round(update_s, 2),
-        "training_samples_per_s": round(samples / (loop_s + update_s)),
-    }
+    result = {"envs": args.envs, "steps": args.steps, "nthread": args.nthread, "torch_threads": args.torch_threads,
+              "repeats": args.repeats}
+    loop_s, physics_s = (sum(v) for v in zip(*runs))
+    n = samples * len(runs)
+    result |= {"physics_env_steps_per_s": round(n / physics_s), "policy_in_loop_env_steps_per_s": round(n / loop_s),
+               "ratio": round(physics_s / loop_s, 3), "training_samples_per_s": round(samples / (loop_s / len(runs) + update_s))}
+    result["ppo_update_s"] = round(update_s, 2)
     print(json.dumps(result))
 
 

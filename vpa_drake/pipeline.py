@@ -48,12 +48,13 @@ def verify_humans(
     humans: dict[str, HumanMotion], output_dir: Path, *, title: str, policy: Path,
     simulators: tuple[str, ...], console: Console,
 ) -> dict:
-    """Retarget each human motion with the network, verify the policy on it, write motions, report and plots."""
+    """Retarget each human motion with the network and its limb stage, verify the policy on it, write motions,
+    report and plots."""
     from vpa_drake.retarget.network import load_retargeter
     from vpa_drake.sim.verify import verify_motions
 
-    with console.status("retargeting (network)"):
-        retargeter = load_retargeter()
+    with console.status("retargeting (network + limb stage)"):
+        retargeter = load_retargeter(limb_stage=True)  # the most accurate: retargeting is ~0.1 % of this job
         robots: dict[str, RobotMotion] = {}
         for name, human in humans.items():
             robots[name] = retargeter.retarget(human)

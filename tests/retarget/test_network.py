@@ -1,7 +1,7 @@
 """The network: FK head matches MuJoCo, joint limits always hold, checkpoints and outputs round-trip exactly, the
 limb stage aligns the limbs, the evaluation's per-clip breakdown."""
 
-from dataclasses import asdict, replace
+from dataclasses import asdict
 
 import numpy as np
 import pytest
@@ -16,14 +16,15 @@ from vpa_drake.retarget.evaluate import ClipResult, per_clip
 from vpa_drake.retarget.features import canonical_human, yaw_rotation
 from vpa_drake.retarget.network import (
     DEFAULT_WEIGHTS,
-    LIMB_CHAINS,
-    LimbStageConfig,
     NetConfig,
     NetRetargeter,
     RetargetNet,
     load_net,
     save_checkpoint,
+    _tilt_matrix_torch,
+    with_limb_stage,
 )
+from vpa_drake.retarget.limb_stage import LIMB_CHAINS, LIMB_STAGE, LimbStageConfig
 from vpa_drake.retarget.torch_fk import G1ForwardKinematics
 
 LO = robot.POSITION_LOWER
@@ -99,7 +100,6 @@ def test_committed_weights_load_and_retarget(walk):
 def _bone_residual_mm(bones: np.ndarray, keypoints: np.ndarray, limbs: tuple[str, ...]) -> float:
     """Mean distance (mm) of the limb stage's aligned keypoints from root + bone directions x G1 lengths."""
     from vpa_drake.pose.motion import HUMAN_BONES
-    from vpa_drake.retarget.network import LIMB_CHAINS
     from vpa_drake.retarget.targets import robot_rest
 
     rest, kp, bone = robot_rest().keypoints, robot.KEYPOINT_NAMES.index, HUMAN_BONES.index
@@ -117,13 +117,12 @@ def test_limb_stage_aligns_the_limbs_within_joint_limits(walk):
     path = models_dir() / DEFAULT_WEIGHTS
     if not path.is_file():
         pytest.skip("no committed network weights yet")
-    trained = load_net(path)[0]
-    raw = RetargetNet(replace(trained.config, limb_stage=LimbStageConfig(limbs=())))
-    raw.load_state_dict(trained.state_dict())
+    trained = with_limb_stage(load_net(path)[0])
+    raw = with_limb_stage(trained, LimbStageConfig(limbs=()))
     bones = canonical_human(walk.joints)[0]
     j_raw, _, kp_raw = NetRetargeter(raw).predict(bones)
     j, _, kp = NetRetargeter(trained).predict(bones)
-    limbs = trained.config.limb_stage.limbs
+    limbs = LIMB_STAGE.limbs
     assert _bone_residual_mm(bones, kp, limbs) < 0.3 * _bone_residual_mm(bones, kp_raw, limbs)
     assert (j >= LO - 1e-9).all() and (j <= HI + 1e-9).all()
     moved = np.abs(j - j_raw).max(axis=0) > 1e-6
@@ -152,3 +151,15 @@ def test_per_clip_breakdown_names_the_clip_that_carries_the_error(walk):
     assert rows["off"]["mpjpe_world_mm"]["overall"] == pytest.approx(50.0, abs=1e-3)
     assert rows["off"]["mpjpe_canonical_mm"]["overall"] == pytest.approx(0.0, abs=1e-3)
     assert rows["off"]["frames"] == motion.num_frames
+
+
+def test_limb_stage_keypoints_are_the_full_forward_kinematics_of_its_joints(walk):
+    """The stage recomputes only its chains; its keypoints must equal a full-body FK of the joints it returns."""
+    net = RetargetNet(NetConfig(hidden=16, layers=2, limb_stage=LIMB_STAGE)).eval()
+    bones = torch.as_tensor(canonical_human(walk.joints)[0][:64], dtype=torch.float32)
+    with torch.no_grad():
+        joints, tilt, keypoints = net.infer(bones)
+        raw_joints, _, _ = net(bones)
+        full = net.fk(joints, _tilt_matrix_torch(tilt))
+    assert (joints - raw_joints).abs().max() > 1e-3  # the stage moved the limbs of this untrained network
+    assert (keypoints - full).norm(dim=-1).max() < 1e-5

@@ -14,6 +14,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--method", choices=("ik", "net"), default="ik")
     p.add_argument("--fps", type=float, default=50.0, help="output rate (the human motion is resampled); 0 = as is")
     p.add_argument("--weights", type=Path, default=None, help="network checkpoint (default: models/retarget/)")
+    p.add_argument("--limb-stage", action="store_true",
+                   help="net: align the legs and arms to the human bone directions after the network (slower)")
     p.add_argument("--preview", type=Path, default=None, help="write a Meshcat HTML of robot beside human")
     p.add_argument("--report", type=Path, default=None, help="write the run's report as JSON")
     p.set_defaults(func=_retarget)
@@ -88,9 +90,9 @@ def _retarget(args: argparse.Namespace) -> int:
     else:
         from vpa_drake.retarget.network import load_retargeter
 
-        net = load_retargeter(args.weights)
+        net = load_retargeter(args.weights, limb_stage=args.limb_stage)
         motion = net.retarget(human, fps=fps)
-        summary = {"frames": motion.num_frames, "fps": motion.fps, "method": "net"}
+        summary = {"frames": motion.num_frames, "fps": motion.fps, "method": "net", "limb_stage": args.limb_stage}
     motion.save(args.output)
     if args.report:
         write_json_atomic(args.report, summary)
@@ -209,9 +211,12 @@ def _eval(args: argparse.Namespace) -> int:
 
     console = Console()
     table = Table("MPJPE (mm)", *GROUPS, "overall", title=f"held-out: {len(test)} clips, {report['frames']} frames")
-    for frame in ("world", "canonical", "canonical_raw_net"):
+    stage = "limb stage " + "+".join(report["limb_stage"]) if report["limb_stage"] else "raw network"
+    for frame, label in (("world", f"world ({stage})"), ("canonical", f"canonical ({stage})"),
+                         ("world_limb_stage", "world, with LIMB_STAGE"),
+                         ("canonical_limb_stage", "canonical, with LIMB_STAGE")):
         row = report[f"mpjpe_{frame}_mm"]
-        table.add_row(frame.replace("_", " "), *(f"{row[g]:.1f}" for g in (*GROUPS, "overall")))
+        table.add_row(label, *(f"{row[g]:.1f}" for g in (*GROUPS, "overall")))
     console.print(table)
     clips = Table("held-out clip", "frames", "world", "canonical", "worst group (world)", title="MPJPE (mm) per clip")
     for name, row in report["per_clip"].items():
@@ -222,7 +227,7 @@ def _eval(args: argparse.Namespace) -> int:
     console.print(clips)
     if variants:
         ab = Table("ablation (canonical MPJPE mm)", *report["ablation_canonical_mpjpe_mm"])
-        for label, key in (("with limb stage", ""), ("raw network", "_raw_net")):
+        for label, key in (("raw network", ""), ("with LIMB_STAGE", "_limb_stage")):
             ab.add_row(label, *(f"{v:.1f}" for v in report[f"ablation_canonical_mpjpe{key}_mm"].values()))
         console.print(ab)
     console.print({k: report[k] for k in ("joint_limit_violations", "feet", "throughput_fps")})

@@ -1,6 +1,6 @@
 """Evaluation of the network against the IK ground truth on held-out clips: MPJPE per Table 3 group (per clip
-too; with the limb stage, and of D_r(E_h(.)) alone), the ablation, joint-limit violations, feet below ground,
-and network vs IK throughput on the same frames."""
+too; the network as configured, and with the limb stage), the ablation, joint-limit violations, feet below
+ground, and network vs IK throughput on the same frames."""
 
 from __future__ import annotations
 
@@ -55,16 +55,15 @@ def evaluate_clip(net: NetRetargeter, ik, human: HumanMotion, fps: float) -> Cli
     return ClipResult(net_motion, ik_motion, human, t2 - t1, t1 - t0)
 
 
-def network_throughput(net: NetRetargeter, bones: np.ndarray, *, stage: bool = True, repeats: int = 20) -> float:
-    """Frames/s of the batched network on `bones` (N, 20, 3): D_r(E_h(.)) + FK, with the limb stage unless
-    `stage` is False; best of `repeats` (the best run is the one least disturbed by other work on the machine)."""
+def network_throughput(net: NetRetargeter, bones: np.ndarray, *, repeats: int = 20) -> float:
+    """Frames/s of the batched network on `bones` (N, 20, 3): `infer` (D_r(E_h(.)) + FK, + its limb stage if
+    configured); best of `repeats` (the best run is the one least disturbed by other work on the machine)."""
     x = torch.as_tensor(bones, dtype=torch.float32)
-    run = net.net.infer if stage else net.net
     best = np.inf
     with torch.no_grad():
         for _ in range(repeats):
             t0 = time.perf_counter()
-            run(x)
+            net.net.infer(x)
             best = min(best, time.perf_counter() - t0)
     return len(bones) / best
 
@@ -85,27 +84,41 @@ def per_clip(results: dict[str, ClipResult]) -> dict[str, dict]:
     return out
 
 
+def _mpjpe(motions: list[RobotMotion], truth: list[RobotMotion]) -> dict[str, dict[str, float]]:
+    """World and canonical (pelvis-relative, heading removed) MPJPE per group of motions vs the IK's."""
+    cat = np.concatenate
+    return {"world": mpjpe_groups(cat([m.keypoints for m in motions]), cat([m.keypoints for m in truth])),
+            "canonical": mpjpe_groups(cat([canonical_robot(m.qpos, m.keypoints)[0] for m in motions]),
+                                      cat([canonical_robot(m.qpos, m.keypoints)[0] for m in truth]))}
+
+
 def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict[str, NetRetargeter]) -> dict:
-    """The evaluation report (JSON-ready) over held-out clips."""
-    net_kp = np.concatenate([r.net.keypoints for r in results.values()])
-    ik_kp = np.concatenate([r.ik.keypoints for r in results.values()])
-    canon_net = np.concatenate([canonical_robot(r.net.qpos, r.net.keypoints)[0] for r in results.values()])
-    canon_ik = np.concatenate([canonical_robot(r.ik.qpos, r.ik.keypoints)[0] for r in results.values()])
+    """The evaluation report (JSON-ready) over held-out clips: `net` as configured, the same weights with
+    `LIMB_STAGE`, and the ablation `variants` (canonical, raw and with the stage)."""
+    from vpa_drake.retarget.network import with_limb_stage
+
+    staged = NetRetargeter(with_limb_stage(net.net))
+    ik = [r.ik for r in results.values()]
+    own = _mpjpe([r.net for r in results.values()], ik)
+    with_stage = _mpjpe([staged.retarget(r.human, fps=None) for r in results.values()], ik)
     bones = np.concatenate([canonical_human(r.human.joints)[0] for r in results.values()])
-    frames = len(net_kp)
-    ablation, ablation_raw = {}, {}
+    canon_ik = np.concatenate([canonical_robot(m.qpos, m.keypoints)[0] for m in ik])
+    ablation, ablation_staged = {}, {}
     for name, variant in variants.items():
-        ablation[name] = mpjpe_groups(variant.predict(bones)[2], canon_ik)["overall"]
-        ablation_raw[name] = mpjpe_groups(raw_keypoints(variant, bones), canon_ik)["overall"]
+        ablation[name] = mpjpe_groups(raw_keypoints(variant, bones), canon_ik)["overall"]
+        ablation_staged[name] = mpjpe_groups(NetRetargeter(with_limb_stage(variant.net)).predict(bones)[2],
+                                             canon_ik)["overall"]
     report = {
         "clips": sorted(results),
-        "frames": frames,
-        "mpjpe_world_mm": mpjpe_groups(net_kp, ik_kp),
-        "mpjpe_canonical_mm": mpjpe_groups(canon_net, canon_ik),
-        "mpjpe_canonical_raw_net_mm": mpjpe_groups(raw_keypoints(net, bones), canon_ik),
+        "frames": len(bones),
+        "limb_stage": list(net.net.config.limb_stage.limbs),
+        "mpjpe_world_mm": own["world"],
+        "mpjpe_canonical_mm": own["canonical"],
+        "mpjpe_world_limb_stage_mm": with_stage["world"],
+        "mpjpe_canonical_limb_stage_mm": with_stage["canonical"],
         "per_clip": per_clip(results),
         "ablation_canonical_mpjpe_mm": ablation,
-        "ablation_canonical_mpjpe_raw_net_mm": ablation_raw,
+        "ablation_canonical_mpjpe_limb_stage_mm": ablation_staged,
         "joint_limit_violations": {
             "net": sum(joint_limit_violations(r.net.qpos) for r in results.values()),
             "ik": sum(joint_limit_violations(r.ik.qpos) for r in results.values()),
@@ -113,9 +126,9 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
         "feet": {},
         "throughput_fps": {
             "net_batched_forward": network_throughput(net, bones),
-            "net_batched_forward_raw": network_throughput(net, bones, stage=False),
-            "net_end_to_end": frames / sum(r.net_s for r in results.values()),
-            "ik": frames / sum(r.ik_s for r in results.values()),
+            "net_batched_forward_limb_stage": network_throughput(staged, bones),
+            "net_end_to_end": len(bones) / sum(r.net_s for r in results.values()),
+            "ik": len(bones) / sum(r.ik_s for r in results.values()),
         },
     }
     for method in ("net", "ik"):
@@ -124,4 +137,5 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
                                   "frames_below_1cm": int((heights < -0.01).sum())}
     tp = report["throughput_fps"]
     tp["net_over_ik"] = tp["net_batched_forward"] / tp["ik"]
+    tp["net_limb_stage_over_ik"] = tp["net_batched_forward_limb_stage"] / tp["ik"]
     return report

@@ -11,6 +11,7 @@ starting from the network's angles. Poses are in canonical body frames (vpa_drak
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import pickle
 from dataclasses import asdict, dataclass, field
@@ -22,7 +23,7 @@ from torch import nn
 
 from vpa_drake import robot
 from vpa_drake.errors import InputError
-from vpa_drake.pose.motion import HUMAN_BONES, HumanMotion
+from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.features import (
     HUMAN_FEATURES,
     ROBOT_FEATURES,
@@ -33,43 +34,10 @@ from vpa_drake.retarget.features import (
 )
 from vpa_drake.retarget.losses import LossWeights
 from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.retarget.limb_stage import LIMB_STAGE, LimbStage, LimbStageConfig
 from vpa_drake.retarget.torch_fk import G1ForwardKinematics
 
 DEFAULT_WEIGHTS = "retarget/retarget_net.pt"  # relative to vpa_drake.paths.models_dir()
-
-# The limb stage's chains: limb -> per side (the four joints it moves, the two bones it aligns as (G1 parent
-# keypoint, G1 child keypoint, human bone)). The chains share no joint and no aligned keypoint.
-LIMB_CHAINS: dict[str, tuple[tuple[tuple[str, ...], tuple[tuple[str, str, tuple[str, str]], ...]], ...]] = {
-    "leg": tuple(((f"{s}_hip_pitch_joint", f"{s}_hip_roll_joint", f"{s}_hip_yaw_joint", f"{s}_knee_joint"),
-                  ((f"{s}_hip", f"{s}_knee", (f"{s}_up_leg", f"{s}_leg")),
-                   (f"{s}_knee", f"{s}_ankle", (f"{s}_leg", f"{s}_foot")))) for s in ("left", "right")),
-    "arm": tuple(((f"{s}_shoulder_pitch_joint", f"{s}_shoulder_roll_joint", f"{s}_shoulder_yaw_joint",
-                   f"{s}_elbow_joint"),
-                  ((f"{s}_shoulder", f"{s}_elbow", (f"{s}_arm", f"{s}_forearm")),
-                   (f"{s}_elbow", f"{s}_wrist", (f"{s}_forearm", f"{s}_hand")))) for s in ("left", "right")),
-}
-
-
-@dataclass(frozen=True)
-class LimbStageConfig:
-    """The limb stage after D_r(E_h(.)) (inference only; training and the losses never see it).
-
-    Chosen with the 5-fold CV on the training clips (BENCHMARKS.md, Retargeting): the network's limbs are
-    where its error is (legs and feet most: the triplet-trained latent keeps the pose class, not the exact
-    angles), and the human bone directions it was given fix them directly.
-
-    Attributes:
-        limbs: Keys of LIMB_CHAINS to align; () = the raw network output.
-        iterations: Damped Gauss-Newton steps (finite-difference Jacobian, one FK pass per joint of a chain).
-        damping: Levenberg damping (m^2 per rad^2): keeps each step a small correction of the network's angles.
-        fd_step_rad: Finite-difference step of the Jacobian.
-    """
-
-    limbs: tuple[str, ...] = ("leg", "arm")
-    iterations: int = 2
-    damping: float = 1e-4
-    fd_step_rad: float = 1e-3
-
 
 @dataclass(frozen=True)
 class NetConfig:
@@ -112,8 +80,7 @@ class NetConfig:
         """Rebuild from `asdict` output (as stored in checkpoints)."""
         raw = dict(raw)
         raw["weights"] = LossWeights(**raw.get("weights", {}))
-        stage = dict(raw.get("limb_stage", {}))
-        raw["limb_stage"] = LimbStageConfig(**stage | {"limbs": tuple(stage.get("limbs", LimbStageConfig.limbs))})
+        raw["limb_stage"] = LimbStageConfig.from_dict(raw.get("limb_stage", {}))
         return cls(**raw)
 
 
@@ -156,7 +123,7 @@ class RetargetNet(nn.Module):
         for name, size in (("human", HUMAN_FEATURES), ("robot", ROBOT_FEATURES)):
             self.register_buffer(f"{name}_mean", torch.zeros(size))
             self.register_buffer(f"{name}_std", torch.ones(size))
-        self._stage = _stage_tables(config.limb_stage.limbs)
+        self.stage = LimbStage(config.limb_stage, self.fk, lo, hi) if config.limb_stage.limbs else None
 
     def set_normalisation(self, bones: torch.Tensor, keypoints: torch.Tensor) -> None:
         """Standardise the encoders' inputs with the training set's per-feature mean and std."""
@@ -175,11 +142,14 @@ class RetargetNet(nn.Module):
         """Canonical robot keypoints (B, 14, 3) -> latent (B, latent_dim)."""
         return self._latent(self.E_r((keypoints.reshape(len(keypoints), -1) - self.robot_mean) / self.robot_std))
 
-    def decode(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Latent -> (joint angles (B, 23) within limits, pelvis tilt (B, 2), canonical keypoints (B, 14, 3))."""
+    def _angles(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         raw = self.D_r(z)
         joints = self.joint_mid + self.joint_half * torch.tanh(raw[:, : robot.NUM_JOINTS])
-        tilt = self.config.max_tilt_rad * torch.tanh(raw[:, robot.NUM_JOINTS:])
+        return joints, self.config.max_tilt_rad * torch.tanh(raw[:, robot.NUM_JOINTS:])
+
+    def decode(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Latent -> (joint angles (B, 23) within limits, pelvis tilt (B, 2), canonical keypoints (B, 14, 3))."""
+        joints, tilt = self._angles(z)
         return joints, tilt, self.fk(joints, _tilt_matrix_torch(tilt))
 
     def forward(self, bones: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
@@ -187,61 +157,14 @@ class RetargetNet(nn.Module):
         return self.decode(self.encode_human(bones))
 
     def infer(self, bones: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Inference: D_r(E_h(human)), then the limb stage (joints stay within limits)."""
-        joints, tilt, keypoints = self(bones)
-        if self._stage is None:
-            return joints, tilt, keypoints
-        return self.align_limbs(bones, joints, tilt, keypoints)
-
-    def align_limbs(self, bones: torch.Tensor, joints: torch.Tensor, tilt: torch.Tensor, keypoints: torch.Tensor
-                    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """The limb stage: damped Gauss-Newton on each chain's joints so its distal keypoints sit at the chain's
-        root keypoint (from the network) plus the human bone directions times the G1 bone lengths. A step costs
-        5 FK passes: 4 for the finite-difference Jacobian (one per joint slot, all chains at once: they are
-        independent) and 1 for the new keypoints."""
-        c = self.config.limb_stage
-        joint_index, root, bone, length, child = self._stage  # (C, 4), (C,), (C, 2), (C, 2), (C, 2)
-        batch, chains, slots = len(joints), len(root), joint_index.shape[1]
-        target = keypoints[:, root, None] + torch.cumsum(bones.reshape(batch, -1, 3)[:, bone] * length[:, :, None],
-                                                         dim=2)  # (B, C, 2, 3)
+        """Inference: D_r(E_h(human)), then the limb stage if configured (joints stay within limits)."""
+        if self.stage is None:
+            return self(bones)
+        joints, tilt = self._angles(self.encode_human(bones))
         rotation = _tilt_matrix_torch(tilt)
-        damping = c.damping * torch.eye(slots, dtype=joints.dtype)
-        inside = self.joint_half[joint_index] * (1 - 1e-5)  # float32 limits rounded outwards must not be left
-        lo, hi = self.joint_mid[joint_index] - inside, self.joint_mid[joint_index] + inside
-        for _ in range(c.iterations):
-            trial = joints[None].repeat(slots, 1, 1)
-            for k in range(slots):
-                trial[k][:, joint_index[:, k]] += c.fd_step_rad
-            moved = self.fk(trial.reshape(-1, robot.NUM_JOINTS), rotation.repeat(slots, 1, 1))
-            moved = moved.reshape(slots, batch, -1, 3)[:, :, child]  # (slots, B, C, 2, 3)
-            jac = ((moved - keypoints[None, :, child]) / c.fd_step_rad).permute(1, 2, 3, 4, 0)
-            jac = jac.reshape(batch, chains, 6, slots)
-            residual = (keypoints[:, child] - target).reshape(batch, chains, 6, 1)
-            step = torch.linalg.solve(jac.transpose(-1, -2) @ jac + damping, jac.transpose(-1, -2) @ residual)
-            joints = joints.clone()
-            joints[:, joint_index] = torch.minimum(torch.maximum(joints[:, joint_index] - step[..., 0], lo), hi)
-            keypoints = self.fk(joints, rotation)
+        rots, poss = self.fk.frames(joints, rotation)
+        joints, keypoints = self.stage(bones, joints, rotation, rots, poss, self.fk.keypoints_of(poss))
         return joints, tilt, keypoints
-
-
-def _stage_tables(limbs: tuple[str, ...]) -> tuple[torch.Tensor, ...] | None:
-    """Index tables of the limb stage's chains: joints (C, 4), root keypoint (C,), human bones (C, 2), G1 bone
-    lengths (C, 2), aligned keypoints (C, 2); None without limbs."""
-    from vpa_drake.retarget.targets import robot_rest
-
-    unknown = sorted(set(limbs) - set(LIMB_CHAINS))
-    if unknown:
-        raise InputError(f"unknown limb-stage limbs {unknown}; expected some of {sorted(LIMB_CHAINS)}")
-    chains = [chain for limb in limbs for chain in LIMB_CHAINS[limb]]
-    if not chains:
-        return None
-    kp, rest, bone_index = {n: i for i, n in enumerate(robot.KEYPOINT_NAMES)}, robot_rest().keypoints, {
-        b: i for i, b in enumerate(HUMAN_BONES)}
-    return (torch.tensor([[robot.JOINT_INDEX[j] for j in joints] for joints, _ in chains]),
-            torch.tensor([kp[bones[0][0]] for _, bones in chains]),
-            torch.tensor([[bone_index[h] for _, _, h in bones] for _, bones in chains]),
-            torch.tensor([[float(np.linalg.norm(rest[b] - rest[a])) for a, b, _ in bones] for _, bones in chains]),
-            torch.tensor([[kp[b] for _, b, _ in bones] for _, bones in chains]))
 
 
 def save_checkpoint(path: str | os.PathLike, net: RetargetNet, extra: dict | None = None) -> None:
@@ -302,9 +225,18 @@ class NetRetargeter:
         return RobotMotion.from_qpos(qpos, motion.fps, source=f"net retarget of {motion.source}")
 
 
-def load_retargeter(path: str | os.PathLike | None = None) -> NetRetargeter:
-    """The network retargeter from a checkpoint (default: models/retarget/retarget_net.pt)."""
-    return NetRetargeter(load_net(path)[0])
+def with_limb_stage(net: RetargetNet, stage: LimbStageConfig = LIMB_STAGE) -> RetargetNet:
+    """The same trained network (shared weights) run with `stage` after D_r(E_h(.)), in eval mode."""
+    staged = RetargetNet(dataclasses.replace(net.config, limb_stage=stage))
+    staged.load_state_dict(net.state_dict())
+    return staged.eval()
+
+
+def load_retargeter(path: str | os.PathLike | None = None, *, limb_stage: bool = False) -> NetRetargeter:
+    """The network retargeter from a checkpoint (default: models/retarget/retarget_net.pt), with `LIMB_STAGE`
+    when `limb_stage`."""
+    net = load_net(path)[0]
+    return NetRetargeter(with_limb_stage(net) if limb_stage else net)
 
 
 def _matrix_to_quat(r: np.ndarray) -> np.ndarray:

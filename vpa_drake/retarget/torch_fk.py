@@ -82,10 +82,13 @@ class G1ForwardKinematics(torch.nn.Module):
         position = {n: i for i, n in enumerate(tree.names)}
         self.keypoints = [-1 if b == "pelvis" else position[b] for b in robot.KEYPOINT_BODIES.values()]
 
-    def forward(self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None = None) -> torch.Tensor:
+    def frames(self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None = None
+               ) -> tuple[torch.Tensor, torch.Tensor]:
+        """World rotations (B, nbody, 3, 3) and origins (B, nbody, 3) of the bodies below the pelvis
+        (`kinematic_tree()` order); the pelvis is at the origin with `pelvis_rotation` (default identity)."""
         batch = joints.shape[0]
-        identity = torch.eye(3, dtype=joints.dtype).expand(batch, 3, 3)
-        root_r = pelvis_rotation if pelvis_rotation is not None else identity
+        root_r = pelvis_rotation if pelvis_rotation is not None else torch.eye(3, dtype=joints.dtype).expand(
+            batch, 3, 3)
         root_p = torch.zeros(batch, 3, dtype=joints.dtype)
         sin, one_minus_cos = torch.sin(joints)[:, :, None, None], 1.0 - torch.cos(joints)[:, :, None, None]
         rots, poss = [], []
@@ -95,4 +98,12 @@ class G1ForwardKinematics(torch.nn.Module):
                 self.rest[i] + sin[:, joint] * self.rest_k[i] + one_minus_cos[:, joint] * self.rest_k2[i])
             rots.append(pr @ local)
             poss.append(pp + pr @ self.offsets[i])
-        return torch.stack([root_p if k < 0 else poss[k] for k in self.keypoints], dim=1)
+        return torch.stack(rots, dim=1), torch.stack(poss, dim=1)
+
+    def keypoints_of(self, positions: torch.Tensor) -> torch.Tensor:
+        """Body origins (B, nbody, 3) from `frames` -> keypoints (B, 14, 3) (the pelvis keypoint is the origin)."""
+        padded = torch.cat([positions, torch.zeros_like(positions[:, :1])], dim=1)  # index -1: the pelvis
+        return padded[:, self.keypoints]
+
+    def forward(self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None = None) -> torch.Tensor:
+        return self.keypoints_of(self.frames(joints, pelvis_rotation)[1])

@@ -16,7 +16,7 @@ from tqdm import tqdm
 
 from vpa_drake.retarget.dataset import PairSet, with_mirrors
 from vpa_drake.retarget.losses import bae, latent_consistency, reconstruction, total, triplet
-from vpa_drake.retarget.network import NetConfig, RetargetNet, save_checkpoint
+from vpa_drake.retarget.network import NetConfig, RetargetNet, save_checkpoint, with_limb_stage
 
 
 @dataclass(frozen=True)
@@ -78,10 +78,10 @@ def losses(net: RetargetNet, data: dict[str, torch.Tensor], index: torch.Tensor,
 
 @torch.no_grad()
 def mpjpe_mm(net: RetargetNet, pairs: PairSet, *, stage: bool = False) -> float:
-    """Mean keypoint error (mm) of D_r(E_h(human)) (then the limb stage if `stage`) vs the IK robot keypoints,
+    """Mean keypoint error (mm) of D_r(E_h(human)) (then `LIMB_STAGE` if `stage`) vs the IK robot keypoints,
     canonical frames."""
     net.eval()
-    _, _, kp = (net.infer if stage else net)(torch.as_tensor(pairs.bones))
+    _, _, kp = (with_limb_stage(net).infer if stage else net)(torch.as_tensor(pairs.bones))
     net.train()
     return float((kp - torch.as_tensor(pairs.robot_keypoints)).norm(dim=-1).mean() * 1e3)
 

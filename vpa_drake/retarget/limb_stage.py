@@ -1,0 +1,162 @@
+"""The limb stage after the retargeting network: each limb chain's four joints moved so its distal keypoints lie
+along the human's bone directions at the G1's bone lengths (the IK's bone-direction rule).
+
+Damped Gauss-Newton from the network's angles, inside the joint limits. Only the chains are recomputed: their
+parent frames and the fixed offsets below them come from the network's one FK pass, the Jacobian is analytic
+(d x / d q_j = axis_j x (x - joint_j) for a hinge), so a step costs a 4-joint forward pass per chain instead
+of the full-body FK passes of a finite-difference Jacobian.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from vpa_drake import robot
+from vpa_drake.errors import InputError
+from vpa_drake.pose.motion import HUMAN_BONES
+from vpa_drake.retarget.torch_fk import G1ForwardKinematics, kinematic_tree
+
+# limb -> per side (the four joints it moves, the two bones it aligns as (G1 parent keypoint, G1 child keypoint,
+# human bone)). The chains share no joint and no aligned keypoint.
+LIMB_CHAINS: dict[str, tuple[tuple[tuple[str, ...], tuple[tuple[str, str, tuple[str, str]], ...]], ...]] = {
+    "leg": tuple(((f"{s}_hip_pitch_joint", f"{s}_hip_roll_joint", f"{s}_hip_yaw_joint", f"{s}_knee_joint"),
+                  ((f"{s}_hip", f"{s}_knee", (f"{s}_up_leg", f"{s}_leg")),
+                   (f"{s}_knee", f"{s}_ankle", (f"{s}_leg", f"{s}_foot")))) for s in ("left", "right")),
+    "arm": tuple(((f"{s}_shoulder_pitch_joint", f"{s}_shoulder_roll_joint", f"{s}_shoulder_yaw_joint",
+                   f"{s}_elbow_joint"),
+                  ((f"{s}_shoulder", f"{s}_elbow", (f"{s}_arm", f"{s}_forearm")),
+                   (f"{s}_elbow", f"{s}_wrist", (f"{s}_forearm", f"{s}_hand")))) for s in ("left", "right")),
+}
+
+
+@dataclass(frozen=True)
+class LimbStageConfig:
+    """The limb stage after D_r(E_h(.)) (inference only; training and the losses never see it).
+
+    Off by default (`limbs=()`): the network alone meets the accuracy goal at ~4x the speed. `LIMB_STAGE`
+    (legs and arms, 2 steps; chosen with the 5-fold CV on the training clips, BENCHMARKS.md) lowers the
+    error further, most in the knees, ankles and wrists: `with_limb_stage(net)`, `vpa retarget --limb-stage`.
+
+    Attributes:
+        limbs: Keys of LIMB_CHAINS to align; () = the raw network output.
+        iterations: Damped Gauss-Newton steps.
+        damping: Levenberg damping (m^2 per rad^2): keeps each step a small correction of the network's angles.
+    """
+
+    limbs: tuple[str, ...] = ()
+    iterations: int = 2
+    damping: float = 1e-4
+
+    @classmethod
+    def from_dict(cls, raw: dict) -> "LimbStageConfig":
+        """Rebuild from `asdict` output; fields of older checkpoints that no longer exist (fd_step_rad) are
+        dropped, a missing `limbs` gets the default."""
+        known = {k: v for k, v in raw.items() if k in cls.__dataclass_fields__}
+        return cls(**known | {"limbs": tuple(known.get("limbs", cls.limbs))})
+
+
+LIMB_STAGE = LimbStageConfig(limbs=("leg", "arm"))
+
+
+class LimbStage(torch.nn.Module):
+    """The stage's tables (non-persistent buffers: checkpoints hold only the network) and its forward pass."""
+
+    def __init__(self, config: LimbStageConfig, fk: G1ForwardKinematics, lower: torch.Tensor, upper: torch.Tensor):
+        super().__init__()
+        from vpa_drake.retarget.targets import robot_rest
+
+        unknown = sorted(set(config.limbs) - set(LIMB_CHAINS))
+        if unknown:
+            raise InputError(f"unknown limb-stage limbs {unknown}; expected some of {sorted(LIMB_CHAINS)}")
+        self.config = config
+        chains = [chain for limb in config.limbs for chain in LIMB_CHAINS[limb]]
+        tree = kinematic_tree()
+        body_of_joint = {j: b for b, j in enumerate(tree.joints) if j >= 0}
+        joints = [[robot.JOINT_INDEX[j] for j in names] for names, _ in chains]
+        bodies = [[body_of_joint[j] for j in row] for row in joints]
+        for row in bodies:
+            if any(tree.parents[b] != a for a, b in zip(row[:-1], row[1:])):
+                raise ValueError(f"limb chain {[tree.names[b] for b in row]} is not a serial chain of bodies")
+        # Keypoints the stage moves: those at or below a chain body; each hangs off its deepest chain body (slot).
+        kp_index = {n: i for i, n in enumerate(robot.KEYPOINT_NAMES)}
+        moved = []
+        for k, body in enumerate(fk.keypoints):
+            while body >= 0 and not any(body in row for row in bodies):
+                body = tree.parents[body]
+            if body >= 0:
+                c = next(i for i, row in enumerate(bodies) if body in row)
+                moved.append((k, c, bodies[c].index(body)))
+        slot_of = {k: (c, s) for k, c, s in moved}
+        rest, bone_index = robot_rest().keypoints, {b: i for i, b in enumerate(HUMAN_BONES)}
+        child = [[kp_index[b] for _, b, _ in aligned] for _, aligned in chains]
+        tables = {
+            "joint_index": torch.tensor(joints), "parent": torch.tensor([tree.parents[row[0]] for row in bodies]),
+            "root": torch.tensor([kp_index[aligned[0][0]] for _, aligned in chains]),
+            "bone": torch.tensor([[bone_index[h] for _, _, h in aligned] for _, aligned in chains]),
+            "length": torch.tensor([[float(np.linalg.norm(rest[b] - rest[a])) for a, b, _ in aligned]
+                                    for _, aligned in chains], dtype=torch.float32),
+            "moved_kp": torch.tensor([k for k, _, _ in moved]), "moved_chain": torch.tensor([c for _, c, _ in moved]),
+            "moved_slot": torch.tensor([s for _, _, s in moved]),
+            # position in `moved` of each chain's two aligned keypoints, and the joint slots that move them
+            "child_moved": torch.tensor([[[k for k, _, _ in moved].index(kp) for kp in row] for row in child]),
+            "child_mask": torch.tensor([[[float(s <= slot_of[kp][1]) for s in range(4)] for kp in row]
+                                        for row in child]),
+        }
+        bodies_t = torch.tensor(bodies)
+        tables |= {name: getattr(fk, name)[bodies_t] for name in ("rest", "rest_k", "rest_k2", "offsets")}
+        tables["axes"] = torch.tensor(tree.axes, dtype=torch.float32)[bodies_t]
+        tables["bodies"] = bodies_t
+        inside = (upper - lower) / 2 * (1 - 1e-5)  # float32 limits rounded outwards must not be left
+        mid = (upper + lower) / 2
+        tables["lo"] = (mid - inside)[tables["joint_index"]]
+        tables["hi"] = (mid + inside)[tables["joint_index"]]
+        for name, value in tables.items():
+            self.register_buffer(name, value, persistent=False)
+
+    def _chain_frames(self, q: torch.Tensor, rot: torch.Tensor, pos: torch.Tensor
+                      ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Chain joint angles (B, C, 4) from parent frames (B, C, 3, 3), (B, C, 3) -> body frames (B, C, 4, ...)."""
+        sin, one_minus_cos = torch.sin(q)[..., None, None], 1.0 - torch.cos(q)[..., None, None]
+        rots, poss = [], []
+        for s in range(q.shape[-1]):
+            pos = pos + (rot @ self.offsets[:, s, :, None])[..., 0]
+            rot = rot @ (self.rest[:, s] + sin[:, :, s] * self.rest_k[:, s] + one_minus_cos[:, :, s] * self.rest_k2[:, s])
+            rots.append(rot)
+            poss.append(pos)
+        return torch.stack(rots, dim=2), torch.stack(poss, dim=2)
+
+    def forward(self, bones: torch.Tensor, joints: torch.Tensor, pelvis_rotation: torch.Tensor,
+                rots: torch.Tensor, poss: torch.Tensor, keypoints: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Canonical bone directions (B, 20, 3), the network's joints (B, 23), pelvis rotation (B, 3, 3), its FK
+        frames (B, nbody, 3, 3), (B, nbody, 3) and keypoints (B, 14, 3) -> aligned joints and keypoints."""
+        batch = len(joints)
+        target = keypoints[:, self.root, None] + torch.cumsum(
+            bones.reshape(batch, -1, 3)[:, self.bone] * self.length[:, :, None], dim=2)  # (B, C, 2, 3)
+        all_rots = torch.cat([rots, pelvis_rotation[:, None]], dim=1)  # parent index -1: the pelvis
+        all_poss = torch.cat([poss, torch.zeros_like(poss[:, :1])], dim=1)
+        anchor_body = self.bodies[self.moved_chain, self.moved_slot]
+        offset = (all_rots[:, anchor_body].transpose(-1, -2)
+                  @ (keypoints[:, self.moved_kp] - all_poss[:, anchor_body])[..., None])[..., 0]  # (B, M, 3)
+        q = joints[:, self.joint_index]
+        damping = self.config.damping * torch.eye(q.shape[-1], dtype=joints.dtype)
+        for step in range(self.config.iterations + 1):
+            chain_rots, chain_poss = self._chain_frames(q, all_rots[:, self.parent], all_poss[:, self.parent])
+            moved = chain_poss[:, self.moved_chain, self.moved_slot] + (
+                chain_rots[:, self.moved_chain, self.moved_slot] @ offset[..., None])[..., 0]  # (B, M, 3)
+            if step == self.config.iterations:
+                break
+            x = moved[:, self.child_moved]  # (B, C, 2, 3)
+            axes = (chain_rots @ self.axes[..., None])[..., 0]  # (B, C, 4, 3) hinge axes in the pelvis frame
+            jac = torch.linalg.cross(axes[:, :, None], x[:, :, :, None] - chain_poss[:, :, None], dim=-1)
+            jac = (jac * self.child_mask[..., None]).permute(0, 1, 2, 4, 3).reshape(batch, len(q[0]), 6, -1)
+            residual = (x - target).reshape(batch, len(q[0]), 6, 1)
+            jt = jac.transpose(-1, -2)
+            q = q - torch.linalg.solve(jt @ jac + damping, jt @ residual)[..., 0]
+            q = torch.minimum(torch.maximum(q, self.lo), self.hi)
+        joints, keypoints = joints.clone(), keypoints.clone()
+        joints[:, self.joint_index] = q
+        keypoints[:, self.moved_kp] = moved
+        return joints, keypoints
