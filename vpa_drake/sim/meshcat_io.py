@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import os
 
 from pydrake.geometry import Meshcat, MeshcatParams, MeshcatVisualizer, MeshcatVisualizerParams, Role, SceneGraph
@@ -18,9 +19,21 @@ RENDER_TIMEOUT_S = 60
 RENDER_ATTEMPTS = 2
 
 
+@functools.cache
+def _server() -> Meshcat:
+    return Meshcat(MeshcatParams(host="localhost"))
+
+
 def make_meshcat() -> Meshcat:
-    """A Meshcat server that listens on localhost only, looking at the robot."""
-    meshcat = Meshcat(MeshcatParams(host="localhost"))
+    """The process's Meshcat server (localhost only), emptied and looking at the robot.
+
+    One server per process, reused: `vpa verify` records many runs one after another, and a fresh server per
+    run would open a port and a thread each time. Each recording starts from an empty scene.
+    """
+    meshcat = _server()
+    meshcat.Delete()  # everything under /drake: the robot, the human skeleton, markers
+    meshcat.DeleteRecording()
+    meshcat.DeleteAddedControls()
     meshcat.SetCameraPose(CAMERA_POSITION, CAMERA_TARGET)
     return meshcat
 
