@@ -36,7 +36,7 @@ LIMB_CHAINS: dict[str, tuple[tuple[tuple[str, ...], tuple[tuple[str, str, tuple[
 class LimbStageConfig:
     """The limb stage after D_r(E_h(.)) (inference only; training and the losses never see it).
 
-    Off by default (`limbs=()`): the network alone meets the accuracy goal at ~4x the speed. `LIMB_STAGE`
+    Off by default (`limbs=()`): the network alone meets the accuracy goal at ~2.6x the speed. `LIMB_STAGE`
     (legs and arms, 2 steps; chosen with the 5-fold CV on the training clips, BENCHMARKS.md) lowers the
     error further, most in the knees, ankles and wrists: `with_limb_stage(net)`, `vpa retarget --limb-stage`.
 
