@@ -9,6 +9,11 @@ env:
   # reference by 0.1-0.15 m on the walking carries.
   reward_scales:
     keypoint_sigma_m: 0.10
+  # Fine-tuned from iteration 5,162 (session 3) with stronger feet terms (the paper's: air time -0.81, slip
+  # -0.002): the feet slid 4-5 m per walking-carry clip in MuJoCo (2 m in Drake) and shuffled.
+  reward_weights:
+    feet_air_time: -3.0
+    feet_slip: -0.5
 seed: 0
 run_dir: runs/teacher
 checkpoint_every_s: 180
