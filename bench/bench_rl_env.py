@@ -4,7 +4,7 @@ A rollout is training's (rsl_rl PPO `act` = actor sample + critic value, `Tracki
 `process_env_step`, then `compute_returns`). Every physics call of the rollouts is recorded (state and joint
 targets) and replayed alone afterwards: the physics limit is that of the same model in the same states, timed
 without the policy's work around it (timing the physics inside the loop, as this bench did before, counts the
-caches the torch work evicts as physics and flatters the ratio). Then one PPO update is timed. Usage:
+caches the torch work evicts as physics and flatters the ratio). Then one PPO update on the last rollout is timed. Usage:
 
     python bench/bench_rl_env.py [--envs 256] [--steps 96] [--repeats 2]
 """
@@ -61,6 +61,7 @@ def main() -> None:
     runs: list[tuple[float, float]] = []
     obs = env.get_observations()
     for _ in range(args.repeats):
+        alg.storage.clear()
         calls.clear()
         with torch.inference_mode():
             t = time.perf_counter()
@@ -74,12 +75,6 @@ def main() -> None:
             env.load_state_dict(state)
         obs = env.get_observations()
         runs.append((loop_s, physics_s))
-        alg.storage.clear()
-    with torch.inference_mode():
-        for _ in range(args.steps):
-            obs, rewards, dones, extras = env.step(alg.act(obs))
-            alg.process_env_step(obs, rewards, dones, extras)
-        alg.compute_returns(obs)
     t = time.perf_counter()
     alg.update()
     update_s = time.perf_counter() - t

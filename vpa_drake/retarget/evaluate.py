@@ -84,12 +84,11 @@ def per_clip(results: dict[str, ClipResult]) -> dict[str, dict]:
     return out
 
 
-def _mpjpe(motions: list[RobotMotion], truth: list[RobotMotion]) -> dict[str, dict[str, float]]:
-    """World and canonical (pelvis-relative, heading removed) MPJPE per group of motions vs the IK's."""
-    cat = np.concatenate
-    return {"world": mpjpe_groups(cat([m.keypoints for m in motions]), cat([m.keypoints for m in truth])),
-            "canonical": mpjpe_groups(cat([canonical_robot(m.qpos, m.keypoints)[0] for m in motions]),
-                                      cat([canonical_robot(m.qpos, m.keypoints)[0] for m in truth]))}
+def _mpjpe(motions: list[RobotMotion], truth_world: np.ndarray, truth_canonical: np.ndarray) -> dict[str, dict]:
+    """World and canonical (pelvis-relative, heading removed) MPJPE per group of motions vs the IK's keypoints."""
+    return {"world": mpjpe_groups(np.concatenate([m.keypoints for m in motions]), truth_world),
+            "canonical": mpjpe_groups(np.concatenate([canonical_robot(m.qpos, m.keypoints)[0] for m in motions]),
+                                      truth_canonical)}
 
 
 def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict[str, NetRetargeter]) -> dict:
@@ -98,11 +97,11 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
     from vpa_drake.retarget.network import with_limb_stage
 
     staged = NetRetargeter(with_limb_stage(net.net))
-    ik = [r.ik for r in results.values()]
-    own = _mpjpe([r.net for r in results.values()], ik)
-    with_stage = _mpjpe([staged.retarget(r.human, fps=None) for r in results.values()], ik)
+    ik_world = np.concatenate([r.ik.keypoints for r in results.values()])
+    canon_ik = np.concatenate([canonical_robot(r.ik.qpos, r.ik.keypoints)[0] for r in results.values()])
+    own = _mpjpe([r.net for r in results.values()], ik_world, canon_ik)
+    with_stage = _mpjpe([staged.retarget(r.human, fps=None) for r in results.values()], ik_world, canon_ik)
     bones = np.concatenate([canonical_human(r.human.joints)[0] for r in results.values()])
-    canon_ik = np.concatenate([canonical_robot(m.qpos, m.keypoints)[0] for m in ik])
     ablation, ablation_staged = {}, {}
     for name, variant in variants.items():
         ablation[name] = mpjpe_groups(raw_keypoints(variant, bones), canon_ik)["overall"]

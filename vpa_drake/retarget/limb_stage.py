@@ -132,7 +132,7 @@ class LimbStage(torch.nn.Module):
                 rots: torch.Tensor, poss: torch.Tensor, keypoints: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Canonical bone directions (B, 20, 3), the network's joints (B, 23), pelvis rotation (B, 3, 3), its FK
         frames (B, nbody, 3, 3), (B, nbody, 3) and keypoints (B, 14, 3) -> aligned joints and keypoints."""
-        batch = len(joints)
+        batch, chains = len(joints), len(self.joint_index)
         target = keypoints[:, self.root, None] + torch.cumsum(
             bones.reshape(batch, -1, 3)[:, self.bone] * self.length[:, :, None], dim=2)  # (B, C, 2, 3)
         all_rots = torch.cat([rots, pelvis_rotation[:, None]], dim=1)  # parent index -1: the pelvis
@@ -151,8 +151,8 @@ class LimbStage(torch.nn.Module):
             x = moved[:, self.child_moved]  # (B, C, 2, 3)
             axes = (chain_rots @ self.axes[..., None])[..., 0]  # (B, C, 4, 3) hinge axes in the pelvis frame
             jac = torch.linalg.cross(axes[:, :, None], x[:, :, :, None] - chain_poss[:, :, None], dim=-1)
-            jac = (jac * self.child_mask[..., None]).permute(0, 1, 2, 4, 3).reshape(batch, len(q[0]), 6, -1)
-            residual = (x - target).reshape(batch, len(q[0]), 6, 1)
+            jac = (jac * self.child_mask[..., None]).permute(0, 1, 2, 4, 3).reshape(batch, chains, 6, -1)
+            residual = (x - target).reshape(batch, chains, 6, 1)
             jt = jac.transpose(-1, -2)
             q = q - torch.linalg.solve(jt @ jac + damping, jt @ residual)[..., 0]
             q = torch.minimum(torch.maximum(q, self.lo), self.hi)
