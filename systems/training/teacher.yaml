@@ -4,7 +4,8 @@ env:
     - "models/motions/eight/*.npz"
     - "models/motions/eight_net/*.npz"
     - "../shared/data/mocap/omomo/sub3_largebox_003_g1_reference.npz"
-  num_envs: 256
+  # 1024 (was 256 to iteration 7,201): per-op overheads amortise over 4x the rows (bench/bench_rl_env.py).
+  num_envs: 1024
   # Fine-tuned from iteration 2956 with a tighter global keypoint kernel (was 0.15 m): the policy trailed the
   # reference by 0.1-0.15 m on the walking carries.
   reward_scales:

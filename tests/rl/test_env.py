@@ -50,11 +50,24 @@ def test_observation_groups_have_documented_sizes(motions):
     for group, size in O.GROUP_SIZES.items():
         assert obs[group].shape == (3, size)
     assert obs["history"].shape == (3, O.STUDENT_HISTORY * 75)
+    assert torch.equal(obs["short_history"], obs["history"][:, -O.TEACHER_HISTORY * 75:])
     assert "privileged" not in O.STUDENT_GROUPS
     # Every term's slice is inside its group and the terms tile the group.
     for group in O.GROUPS:
         terms = [t for t in O.OBS_TERMS if t.group == group]
         assert O.term_slice(group, terms[-1].name).stop == O.GROUP_SIZES[group]
+
+
+def test_env_returns_only_the_groups_asked_for(motions):
+    env = TrackingEnv(EnvConfig(num_envs=2), motions, seed=0, groups=O.TEACHER_GROUPS)
+    try:
+        obs, *_ = env.step(torch.zeros(2, robot.NUM_JOINTS))
+        assert set(obs.keys()) == set(O.TEACHER_GROUPS)
+        assert env.history.buffer.shape[1] == O.TEACHER_HISTORY  # keeps no more frames than it returns
+    finally:
+        env.close()
+    with pytest.raises(ValueError, match="unknown observation groups"):
+        TrackingEnv(EnvConfig(num_envs=2), motions, seed=0, groups=("history", "lidar"))
 
 
 def test_student_observation_has_no_privileged_data(motions):
@@ -63,8 +76,8 @@ def test_student_observation_has_no_privileged_data(motions):
     try:
         r = env._robot()
         ref = env.reference(env.dt)
-        x1 = O.ObsInputs.from_state(r["qpos"], r["qvel"], env.prev_action, ref, r["keypoints"])
-        x2 = dataclasses.replace(x1, keypoints=r["keypoints"] + 0.3)
+        x1 = O.ObsInputs.from_state(r.qpos, r.qvel, env.prev_action, ref, r.keypoints)
+        x2 = dataclasses.replace(x1, keypoints=r.keypoints + 0.3)
         for group in ("proprioception", "targets"):
             assert torch.equal(O.observe(group, x1), O.observe(group, x2))
         assert not torch.equal(O.observe("privileged", x1), O.observe("privileged", x2))

@@ -32,11 +32,9 @@ class ZeroPolicy(torch.nn.Module):
         return torch.zeros(x.shape[0], 23)
 
 
-def write_policy(path, module=None, **meta_changes) -> str:
-    sizes = [O.STUDENT_HISTORY * O.GROUP_SIZES["proprioception"], O.GROUP_SIZES["proprioception"],
-             O.GROUP_SIZES["targets"]]
-    module = module or torch.nn.Linear(sum(sizes), robot.NUM_JOINTS)
-    export_policy(module, {**metadata("student", GROUPS, 0.25, {}), **meta_changes}, path)
+def write_policy(path, module=None, groups=GROUPS, **meta_changes) -> str:
+    module = module or torch.nn.Linear(sum(O.group_size(g) for g in groups), robot.NUM_JOINTS)
+    export_policy(module, {**metadata("student", groups, 0.25, {}), **meta_changes}, path)
     return str(path)
 
 
@@ -66,9 +64,13 @@ def test_mismatched_gains_are_refused_at_build_time(tmp_path):
         build(path)
 
 
-def test_observation_equals_the_mujoco_envs_for_the_same_state(tmp_path, motion):
+# Not "privileged": the env reads keypoints from MuJoCo sensors, which mj_step evaluates before its last
+# integration (one 5 ms substep behind qpos); the Drake system computes them from the current state.
+@pytest.mark.parametrize("groups", [O.STUDENT_GROUPS, ("short_history", "proprioception", "targets")],
+                         ids=["student", "short_history"])
+def test_observation_equals_the_mujoco_envs_for_the_same_state(tmp_path, motion, groups):
     torch.manual_seed(0)
-    path = write_policy(tmp_path / "p.pt")
+    path = write_policy(tmp_path / "p.pt", groups=groups)
     cfg = dataclasses.replace(EnvConfig(), num_envs=1, nthread=1, randomization=Randomization(enabled=False))
     env = TrackingEnv(cfg, [motion], seed=0)
     env.place(torch.tensor([0]), torch.tensor([0]), torch.tensor([1.0]))
@@ -91,9 +93,10 @@ def test_observation_equals_the_mujoco_envs_for_the_same_state(tmp_path, motion)
     previous = env.history.buffer[0].numpy()  # after the step: drop the newest frame, it is recomputed
     policy.set_memory(policy_context, prev_action=env.prev_action[0].numpy(),
                       history=np.concatenate([previous[:1], previous[:-1]]), steps=4)
-    groups, _, _ = policy.observe(policy_context)
-    for group in GROUPS:
-        assert np.abs(groups[group] - expected[group][0].numpy()).max() < 1e-6, group
+    observed, _, _ = policy.observe(policy_context)
+    assert set(observed) == set(groups)
+    for group in groups:
+        assert np.abs(observed[group] - expected[group][0].numpy()).max() < 1e-6, group
 
 
 def test_zero_policy_falls_and_is_reported_as_a_fall(tmp_path, motion):

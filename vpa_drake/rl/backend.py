@@ -26,7 +26,7 @@ FEET = (robot.FOOT_BODIES["left"], robot.FOOT_BODIES["right"])
 
 @dataclass
 class PhysicsState:
-    """What a backend reports after each control step (float64 numpy, leading axis = env)."""
+    """What a backend reports after each control step (numpy or torch arrays, leading axis = env)."""
 
     qpos: np.ndarray  # (N, 30) robot.QPOS_NAMES order
     qvel: np.ndarray  # (N, 29) MuJoCo convention (world linear, body angular, joints)
@@ -79,14 +79,18 @@ class MujocoBackend:
 
     @property
     def state(self) -> PhysicsState:
-        """Views of the current state (no copies)."""
+        """Views of the current state (float64 numpy, no copies)."""
+        return self.state_of(self.full, self.sensors)
+
+    def state_of(self, full, sensors) -> PhysicsState:
+        """Views into arrays shaped like `full` and `sensors` (e.g. float32 torch copies of them)."""
         n = self.num_envs
         return PhysicsState(
-            qpos=self.full[:, self._qpos],
-            qvel=self.full[:, self._qvel],
-            keypoints=self.sensors[:, SENSOR_KEYPOINTS].reshape(n, _NK, 3),
-            foot_vel=self.sensors[:, SENSOR_FOOT_VEL].reshape(n, 2, 3),
-            torque=self.sensors[:, SENSOR_TORQUE],
+            qpos=full[:, self._qpos],
+            qvel=full[:, self._qvel],
+            keypoints=sensors[:, SENSOR_KEYPOINTS].reshape(n, _NK, 3),
+            foot_vel=sensors[:, SENSOR_FOOT_VEL].reshape(n, 2, 3),
+            torque=sensors[:, SENSOR_TORQUE],
         )
 
     @property

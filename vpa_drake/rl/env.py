@@ -15,7 +15,7 @@ from tensordict import TensorDict
 from vpa_drake import robot
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.rl import obs as O
-from vpa_drake.rl.backend import MujocoBackend
+from vpa_drake.rl.backend import MujocoBackend, PhysicsState
 from vpa_drake.rl.config import EnvConfig
 from vpa_drake.rl.motion_lib import MotionFrame, MotionLibrary
 from vpa_drake.rl.rewards import RewardInputs, compute_terms, soft_limits, total_reward
@@ -28,7 +28,7 @@ class TrackingEnv:
     """N G1s tracking reference clips. `step(actions)` -> (obs, rewards, dones, extras) as rsl_rl expects."""
 
     def __init__(self, cfg: EnvConfig, motions: list[RobotMotion], seed: int = 0,
-                 backend: MujocoBackend | None = None) -> None:
+                 backend: MujocoBackend | None = None, groups: tuple[str, ...] = O.ALL_GROUPS) -> None:
         self.cfg = cfg
         self.num_envs = cfg.num_envs
         self.num_actions = robot.NUM_JOINTS
@@ -46,7 +46,12 @@ class TrackingEnv:
         self.time = torch.zeros(n)
         self.episode_length_buf = torch.zeros(n, dtype=torch.long)
         self.prev_action = torch.zeros(n, self.num_actions)
-        self.history = O.ProprioHistory(n)
+        unknown = sorted(set(groups) - set(O.ALL_GROUPS))
+        if unknown:
+            raise ValueError(f"unknown observation groups {unknown} (known: {list(O.ALL_GROUPS)})")
+        self.groups = tuple(groups)  # the observation groups step() returns (fewer: less work per step)
+        self.history = O.ProprioHistory(n, max((O.HISTORY_FRAMES[g] for g in groups if g in O.HISTORY_FRAMES),
+                                               default=1))
         # Evaluation turns this off to see the final state of an episode instead of the next one's start.
         self.auto_reset = True
         self.dr = {"friction": torch.ones(n), "mass_scale": torch.ones(n, nb),
@@ -55,15 +60,9 @@ class TrackingEnv:
         self._obs = self._observe(torch.arange(n))
 
     # ----- state read from the backend -----
-    def _robot(self) -> dict[str, torch.Tensor]:
-        b = self.backend
-        qpos = self._full[:, b._qpos].float()
-        qvel = self._full[:, b._qvel].float()
-        st = b.state
-        return {"qpos": qpos, "qvel": qvel,
-                "keypoints": torch.from_numpy(st.keypoints).float(),
-                "foot_vel": torch.from_numpy(st.foot_vel).float(),
-                "torque": torch.from_numpy(st.torque).float()}
+    def _robot(self) -> PhysicsState:
+        """The backend's state as float32 torch views (one conversion per array)."""
+        return self.backend.state_of(self._full.float(), self._sensors.float())
 
     def reference(self, dt_ahead: float = 0.0) -> MotionFrame:
         """Each env's reference frame at its current time + dt_ahead."""
@@ -73,17 +72,14 @@ class TrackingEnv:
         """Observation groups; the new proprioception joins the history (reset envs: fills it)."""
         r = self._robot()
         self._target_ref = self.reference(self.dt)  # the frame the next action aims at
-        x = O.ObsInputs.from_state(r["qpos"], r["qvel"], self.prev_action, self._target_ref, r["keypoints"])
+        x = O.ObsInputs.from_state(r.qpos, r.qvel, self.prev_action, self._target_ref, r.keypoints)
         proprio = O.observe("proprioception", x)
         if push:
             self.history.push(proprio)
         self.history.reset(reset_ids, proprio[reset_ids])
-        return TensorDict({
-            "history": self.history.flat(),
-            "privileged": O.observe("privileged", x),
-            "proprioception": proprio,
-            "targets": O.observe("targets", x),
-        }, batch_size=[self.num_envs])
+        out = {g: self.history.flat(O.HISTORY_FRAMES[g]) if g in O.HISTORY_FRAMES
+               else proprio if g == "proprioception" else O.observe(g, x) for g in self.groups}
+        return TensorDict(out, batch_size=[self.num_envs])
 
     def get_observations(self) -> TensorDict:
         """The current observation groups (TensorDict, batch = envs)."""
@@ -140,7 +136,7 @@ class TrackingEnv:
         self.time += self.dt
         self.episode_length_buf += 1
         r = self._robot()
-        qpos, qvel, kp = r["qpos"], r["qvel"], r["keypoints"]
+        qpos, qvel, kp = r.qpos, r.qvel, r.keypoints
         fails = failures(qpos[:, 0:3], qpos[:, 3:7], kp, ref.root_pos, ref.root_quat, ref.keypoints,
                          self.cfg.terminations)
         terminated = torch.stack(list(fails.values())).any(0)
@@ -152,16 +148,17 @@ class TrackingEnv:
             joint_pos=qpos[:, 7:], ref_joint_pos=ref.joint_pos, keypoints=kp, ref_keypoints=ref.keypoints,
             root_lin_vel=qvel[:, 0:3], ref_root_lin_vel=ref.root_lin_vel, root_quat=qpos[:, 3:7],
             ref_root_quat=ref.root_quat, contact=kp[:, _ANKLES, 2] < h, ref_contact=ref.foot_contact(h),
-            foot_vel=r["foot_vel"], action=action, prev_action=self.prev_action, torque=r["torque"],
+            foot_vel=r.foot_vel, action=action, prev_action=self.prev_action, torque=r.torque,
             terminated=terminated,
         ), self.cfg.reward_scales, self.limits)
         reward = total_reward(terms, self.cfg.reward_weights, self.dt)
         self.prev_action = action
         dones = terminated | time_out
-        log = {f"/reward/{k}": v.mean().item() for k, v in terms.items()}
-        log.update({f"/termination/{k}": v.float().mean().item() for k, v in fails.items()})
-        log["/metrics/keypoint_error_m"] = (kp - ref.keypoints).norm(dim=-1).mean().item()
-        log["/metrics/joint_error_rad"] = (qpos[:, 7:] - ref.joint_pos).abs().mean().item()
+        logged = {**{f"/reward/{k}": v for k, v in terms.items()},
+                  **{f"/termination/{k}": v for k, v in fails.items()},
+                  "/metrics/keypoint_error_m": (kp - ref.keypoints).norm(dim=-1).mean(-1),
+                  "/metrics/joint_error_rad": (qpos[:, 7:] - ref.joint_pos).abs().mean(-1)}
+        log = dict(zip(logged, torch.stack([v.float() for v in logged.values()]).mean(1).tolist()))
         self._push()
         reset_ids = torch.nonzero(dones).flatten() if self.auto_reset else torch.zeros(0, dtype=torch.long)
         self._reset(reset_ids)

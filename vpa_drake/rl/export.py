@@ -35,8 +35,7 @@ def metadata(kind: str, input_groups: tuple[str, ...], action_scale: float, trai
         "action": "joint target = reference joint position (next control step) + action_scale * output",
         "control_period_s": robot.CONTROL_PERIOD_S,
         "input_groups": list(input_groups),
-        "input_sizes": [O.GROUP_SIZES.get(g, O.STUDENT_HISTORY * O.GROUP_SIZES["proprioception"])
-                        for g in input_groups],
+        "input_sizes": [O.group_size(g) for g in input_groups],
         "observation_layout": O.layout(),
         "training": training,
     }

@@ -52,13 +52,8 @@ class ObsInputs:
         )
 
 
-def _heading_frame(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
-    """World vectors v (N, K, 3) in the heading (yaw-only) frame of q (N, 4)."""
-    return quat.rotate_inverse(quat.yaw_quat(q)[:, None, :].expand(v.shape[:-1] + (4,)), v)
-
-
 def _keypoint_error(x: ObsInputs) -> torch.Tensor:
-    return _heading_frame(x.root_quat, x.ref.keypoints - x.keypoints).flatten(1)
+    return quat.rotate_inverse_heading(x.root_quat, x.ref.keypoints - x.keypoints).flatten(1)
 
 
 def _target_keypoints_from_robot(x: ObsInputs) -> torch.Tensor:
@@ -67,7 +62,7 @@ def _target_keypoints_from_robot(x: ObsInputs) -> torch.Tensor:
     Relative to the robot, not to the reference root: so a policy without privileged input still sees when
     it has drifted from the reference in the world (deployment needs a root position estimate: odometry
     or motion capture)."""
-    return _heading_frame(x.root_quat, x.ref.keypoints - x.root_pos[:, None, :]).flatten(1)
+    return quat.rotate_inverse_heading(x.root_quat, x.ref.keypoints - x.root_pos[:, None, :]).flatten(1)
 
 
 def _target_rpy_height(x: ObsInputs) -> torch.Tensor:
@@ -106,9 +101,19 @@ OBS_TERMS: tuple[ObsTerm, ...] = (
 )
 GROUPS: tuple[str, ...] = ("privileged", "proprioception", "targets")
 GROUP_SIZES: dict[str, int] = {g: sum(t.size for t in OBS_TERMS if t.group == g) for g in GROUPS}
-# The student never sees these groups.
+# Groups of the last frames of proprioception, oldest first: the student's history and the teacher's short one.
+HISTORY_FRAMES: dict[str, int] = {"history": STUDENT_HISTORY, "short_history": TEACHER_HISTORY}
+ALL_GROUPS: tuple[str, ...] = (*HISTORY_FRAMES, *GROUPS)
+# The student never sees privileged state.
 STUDENT_GROUPS: tuple[str, ...] = ("history", "proprioception", "targets")
-TEACHER_GROUPS: tuple[str, ...] = ("history", "privileged", "proprioception", "targets")
+TEACHER_GROUPS: tuple[str, ...] = ("short_history", "privileged", "proprioception", "targets")
+
+
+def group_size(group: str) -> int:
+    """Width of one env's observation of `group`."""
+    if group in HISTORY_FRAMES:
+        return HISTORY_FRAMES[group] * GROUP_SIZES["proprioception"]
+    return GROUP_SIZES[group]
 
 
 def term_slice(group: str, name: str) -> slice:
@@ -136,12 +141,13 @@ def layout() -> dict:
         for t in (t for t in OBS_TERMS if t.group == g):
             out[g].append({"name": t.name, "start": start, "size": t.size})
             start += t.size
-    out["history"] = {"frames": STUDENT_HISTORY, "of": "proprioception", "order": "oldest first, newest last"}
+    for group, frames in HISTORY_FRAMES.items():
+        out[group] = {"frames": frames, "of": "proprioception", "order": "oldest first, newest last"}
     return out
 
 
 class ProprioHistory:
-    """The last `frames` proprioception vectors per env, oldest first (flattened as the "history" group)."""
+    """The last `frames` proprioception vectors per env, oldest first (the history groups are its tails)."""
 
     def __init__(self, num_envs: int, frames: int = STUDENT_HISTORY) -> None:
         self.buffer = torch.zeros(num_envs, frames, GROUP_SIZES["proprioception"])
@@ -154,6 +160,6 @@ class ProprioHistory:
         """Fill the history of envs `env_ids` with their current frame (len(env_ids), d)."""
         self.buffer[env_ids] = proprio[:, None, :]
 
-    def flat(self) -> torch.Tensor:
-        """(N, frames * d)."""
-        return self.buffer.flatten(1)
+    def flat(self, frames: int) -> torch.Tensor:
+        """The last `frames` frames, (N, frames * d)."""
+        return self.buffer[:, -frames:].flatten(1)

@@ -28,11 +28,16 @@ def roll_pitch_yaw(q: torch.Tensor) -> torch.Tensor:
     return torch.stack((roll, pitch, yaw), dim=-1)
 
 
-def yaw_quat(q: torch.Tensor) -> torch.Tensor:
-    """The heading (rotation about world z) part of q (..., 4)."""
-    yaw = roll_pitch_yaw(q)[..., 2]
-    zero = torch.zeros_like(yaw)
-    return torch.stack((torch.cos(yaw / 2), zero, zero, torch.sin(yaw / 2)), dim=-1)
+def rotate_inverse_heading(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
+    """World vectors v (N, K, 3) in the heading (yaw-only) frame of q (N, 4): a rotation about z by -yaw."""
+    w, x, y, z = q.unbind(-1)
+    cos, sin = 1 - 2 * (y * y + z * z), 2 * (w * z + x * y)  # of the yaw, times a common factor r >= 0
+    r = torch.sqrt(cos * cos + sin * sin)
+    flat = r < 1e-9  # body x axis vertical: yaw undefined, taken as 0 (as atan2(0, 0))
+    cos = torch.where(flat, 1.0, cos / r.clamp(min=1e-9))[:, None]
+    sin = torch.where(flat, 0.0, sin / r.clamp(min=1e-9))[:, None]
+    vx, vy = v[..., 0], v[..., 1]
+    return torch.stack((cos * vx + sin * vy, cos * vy - sin * vx, v[..., 2]), dim=-1)
 
 
 def angle_between(q1: torch.Tensor, q2: torch.Tensor) -> torch.Tensor:
@@ -41,12 +46,15 @@ def angle_between(q1: torch.Tensor, q2: torch.Tensor) -> torch.Tensor:
     return 2.0 * torch.acos(dot)
 
 
+def body_z(q: torch.Tensor) -> torch.Tensor:
+    """The body z axis of q (..., 4) in the world frame (..., 3): the third column of its rotation matrix."""
+    w, x, y, z = q.unbind(-1)
+    return torch.stack((2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)), dim=-1)
+
+
 def tilt_between(q1: torch.Tensor, q2: torch.Tensor) -> torch.Tensor:
     """Angle (rad) between the body z axes of q1 and q2 (roll/pitch error, heading ignored)."""
-    z = torch.zeros(q1.shape[:-1] + (3,), dtype=q1.dtype)
-    z[..., 2] = 1.0
-    cos = (rotate(q1, z) * rotate(q2, z)).sum(-1).clamp(-1.0, 1.0)
-    return torch.acos(cos)
+    return torch.acos((body_z(q1) * body_z(q2)).sum(-1).clamp(-1.0, 1.0))
 
 
 def nlerp(q1: torch.Tensor, q2: torch.Tensor, frac: torch.Tensor) -> torch.Tensor:

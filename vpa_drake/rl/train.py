@@ -78,7 +78,8 @@ class _Stop:
         self.requested = True
 
 
-def _load(path: Path) -> dict:
+def load_checkpoint(path: str | Path) -> dict:
+    """A training checkpoint (plain tensors and types only)."""
     try:
         return torch.load(path, weights_only=True, map_location="cpu")
     except (OSError, RuntimeError) as err:
@@ -89,15 +90,16 @@ def build(cfg: TrainConfig, kind: str) -> tuple[TrackingEnv, PPO | Distillation]
     """The env and the algorithm (the student's teacher from cfg.distill.teacher_checkpoint, its start from
     cfg.distill.student_init when set)."""
     torch.manual_seed(cfg.seed)
-    env = TrackingEnv(cfg.env, load_clips(cfg.env.motions), seed=cfg.seed)
     rcfg = rsl_config(cfg, kind)
+    groups = dict.fromkeys(g for model_groups in rcfg["obs_groups"].values() for g in model_groups)
+    env = TrackingEnv(cfg.env, load_clips(cfg.env.motions), seed=cfg.seed, groups=tuple(groups))
     alg_class = PPO if kind == "teacher" else Distillation
     alg = alg_class.construct_algorithm(env.get_observations(), env, rcfg, "cpu")
     if kind == "student":
-        teacher = _load(Path(cfg.distill.teacher_checkpoint))
+        teacher = load_checkpoint(Path(cfg.distill.teacher_checkpoint))
         alg.load(teacher["alg"], {"teacher": True}, strict=True)
         if cfg.distill.student_init:
-            alg.load(_load(Path(cfg.distill.student_init))["alg"], {"student": True}, strict=True)
+            alg.load(load_checkpoint(Path(cfg.distill.student_init))["alg"], {"student": True}, strict=True)
     return env, alg
 
 
@@ -123,7 +125,7 @@ def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool
     if resume:
         if not ckpt_path.is_file():
             raise InputError(f"--resume: no checkpoint at {ckpt_path}")
-        ckpt = _load(ckpt_path)
+        ckpt = load_checkpoint(ckpt_path)
         if ckpt["kind"] != kind:
             raise InputError(f"{ckpt_path} is a {ckpt['kind']} checkpoint, not {kind}")
         alg.load(ckpt["alg"], None if kind == "teacher" else {"student": True, "teacher": True, "optimizer": True},

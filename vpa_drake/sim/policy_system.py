@@ -74,7 +74,8 @@ def observation_groups(
         history = np.tile(proprio, (O.STUDENT_HISTORY, 1))
     else:
         history = np.concatenate([history[1:], proprio[None]])
-    out = {"history": history.reshape(-1), "proprioception": proprio}
+    out = {g: history[-O.HISTORY_FRAMES[g]:].reshape(-1) for g in groups if g in O.HISTORY_FRAMES}
+    out["proprioception"] = proprio
     for group in ("privileged", "targets"):
         if group in groups:
             out[group] = O.observe(group, x)[0].numpy()
