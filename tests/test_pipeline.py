@@ -38,7 +38,10 @@ def test_run_on_a_generated_human_motion_without_shared_data(zero_policy, tmp_pa
 def test_run_on_shared_mocap_and_videos(zero_policy, shared_data, tmp_path, relative):
     path = shared_data / relative
     assert main(["run", str(path), "--policy", zero_policy, "--output", str(tmp_path)]) == 0
-    assert_complete_run(tmp_path, path.stem)
+    names = json.loads((tmp_path / "report.json").read_text())["actions"]
+    assert all(n == path.stem or n.startswith(f"{path.stem}_part") for n in names)  # stretches with a person
+    for name in names:
+        assert_complete_run(tmp_path, name)
 
 
 def test_run_on_a_corrupt_video_fails_clearly_and_writes_no_report(zero_policy, tmp_path, capsys):
@@ -60,3 +63,34 @@ def test_demo_runs_the_eight_actions(zero_policy, tmp_path):
     assert main(["demo", "--policy", zero_policy, "--output", str(tmp_path)]) == 0
     report = json.loads((tmp_path / "report.json").read_text())
     assert len(report["actions"]) == 8 and report["summary"]["passed"] == 0
+
+
+def _with_unseen_frames(human, unseen: slice):
+    """The motion with frames `unseen` held and marked as showing no person, as the video reader leaves them."""
+    joints, conf = human.joints.copy(), human.confidence.copy()
+    joints[unseen] = joints[unseen.start - 1 if unseen.start else unseen.stop]
+    conf[unseen] = 0.0
+    return type(human)(joints, human.fps, conf, human.source)
+
+
+def test_person_spans_skip_frames_without_a_person():
+    human = make_action("pipe_carry", seed=1, real=False)
+    fps, n = human.fps, human.num_frames
+    assert human.person_spans() == [(0, n)]
+    late = _with_unseen_frames(human, slice(0, int(1.5 * fps)))
+    assert late.person_spans() == [(int(1.5 * fps), n)]
+    gap = _with_unseen_frames(human, slice(int(1.5 * fps), int(3.0 * fps)))
+    assert gap.person_spans() == [(0, int(1.5 * fps)), (int(3.0 * fps), n)]
+    short = _with_unseen_frames(human, slice(int(1.5 * fps), int(1.5 * fps) + 3))  # bridged, as interpolated
+    assert short.person_spans() == [(0, n)]
+    assert gap.person_spans(min_s=2.0) == [(int(3.0 * fps), n)]  # the 1.5 s stretch is too short
+
+
+def test_run_verifies_only_the_stretches_that_show_a_person(zero_policy, tmp_path):
+    human = make_action("pipe_carry", seed=1, real=False)
+    source = tmp_path / "gap.npz"
+    _with_unseen_frames(human, slice(int(1.5 * human.fps), int(3.0 * human.fps))).save(source)
+    assert main(["run", str(source), "--policy", zero_policy, "--output", str(tmp_path / "out")]) == 0
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert sorted(report["actions"]) == ["gap_part1", "gap_part2"]
+    assert_complete_run(tmp_path / "out", "gap_part1")

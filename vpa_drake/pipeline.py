@@ -48,8 +48,8 @@ def verify_humans(
     humans: dict[str, HumanMotion], output_dir: Path, *, title: str, policy: Path,
     simulators: tuple[str, ...], console: Console,
 ) -> dict:
-    """Retarget each human motion with the network and its limb stage, verify the policy on it, write motions,
-    report and plots."""
+    """Retarget each human motion with the network and its limb stage, verify the policy on it; write the human
+    and robot motions, report and plots."""
     from vpa_drake.retarget.network import load_retargeter
     from vpa_drake.sim.verify import verify_motions
 
@@ -57,6 +57,7 @@ def verify_humans(
         retargeter = load_retargeter(limb_stage=True)  # the most accurate: retargeting is ~0.1 % of this job
         robots: dict[str, RobotMotion] = {}
         for name, human in humans.items():
+            human.save(output_dir / f"{name}_human_motion.npz")
             robots[name] = retargeter.retarget(human)
             robots[name].save(output_dir / f"{name}_robot_motion.npz")
     console.print(f"[green]retargeted[/green] {len(robots)} motion(s) to the G1 at 50 fps")
@@ -66,6 +67,19 @@ def verify_humans(
         write_run_plots(RunLog.load(output_dir / f"{name}_drake_log.npz"), output_dir / f"{name}_plots.png",
                         title=f"{name} in Drake: {report['actions'][name]['verdict']}")
     return report
+
+
+def person_stretches(name: str, human: HumanMotion, console: Console) -> dict[str, HumanMotion]:
+    """The stretches of `human` that show a person (>= 1 s) as `name_part1`, ...; just `name` when it all does."""
+    spans = human.person_spans()
+    if not spans:
+        raise InputError(f"{human.source}: no stretch of at least 1 s shows a person; nothing to retarget")
+    if spans == [(0, human.num_frames)]:
+        return {name: human}
+    shown = ", ".join(f"{a / human.fps:.2f}-{b / human.fps:.2f} s" for a, b in spans)
+    console.print(f"a person is visible in {len(spans)} stretch(es) ({shown}); the frames outside them only "
+                  "hold a pose, so each stretch is retargeted and verified on its own")
+    return {f"{name}_part{k}": human.frames(a, b) for k, (a, b) in enumerate(spans, start=1)}
 
 
 def verdict_line(report: dict) -> str:
@@ -99,8 +113,9 @@ def run_pipeline(
     name = input_path.stem
     human.save(output_dir / f"{name}_human_motion.npz")
     console.print(f"[green]pose[/green] {human.num_frames} frames at {human.fps:.1f} fps ({human.duration_s:.1f} s)")
+    humans = person_stretches(name, human, console)
     console.print("[bold]2/3 retarget[/bold] and [bold]3/3 verify[/bold] in Drake")
-    report = verify_humans({name: human}, output_dir, title=input_path.name, policy=policy,
+    report = verify_humans(humans, output_dir, title=input_path.name, policy=policy,
                            simulators=simulators, console=console)
     console.print(verdict_line(report))
     return report
@@ -119,8 +134,6 @@ def run_demo(
     console.rule("vpa demo: the eight construction actions")
     with console.status("generating the eight actions"):
         humans = suite("eight", seed=seed, real=False)
-    for name, human in humans.items():
-        human.save(output_dir / f"{name}_human_motion.npz")
     console.print(f"[green]generated[/green] {len(humans)} human motions")
     report = verify_humans(humans, output_dir, title="demo: eight construction actions", policy=policy,
                            simulators=simulators, console=console)

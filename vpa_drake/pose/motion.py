@@ -109,6 +109,26 @@ class HumanMotion:
         children = [JOINT_INDEX[c] for _, c in HUMAN_BONES]
         return np.linalg.norm(self.joints[:, children] - self.joints[:, parents], axis=-1)
 
+    def person_spans(self, bridge_s: float = 0.5, min_s: float = 1.0) -> list[tuple[int, int]]:
+        """Frame spans [start, stop) in which a person was seen (some joint confidence > 0).
+
+        Gaps up to `bridge_s` join their neighbours (the video reader interpolates those); spans shorter than
+        `min_s` are dropped. A video where the person walks in late or leaves early gives the visible
+        stretch(es) only: the frames around them hold a pose nobody performed. Mocap: the whole clip.
+        """
+        seen = np.flatnonzero(self.confidence.max(axis=1) > 0)
+        if len(seen) == 0:
+            return []
+        breaks = np.flatnonzero(np.diff(seen) > bridge_s * self.fps + 1)
+        starts = np.concatenate([[seen[0]], seen[breaks + 1]])
+        stops = np.concatenate([seen[breaks], [seen[-1]]]) + 1
+        return [(int(a), int(b)) for a, b in zip(starts, stops) if b - a >= min_s * self.fps]
+
+    def frames(self, start: int, stop: int) -> "HumanMotion":
+        """The sub-clip of frames [start, stop)."""
+        return HumanMotion(self.joints[start:stop], self.fps, self.confidence[start:stop],
+                           f"{self.source} [frames {start}-{stop}]")
+
     def save(self, path: str | os.PathLike) -> None:
         """Write the `.npz` atomically."""
         save_npz_atomic(
