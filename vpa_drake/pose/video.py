@@ -4,7 +4,8 @@ Pipeline: BlazePose 2D + world landmarks per frame (`landmarks.py`) -> short gap
 with no person get confidence 0 (`filtering.py`) -> hip-relative 3D by one of `methods.py`'s methods
 ("blend" of the lifting network and MediaPipe's world landmarks, the default; "lifted"; "mediapipe", the
 baseline) -> root translation from the 2D joints and a pinhole camera of `fov_deg` (`camera.py`) -> One-Euro
-smoothing -> world frame from the feet: z up, ground at z = 0.
+smoothing -> world frame from the feet: z up, ground at z = 0 -> stance feet planted (`contacts.py`: the body
+follows its feet on the ground, so the root path and the stride agree).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import GroundConfig, PinholeCamera, camera_to_world, solve_root_translation
+from vpa_drake.pose.contacts import FootPlantConfig, plant_feet
 from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
 from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, detect_landmarks, track_from_detections
 from vpa_drake.pose.lifting import load_lifter
@@ -52,6 +54,7 @@ class VideoPoseConfig:
     blazepose: BlazePoseConfig = field(default_factory=BlazePoseConfig)
     smoothing: OneEuroConfig = field(default_factory=OneEuroConfig)
     ground: GroundConfig = field(default_factory=GroundConfig)
+    feet: FootPlantConfig = field(default_factory=FootPlantConfig)
 
 
 @dataclass(frozen=True)
@@ -207,6 +210,7 @@ def read_video(
     translation = solve_root_translation(relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera)
     joints_cam = one_euro(relative + translation[:, None], source.fps, config.smoothing)
     joints, _ = camera_to_world(joints_cam, config.ground)
+    joints = plant_feet(joints, source.fps, config.feet)
     return HumanMotion(joints, source.fps, confidence, f"{path} (video, {method}, fov {fov_deg:g} deg)")
 
 
