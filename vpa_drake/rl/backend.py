@@ -26,7 +26,13 @@ FEET = (robot.FOOT_BODIES["left"], robot.FOOT_BODIES["right"])
 
 @dataclass
 class PhysicsState:
-    """What a backend reports after each control step (numpy or torch arrays, leading axis = env)."""
+    """What a backend reports after each control step (numpy or torch arrays, leading axis = env).
+
+    keypoints, foot_vel and torque are MuJoCo sensors, which mj_step evaluates before it integrates: they
+    describe the state one physics substep (5 ms) before qpos / qvel, as a sensor sampled before the
+    control update would. A single-env controller computing keypoints from the current qpos differs by
+    that much (a few mm on a swinging hand): only the teacher's privileged group reads them.
+    """
 
     qpos: np.ndarray  # (N, 30) robot.QPOS_NAMES order
     qvel: np.ndarray  # (N, 29) MuJoCo convention (world linear, body angular, joints)
