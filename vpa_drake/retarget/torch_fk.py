@@ -86,6 +86,12 @@ class G1ForwardKinematics(torch.nn.Module):
                ) -> tuple[torch.Tensor, torch.Tensor]:
         """World rotations (B, nbody, 3, 3) and origins (B, nbody, 3) of the bodies below the pelvis
         (`kinematic_tree()` order); the pelvis is at the origin with `pelvis_rotation` (default identity)."""
+        rots, poss = self._chain(joints, pelvis_rotation)
+        return torch.stack(rots, dim=1), torch.stack(poss, dim=1)
+
+    def _chain(self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None
+               ) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
+        """Per body, its world rotation (B, 3, 3) and origin (B, 3), root to leaves."""
         batch = joints.shape[0]
         root_r = pelvis_rotation if pelvis_rotation is not None else torch.eye(3, dtype=joints.dtype).expand(
             batch, 3, 3)
@@ -98,7 +104,7 @@ class G1ForwardKinematics(torch.nn.Module):
                 self.rest[i] + sin[:, joint] * self.rest_k[i] + one_minus_cos[:, joint] * self.rest_k2[i])
             rots.append(pr @ local)
             poss.append(pp + pr @ self.offsets[i])
-        return torch.stack(rots, dim=1), torch.stack(poss, dim=1)
+        return rots, poss
 
     def keypoints_of(self, positions: torch.Tensor) -> torch.Tensor:
         """Body origins (B, nbody, 3) from `frames` -> keypoints (B, 14, 3) (the pelvis keypoint is the origin)."""
@@ -106,4 +112,4 @@ class G1ForwardKinematics(torch.nn.Module):
         return padded[:, self.keypoints]
 
     def forward(self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None = None) -> torch.Tensor:
-        return self.keypoints_of(self.frames(joints, pelvis_rotation)[1])
+        return self.keypoints_of(torch.stack(self._chain(joints, pelvis_rotation)[1], dim=1))  # no rotations stacked
