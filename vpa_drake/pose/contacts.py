@@ -49,8 +49,8 @@ def foot_contacts(joints: np.ndarray, fps: float, config: FootPlantConfig = Foot
     """(T, 2) bool, left and right foot on the ground: low, and the slower foot or standing still."""
     lowest = np.stack([joints[:, [JOINT_INDEX[n] for n in names], 2].min(axis=1)
                        for names in FOOT_POINTS.values()], axis=1)
-    speed = np.linalg.norm(np.gradient(_feet_xy(joints), axis=0), axis=-1) * fps if len(joints) > 1 else \
-        np.zeros((len(joints), 2))
+    feet = _feet_xy(joints)
+    speed = np.linalg.norm(np.gradient(feet, axis=0), axis=-1) * fps if len(feet) > 1 else np.zeros((1, 2))
     slower = speed <= speed.min(axis=1, keepdims=True)
     return (lowest < config.contact_height_m) & (slower | (speed < config.still_speed_mps))
 
