@@ -17,7 +17,7 @@ import torch
 from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HUMAN_BONES
-from vpa_drake.retarget.torch_fk import G1ForwardKinematics, kinematic_tree
+from vpa_drake.retarget.torch_fk import G1ForwardKinematics, hinge_rotation, kinematic_tree
 
 # limb -> per side (the four joints it moves, the two bones it aligns as (G1 parent keypoint, G1 child keypoint,
 # human bone)). The chains share no joint and no aligned keypoint.
@@ -64,7 +64,9 @@ LIMB_STAGE = LimbStageConfig(limbs=("leg", "arm"))
 class LimbStage(torch.nn.Module):
     """The stage's tables (non-persistent buffers: checkpoints hold only the network) and its forward pass."""
 
-    def __init__(self, config: LimbStageConfig, fk: G1ForwardKinematics, lower: torch.Tensor, upper: torch.Tensor):
+    def __init__(self, config: LimbStageConfig, fk: G1ForwardKinematics, joint_mid: torch.Tensor,
+                 joint_half: torch.Tensor):
+        """`joint_mid`, `joint_half` (23,): the joint limits as the network holds them (mid +- half)."""
         super().__init__()
         from vpa_drake.retarget.targets import robot_rest
 
@@ -109,10 +111,9 @@ class LimbStage(torch.nn.Module):
         tables |= {name: getattr(fk, name)[bodies_t] for name in ("rest", "rest_k", "rest_k2", "offsets")}
         tables["axes"] = torch.tensor(tree.axes, dtype=torch.float32)[bodies_t]
         tables["bodies"] = bodies_t
-        inside = (upper - lower) / 2 * (1 - 1e-5)  # float32 limits rounded outwards must not be left
-        mid = (upper + lower) / 2
-        tables["lo"] = (mid - inside)[tables["joint_index"]]
-        tables["hi"] = (mid + inside)[tables["joint_index"]]
+        inside = joint_half * (1 - 1e-5)  # float32 limits rounded outwards must not be left
+        tables["lo"] = (joint_mid - inside)[tables["joint_index"]]
+        tables["hi"] = (joint_mid + inside)[tables["joint_index"]]
         for name, value in tables.items():
             self.register_buffer(name, value, persistent=False)
 
@@ -123,7 +124,8 @@ class LimbStage(torch.nn.Module):
         rots, poss = [], []
         for s in range(q.shape[-1]):
             pos = pos + (rot @ self.offsets[:, s, :, None])[..., 0]
-            rot = rot @ (self.rest[:, s] + sin[:, :, s] * self.rest_k[:, s] + one_minus_cos[:, :, s] * self.rest_k2[:, s])
+            rot = rot @ hinge_rotation(self.rest[:, s], self.rest_k[:, s], self.rest_k2[:, s], sin[:, :, s],
+                                       one_minus_cos[:, :, s])
             rots.append(rot)
             poss.append(pos)
         return torch.stack(rots, dim=2), torch.stack(poss, dim=2)

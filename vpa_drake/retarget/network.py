@@ -123,7 +123,8 @@ class RetargetNet(nn.Module):
         for name, size in (("human", HUMAN_FEATURES), ("robot", ROBOT_FEATURES)):
             self.register_buffer(f"{name}_mean", torch.zeros(size))
             self.register_buffer(f"{name}_std", torch.ones(size))
-        self.stage = LimbStage(config.limb_stage, self.fk, lo, hi) if config.limb_stage.limbs else None
+        self.stage = (LimbStage(config.limb_stage, self.fk, self.joint_mid, self.joint_half)
+                      if config.limb_stage.limbs else None)
 
     def set_normalisation(self, bones: torch.Tensor, keypoints: torch.Tensor) -> None:
         """Standardise the encoders' inputs with the training set's per-feature mean and std."""

@@ -65,6 +65,13 @@ def _cross_matrix(axis: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
+def hinge_rotation(rest: torch.Tensor, rest_k: torch.Tensor, rest_k2: torch.Tensor, sin: torch.Tensor,
+                   one_minus_cos: torch.Tensor) -> torch.Tensor:
+    """A body's local rotation at joint angle q: rest @ (I + sin(q) K + (1 - cos(q)) K^2) (Rodrigues, K = the
+    axis cross matrix), from the precomputed rest, rest @ K and rest @ K^2."""
+    return rest + sin * rest_k + one_minus_cos * rest_k2
+
+
 class G1ForwardKinematics(torch.nn.Module):
     """joints (B, 23) [, pelvis rotation (B, 3, 3)] -> keypoints (B, 14, 3) relative to the pelvis origin."""
 
@@ -100,8 +107,8 @@ class G1ForwardKinematics(torch.nn.Module):
         rots, poss = [], []
         for i, (parent, joint) in enumerate(zip(self.parents, self.joints)):
             pr, pp = (root_r, root_p) if parent < 0 else (rots[parent], poss[parent])
-            local = self.rest[i] if joint < 0 else (
-                self.rest[i] + sin[:, joint] * self.rest_k[i] + one_minus_cos[:, joint] * self.rest_k2[i])
+            local = self.rest[i] if joint < 0 else hinge_rotation(
+                self.rest[i], self.rest_k[i], self.rest_k2[i], sin[:, joint], one_minus_cos[:, joint])
             rots.append(pr @ local)
             poss.append(pp + pr @ self.offsets[i])
         return rots, poss
