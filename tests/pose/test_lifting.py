@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import torch
 
+from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
 from vpa_drake.pose.lifter_training import (
     KeypointNoiseConfig,
@@ -58,6 +59,18 @@ def test_forward_shapes_and_receptive_field() -> None:
     assert out.shape == (2, 5, len(HUMAN_JOINTS), 3)
 
 
+def test_strided_centre_forward_equals_the_dilated_model() -> None:
+    torch.manual_seed(1)
+    model = TemporalLifter(LifterConfig(channels=32)).eval()
+    for module in model.modules():
+        if isinstance(module, torch.nn.BatchNorm1d):
+            module.running_mean.normal_()
+            module.running_var.uniform_(0.5, 2.0)
+    windows = torch.randn(3, 27, len(LIFTER_INPUT_JOINTS), 2)
+    with torch.no_grad():
+        torch.testing.assert_close(model.forward_centre(windows), model(windows)[:, 0], atol=1e-5, rtol=1e-5)
+
+
 def test_single_frame_and_sequence_lifting_are_hip_relative() -> None:
     model = TemporalLifter(LifterConfig(channels=32)).eval()
     camera = PinholeCamera.from_fov(640, 480, 60.0)
@@ -68,6 +81,19 @@ def test_single_frame_and_sequence_lifting_are_hip_relative() -> None:
         lifted = lift_sequence(model, track, camera)
         assert lifted.shape == (len(track), len(HUMAN_JOINTS), 3)
         np.testing.assert_allclose(lifted[:, JOINT_INDEX["hips"]], 0.0, atol=1e-6)
+
+
+def test_windows_are_sampled_at_the_lifters_frame_rate() -> None:
+    torch.manual_seed(3)
+    model = TemporalLifter(LifterConfig(channels=32, fps=30.0)).eval()
+    camera = PinholeCamera.from_fov(640, 480, 60.0)
+    points = synthetic_clip(40) + np.array([0.0, 4.0, 0.0])
+    pixels = camera.project(np.stack([points[..., 0], -points[..., 2] + 1.0, points[..., 1]], axis=-1))
+    doubled = np.empty((2 * len(pixels) - 1, *pixels.shape[1:]))
+    doubled[::2], doubled[1::2] = pixels, 0.5 * (pixels[1:] + pixels[:-1])  # the same motion filmed at 60 fps
+    at_30 = lift_sequence(model, pixels, camera, fps=30.0)
+    np.testing.assert_allclose(lift_sequence(model, doubled, camera, fps=60.0)[::2], at_30, atol=1e-5)
+    assert np.abs(lift_sequence(model, doubled, camera, fps=30.0)[::2] - at_30).max() > 1e-3
 
 
 def test_flip_averaged_lifting_is_mirror_equivariant() -> None:
@@ -95,7 +121,7 @@ def test_loss_decreases_on_a_tiny_batch() -> None:
     x, y = torch.from_numpy(inputs), torch.from_numpy(targets)
     losses = []
     for _ in range(40):
-        loss = mpjpe_loss(model(x)[:, 0], y)
+        loss = mpjpe_loss(model.forward_centre(x), y)
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
@@ -120,3 +146,28 @@ def test_committed_weights_load() -> None:
     model = load_lifter()
     assert model.config.receptive_field == 27
     assert not model.training
+
+
+def test_training_checkpoints_and_resumes(tmp_path) -> None:
+    from dataclasses import replace
+
+    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter
+
+    HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
+    config = TrainLifterConfig(
+        mocap_dir=tmp_path, out=tmp_path / "lifter.pt", log_dir=tmp_path / "log", steps=4, batch_size=8,
+        checkpoint_every=2, lifter=LifterConfig(channels=16), mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0),
+    )  # fmt: skip
+    summary = train_lifter(config, progress=False)
+    assert summary["resumed_at_step"] == 0 and np.isfinite(summary["held_out_mpjpe_mm"])
+    state = torch.load(tmp_path / "log" / "latest.pt", weights_only=True)
+    assert state["step"] == 4
+    trained = load_lifter(tmp_path / "lifter.pt")
+    for name, value in trained.state_dict().items():
+        torch.testing.assert_close(value, state["model"][name])
+    # An interrupted run (state rewound to step 2) continues from there; a different length is refused.
+    schedule = {**state["schedule"], "last_epoch": 2, "_step_count": 3}
+    torch.save({**state, "step": 2, "schedule": schedule}, tmp_path / "log" / "latest.pt")
+    assert train_lifter(config, progress=False, resume=True)["resumed_at_step"] == 2
+    with pytest.raises(InputError, match="4-step run"):
+        train_lifter(replace(config, steps=6), progress=False, resume=True)

@@ -24,6 +24,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     t.add_argument("--batch-size", type=int, default=256)
     t.add_argument("--seed", type=int, default=0, help="one seed for sampling, init and dropout")
     t.add_argument("--threads", type=int, default=1, help="torch CPU threads (the machine is shared)")
+    t.add_argument("--resume", action="store_true", help="continue the run whose state is in --log-dir/latest.pt")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     t.set_defaults(func=run_train_lifter)
 
@@ -58,7 +59,7 @@ def run_train_lifter(args: argparse.Namespace) -> int:
         seed=args.seed,
         threads=args.threads,
     )
-    summary = train_lifter(config, progress=args.progress)
+    summary = train_lifter(config, progress=args.progress, resume=args.resume)
     print(
         f"wrote {args.output}: {len(summary['clips'])} clips, held-out MPJPE {summary['held_out_mpjpe_mm']} mm "
         f"(synthetic 2D), skipped {len(summary['skipped'])}"

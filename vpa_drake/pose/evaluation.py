@@ -76,9 +76,11 @@ def _camera(cameras: dict, image_name: str) -> PinholeCamera:
     return PinholeCamera(float(cam["f"][0][0]), float(cam["f"][1][0]), float(cam["c"][0][0]), float(cam["c"][1][0]))
 
 
-def predict(track: LandmarkTrack, camera: PinholeCamera, lifter: TemporalLifter | None, methods: tuple[str, ...]) -> dict[str, np.ndarray]:
-    """Hip-relative camera-frame joints (T, 21, 3) of a gap-free landmark track, per method."""
-    return hip_relative_joints(methods, track.pixels, track.world, track.visibility.mean(axis=1), camera, lifter)
+def predict(
+    track: LandmarkTrack, fps: float, camera: PinholeCamera, lifter: TemporalLifter | None, methods: tuple[str, ...]
+) -> dict[str, np.ndarray]:
+    """Hip-relative camera-frame joints (T, 21, 3) of a gap-free landmark track at `fps`, per method."""
+    return hip_relative_joints(methods, track.pixels, track.world, track.visibility.mean(axis=1), camera, lifter, fps)
 
 
 def h36m_predictions(h36m_dir: Path, lifter_path: Path | None, methods: tuple[str, ...]) -> tuple[dict[str, np.ndarray], np.ndarray, list[str]]:
@@ -96,10 +98,10 @@ def h36m_predictions(h36m_dir: Path, lifter_path: Path | None, methods: tuple[st
     lifter = load_lifter(lifter_path) if needs_lifter(methods) else None
     predictions: dict[str, list[np.ndarray]] = {m: [] for m in methods}
     for name in names:
-        _, track = landmark_track(h36m_dir / name, VideoPoseConfig(), progress=False)
+        source, track = landmark_track(h36m_dir / name, VideoPoseConfig(), progress=False)
         if not track.found[0]:
             raise InputError(f"{name}: MediaPipe found no person")
-        for method, joints in predict(track, _camera(cameras, name), lifter, methods).items():
+        for method, joints in predict(track, source.fps, _camera(cameras, name), lifter, methods).items():
             predictions[method].append(joints[0])
     return {m: np.stack(p) for m, p in predictions.items()}, truth, names
 
@@ -140,12 +142,13 @@ def evaluate_pose2sim(config: EvalConfig) -> dict:
     cameras = read_qualisys(calibrations[0])
     if config.reference_view not in cameras:
         raise InputError(f"{folder}: reference view {config.reference_view!r} not in the calibration ({', '.join(cameras)})")
-    tracks = {}
+    tracks, fps = {}, {}
     for name in cameras:
         video = folder / "videos" / f"{name}.mp4"
         if not video.is_file():
             raise InputError(f"{video}: the video of calibrated camera {name} is missing")
-        tracks[name] = landmark_track(video, VideoPoseConfig(), config.max_frames, progress=False)[1]
+        source, tracks[name] = landmark_track(video, VideoPoseConfig(), config.max_frames, progress=False)
+        fps[name] = source.fps
     frames = min(len(t.found) for t in tracks.values())
     projections = np.stack([cameras[n].projection for n in tracks])
     pixels = np.stack([t.pixels[:frames] for t in tracks.values()])
@@ -158,7 +161,7 @@ def evaluate_pose2sim(config: EvalConfig) -> dict:
         raise InputError(f"{folder}: no frame where all {len(ours)} joints triangulate")
     track = tracks[config.reference_view]
     lifter = load_lifter(config.lifter_path) if needs_lifter(config.methods) else None
-    predictions = predict(_frames(track, frames), reference.pinhole, lifter, config.methods)
+    predictions = predict(_frames(track, frames), fps[config.reference_view], reference.pinhole, lifter, config.methods)
     truth = reference.to_camera(points[seen])
     return {
         "reference_view": config.reference_view,

@@ -1,6 +1,6 @@
 """Train the temporal lifter on 2D projections of 3D poses seen from random virtual cameras.
 
-The poses: windows of the real mocap clips (resampled to `fps`), of the action catalogue's generated
+The poses: windows of the real mocap clips (resampled to the lifter's `fps`), of the action catalogue's generated
 trials (`vpa_drake.actions`: squats, bends, lifts, carries), and procedurally composed poses
 (`synthetic_poses`: sitting, kneeling, squatting, reaching, arms raised) on mocap torsos and bone lengths.
 Every window is optionally mirrored, scaled, frozen into one repeated frame (single images), viewed by a
@@ -106,10 +106,10 @@ class TrainLifterConfig:
     steps: int = 3000
     batch_size: int = 256
     learning_rate: float = 1e-3
-    fps: float = 30.0
     seed: int = 0
     threads: int = 1
     validation_fraction: float = 0.1  # the last part of every mocap clip, never trained on
+    checkpoint_every: int = 1000  # steps between resumable training states
     lifter: LifterConfig = field(default_factory=LifterConfig)
     cameras: VirtualCameraConfig = field(default_factory=VirtualCameraConfig)
     noise: KeypointNoiseConfig = field(default_factory=KeypointNoiseConfig)
@@ -261,7 +261,7 @@ def mpjpe_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
 
 def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple[TrainingPoses, list[np.ndarray], list[str], list[str]]:
     """The training poses (mocap heads, action trials, donors) and the held-out mocap tails, used, skipped."""
-    clips, used, skipped = load_clips(config.mocap_dir, config.fps)
+    clips, used, skipped = load_clips(config.mocap_dir, config.lifter.fps)
     window = config.lifter.receptive_field
     cut = [max(window, int(len(c) * (1 - config.validation_fraction))) for c in clips]
     train = [c[:n] for c, n in zip(clips, cut) if n >= window]
@@ -276,10 +276,28 @@ def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple
     return poses, held or train, used + [f"vpa_drake.actions: {len(actions)} generated trials"], skipped
 
 
-def train_lifter(config: TrainLifterConfig, progress: bool = True) -> dict:
-    """Train, log to TensorBoard, write the checkpoint atomically; return a summary."""
+class BatchStream(torch.utils.data.IterableDataset):
+    """Endless training batches (inputs, targets), sampled in a DataLoader worker so that sampling runs
+    beside the optimizer step; `seed` (a sequence: the run's seed and the step it starts at) drives it."""
+
+    def __init__(self, poses: TrainingPoses, config: "TrainLifterConfig", seed: tuple[int, ...]) -> None:
+        self.poses, self.config, self.seed = poses, config, seed
+
+    def __iter__(self):
+        rng = np.random.default_rng(self.seed)
+        c = self.config
+        while True:
+            inputs, targets = sample_batch(self.poses, c.batch_size, c.lifter.receptive_field, c.cameras, c.noise, rng)
+            yield torch.from_numpy(inputs), torch.from_numpy(targets)
+
+
+def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool = False) -> dict:
+    """Train, log to TensorBoard, write the checkpoint atomically; return a summary. Every
+    `checkpoint_every` steps the training state goes to `<log_dir>/latest.pt`; `resume` continues from it."""
     from torch.utils.tensorboard import SummaryWriter
     from tqdm import tqdm
+
+    from vpa_drake.fileio import atomic_path
 
     torch.set_num_threads(config.threads)
     torch.manual_seed(config.seed)
@@ -297,30 +315,48 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True) -> dict:
     model = TemporalLifter(config.lifter)
     optimizer = torch.optim.AdamW(model.parameters(), lr=config.learning_rate, weight_decay=1e-4)
     schedule = torch.optim.lr_scheduler.OneCycleLR(optimizer, config.learning_rate, total_steps=config.steps)
+    state_path = Path(config.log_dir) / "latest.pt"
+    start = 0
+    if resume:
+        if not state_path.is_file():
+            raise InputError(f"--resume: no lifter training state at {state_path}")
+        state = torch.load(state_path, map_location="cpu", weights_only=True)
+        if state["steps"] != config.steps:
+            raise InputError(f"--resume: {state_path} was a {state['steps']}-step run, not {config.steps}")
+        for part, obj in (("model", model), ("optimizer", optimizer), ("schedule", schedule)):
+            obj.load_state_dict(state[part])
+        start = state["step"]
     writer = SummaryWriter(str(config.log_dir))
+    stream = torch.utils.data.DataLoader(BatchStream(poses, config, (config.seed, start)), batch_size=None, num_workers=1, prefetch_factor=4)
     val_mm = {name: float("nan") for name in validation}
-    bar = tqdm(range(config.steps), desc="train-lifter", disable=not progress)
-    for step in bar:
+    train_mm = float("nan")
+    bar = tqdm(range(start, config.steps), desc="train-lifter", disable=not progress, initial=start, total=config.steps)
+    for step, (inputs, targets) in zip(bar, stream):
         model.train()
-        inputs, targets = sample_batch(poses, config.batch_size, window, config.cameras, config.noise, rng)
-        loss = mpjpe_loss(model(torch.from_numpy(inputs))[:, 0], torch.from_numpy(targets))
+        loss = mpjpe_loss(model.forward_centre(inputs), targets)
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
         schedule.step()
-        writer.add_scalar("train/mpjpe_mm", 1000 * loss.item(), step)
+        train_mm = 1000 * loss.item()
+        writer.add_scalar("train/mpjpe_mm", train_mm, step)
         if step % 200 == 0 or step == config.steps - 1:
             model.eval()
             with torch.no_grad():
                 for name, (x, y) in validation.items():
-                    val_mm[name] = 1000 * mpjpe_loss(model(torch.from_numpy(x))[:, 0], torch.from_numpy(y)).item()
+                    val_mm[name] = 1000 * mpjpe_loss(model.forward_centre(torch.from_numpy(x)), torch.from_numpy(y)).item()
                     writer.add_scalar(f"val/{name}_mpjpe_mm", val_mm[name], step)
-        bar.set_postfix(train_mm=f"{1000 * loss.item():.0f}", **{f"val_{k}_mm": f"{v:.0f}" for k, v in val_mm.items()})
+        if (step + 1) % config.checkpoint_every == 0:
+            with atomic_path(state_path) as tmp:
+                torch.save({"steps": config.steps, "step": step + 1, "model": model.state_dict(),
+                            "optimizer": optimizer.state_dict(), "schedule": schedule.state_dict()}, tmp)  # fmt: skip
+        bar.set_postfix(train_mm=f"{train_mm:.0f}", **{f"val_{k}_mm": f"{v:.0f}" for k, v in val_mm.items()})
     writer.close()
     summary = {
         "steps": config.steps,
         "seed": config.seed,
-        "final_train_mpjpe_mm": round(1000 * loss.item(), 1),
+        "resumed_at_step": start,
+        "final_train_mpjpe_mm": round(train_mm, 1),
         "held_out_mpjpe_mm": round(val_mm["mocap"], 1),
         "held_out_synthetic_mpjpe_mm": round(val_mm.get("synthetic", float("nan")), 1),
         "clips": used,

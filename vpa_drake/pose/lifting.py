@@ -42,15 +42,18 @@ MIRROR_BONES: tuple[int, ...] = tuple(
 )
 MIRROR_INPUT: tuple[int, ...] = tuple(LIFTER_INPUT_JOINTS.index(_mirror_name(n)) for n in LIFTER_INPUT_JOINTS)
 DEFAULT_WEIGHTS = "pose/lifter.pt"
+LIFT_BATCH = 2048  # windows per forward pass in `lift_sequence`
 
 
 @dataclass(frozen=True)
 class LifterConfig:
-    """Network shape. The receptive field is the product of `filter_widths` (3*3*3 = 27 frames)."""
+    """Network shape. The receptive field is the product of `filter_widths` (3*3*3 = 27 frames) at `fps`:
+    training clips are resampled to it and every video is sampled at it, whatever its own frame rate."""
 
     channels: int = 256
     filter_widths: tuple[int, ...] = (3, 3, 3)
     dropout: float = 0.25
+    fps: float = 30.0
 
     @property
     def receptive_field(self) -> int:
@@ -92,6 +95,18 @@ class TemporalLifter(nn.Module):
         out = self.shrink(x).transpose(1, 2)
         return out.reshape(batch, out.shape[1], len(HUMAN_JOINTS), 3)
 
+    def forward_centre(self, keypoints: torch.Tensor) -> torch.Tensor:
+        """(B, receptive_field, 14, 2) -> (B, 21, 3): each window's centre frame only, with strided instead
+        of dilated convolutions (VideoPose3D's single-frame training model): the same weights and, in eval
+        mode, the same output as `forward`, for several times less compute."""
+        batch, frames = keypoints.shape[:2]
+        widths = self.config.filter_widths
+        x = nn.functional.conv1d(keypoints.reshape(batch, frames, -1).transpose(1, 2), self.expand[0].weight, stride=widths[0])
+        x = self.expand[1:](x)
+        for block, width in zip(self.blocks, widths[1:]):
+            x = x[:, :, width // 2 :: width] + block[1:](nn.functional.conv1d(x, block[0].weight, stride=width))
+        return self.shrink(x)[:, :, 0].reshape(batch, len(HUMAN_JOINTS), 3)
+
 
 def normalize_keypoints(image_xy: np.ndarray) -> np.ndarray:
     """Normalized image coordinates of the input joints (..., 14, 2) -> centred on mid-hips and divided
@@ -124,22 +139,39 @@ def load_lifter(path: str | os.PathLike | None = None) -> TemporalLifter:
     return model.eval()
 
 
-def lift_sequence(model: TemporalLifter, pixels: np.ndarray, camera: PinholeCamera, flip: bool = True) -> np.ndarray:
+def temporal_windows(frames: np.ndarray, step: float, width: int) -> np.ndarray:
+    """Per frame of `frames` (T, ...), a window (T, width, ...) centred on it whose samples are `step`
+    frames apart, linearly interpolated, clamped at the clip's ends (a window of one repeated frame for T = 1)."""
+    count = len(frames)
+    times = np.arange(count)[:, None] + step * (np.arange(width) - width // 2)[None]
+    times = np.clip(times, 0, count - 1)
+    low = np.floor(times).astype(int)
+    high = np.minimum(low + 1, count - 1)
+    frac = (times - low).reshape(*times.shape, *([1] * (frames.ndim - 1)))
+    return (1 - frac) * frames[low] + frac * frames[high]
+
+
+def lift_sequence(
+    model: TemporalLifter, pixels: np.ndarray, camera: PinholeCamera, fps: float | None = None, flip: bool = True
+) -> np.ndarray:
     """Lift a gap-free 2D track (T, 21, 2) in pixels to hip-relative camera-frame joints (T, 21, 3).
 
-    The ends are padded by repeating the first and last frames, so any T >= 1 works (one image too).
+    Each frame's window is sampled at the lifter's frame rate (`LifterConfig.fps`) from a track at `fps`
+    (None: the same rate), interpolated, the ends clamped, so any T >= 1 works (one image too).
     `flip`: also lift the mirror image (x -> -x, left <-> right) and average it, mirrored back, with the
     direct estimate (test-time flip augmentation, as in VideoPose3D).
     """
-    half = model.config.receptive_field // 2
+    step = 1.0 if fps is None else fps / model.config.fps
     keypoints = normalize_keypoints(camera.normalize(pixels[:, INPUT_INDEX]))
-    views = [keypoints, keypoints[:, list(MIRROR_INPUT)] * np.array([-1.0, 1.0])] if flip else [keypoints]
-    padded = np.stack([np.concatenate([k[:1].repeat(half, 0), k, k[-1:].repeat(half, 0)]) for k in views])
+    windows = temporal_windows(keypoints, step, model.config.receptive_field).astype(np.float32)
+    views = [windows, windows[:, :, list(MIRROR_INPUT)] * np.array([-1.0, 1.0], np.float32)] if flip else [windows]
     with torch.no_grad():
-        out = model(torch.from_numpy(padded.astype(np.float32))).numpy()
-    if flip:
-        out = 0.5 * (out[0] + out[1][:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0]))[None]
-    return out[0] - out[0][:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
+        out = [
+            np.concatenate([model.forward_centre(torch.from_numpy(v[i : i + LIFT_BATCH])).numpy() for i in range(0, len(v), LIFT_BATCH)])
+            for v in views
+        ]
+    joints = 0.5 * (out[0] + out[1][:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0])) if flip else out[0]
+    return joints - joints[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
 
 
 def enforce_bone_lengths(joints: np.ndarray, weights: np.ndarray) -> np.ndarray:

@@ -14,6 +14,8 @@ import numpy as np
 from vpa_drake.errors import InputError
 from vpa_drake.fileio import save_npz_atomic
 
+MAX_PERSON_GAP_S = 0.5  # video: shorter stretches without a person are interpolated and belong to the stretch around them
+
 # The paper's 21-joint human skeleton, in this order.
 HUMAN_JOINTS: tuple[str, ...] = (
     "hips",  # pelvis centre
@@ -109,7 +111,7 @@ class HumanMotion:
         children = [JOINT_INDEX[c] for _, c in HUMAN_BONES]
         return np.linalg.norm(self.joints[:, children] - self.joints[:, parents], axis=-1)
 
-    def person_spans(self, bridge_s: float = 0.5, min_s: float = 1.0) -> list[tuple[int, int]]:
+    def person_spans(self, bridge_s: float = MAX_PERSON_GAP_S, min_s: float = 1.0) -> list[tuple[int, int]]:
         """Frame spans [start, stop) in which a person was seen (some joint confidence > 0).
 
         Gaps up to `bridge_s` join their neighbours (the video reader interpolates those); spans shorter than

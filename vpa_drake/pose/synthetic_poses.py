@@ -118,32 +118,37 @@ def rotate(axis: np.ndarray, angle: np.ndarray, vector: np.ndarray) -> np.ndarra
     return vector * c + np.cross(axis, vector) * s + axis * (axis * vector).sum(-1, keepdims=True) * (1 - c)
 
 
-def _draw(ranges: Ranges, count: int, rng: np.random.Generator) -> dict[str, np.ndarray]:
-    return {k: np.radians(rng.uniform(lo, hi, count)) for k, (lo, hi) in ranges.items()}
+def _draw(table: list[Ranges], family: np.ndarray, rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """Angles (radians) per sample, each uniform in the ranges of that sample's family (`family` indexes `table`)."""
+    keys = list(table[0])
+    lo, hi = np.radians(np.array([[ranges[k] for k in keys] for ranges in table])).transpose(2, 0, 1)
+    values = rng.uniform(lo[family], hi[family])
+    return {k: values[:, i] for i, k in enumerate(keys)}
 
 
-def _families(table: dict, weights: np.ndarray, count: int, rng: np.random.Generator) -> list[str]:
-    return list(np.array(list(table))[rng.choice(len(table), size=count, p=weights / weights.sum())])
+def _families(weights: np.ndarray, count: int, rng: np.random.Generator) -> np.ndarray:
+    """`count` family indices drawn with probabilities proportional to `weights`."""
+    return rng.choice(len(weights), size=count, p=weights / weights.sum())
 
 
-def _params(bodies: list[str], rng: np.random.Generator) -> dict[str, np.ndarray]:
-    """One set of angles per sample (radians), keyed 'trunk.pitch', 'left_leg.hip', 'right_arm.elbow', ..."""
+def _params(bodies: np.ndarray, rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """One set of angles per sample (radians), keyed 'trunk.pitch', 'left_leg.hip', 'right_arm.elbow', ...;
+    `bodies` indexes BODY_POSES."""
     count = len(bodies)
-    out: dict[str, np.ndarray] = {}
+    body_poses, leg_names, arm_weights = list(BODY_POSES.values()), list(LEG_POSES), np.array(list(ARM_WEIGHTS.values()))
+    legs = np.array([[leg_names.index(leg) for leg in body.legs] for body in body_poses])[bodies]
     swap = rng.random(count) < 0.5
-    arm_first = _families(ARM_POSES, np.array(list(ARM_WEIGHTS.values())), count, rng)
-    arm_second = _families(ARM_POSES, np.array(list(ARM_WEIGHTS.values())), count, rng)
-    same_arms = rng.random(count) < 0.5
-    for i, name in enumerate(bodies):
-        body = BODY_POSES[name]
-        legs = body.legs[::-1] if swap[i] else body.legs
-        arms = (arm_first[i], arm_first[i] if same_arms[i] else arm_second[i])
-        groups = {"trunk": body.trunk, "left_leg": LEG_POSES[legs[0]], "right_leg": LEG_POSES[legs[1]],
-                  "left_arm": ARM_POSES[arms[0]], "right_arm": ARM_POSES[arms[1]]}  # fmt: skip
-        for group, ranges in groups.items():
-            for key, value in _draw(ranges, 1, rng).items():
-                out.setdefault(f"{group}.{key}", np.empty(count))[i] = value[0]
-    return out
+    legs[swap] = legs[swap, ::-1]
+    first, second = _families(arm_weights, count, rng), _families(arm_weights, count, rng)
+    arms = np.stack([first, np.where(rng.random(count) < 0.5, first, second)], axis=1)
+    groups = {
+        "trunk": ([b.trunk for b in body_poses], bodies),
+        "left_leg": (list(LEG_POSES.values()), legs[:, 0]),
+        "right_leg": (list(LEG_POSES.values()), legs[:, 1]),
+        "left_arm": (list(ARM_POSES.values()), arms[:, 0]),
+        "right_arm": (list(ARM_POSES.values()), arms[:, 1]),
+    }
+    return {f"{group}.{k}": v for group, (table, family) in groups.items() for k, v in _draw(table, family, rng).items()}
 
 
 def _leg(hip: np.ndarray, lengths: np.ndarray, p: dict[str, np.ndarray], side: float) -> tuple[np.ndarray, ...]:
@@ -208,8 +213,7 @@ def compose(torsos: np.ndarray, limbs: np.ndarray, params: dict[str, np.ndarray]
 def synthetic_windows(donors: Donors, batch: int, window: int, moving_fraction: float, rng: np.random.Generator) -> np.ndarray:
     """Windows (batch, window, 21, 3) of composed poses: still, or (`moving_fraction`) a smooth move
     between two poses of one family, covering a random part of the move within the window."""
-    weights = np.array([b.weight for b in BODY_POSES.values()])
-    bodies = _families(BODY_POSES, weights, batch, rng)
+    bodies = _families(np.array([b.weight for b in BODY_POSES.values()]), batch, rng)
     start, end = _params(bodies, rng), _params(bodies, rng)
     moving = rng.random(batch) < moving_fraction
     span = np.where(moving, rng.uniform(0.2, 1.0, batch), 0.0)

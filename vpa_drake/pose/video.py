@@ -24,7 +24,7 @@ from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
 from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, detect_landmarks, track_from_detections
 from vpa_drake.pose.lifting import load_lifter
 from vpa_drake.pose.methods import METHODS, hip_relative_joints, needs_lifter
-from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, HumanMotion
+from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, MAX_PERSON_GAP_S, HumanMotion
 
 VIDEO_SUFFIXES = (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v")
 IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png", ".bmp", ".webp")
@@ -48,7 +48,7 @@ class VideoPoseConfig:
         image_fps: Frame rate given to image folders (read in name order as a sequence) and images.
     """
 
-    max_gap_s: float = 0.5
+    max_gap_s: float = MAX_PERSON_GAP_S
     inference_max_side: int = 960
     image_fps: float = 30.0
     blazepose: BlazePoseConfig = field(default_factory=BlazePoseConfig)
@@ -205,7 +205,7 @@ def read_video(
     camera = PinholeCamera.from_fov(*source.size, fov_deg)
     world, _ = fill_gaps(track.world, track.found, max_gap)
     lifter = load_lifter(lifter_path) if needs_lifter((method,)) else None
-    relative = hip_relative_joints((method,), pixels, world, confidence.mean(axis=1), camera, lifter)[method]
+    relative = hip_relative_joints((method,), pixels, world, confidence.mean(axis=1), camera, lifter, source.fps)[method]
     observed = [JOINT_INDEX[n] for n in ROOT_JOINTS]
     translation = solve_root_translation(relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera)
     joints_cam = one_euro(relative + translation[:, None], source.fps, config.smoothing)
