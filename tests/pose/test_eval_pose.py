@@ -59,3 +59,8 @@ def test_eval_pose_h36m_table_and_json(shared_data: Path, tmp_path: Path) -> Non
         assert set(result["per_joint_pa_mpjpe_mm"]) == set(H36M_TO_HUMAN.values())
         assert 0 < result["pa_mpjpe_mm"] <= result["mpjpe_mm"] < 500
         assert len(result["per_frame_pa_mpjpe_mm"]) == len(report["h36m"]["frames"]) == 4
+        # The aligned skeletons behind the figure reproduce the reported error.
+        aligned, truth = np.asarray(result["pa_aligned_joints_m"]), np.asarray(report["h36m"]["truth_joints_m"])
+        assert abs(1000 * np.linalg.norm(aligned - truth, axis=-1).mean() - result["pa_mpjpe_mm"]) < 0.2
+    figure = out.with_suffix(".png")
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and figure.stat().st_size > 20_000

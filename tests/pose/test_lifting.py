@@ -171,3 +171,29 @@ def test_training_checkpoints_and_resumes(tmp_path) -> None:
     assert train_lifter(config, progress=False, resume=True)["resumed_at_step"] == 2
     with pytest.raises(InputError, match="4-step run"):
         train_lifter(replace(config, steps=6), progress=False, resume=True)
+
+
+def test_combined_lifters_average_their_members(tmp_path) -> None:
+    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, combine_lifters, train_lifter
+    from vpa_drake.pose.lifting import LifterEnsemble
+
+    HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
+    paths = []
+    for seed in (0, 1):
+        paths.append(tmp_path / f"lifter{seed}.pt")
+        train_lifter(TrainLifterConfig(
+            mocap_dir=tmp_path, out=paths[-1], log_dir=tmp_path / f"log{seed}", steps=3, batch_size=8, seed=seed,
+            lifter=LifterConfig(channels=16), mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0),
+        ), progress=False)  # fmt: skip
+    scores = combine_lifters(paths, tmp_path / "ensemble.pt", tmp_path)
+    assert set(scores) == {str(p) for p in paths} | {"ensemble"}
+    ensemble = load_lifter(tmp_path / "ensemble.pt")
+    assert isinstance(ensemble, LifterEnsemble) and len(ensemble.members) == 2 and not ensemble.training
+    members = [load_lifter(p) for p in paths]
+    camera = PinholeCamera.from_fov(640, 480, 60.0)
+    points = synthetic_clip(12) + np.array([0.0, 4.0, 0.0])
+    pixels = camera.project(np.stack([points[..., 0], -points[..., 2] + 1.0, points[..., 1]], axis=-1))
+    mean = 0.5 * (lift_sequence(members[0], pixels, camera) + lift_sequence(members[1], pixels, camera))
+    np.testing.assert_allclose(lift_sequence(ensemble, pixels, camera), mean, atol=1e-5)
+    with pytest.raises(InputError, match="at least two"):
+        combine_lifters(paths[:1], tmp_path / "one.pt", tmp_path)

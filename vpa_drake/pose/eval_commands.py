@@ -1,4 +1,5 @@
-"""`vpa train-lifter` and `vpa eval-pose`: train the 2D->3D lifter on mocap, score video pose."""
+"""`vpa train-lifter`, `vpa combine-lifters` and `vpa eval-pose`: train the 2D->3D lifter on mocap, average
+several into an ensemble, score video pose."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ SHARED_DATA = "../shared/data"
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the `train-lifter` and `eval-pose` commands."""
+    """Add the `train-lifter`, `combine-lifters` and `eval-pose` commands."""
     t = subparsers.add_parser(
         "train-lifter",
         help="train the temporal 2D->3D pose lifter on mocap seen by random virtual cameras",
@@ -28,6 +29,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     t.set_defaults(func=run_train_lifter)
 
+    c = subparsers.add_parser(
+        "combine-lifters",
+        help="average independently trained lifters into one ensemble checkpoint",
+        description="Write one checkpoint holding every given lifter (each trained by `vpa train-lifter`, "
+        "e.g. with different --seed); the ensemble averages their estimates. Prints the held-out MPJPE of "
+        "every member and of the ensemble on the same held-out mocap windows.",
+    )
+    c.add_argument("lifters", nargs="+", help="lifter checkpoints (at least two)")
+    c.add_argument("--mocap", default=f"{SHARED_DATA}/mocap", help="the training mocap folder (for the held-out tails)")
+    c.add_argument("-o", "--output", default="models/pose/lifter.pt", help="ensemble checkpoint path")
+    c.set_defaults(func=run_combine_lifters)
+
     e = subparsers.add_parser(
         "eval-pose",
         help="MPJPE / PA-MPJPE on the Human3.6M frames and bone-length stability on videos",
@@ -42,7 +55,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     e.add_argument("--reference-view", dest="reference_view", default="cam01", help="the Pose2Sim view scored monocularly")
     e.add_argument("--lifter", help="lifter checkpoint (default: the committed models/pose/lifter.pt)")
     e.add_argument("--fov-deg", dest="fov_deg", type=float, default=60.0, help="camera field of view for the videos")
-    e.add_argument("-o", "--output", default="eval_pose.json", help="JSON report (written atomically)")
+    e.add_argument("-o", "--output", default="eval_pose.json", help="JSON report (written atomically); the H36M "
+                   "frames' skeletons go to the same name with .png")
     e.set_defaults(func=run_eval_pose)
 
 
@@ -69,13 +83,24 @@ def run_train_lifter(args: argparse.Namespace) -> int:
     return 0
 
 
+def run_combine_lifters(args: argparse.Namespace) -> int:
+    """Combine and print each member's and the ensemble's held-out MPJPE."""
+    from vpa_drake.pose.lifter_training import combine_lifters
+
+    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), Path(args.mocap))
+    for name, per_set in scores.items():
+        print(f"{name}: " + ", ".join(f"held-out {k} {v:.1f} mm" for k, v in per_set.items()))
+    print(f"wrote {args.output}")
+    return 0
+
+
 def run_eval_pose(args: argparse.Namespace) -> int:
     """Evaluate, print the tables, write the JSON."""
     from rich.console import Console
     from rich.table import Table
 
     from vpa_drake.fileio import write_json_atomic
-    from vpa_drake.pose.evaluation import EvalConfig, evaluate
+    from vpa_drake.pose.evaluation import EvalConfig, evaluate, write_h36m_figure
 
     config = EvalConfig(
         h36m_dir=Path(args.h36m),
@@ -104,7 +129,9 @@ def run_eval_pose(args: argparse.Namespace) -> int:
             bones.add_row(video, *[f"{per[m][k]:.1%}" for m in video_methods for k in ("mean_cv", "max_cv")])
         console.print(bones)
     write_json_atomic(args.output, report)
-    console.print(f"wrote {args.output}")
+    figure = Path(args.output).with_suffix(".png")
+    write_h36m_figure(report["h36m"], figure)
+    console.print(f"wrote {args.output} and {figure} (the H36M frames' skeletons)")
     return 0
 
 

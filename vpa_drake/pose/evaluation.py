@@ -25,7 +25,7 @@ import numpy as np
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
 from vpa_drake.pose.landmarks import LandmarkTrack
-from vpa_drake.pose.lifting import TemporalLifter, load_lifter
+from vpa_drake.pose.lifting import Lifter, load_lifter
 from vpa_drake.pose.methods import METHOD_LABELS, hip_relative_joints, needs_lifter, procrustes_align
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
 
@@ -77,7 +77,7 @@ def _camera(cameras: dict, image_name: str) -> PinholeCamera:
 
 
 def predict(
-    track: LandmarkTrack, fps: float, camera: PinholeCamera, lifter: TemporalLifter | None, methods: tuple[str, ...]
+    track: LandmarkTrack, fps: float, camera: PinholeCamera, lifter: Lifter | None, methods: tuple[str, ...]
 ) -> dict[str, np.ndarray]:
     """Hip-relative camera-frame joints (T, 21, 3) of a gap-free landmark track at `fps`, per method."""
     return hip_relative_joints(methods, track.pixels, track.world, track.visibility.mean(axis=1), camera, lifter, fps)
@@ -106,28 +106,84 @@ def h36m_predictions(h36m_dir: Path, lifter_path: Path | None, methods: tuple[st
     return {m: np.stack(p) for m, p in predictions.items()}, truth, names
 
 
-def score(predictions: dict[str, np.ndarray], truth: np.ndarray) -> dict:
-    """MPJPE and PA-MPJPE (mm) per method over the `H36M_TO_HUMAN` joints, overall, per frame and per joint."""
+def score(predictions: dict[str, np.ndarray], truth: np.ndarray, *, keep_joints: bool = False) -> dict:
+    """MPJPE and PA-MPJPE (mm) per method over the `H36M_TO_HUMAN` joints, overall, per frame and per joint;
+    `keep_joints`: also each frame's Procrustes-aligned joints (m), for the figure."""
     ours = [JOINT_INDEX[n] for n in H36M_TO_HUMAN.values()]
     result = {}
     for method, pred in predictions.items():
         root = joint_errors(pred[:, ours], truth, procrustes=False) * 1000
         pa = joint_errors(pred[:, ours], truth, procrustes=True) * 1000
-        result[method] = {
+        if keep_joints:
+            aligned = np.stack([procrustes_align(p, t) for p, t in zip(pred[:, ours], truth)])
+            result[method] = {"pa_aligned_joints_m": np.round(aligned, 4).tolist()}
+        result.setdefault(method, {}).update({
             "label": METHOD_LABELS[method],
             "mpjpe_mm": round(float(root.mean()), 1),
             "pa_mpjpe_mm": round(float(pa.mean()), 1),
             "per_frame_pa_mpjpe_mm": [round(float(v), 1) for v in pa.mean(1)],
             "per_joint_mpjpe_mm": {n: round(float(v), 1) for n, v in zip(H36M_TO_HUMAN.values(), root.mean(0))},
             "per_joint_pa_mpjpe_mm": {n: round(float(v), 1) for n, v in zip(H36M_TO_HUMAN.values(), pa.mean(0))},
-        }
+        })
     return result
 
 
 def evaluate_h36m(config: EvalConfig) -> dict:
     """MPJPE and PA-MPJPE (mm), overall and per joint, for each method on the H36M frames."""
     predictions, truth, names = h36m_predictions(config.h36m_dir, config.lifter_path, config.methods)
-    return {"frames": names, "joint_mapping": {str(k): v for k, v in H36M_TO_HUMAN.items()}, "methods": score(predictions, truth)}
+    return {
+        "frames": names,
+        "joint_mapping": {str(k): v for k, v in H36M_TO_HUMAN.items()},
+        "truth_joints_m": np.round(truth, 4).tolist(),
+        "methods": score(predictions, truth, keep_joints=True),
+    }
+
+
+# Lines of the figure's stick figures between `H36M_TO_HUMAN` joints (limbs, hip line, torso sides, shoulder line).
+FIGURE_LINES: tuple[tuple[str, str], ...] = tuple(
+    (p, c) for p, c in HUMAN_BONES if p in H36M_TO_HUMAN.values() and c in H36M_TO_HUMAN.values()
+) + (("left_up_leg", "left_arm"), ("right_up_leg", "right_arm"), ("left_arm", "right_arm"))
+
+
+def write_h36m_figure(section: dict, path: str | Path) -> None:
+    """A PNG with one 3D panel per H36M frame: the ground truth (black) and each method after Procrustes
+    alignment (its PA-MPJPE in the legend), camera frame turned so that up is up."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from vpa_drake.fileio import atomic_path
+
+    names = list(H36M_TO_HUMAN.values())
+    lines = [(names.index(a), names.index(b)) for a, b in FIGURE_LINES]
+    up = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])  # camera (x right, y down, z ahead) -> z up
+    colours = dict(zip(section["methods"], ("tab:orange", "tab:blue", "tab:green", "tab:purple")))
+    frames = section["frames"]
+    fig = plt.figure(figsize=(3.6 * len(frames), 4.0))
+    for k, frame in enumerate(frames):
+        ax = fig.add_subplot(1, len(frames), k + 1, projection="3d")
+        truth = np.asarray(section["truth_joints_m"][k]) @ up.T
+        skeletons = [("ground truth", truth, "black")] + [
+            (f"{m} {r['per_frame_pa_mpjpe_mm'][k]:.0f} mm", np.asarray(r["pa_aligned_joints_m"][k]) @ up.T, colours[m])
+            for m, r in section["methods"].items()
+        ]
+        for label, joints, colour in skeletons:
+            for i, (a, b) in enumerate(lines):
+                ax.plot(*joints[[a, b]].T, color=colour, linewidth=2.2 if colour == "black" else 1.4, label=label if i == 0 else None)
+        centre, half = truth.mean(0), 0.5 * float(np.ptp(truth, axis=0).max()) + 0.1
+        for axis, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
+            axis(c - half, c + half)
+        ax.set_box_aspect((1, 1, 1))
+        ax.view_init(elev=10, azim=-60)
+        ax.set_title(Path(frame).parent.name, fontsize=8)
+        ax.tick_params(labelsize=5)
+        ax.legend(fontsize=6, loc="upper left")
+    fig.suptitle("Human3.6M: ground truth and each method after Procrustes alignment (PA-MPJPE per frame)", fontsize=9)
+    fig.tight_layout()
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, dpi=90)
+    plt.close(fig)
 
 
 def evaluate_pose2sim(config: EvalConfig) -> dict:

@@ -24,8 +24,11 @@ from vpa_drake.pose.lifting import (
     LIFTER_INPUT_JOINTS,
     MIRROR_BONES,
     MIRROR_JOINTS,
+    Lifter,
     LifterConfig,
+    LifterEnsemble,
     TemporalLifter,
+    load_lifter,
     normalize_keypoints,
     save_lifter,
 )
@@ -276,6 +279,43 @@ def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple
     return poses, held or train, used + [f"vpa_drake.actions: {len(actions)} generated trials"], skipped
 
 
+def validation_batches(config: TrainLifterConfig, poses: TrainingPoses, held: list[np.ndarray]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Fixed held-out batches (1024 windows, drawn with seed + 1): the mocap clips' tails, and composed
+    poses on the training donors."""
+    window = config.lifter.receptive_field
+    rng = np.random.default_rng(config.seed + 1)
+    uniform = np.full(len(held), 1.0 / len(held))
+    batches = {"mocap": sample_batch(TrainingPoses(held, uniform), 1024, window, config.cameras, config.noise, rng)}
+    if poses.donors is not None:
+        composed = TrainingPoses(held, uniform, poses.donors, 1.0, poses.moving_fraction)
+        batches["synthetic"] = sample_batch(composed, 1024, window, config.cameras, config.noise, rng)
+    return batches
+
+
+def held_out_mm(model: Lifter, batches: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, float]:
+    """MPJPE (mm) of `model` on each validation batch, in eval mode."""
+    model.eval()
+    with torch.no_grad():
+        return {name: 1000 * mpjpe_loss(model.forward_centre(torch.from_numpy(x)), torch.from_numpy(y)).item() for name, (x, y) in batches.items()}
+
+
+def combine_lifters(paths: list[Path], out: Path, mocap_dir: Path, seed: int = 0) -> dict:
+    """Average independently trained lifters into one ensemble checkpoint; score every member and the
+    ensemble on the same held-out batches (`validation_batches` of `seed`). Returns those scores (mm)."""
+    members = [load_lifter(p) for p in paths]
+    if any(isinstance(m, LifterEnsemble) for m in members) or len(members) < 2:
+        raise InputError("combine at least two single lifters (not ensembles)")
+    ensemble = LifterEnsemble(members)
+    config = TrainLifterConfig(mocap_dir=mocap_dir, seed=seed, lifter=ensemble.config)
+    poses, held, _, _ = training_poses(config, np.random.default_rng(seed))
+    batches = validation_batches(config, poses, held)
+    scores = {str(p): held_out_mm(m, batches) for p, m in zip(paths, members)}
+    scores["ensemble"] = held_out_mm(ensemble, batches)
+    metas = [torch.load(p, map_location="cpu", weights_only=True)["meta"] for p in paths]
+    save_lifter(ensemble, out, {"members": metas, "held_out_mpjpe_mm": scores})
+    return scores
+
+
 class BatchStream(torch.utils.data.IterableDataset):
     """Endless training batches (inputs, targets), sampled in a DataLoader worker so that sampling runs
     beside the optimizer step; `seed` (a sequence: the run's seed and the step it starts at) drives it."""
@@ -303,15 +343,7 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
     torch.manual_seed(config.seed)
     rng = np.random.default_rng(config.seed)
     poses, held, used, skipped = training_poses(config, rng)
-    window = config.lifter.receptive_field
-    val_rng = np.random.default_rng(config.seed + 1)
-    validation = {
-        "mocap": sample_batch(TrainingPoses(held, np.full(len(held), 1.0 / len(held))), 1024, window, config.cameras, config.noise, val_rng),
-    }
-    if poses.donors is not None:
-        composed = TrainingPoses(held, np.full(len(held), 1.0 / len(held)), poses.donors, 1.0, poses.moving_fraction)
-        validation["synthetic"] = sample_batch(composed, 1024, window, config.cameras, config.noise, val_rng)
-
+    validation = validation_batches(config, poses, held)
     model = TemporalLifter(config.lifter)
     optimizer = torch.optim.AdamW(model.parameters(), lr=config.learning_rate, weight_decay=1e-4)
     schedule = torch.optim.lr_scheduler.OneCycleLR(optimizer, config.learning_rate, total_steps=config.steps)
@@ -341,11 +373,9 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
         train_mm = 1000 * loss.item()
         writer.add_scalar("train/mpjpe_mm", train_mm, step)
         if step % 200 == 0 or step == config.steps - 1:
-            model.eval()
-            with torch.no_grad():
-                for name, (x, y) in validation.items():
-                    val_mm[name] = 1000 * mpjpe_loss(model.forward_centre(torch.from_numpy(x)), torch.from_numpy(y)).item()
-                    writer.add_scalar(f"val/{name}_mpjpe_mm", val_mm[name], step)
+            val_mm = held_out_mm(model, validation)
+            for name, value in val_mm.items():
+                writer.add_scalar(f"val/{name}_mpjpe_mm", value, step)
         if (step + 1) % config.checkpoint_every == 0:
             with atomic_path(state_path) as tmp:
                 torch.save({"steps": config.steps, "step": step + 1, "model": model.state_dict(),

@@ -117,16 +117,36 @@ def normalize_keypoints(image_xy: np.ndarray) -> np.ndarray:
     return centred / np.maximum(radius, 1e-6)[..., None, None]
 
 
-def save_lifter(model: TemporalLifter, path: str | os.PathLike, meta: dict) -> None:
-    """Checkpoint: weights, the network config and training notes (plain types only)."""
+class LifterEnsemble(nn.Module):
+    """Independently trained lifters of one shape whose estimates are averaged (less variance than one)."""
+
+    def __init__(self, members: list[TemporalLifter]) -> None:
+        super().__init__()
+        if len({m.config for m in members}) != 1:
+            raise InputError("lifter ensemble members must share one LifterConfig")
+        self.members = nn.ModuleList(members)
+        self.config = members[0].config
+
+    def forward_centre(self, keypoints: torch.Tensor) -> torch.Tensor:
+        """The members' `TemporalLifter.forward_centre`, averaged."""
+        return torch.stack([m.forward_centre(keypoints) for m in self.members]).mean(0)
+
+
+Lifter = TemporalLifter | LifterEnsemble
+
+
+def save_lifter(model: Lifter, path: str | os.PathLike, meta: dict) -> None:
+    """Checkpoint: the network config, the weights of each member and notes (plain types only)."""
     from vpa_drake.fileio import atomic_path
 
+    members = list(model.members) if isinstance(model, LifterEnsemble) else [model]
     with atomic_path(path) as tmp:
-        torch.save({"config": asdict(model.config), "state_dict": model.state_dict(), "meta": meta}, tmp)
+        torch.save({"config": asdict(model.config), "state_dicts": [m.state_dict() for m in members], "meta": meta}, tmp)
 
 
-def load_lifter(path: str | os.PathLike | None = None) -> TemporalLifter:
-    """The trained lifter (default: the committed `models/pose/lifter.pt`), in eval mode."""
+def load_lifter(path: str | os.PathLike | None = None) -> Lifter:
+    """The trained lifter (default: the committed `models/pose/lifter.pt`), in eval mode: one network, or
+    the ensemble of several when the checkpoint holds several."""
     from vpa_drake.paths import models_dir
 
     path = Path(path) if path is not None else models_dir() / DEFAULT_WEIGHTS
@@ -134,9 +154,12 @@ def load_lifter(path: str | os.PathLike | None = None) -> TemporalLifter:
         raise InputError(f"{path}: lifter weights not found (train them with `vpa train-lifter`)")
     checkpoint = torch.load(path, map_location="cpu", weights_only=True)
     config = checkpoint["config"]
-    model = TemporalLifter(LifterConfig(**{**config, "filter_widths": tuple(config["filter_widths"])}))
-    model.load_state_dict(checkpoint["state_dict"])
-    return model.eval()
+    config = LifterConfig(**{**config, "filter_widths": tuple(config["filter_widths"])})
+    members = []
+    for state in checkpoint.get("state_dicts", [checkpoint.get("state_dict")]):
+        members.append(TemporalLifter(config))
+        members[-1].load_state_dict(state)
+    return (members[0] if len(members) == 1 else LifterEnsemble(members)).eval()
 
 
 def temporal_windows(frames: np.ndarray, step: float, width: int) -> np.ndarray:
@@ -152,7 +175,7 @@ def temporal_windows(frames: np.ndarray, step: float, width: int) -> np.ndarray:
 
 
 def lift_sequence(
-    model: TemporalLifter, pixels: np.ndarray, camera: PinholeCamera, fps: float | None = None, flip: bool = True
+    model: Lifter, pixels: np.ndarray, camera: PinholeCamera, fps: float | None = None, flip: bool = True
 ) -> np.ndarray:
     """Lift a gap-free 2D track (T, 21, 2) in pixels to hip-relative camera-frame joints (T, 21, 3).
 

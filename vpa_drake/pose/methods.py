@@ -13,7 +13,7 @@ import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
-from vpa_drake.pose.lifting import INPUT_INDEX, TemporalLifter, enforce_bone_lengths, lift_sequence
+from vpa_drake.pose.lifting import INPUT_INDEX, Lifter, enforce_bone_lengths, lift_sequence
 from vpa_drake.pose.motion import JOINT_INDEX
 
 METHOD_LABELS = {
@@ -57,7 +57,7 @@ def blend_world_landmarks(lifted: np.ndarray, world: np.ndarray, weight: float =
 
 def hip_relative_joints(
     methods: tuple[str, ...], pixels: np.ndarray, world: np.ndarray, weights: np.ndarray, camera: PinholeCamera,
-    lifter: TemporalLifter | None, fps: float,
+    lifter: Lifter | None, fps: float,
 ) -> dict[str, np.ndarray]:
     """Hip-relative joints per method. pixels (T, 21, 2) and world (T, 21, 3) gap-free, at `fps`; weights (T,)
     the frames' confidence for the bone lengths; `lifter` may be None when only "mediapipe" is asked for."""
