@@ -52,23 +52,20 @@ def synthetic_clip(frames: int = 60) -> np.ndarray:
 
 
 def test_forward_shapes_and_receptive_field() -> None:
+    torch.manual_seed(1)
     config = LifterConfig(channels=32)
     model = TemporalLifter(config).eval()
     assert config.receptive_field == 27
-    out = model(torch.zeros(2, 27 + 4, len(LIFTER_INPUT_JOINTS), 2))
-    assert out.shape == (2, 5, len(HUMAN_JOINTS), 3)
-
-
-def test_strided_centre_forward_equals_the_dilated_model() -> None:
-    torch.manual_seed(1)
-    model = TemporalLifter(LifterConfig(channels=32)).eval()
-    for module in model.modules():
-        if isinstance(module, torch.nn.BatchNorm1d):
-            module.running_mean.normal_()
-            module.running_var.uniform_(0.5, 2.0)
-    windows = torch.randn(3, 27, len(LIFTER_INPUT_JOINTS), 2)
+    windows = torch.randn(2, 27, len(LIFTER_INPUT_JOINTS), 2)
     with torch.no_grad():
-        torch.testing.assert_close(model.forward_centre(windows), model(windows)[:, 0], atol=1e-5, rtol=1e-5)
+        out = model(windows)
+        assert out.shape == (2, len(HUMAN_JOINTS), 3)
+        for frame in (0, 13, 26):  # the estimate sees the whole window, first and last frames included
+            moved = windows.clone()
+            moved[:, frame] += 0.5
+            assert (model(moved) - out).abs().max() > 1e-4
+    with pytest.raises(ValueError, match="windows of 27 frames"):
+        model(torch.zeros(2, 31, len(LIFTER_INPUT_JOINTS), 2))
 
 
 def test_single_frame_and_sequence_lifting_are_hip_relative() -> None:
@@ -121,7 +118,7 @@ def test_loss_decreases_on_a_tiny_batch() -> None:
     x, y = torch.from_numpy(inputs), torch.from_numpy(targets)
     losses = []
     for _ in range(40):
-        loss = mpjpe_loss(model.forward_centre(x), y)
+        loss = mpjpe_loss(model(x), y)
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()

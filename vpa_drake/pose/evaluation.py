@@ -114,17 +114,17 @@ def score(predictions: dict[str, np.ndarray], truth: np.ndarray, *, keep_joints:
     for method, pred in predictions.items():
         root = joint_errors(pred[:, ours], truth, procrustes=False) * 1000
         pa = joint_errors(pred[:, ours], truth, procrustes=True) * 1000
-        if keep_joints:
-            aligned = np.stack([procrustes_align(p, t) for p, t in zip(pred[:, ours], truth)])
-            result[method] = {"pa_aligned_joints_m": np.round(aligned, 4).tolist()}
-        result.setdefault(method, {}).update({
+        result[method] = {
             "label": METHOD_LABELS[method],
             "mpjpe_mm": round(float(root.mean()), 1),
             "pa_mpjpe_mm": round(float(pa.mean()), 1),
             "per_frame_pa_mpjpe_mm": [round(float(v), 1) for v in pa.mean(1)],
             "per_joint_mpjpe_mm": {n: round(float(v), 1) for n, v in zip(H36M_TO_HUMAN.values(), root.mean(0))},
             "per_joint_pa_mpjpe_mm": {n: round(float(v), 1) for n, v in zip(H36M_TO_HUMAN.values(), pa.mean(0))},
-        })
+        }
+        if keep_joints:
+            aligned = np.stack([procrustes_align(p, t) for p, t in zip(pred[:, ours], truth)])
+            result[method]["pa_aligned_joints_m"] = np.round(aligned, 4).tolist()
     return result
 
 

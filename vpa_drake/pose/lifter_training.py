@@ -296,7 +296,7 @@ def held_out_mm(model: Lifter, batches: dict[str, tuple[np.ndarray, np.ndarray]]
     """MPJPE (mm) of `model` on each validation batch, in eval mode."""
     model.eval()
     with torch.no_grad():
-        return {name: 1000 * mpjpe_loss(model.forward_centre(torch.from_numpy(x)), torch.from_numpy(y)).item() for name, (x, y) in batches.items()}
+        return {name: 1000 * mpjpe_loss(model(torch.from_numpy(x)), torch.from_numpy(y)).item() for name, (x, y) in batches.items()}
 
 
 def combine_lifters(paths: list[Path], out: Path, mocap_dir: Path, seed: int = 0) -> dict:
@@ -320,7 +320,7 @@ class BatchStream(torch.utils.data.IterableDataset):
     """Endless training batches (inputs, targets), sampled in a DataLoader worker so that sampling runs
     beside the optimizer step; `seed` (a sequence: the run's seed and the step it starts at) drives it."""
 
-    def __init__(self, poses: TrainingPoses, config: "TrainLifterConfig", seed: tuple[int, ...]) -> None:
+    def __init__(self, poses: TrainingPoses, config: TrainLifterConfig, seed: tuple[int, ...]) -> None:
         self.poses, self.config, self.seed = poses, config, seed
 
     def __iter__(self):
@@ -365,7 +365,7 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
     bar = tqdm(range(start, config.steps), desc="train-lifter", disable=not progress, initial=start, total=config.steps)
     for step, (inputs, targets) in zip(bar, stream):
         model.train()
-        loss = mpjpe_loss(model.forward_centre(inputs), targets)
+        loss = mpjpe_loss(model(inputs), targets)
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()

@@ -1,4 +1,4 @@
-"""Temporal 2D -> 3D lifting network (VideoPose3D-style dilated temporal convolutions) and its use.
+"""Temporal 2D -> 3D lifting network (VideoPose3D-style temporal convolutions) and its use.
 
 Input: the 14 limb joints in `LIFTER_INPUT_JOINTS` as normalized image coordinates over a window of
 `receptive_field` frames, each frame centred on its mid-hip point and divided by its RMS radius (so the
@@ -61,50 +61,36 @@ class LifterConfig:
 
 
 class TemporalLifter(nn.Module):
-    """Dilated temporal convolutions with residual blocks (Pavllo et al. 2019, VideoPose3D)."""
+    """Temporal convolutions with residual blocks over one window (Pavllo et al. 2019, VideoPose3D), in the
+    single-frame form VideoPose3D trains with: strided convolutions, each block's residual taken from the
+    centre of the frames it spans, so a window of `receptive_field` frames gives its centre frame's joints."""
 
     def __init__(self, config: LifterConfig = LifterConfig()) -> None:
         super().__init__()
         self.config = config
         c, widths = config.channels, config.filter_widths
         self.expand = nn.Sequential(
-            nn.Conv1d(2 * len(LIFTER_INPUT_JOINTS), c, widths[0], bias=False), nn.BatchNorm1d(c),
+            nn.Conv1d(2 * len(LIFTER_INPUT_JOINTS), c, widths[0], stride=widths[0], bias=False), nn.BatchNorm1d(c),
             nn.ReLU(), nn.Dropout(config.dropout),
         )  # fmt: skip
-        self.blocks = nn.ModuleList()
-        self.trims: list[int] = []
-        dilation = widths[0]
-        for width in widths[1:]:
-            self.blocks.append(
-                nn.Sequential(
-                    nn.Conv1d(c, c, width, dilation=dilation, bias=False), nn.BatchNorm1d(c), nn.ReLU(),
-                    nn.Dropout(config.dropout), nn.Conv1d(c, c, 1, bias=False), nn.BatchNorm1d(c), nn.ReLU(),
-                    nn.Dropout(config.dropout),
-                )  # fmt: skip
-            )
-            self.trims.append((width - 1) * dilation // 2)
-            dilation *= width
+        self.blocks = nn.ModuleList(
+            nn.Sequential(
+                nn.Conv1d(c, c, width, stride=width, bias=False), nn.BatchNorm1d(c), nn.ReLU(), nn.Dropout(config.dropout),
+                nn.Conv1d(c, c, 1, bias=False), nn.BatchNorm1d(c), nn.ReLU(), nn.Dropout(config.dropout),
+            )  # fmt: skip
+            for width in widths[1:]
+        )
         self.shrink = nn.Conv1d(c, 3 * len(HUMAN_JOINTS), 1)
 
     def forward(self, keypoints: torch.Tensor) -> torch.Tensor:
-        """(B, T, 14, 2) normalized keypoints -> (B, T - receptive_field + 1, 21, 3) hip-relative metres."""
+        """(B, receptive_field, 14, 2) normalized keypoints -> (B, 21, 3): each window's centre frame,
+        hip-relative metres."""
         batch, frames = keypoints.shape[:2]
+        if frames != self.config.receptive_field:
+            raise ValueError(f"the lifter takes windows of {self.config.receptive_field} frames, got {frames}")
         x = self.expand(keypoints.reshape(batch, frames, -1).transpose(1, 2))
-        for block, trim in zip(self.blocks, self.trims):
-            x = x[:, :, trim:-trim] + block(x)
-        out = self.shrink(x).transpose(1, 2)
-        return out.reshape(batch, out.shape[1], len(HUMAN_JOINTS), 3)
-
-    def forward_centre(self, keypoints: torch.Tensor) -> torch.Tensor:
-        """(B, receptive_field, 14, 2) -> (B, 21, 3): each window's centre frame only, with strided instead
-        of dilated convolutions (VideoPose3D's single-frame training model): the same weights and, in eval
-        mode, the same output as `forward`, for several times less compute."""
-        batch, frames = keypoints.shape[:2]
-        widths = self.config.filter_widths
-        x = nn.functional.conv1d(keypoints.reshape(batch, frames, -1).transpose(1, 2), self.expand[0].weight, stride=widths[0])
-        x = self.expand[1:](x)
-        for block, width in zip(self.blocks, widths[1:]):
-            x = x[:, :, width // 2 :: width] + block[1:](nn.functional.conv1d(x, block[0].weight, stride=width))
+        for block, width in zip(self.blocks, self.config.filter_widths[1:]):
+            x = x[:, :, width // 2 :: width] + block(x)
         return self.shrink(x)[:, :, 0].reshape(batch, len(HUMAN_JOINTS), 3)
 
 
@@ -127,9 +113,9 @@ class LifterEnsemble(nn.Module):
         self.members = nn.ModuleList(members)
         self.config = members[0].config
 
-    def forward_centre(self, keypoints: torch.Tensor) -> torch.Tensor:
-        """The members' `TemporalLifter.forward_centre`, averaged."""
-        return torch.stack([m.forward_centre(keypoints) for m in self.members]).mean(0)
+    def forward(self, keypoints: torch.Tensor) -> torch.Tensor:
+        """The members' estimates (`TemporalLifter.forward`), averaged."""
+        return torch.stack([m(keypoints) for m in self.members]).mean(0)
 
 
 Lifter = TemporalLifter | LifterEnsemble
@@ -190,7 +176,7 @@ def lift_sequence(
     views = [windows, windows[:, :, list(MIRROR_INPUT)] * np.array([-1.0, 1.0], np.float32)] if flip else [windows]
     with torch.no_grad():
         out = [
-            np.concatenate([model.forward_centre(torch.from_numpy(v[i : i + LIFT_BATCH])).numpy() for i in range(0, len(v), LIFT_BATCH)])
+            np.concatenate([model(torch.from_numpy(v[i : i + LIFT_BATCH])).numpy() for i in range(0, len(v), LIFT_BATCH)])
             for v in views
         ]
     joints = 0.5 * (out[0] + out[1][:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0])) if flip else out[0]
