@@ -357,6 +357,7 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
             raise InputError(f"--resume: {state_path} was a {state['steps']}-step run, not {config.steps}")
         for part, obj in (("model", model), ("optimizer", optimizer), ("schedule", schedule)):
             obj.load_state_dict(state[part])
+        torch.set_rng_state(state["torch_rng"])  # dropout continues where it stopped
         start = state["step"]
     writer = SummaryWriter(str(config.log_dir))
     stream = torch.utils.data.DataLoader(BatchStream(poses, config, (config.seed, start)), batch_size=None, num_workers=1, prefetch_factor=4)
@@ -378,8 +379,8 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
                 writer.add_scalar(f"val/{name}_mpjpe_mm", value, step)
         if (step + 1) % config.checkpoint_every == 0:
             with atomic_path(state_path) as tmp:
-                torch.save({"steps": config.steps, "step": step + 1, "model": model.state_dict(),
-                            "optimizer": optimizer.state_dict(), "schedule": schedule.state_dict()}, tmp)  # fmt: skip
+                torch.save({"steps": config.steps, "step": step + 1, "model": model.state_dict(), "optimizer": optimizer.state_dict(),
+                            "schedule": schedule.state_dict(), "torch_rng": torch.get_rng_state()}, tmp)  # fmt: skip
         bar.set_postfix(train_mm=f"{train_mm:.0f}", **{f"val_{k}_mm": f"{v:.0f}" for k, v in val_mm.items()})
     writer.close()
     summary = {
