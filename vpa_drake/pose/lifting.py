@@ -142,7 +142,7 @@ def load_lifter(path: str | os.PathLike | None = None) -> Lifter:
     config = checkpoint["config"]
     config = LifterConfig(**{**config, "filter_widths": tuple(config["filter_widths"])})
     members = []
-    for state in checkpoint.get("state_dicts", [checkpoint.get("state_dict")]):
+    for state in checkpoint["state_dicts"]:
         members.append(TemporalLifter(config))
         members[-1].load_state_dict(state)
     return (members[0] if len(members) == 1 else LifterEnsemble(members)).eval()
