@@ -46,10 +46,10 @@ def _skeleton_decorator(humans: dict[str, HumanMotion]):
 
 def verify_humans(
     humans: dict[str, HumanMotion], output_dir: Path, *, title: str, policy: Path,
-    simulators: tuple[str, ...], console: Console,
+    simulators: tuple[str, ...], console: Console, humans_saved: bool = False,
 ) -> dict:
     """Retarget each human motion with the network and its limb stage, verify the policy on it; write the human
-    and robot motions, report and plots."""
+    (unless `humans_saved`: the caller wrote them already) and robot motions, report and plots."""
     from vpa_drake.retarget.network import load_retargeter
     from vpa_drake.sim.verify import verify_motions
 
@@ -57,7 +57,8 @@ def verify_humans(
         retargeter = load_retargeter(limb_stage=True)  # the most accurate: retargeting is ~0.1 % of this job
         robots: dict[str, RobotMotion] = {}
         for name, human in humans.items():
-            human.save(output_dir / f"{name}_human_motion.npz")
+            if not humans_saved:
+                human.save(output_dir / f"{name}_human_motion.npz")
             robots[name] = retargeter.retarget(human)
             robots[name].save(output_dir / f"{name}_robot_motion.npz")
     console.print(f"[green]retargeted[/green] {len(robots)} motion(s) to the G1 at 50 fps")
@@ -115,8 +116,8 @@ def run_pipeline(
     console.print(f"[green]pose[/green] {human.num_frames} frames at {human.fps:.1f} fps ({human.duration_s:.1f} s)")
     humans = person_stretches(name, human, console)
     console.print("[bold]2/3 retarget[/bold] and [bold]3/3 verify[/bold] in Drake")
-    report = verify_humans(humans, output_dir, title=input_path.name, policy=policy,
-                           simulators=simulators, console=console)
+    report = verify_humans(humans, output_dir, title=input_path.name, policy=policy, simulators=simulators,
+                           console=console, humans_saved=list(humans) == [name])
     console.print(verdict_line(report))
     return report
 

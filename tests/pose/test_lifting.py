@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
@@ -150,13 +152,21 @@ def test_training_checkpoints_and_resumes(tmp_path) -> None:
 
     from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter
 
-    HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
+    from tests.pose.test_deepmimic import frame_row, write_motion
+
+    mocap, more = tmp_path / "mocap", tmp_path / "more"  # the second: a DeepMimic clip, and one too short
+    mocap.mkdir(), more.mkdir()
+    HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(mocap / "walk.npz")
+    write_motion(more / "stand.txt", [frame_row()] * 60)
+    HumanMotion(synthetic_clip(10), 30.0, np.ones((10, len(HUMAN_JOINTS)))).save(more / "short.npz")
     config = TrainLifterConfig(
-        mocap_dir=tmp_path, out=tmp_path / "lifter.pt", log_dir=tmp_path / "log", steps=4, batch_size=8,
+        mocap_dirs=(mocap, more), out=tmp_path / "lifter.pt", log_dir=tmp_path / "log", steps=4, batch_size=8,
         checkpoint_every=2, lifter=LifterConfig(channels=16), mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0),
     )  # fmt: skip
     summary = train_lifter(config, progress=False)
     assert summary["resumed_at_step"] == 0 and np.isfinite(summary["held_out_mpjpe_mm"])
+    assert [Path(c).name for c in summary["clips"][:2]] == ["walk.npz", "stand.txt"]
+    assert any("short.npz: 10 frames at 30 fps, shorter than a window (27)" in line for line in summary["skipped"])
     state = torch.load(tmp_path / "log" / "latest.pt", weights_only=True)
     assert state["step"] == 4
     trained = load_lifter(tmp_path / "lifter.pt")
@@ -179,10 +189,10 @@ def test_combined_lifters_average_their_members(tmp_path) -> None:
     for seed in (0, 1):
         paths.append(tmp_path / f"lifter{seed}.pt")
         train_lifter(TrainLifterConfig(
-            mocap_dir=tmp_path, out=paths[-1], log_dir=tmp_path / f"log{seed}", steps=3, batch_size=8, seed=seed,
+            mocap_dirs=(tmp_path,), out=paths[-1], log_dir=tmp_path / f"log{seed}", steps=3, batch_size=8, seed=seed,
             lifter=LifterConfig(channels=16), mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0),
         ), progress=False)  # fmt: skip
-    scores = combine_lifters(paths, tmp_path / "ensemble.pt", tmp_path)
+    scores = combine_lifters(paths, tmp_path / "ensemble.pt", (tmp_path,))
     assert set(scores) == {str(p) for p in paths} | {"ensemble"}
     ensemble = load_lifter(tmp_path / "ensemble.pt")
     assert isinstance(ensemble, LifterEnsemble) and len(ensemble.members) == 2 and not ensemble.training
@@ -193,4 +203,4 @@ def test_combined_lifters_average_their_members(tmp_path) -> None:
     mean = 0.5 * (lift_sequence(members[0], pixels, camera) + lift_sequence(members[1], pixels, camera))
     np.testing.assert_allclose(lift_sequence(ensemble, pixels, camera), mean, atol=1e-5)
     with pytest.raises(InputError, match="at least two"):
-        combine_lifters(paths[:1], tmp_path / "one.pt", tmp_path)
+        combine_lifters(paths[:1], tmp_path / "one.pt", (tmp_path,))

@@ -1,4 +1,4 @@
-"""`vpa pose INPUT -o OUT.npz`: video, images, BVH, C3D or named-joint npz -> HumanMotion npz."""
+"""`vpa pose INPUT -o OUT.npz`: video, images, BVH, C3D, named-joint npz or DeepMimic motion -> HumanMotion npz."""
 
 from __future__ import annotations
 
@@ -15,14 +15,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `pose` command."""
     p = subparsers.add_parser(
         "pose",
-        help="human motion from video or mocap (BVH, C3D, npz) -> HumanMotion .npz",
-        description="Convert a video, image folder, image, BVH, C3D or named-joint npz into the 21-joint "
+        help="human motion from video or mocap (BVH, C3D, npz, DeepMimic .txt) -> HumanMotion .npz",
+        description="Convert a video, image folder, image, BVH, C3D, named-joint npz or DeepMimic motion (.txt) into the 21-joint "
         "HumanMotion format (metres, z-up, ground at z = 0). The type comes from the extension unless --kind.",
     )
     p.add_argument("input", help="input file or image folder")
     p.add_argument("-o", "--output", required=True, help="output HumanMotion .npz")
-    p.add_argument("--kind", help="input type: bvh, c3d, npz or video (default: from the extension)")
-    mocap = p.add_argument_group("mocap options (bvh, c3d, npz)")
+    p.add_argument("--kind", help="input type: bvh, c3d, npz, deepmimic or video (default: from the extension)")
+    mocap = p.add_argument_group("mocap options (bvh, c3d, npz, deepmimic)")
     mocap.add_argument("--units", help="source length unit: m, cm, mm, inch, cmu (default: from file or guessed)")
     mocap.add_argument("--up-axis", dest="up_axis", help="source up axis: x, y, z, -x, -y, -z (default: detected)")
     mocap.add_argument("--skeleton", help="source skeleton table in vpa_drake/pose/skeletons.py (default: detected)")

@@ -9,16 +9,25 @@ from pathlib import Path
 SHARED_DATA = "../shared/data"
 
 
+def default_mocap() -> list[str]:
+    """The lifter's training mocap: the shared recordings and pybullet's DeepMimic clips."""
+    from vpa_drake.pose.deepmimic import deepmimic_motions_dir
+
+    clips = deepmimic_motions_dir()
+    return [f"{SHARED_DATA}/mocap"] + ([str(clips)] if clips else [])
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `train-lifter`, `combine-lifters` and `eval-pose` commands."""
     t = subparsers.add_parser(
         "train-lifter",
         help="train the temporal 2D->3D pose lifter on mocap seen by random virtual cameras",
         description="Train the VideoPose3D-style lifter on 2D projections of every mocap file under "
-        "--mocap (BVH, C3D, named-joint npz), the action catalogue's generated trials and composed poses "
+        "--mocap (BVH, C3D, named-joint npz, DeepMimic .txt), the action catalogue's generated trials and composed poses "
         "(sitting, kneeling, ...) on mocap torsos. Logs to TensorBoard, writes a checkpoint atomically.",
     )
-    t.add_argument("--mocap", default=f"{SHARED_DATA}/mocap", help="folder of mocap files (searched recursively)")
+    t.add_argument("--mocap", nargs="+", default=None, help="folders of mocap files, searched recursively (default: "
+                   f"{SHARED_DATA}/mocap and pybullet's DeepMimic clips, pybullet_data/data/motions)")
     t.add_argument("-o", "--output", default="models/pose/lifter.pt", help="checkpoint path")
     t.add_argument("--log-dir", default="runs/lifter", help="TensorBoard log folder")
     t.add_argument("--steps", type=int, default=3000, help="optimizer steps")
@@ -37,7 +46,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "every member and of the ensemble on the same held-out mocap windows.",
     )
     c.add_argument("lifters", nargs="+", help="lifter checkpoints (at least two)")
-    c.add_argument("--mocap", default=f"{SHARED_DATA}/mocap", help="the training mocap folder (for the held-out tails)")
+    c.add_argument("--mocap", nargs="+", default=None, help="the training mocap folders, for the held-out tails "
+                   "(default: as train-lifter's)")
     c.add_argument("-o", "--output", default="models/pose/lifter.pt", help="ensemble checkpoint path")
     c.set_defaults(func=run_combine_lifters)
 
@@ -65,7 +75,7 @@ def run_train_lifter(args: argparse.Namespace) -> int:
     from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
 
     config = TrainLifterConfig(
-        mocap_dir=Path(args.mocap),
+        mocap_dirs=tuple(Path(p) for p in args.mocap or default_mocap()),
         out=Path(args.output),
         log_dir=Path(args.log_dir),
         steps=args.steps,
@@ -87,7 +97,8 @@ def run_combine_lifters(args: argparse.Namespace) -> int:
     """Combine and print each member's and the ensemble's held-out MPJPE."""
     from vpa_drake.pose.lifter_training import combine_lifters
 
-    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), Path(args.mocap))
+    mocap = tuple(Path(p) for p in args.mocap or default_mocap())
+    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap)
     for name, per_set in scores.items():
         print(f"{name}: " + ", ".join(f"held-out {k} {v:.1f} mm" for k, v in per_set.items()))
     print(f"wrote {args.output}")

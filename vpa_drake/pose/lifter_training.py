@@ -28,14 +28,15 @@ from vpa_drake.pose.lifting import (
     LifterConfig,
     LifterEnsemble,
     TemporalLifter,
-    load_lifter,
+    lifter_from_checkpoint,
     normalize_keypoints,
+    read_checkpoint,
     save_lifter,
 )
 from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX, HumanMotion
 from vpa_drake.pose.synthetic_poses import Donors, make_donors, synthetic_windows
 
-MOCAP_SUFFIXES = (".bvh", ".c3d", ".npz")
+MOCAP_SUFFIXES = (".bvh", ".c3d", ".npz", ".txt")  # .txt: DeepMimic motions
 
 # Pose augmentation: (pivot joint, joints that turn about it), parents before children.
 LIMB_SUBTREES: tuple[tuple[str, tuple[str, ...]], ...] = tuple(
@@ -103,7 +104,7 @@ class TrainingPoses:
 class TrainLifterConfig:
     """`vpa train-lifter` settings."""
 
-    mocap_dir: Path
+    mocap_dirs: tuple[Path, ...]
     out: Path = Path("models/pose/lifter.pt")
     log_dir: Path = Path("runs/lifter")
     steps: int = 3000
@@ -128,19 +129,20 @@ def resample(motion: HumanMotion, fps: float) -> np.ndarray:
     return out.reshape(len(times), *motion.joints.shape[1:]).astype(np.float32)
 
 
-def load_clips(mocap_dir: Path, fps: float) -> tuple[list[np.ndarray], list[str], list[str]]:
-    """Every readable human mocap file under `mocap_dir`, resampled. Returns (clips, used, skipped)."""
+def load_clips(mocap_dirs: tuple[Path, ...], fps: float) -> tuple[list[np.ndarray], list[str], list[str]]:
+    """Every readable human mocap file under each of `mocap_dirs`, resampled. Returns (clips, used, skipped)."""
     from vpa_drake.pose.readers import read_motion
 
     clips, used, skipped = [], [], []
-    for path in sorted(p for p in Path(mocap_dir).rglob("*") if p.suffix.lower() in MOCAP_SUFFIXES):
+    files = [sorted(p for p in Path(d).rglob("*") if p.suffix.lower() in MOCAP_SUFFIXES) for d in mocap_dirs]
+    for path in (p for folder in files for p in folder):
         try:
             clips.append(resample(read_motion(path), fps))
             used.append(str(path))
         except InputError as err:
             skipped.append(f"{path}: {err}")
     if not clips:
-        raise InputError(f"{mocap_dir}: no readable mocap clips (.bvh, .c3d, .npz) found")
+        raise InputError(f"{', '.join(map(str, mocap_dirs))}: no readable mocap clips ({', '.join(MOCAP_SUFFIXES)}) found")
     return clips, used, skipped
 
 
@@ -264,8 +266,13 @@ def mpjpe_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
 
 def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple[TrainingPoses, list[np.ndarray], list[str], list[str]]:
     """The training poses (mocap heads, action trials, donors) and the held-out mocap tails, used, skipped."""
-    clips, used, skipped = load_clips(config.mocap_dir, config.lifter.fps)
+    clips, used, skipped = load_clips(config.mocap_dirs, config.lifter.fps)
     window = config.lifter.receptive_field
+    short = [i for i, c in enumerate(clips) if len(c) < window]
+    skipped += [f"{used[i]}: {len(clips[i])} frames at {config.lifter.fps:g} fps, shorter than a window ({window})" for i in short]
+    clips, used = [c for i, c in enumerate(clips) if i not in short], [u for i, u in enumerate(used) if i not in short]
+    if not clips:
+        raise InputError(f"no mocap clip is as long as the lifter's window ({window} frames at {config.lifter.fps:g} fps)")
     cut = [max(window, int(len(c) * (1 - config.validation_fraction))) for c in clips]
     train = [c[:n] for c, n in zip(clips, cut) if n >= window]
     held = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
@@ -299,20 +306,20 @@ def held_out_mm(model: Lifter, batches: dict[str, tuple[np.ndarray, np.ndarray]]
         return {name: 1000 * mpjpe_loss(model(torch.from_numpy(x)), torch.from_numpy(y)).item() for name, (x, y) in batches.items()}
 
 
-def combine_lifters(paths: list[Path], out: Path, mocap_dir: Path, seed: int = 0) -> dict:
+def combine_lifters(paths: list[Path], out: Path, mocap_dirs: tuple[Path, ...], seed: int = 0) -> dict:
     """Average independently trained lifters into one ensemble checkpoint; score every member and the
     ensemble on the same held-out batches (`validation_batches` of `seed`). Returns those scores (mm)."""
-    members = [load_lifter(p) for p in paths]
+    checkpoints = [read_checkpoint(p) for p in paths]
+    members = [lifter_from_checkpoint(c) for c in checkpoints]
     if any(isinstance(m, LifterEnsemble) for m in members) or len(members) < 2:
         raise InputError("combine at least two single lifters (not ensembles)")
     ensemble = LifterEnsemble(members)
-    config = TrainLifterConfig(mocap_dir=mocap_dir, seed=seed, lifter=ensemble.config)
+    config = TrainLifterConfig(mocap_dirs=mocap_dirs, seed=seed, lifter=ensemble.config)
     poses, held, _, _ = training_poses(config, np.random.default_rng(seed))
     batches = validation_batches(config, poses, held)
     scores = {str(p): held_out_mm(m, batches) for p, m in zip(paths, members)}
     scores["ensemble"] = held_out_mm(ensemble, batches)
-    metas = [torch.load(p, map_location="cpu", weights_only=True)["meta"] for p in paths]
-    save_lifter(ensemble, out, {"members": metas, "held_out_mpjpe_mm": scores})
+    save_lifter(ensemble, out, {"members": [c["meta"] for c in checkpoints], "held_out_mpjpe_mm": scores})
     return scores
 
 

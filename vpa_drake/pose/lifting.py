@@ -133,12 +133,21 @@ def save_lifter(model: Lifter, path: str | os.PathLike, meta: dict) -> None:
 def load_lifter(path: str | os.PathLike | None = None) -> Lifter:
     """The trained lifter (default: the committed `models/pose/lifter.pt`), in eval mode: one network, or
     the ensemble of several when the checkpoint holds several."""
+    return lifter_from_checkpoint(read_checkpoint(path))
+
+
+def read_checkpoint(path: str | os.PathLike | None = None) -> dict:
+    """A lifter checkpoint's contents (plain types and tensors only; default: the committed weights)."""
     from vpa_drake.paths import models_dir
 
     path = Path(path) if path is not None else models_dir() / DEFAULT_WEIGHTS
     if not path.is_file():
         raise InputError(f"{path}: lifter weights not found (train them with `vpa train-lifter`)")
-    checkpoint = torch.load(path, map_location="cpu", weights_only=True)
+    return torch.load(path, map_location="cpu", weights_only=True)
+
+
+def lifter_from_checkpoint(checkpoint: dict) -> Lifter:
+    """The network(s) a checkpoint holds, in eval mode."""
     config = checkpoint["config"]
     config = LifterConfig(**{**config, "filter_widths": tuple(config["filter_widths"])})
     members = []

@@ -28,7 +28,7 @@ from vpa_drake.pose.skeletons import (
 
 @dataclass(frozen=True)
 class MocapOptions:
-    """Options shared by the mocap readers (BVH, C3D, named-joint npz).
+    """Options shared by the mocap readers (BVH, C3D, named-joint npz, DeepMimic).
 
     Attributes:
         units: Source length unit, a key of `UNIT_SCALES`; None = as the file states, else guessed from
@@ -66,13 +66,14 @@ READERS: dict[str, tuple[str, str]] = {
     ".bvh": ("bvh", "vpa_drake.pose.bvh:read_bvh"),
     ".c3d": ("c3d", "vpa_drake.pose.c3d:read_c3d"),
     ".npz": ("npz", "vpa_drake.pose.named_arrays:read_npz"),
+    ".txt": ("deepmimic", "vpa_drake.pose.deepmimic:read_deepmimic"),
     **{
         ext: ("video", "vpa_drake.pose.video:read_video")
         for ext in (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v", ".jpg", ".jpeg", ".png", ".bmp")
     },
 }
 KIND_READERS: dict[str, str] = {kind: target for kind, target in READERS.values()}
-MOCAP_KINDS = ("bvh", "c3d", "npz")
+MOCAP_KINDS = ("bvh", "c3d", "npz", "deepmimic")
 
 
 def motion_kind(path: str | os.PathLike, kind: str | None = None) -> str:
@@ -91,7 +92,7 @@ def motion_kind(path: str | os.PathLike, kind: str | None = None) -> str:
 
 
 def read_motion(path: str | os.PathLike, *, kind: str | None = None, **options) -> HumanMotion:
-    """Read a BVH, C3D, npz, video, image folder or image into a `HumanMotion`.
+    """Read a BVH, C3D, npz, DeepMimic motion, video, image folder or image into a `HumanMotion`.
 
     Mocap kinds take the fields of `MocapOptions` (and `progress`); video takes `read_video`'s keywords.
     """
@@ -226,13 +227,17 @@ def finish_motion(
     options: MocapOptions,
     file_units: str | None = None,
     confidence: np.ndarray | None = None,
+    right_handed: bool = False,
 ) -> HumanMotion:
-    """Human joints in source units/axes (T, 21, 3) -> a grounded, metric, z-up `HumanMotion`."""
+    """Human joints in source units/axes (T, 21, 3) -> a grounded, metric, z-up `HumanMotion`.
+
+    `right_handed`: the format fixes its handedness, so the body-based mirror check (which assumes toes
+    point forward, untrue when crawling) is skipped."""
     units = options.units or file_units or guess_units(joints)
     up = options.up_axis or detect_up_axis(joints)
     world = joints @ (np.asarray(UP_AXIS_ROTATIONS[up], dtype=float).T * UNIT_SCALES[units])
     notes = [f"units={units}", f"up={up}"]
-    if is_mirrored(world):
+    if not right_handed and is_mirrored(world):
         world[..., 0] *= -1.0
         notes.append("mirrored left-handed source")
     world = place_on_ground(world, options.ground_percentile)

@@ -43,6 +43,21 @@ _LIMBS_LEFT_RIGHT_NAMED = {  # Mixamo / MotionBuilder / Motive "FBX" limb names
     "right_toe_base": "RightToeBase",
 }
 
+_LIMBS_LOWER_NAMED = {  # SMPL / DeepMimic lower-case limb names
+    "left_arm": "left_shoulder",
+    "left_forearm": "left_elbow",
+    "left_hand": "left_wrist",
+    "right_arm": "right_shoulder",
+    "right_forearm": "right_elbow",
+    "right_hand": "right_wrist",
+    "left_up_leg": "left_hip",
+    "left_leg": "left_knee",
+    "left_foot": "left_ankle",
+    "right_up_leg": "right_hip",
+    "right_leg": "right_knee",
+    "right_foot": "right_ankle",
+}
+
 SKELETONS: dict[str, dict] = {
     # Already the 21 human joints, by name (e.g. another tool's export of this project's skeleton).
     "human": {"joints": {j: j for j in HUMAN_JOINTS}, "derived": {}, "fps": 30.0},
@@ -193,6 +208,21 @@ SKELETONS: dict[str, dict] = {
         "marks": ("LeftCollar", "RightCollar"),
         "fps": 30.0,
     },
+    # DeepMimic's humanoid3d character (`vpa_drake.pose.deepmimic`): one chest link from the lumbar joint to
+    # the neck, so the thorax is halfway along it; wrists, head and toes are points fixed in their links.
+    "deepmimic": {
+        "joints": {
+            "hips": "root",
+            "spine": "chest",
+            "neck": "neck",
+            "head": "head",
+            **_LIMBS_LOWER_NAMED,
+            "left_toe_base": "left_toe",
+            "right_toe_base": "right_toe",
+        },
+        "derived": {"thorax": ("spine", "neck", 0.5), **_SHOULDERS_HALFWAY},
+        "fps": 30.0,
+    },
     # SMPL-family names as in OMOMO (holosoma): Pelvis, Torso, Spine, Chest, L_Thorax (clavicle)...
     "smpl_omomo": {
         "joints": {
@@ -231,20 +261,9 @@ SKELETONS: dict[str, dict] = {
             "neck": "neck",
             "head": "head",
             "left_shoulder": "left_collar",
-            "left_arm": "left_shoulder",
-            "left_forearm": "left_elbow",
-            "left_hand": "left_wrist",
             "right_shoulder": "right_collar",
-            "right_arm": "right_shoulder",
-            "right_forearm": "right_elbow",
-            "right_hand": "right_wrist",
-            "left_up_leg": "left_hip",
-            "left_leg": "left_knee",
-            "left_foot": "left_ankle",
+            **_LIMBS_LOWER_NAMED,
             "left_toe_base": "left_foot",
-            "right_up_leg": "right_hip",
-            "right_leg": "right_knee",
-            "right_foot": "right_ankle",
             "right_toe_base": "right_foot",
         },
         "derived": {},
