@@ -36,7 +36,6 @@ from vpa_drake.pose.lifting import (
 from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX, HumanMotion
 from vpa_drake.pose.synthetic_poses import Donors, make_donors, synthetic_windows
 
-MOCAP_SUFFIXES = (".bvh", ".c3d", ".npz", ".txt")  # .txt: DeepMimic motions
 
 # Pose augmentation: (pivot joint, joints that turn about it), parents before children.
 LIMB_SUBTREES: tuple[tuple[str, tuple[str, ...]], ...] = tuple(
@@ -129,20 +128,28 @@ def resample(motion: HumanMotion, fps: float) -> np.ndarray:
     return out.reshape(len(times), *motion.joints.shape[1:]).astype(np.float32)
 
 
-def load_clips(mocap_dirs: tuple[Path, ...], fps: float) -> tuple[list[np.ndarray], list[str], list[str]]:
-    """Every readable human mocap file under each of `mocap_dirs`, resampled. Returns (clips, used, skipped)."""
-    from vpa_drake.pose.readers import read_motion
+def load_clips(mocap_dirs: tuple[Path, ...], fps: float, min_frames: int) -> tuple[list[np.ndarray], list[str], list[str]]:
+    """Every readable human mocap file under each of `mocap_dirs` with at least `min_frames` frames once
+    resampled to `fps`. Returns (clips, used, skipped)."""
+    from vpa_drake.pose.readers import MOCAP_KINDS, READERS, read_motion
 
+    suffixes = tuple(ext for ext, (kind, _) in READERS.items() if kind in MOCAP_KINDS)
     clips, used, skipped = [], [], []
-    files = [sorted(p for p in Path(d).rglob("*") if p.suffix.lower() in MOCAP_SUFFIXES) for d in mocap_dirs]
+    files = [sorted(p for p in Path(d).rglob("*") if p.suffix.lower() in suffixes) for d in mocap_dirs]
     for path in (p for folder in files for p in folder):
         try:
-            clips.append(resample(read_motion(path), fps))
-            used.append(str(path))
+            clip = resample(read_motion(path), fps)
         except InputError as err:
             skipped.append(f"{path}: {err}")
+            continue
+        if len(clip) < min_frames:
+            skipped.append(f"{path}: {len(clip)} frames at {fps:g} fps, shorter than a window ({min_frames})")
+            continue
+        clips.append(clip)
+        used.append(str(path))
     if not clips:
-        raise InputError(f"{', '.join(map(str, mocap_dirs))}: no readable mocap clips ({', '.join(MOCAP_SUFFIXES)}) found")
+        raise InputError(f"{', '.join(map(str, mocap_dirs))}: no readable mocap clips ({', '.join(suffixes)}) "
+                         f"of at least {min_frames} frames found")
     return clips, used, skipped
 
 
@@ -266,13 +273,8 @@ def mpjpe_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
 
 def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple[TrainingPoses, list[np.ndarray], list[str], list[str]]:
     """The training poses (mocap heads, action trials, donors) and the held-out mocap tails, used, skipped."""
-    clips, used, skipped = load_clips(config.mocap_dirs, config.lifter.fps)
     window = config.lifter.receptive_field
-    short = [i for i, c in enumerate(clips) if len(c) < window]
-    skipped += [f"{used[i]}: {len(clips[i])} frames at {config.lifter.fps:g} fps, shorter than a window ({window})" for i in short]
-    clips, used = [c for i, c in enumerate(clips) if i not in short], [u for i, u in enumerate(used) if i not in short]
-    if not clips:
-        raise InputError(f"no mocap clip is as long as the lifter's window ({window} frames at {config.lifter.fps:g} fps)")
+    clips, used, skipped = load_clips(config.mocap_dirs, config.lifter.fps, window)
     cut = [max(window, int(len(c) * (1 - config.validation_fraction))) for c in clips]
     train = [c[:n] for c, n in zip(clips, cut) if n >= window]
     held = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
