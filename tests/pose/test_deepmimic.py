@@ -8,6 +8,7 @@ import pytest
 from tests.pose.test_bvh import assert_mocap_quality
 from vpa_drake.errors import InputError
 from vpa_drake.pose.deepmimic import FRAME_COLUMNS, HUMANOID3D, deepmimic_motions_dir
+from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.pose.readers import read_motion
 
 IDENTITY = [1.0, 0.0, 0.0, 0.0]
@@ -86,3 +87,14 @@ def test_pybullet_clip_converts(name):
         assert_mocap_quality(motion, min_ground_fraction=0.9)
     else:  # floor work and acrobatics: never below the floor
         assert np.mean(motion.joints[..., 2].min(axis=1) > -0.05) > 0.95
+
+
+def test_vpa_pose_converts_a_motion_and_refuses_a_bad_one(tmp_path):
+    from vpa_drake.cli import main
+
+    write_motion(tmp_path / "stand.txt", [frame_row()] * 4)
+    (tmp_path / "bad.txt").write_text('{"Frames": [[0.1, 0.2]]}')
+    assert main(["pose", str(tmp_path / "stand.txt"), "-o", str(tmp_path / "stand.npz"), "--no-progress"]) == 0
+    assert HumanMotion.load(tmp_path / "stand.npz").num_frames == 4
+    assert main(["pose", str(tmp_path / "bad.txt"), "-o", str(tmp_path / "bad.npz"), "--no-progress"]) == 2
+    assert not (tmp_path / "bad.npz").exists()
