@@ -3,10 +3,12 @@
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from vpa_drake.actions import make_action
 from vpa_drake.cli import main
+from vpa_drake.pose.motion import HumanMotion
 
 from sim.test_policy_system import ZeroPolicy, write_policy
 
@@ -94,3 +96,19 @@ def test_run_verifies_only_the_stretches_that_show_a_person(zero_policy, tmp_pat
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     assert sorted(report["actions"]) == ["gap_part1", "gap_part2"]
     assert_complete_run(tmp_path / "out", "gap_part1")
+
+
+def test_run_with_the_ik_retargeter_verifies_the_ik_reference(zero_policy, tmp_path):
+    from vpa_drake.retarget.ik import IKConfig, retarget_ik
+    from vpa_drake.retarget.motion import RobotMotion
+
+    source = tmp_path / "carry.npz"
+    human = make_action("pipe_carry", seed=2, real=False)
+    human.save(source)
+    out = tmp_path / "out"
+    assert main(["run", str(source), "--policy", zero_policy, "--output", str(out), "--retargeter", "ik"]) == 0
+    assert_complete_run(out, "carry")
+    robot = RobotMotion.load(out / "carry_robot_motion.npz")
+    expected, _ = retarget_ik(HumanMotion.load(source), IKConfig(fps=50.0))
+    assert robot.fps == 50.0
+    np.testing.assert_allclose(robot.qpos, expected.qpos, atol=1e-6)

@@ -44,24 +44,41 @@ def _skeleton_decorator(humans: dict[str, HumanMotion]):
     return decorate
 
 
+RETARGETERS = {"network": "network + limb stage", "ik": "Drake IK, the ground truth"}
+
+
+def _retarget_function(kind: str):
+    """HumanMotion -> RobotMotion at 50 fps by the `RETARGETERS` kind."""
+    if kind == "ik":
+        from vpa_drake.retarget.ik import IKConfig, IKRetargeter
+
+        ik = IKRetargeter(IKConfig(fps=50.0))
+        return lambda human: ik.retarget(human)[0]
+    if kind != "network":
+        raise InputError(f"unknown retargeter {kind!r}; choose one of {sorted(RETARGETERS)}")
+    from vpa_drake.retarget.network import load_retargeter
+
+    return load_retargeter(limb_stage=True).retarget  # the network's most accurate form
+
+
 def verify_humans(
     humans: dict[str, HumanMotion], output_dir: Path, *, title: str, policy: Path,
-    simulators: tuple[str, ...], console: Console, humans_saved: bool = False,
+    simulators: tuple[str, ...], console: Console, humans_saved: bool = False, retargeter: str = "network",
 ) -> dict:
-    """Retarget each human motion with the network and its limb stage, verify the policy on it; write the human
-    (unless `humans_saved`: the caller wrote them already) and robot motions, report and plots."""
-    from vpa_drake.retarget.network import load_retargeter
+    """Retarget each human motion (`retargeter`: the network with its limb stage, or the IK ground truth), verify
+    the policy on it; write the human (unless `humans_saved`: the caller wrote them already) and robot motions,
+    report and plots."""
     from vpa_drake.sim.verify import verify_motions
 
-    with console.status("retargeting (network + limb stage)"):
-        retargeter = load_retargeter(limb_stage=True)  # the most accurate: retargeting is ~0.1 % of this job
+    retarget = _retarget_function(retargeter)
+    with console.status(f"retargeting ({RETARGETERS[retargeter]})"):
         robots: dict[str, RobotMotion] = {}
         for name, human in humans.items():
             if not humans_saved:
                 human.save(output_dir / f"{name}_human_motion.npz")
-            robots[name] = retargeter.retarget(human)
+            robots[name] = retarget(human)
             robots[name].save(output_dir / f"{name}_robot_motion.npz")
-    console.print(f"[green]retargeted[/green] {len(robots)} motion(s) to the G1 at 50 fps")
+    console.print(f"[green]retargeted[/green] {len(robots)} motion(s) to the G1 at 50 fps ({RETARGETERS[retargeter]})")
     report = verify_motions(policy, robots, title=title, simulators=simulators, output_dir=output_dir,
                             decorate=_skeleton_decorator(humans))
     for name in robots:
@@ -97,7 +114,7 @@ def verdict_line(report: dict) -> str:
 def run_pipeline(
     input_path: str | Path, output_dir: str | Path, *, policy: str | Path | None = None,
     simulators: tuple[str, ...] = ("drake",), kind: str | None = None, fov_deg: float | None = None,
-    console: Console | None = None,
+    retargeter: str = "network", console: Console | None = None,
 ) -> dict:
     """Video / image / BVH / C3D / npz -> verified report in output_dir."""
     from vpa_drake.pose.readers import motion_kind, read_motion
@@ -117,7 +134,7 @@ def run_pipeline(
     humans = person_stretches(name, human, console)
     console.print("[bold]2/3 retarget[/bold] and [bold]3/3 verify[/bold] in Drake")
     report = verify_humans(humans, output_dir, title=input_path.name, policy=policy, simulators=simulators,
-                           console=console, humans_saved=list(humans) == [name])
+                           console=console, humans_saved=list(humans) == [name], retargeter=retargeter)
     console.print(verdict_line(report))
     return report
 

@@ -12,6 +12,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("input", help="video (.mp4 ...), image or image folder, .bvh, .c3d or .npz")
     run.add_argument("--kind", default=None, help="input type (bvh, c3d, npz, video) when the extension misleads")
     run.add_argument("--fov-deg", type=float, default=None, help="camera field of view across the long side (video)")
+    run.add_argument("--retargeter", choices=("network", "ik"), default="network",
+                     help="human -> G1: the learned network with its limb stage (default) or the Drake IK ground truth")
     _common(run)
     run.set_defaults(func=_run)
     demo = sub.add_parser("demo", help="the eight construction actions end to end, on a fresh machine (no data needed)",
@@ -32,7 +34,7 @@ def _run(args: argparse.Namespace) -> int:
     from vpa_drake.pipeline import run_pipeline
 
     run_pipeline(args.input, args.output, policy=args.policy, simulators=tuple(args.simulators.split(",")),
-                 kind=args.kind, fov_deg=args.fov_deg)
+                 kind=args.kind, fov_deg=args.fov_deg, retargeter=args.retargeter)
     return 0
 
 
