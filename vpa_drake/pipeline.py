@@ -7,6 +7,7 @@ recordings with the human skeleton beside the robot, and plots.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -47,7 +48,7 @@ def _skeleton_decorator(humans: dict[str, HumanMotion]):
 RETARGETERS = {"network": "network + limb stage", "ik": "Drake IK, the ground truth"}
 
 
-def _retarget_function(kind: str):
+def _retarget_function(kind: str) -> Callable[[HumanMotion], RobotMotion]:
     """HumanMotion -> RobotMotion at 50 fps by the `RETARGETERS` kind."""
     if kind == "ik":
         from vpa_drake.retarget.ik import IKConfig, IKRetargeter
