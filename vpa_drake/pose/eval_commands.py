@@ -9,12 +9,14 @@ from pathlib import Path
 SHARED_DATA = "../shared/data"
 
 
-def default_mocap() -> list[str]:
-    """The lifter's training mocap: the shared recordings and pybullet's DeepMimic clips."""
+def mocap_dirs(given: list[str] | None) -> tuple[Path, ...]:
+    """The `--mocap` folders, by default the shared recordings and pybullet's DeepMimic clips."""
     from vpa_drake.pose.deepmimic import deepmimic_motions_dir
 
+    if given:
+        return tuple(Path(p) for p in given)
     clips = deepmimic_motions_dir()
-    return [f"{SHARED_DATA}/mocap"] + ([str(clips)] if clips else [])
+    return (Path(SHARED_DATA) / "mocap",) + ((clips,) if clips else ())
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -75,7 +77,7 @@ def run_train_lifter(args: argparse.Namespace) -> int:
     from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
 
     config = TrainLifterConfig(
-        mocap_dirs=tuple(Path(p) for p in args.mocap or default_mocap()),
+        mocap_dirs=mocap_dirs(args.mocap),
         out=Path(args.output),
         log_dir=Path(args.log_dir),
         steps=args.steps,
@@ -97,8 +99,7 @@ def run_combine_lifters(args: argparse.Namespace) -> int:
     """Combine and print each member's and the ensemble's held-out MPJPE."""
     from vpa_drake.pose.lifter_training import combine_lifters
 
-    mocap = tuple(Path(p) for p in args.mocap or default_mocap())
-    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap)
+    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap))
     for name, per_set in scores.items():
         print(f"{name}: " + ", ".join(f"held-out {k} {v:.1f} mm" for k, v in per_set.items()))
     print(f"wrote {args.output}")

@@ -276,7 +276,7 @@ def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple
     window = config.lifter.receptive_field
     clips, used, skipped = load_clips(config.mocap_dirs, config.lifter.fps, window)
     cut = [max(window, int(len(c) * (1 - config.validation_fraction))) for c in clips]
-    train = [c[:n] for c, n in zip(clips, cut) if n >= window]
+    train = [c[:n] for c, n in zip(clips, cut)]  # every clip has >= window frames (load_clips)
     held = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
     mix = config.mix
     actions = [c for c in action_clips(mix.action_subjects, config.seed) if len(c) >= window] if mix.action_fraction > 0 else []
