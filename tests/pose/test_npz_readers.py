@@ -1,4 +1,4 @@
-"""npz readers: HumanMotion files, named joint arrays (OMOMO, climb), and bad arrays."""
+"""npz readers: HumanMotion files, named joint arrays (OMOMO, climb), bad arrays; the input kind from the extension."""
 
 import numpy as np
 import pytest
@@ -81,3 +81,16 @@ def test_bad_humanmotion_npz(tmp_path):
              confidence=good.confidence)
     with pytest.raises(InputError, match="joints must have shape"):
         read_motion(path)
+
+
+def test_input_kind_from_the_extension(tmp_path):
+    from vpa_drake.pose.readers import IMAGE_SUFFIXES, VIDEO_SUFFIXES, motion_kind
+
+    for suffix in VIDEO_SUFFIXES + IMAGE_SUFFIXES:  # every suffix the video pipeline takes, .webp included
+        assert motion_kind(f"clip{suffix.upper()}") == "video"
+    assert motion_kind("walk.bvh") == "bvh" and motion_kind("walk.BVH", kind="npz") == "npz"
+    assert motion_kind(tmp_path) == "video"  # a folder is an image folder
+    with pytest.raises(InputError, match="cannot tell the input type from '.xyz'"):
+        motion_kind("clip.xyz")
+    with pytest.raises(InputError, match="unknown input kind 'gif'"):
+        motion_kind("clip.gif", kind="gif")

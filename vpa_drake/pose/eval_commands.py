@@ -36,6 +36,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     t.add_argument("--batch-size", type=int, default=256)
     t.add_argument("--seed", type=int, default=0, help="one seed for sampling, init and dropout")
     t.add_argument("--threads", type=int, default=1, help="torch CPU threads (the machine is shared)")
+    t.add_argument("--conform-proportions", dest="conform", action="store_true", help="conform every clip to MediaPipe's "
+                   "landmark bone proportions first (tried in session 7: worse on real images; BENCHMARKS.md)")
     t.add_argument("--resume", action="store_true", help="continue the run whose state is in --log-dir/latest.pt")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     t.set_defaults(func=run_train_lifter)
@@ -75,6 +77,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run_train_lifter(args: argparse.Namespace) -> int:
     """Train and report the held-out error."""
     from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
+    from vpa_drake.pose.proportions import MEDIAPIPE_PROPORTIONS
 
     config = TrainLifterConfig(
         mocap_dirs=mocap_dirs(args.mocap),
@@ -84,6 +87,7 @@ def run_train_lifter(args: argparse.Namespace) -> int:
         batch_size=args.batch_size,
         seed=args.seed,
         threads=args.threads,
+        proportions=MEDIAPIPE_PROPORTIONS if args.conform else None,
     )
     summary = train_lifter(config, progress=args.progress, resume=args.resume)
     print(

@@ -3,6 +3,8 @@
 The poses: windows of the real mocap clips (resampled to the lifter's `fps`), of the action catalogue's generated
 trials (`vpa_drake.actions`: squats, bends, lifts, carries), and procedurally composed poses
 (`synthetic_poses`: sitting, kneeling, squatting, reaching, arms raised) on mocap torsos and bone lengths.
+Optionally every clip is first conformed to one set of bone proportions (`proportions`, e.g. MediaPipe's landmarks'),
+whatever its source's joint convention (tried; not the committed recipe: BENCHMARKS.md).
 Every window is optionally mirrored, scaled, frozen into one repeated frame (single images), viewed by a
 random pinhole camera around the person and projected to 2D with MediaPipe-like errors (per-sample noise
 level, larger at wrists and ankles, occasional gross outliers, landmark definitions offset from the mocap
@@ -34,6 +36,7 @@ from vpa_drake.pose.lifting import (
     save_lifter,
 )
 from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX, HumanMotion
+from vpa_drake.pose.proportions import BoneProportions, conform, scale_bones
 from vpa_drake.pose.synthetic_poses import Donors, make_donors, synthetic_windows
 
 
@@ -117,6 +120,7 @@ class TrainLifterConfig:
     cameras: VirtualCameraConfig = field(default_factory=VirtualCameraConfig)
     noise: KeypointNoiseConfig = field(default_factory=KeypointNoiseConfig)
     mix: PoseMixConfig = field(default_factory=PoseMixConfig)
+    proportions: BoneProportions | None = None  # every clip conformed to these first (None: as captured)
 
 
 def resample(motion: HumanMotion, fps: float) -> np.ndarray:
@@ -162,15 +166,6 @@ def _look_at(position: np.ndarray, target: np.ndarray, roll: np.ndarray) -> np.n
     y = np.cross(z, x)
     c, s = np.cos(roll)[:, None], np.sin(roll)[:, None]
     return np.stack([c * x + s * y, -s * x + c * y, z], axis=1)
-
-
-def scale_bones(windows: np.ndarray, factors: np.ndarray) -> np.ndarray:
-    """Windows (B, T, 21, 3) with bone b of sample i lengthened by factors[i, b], from the hips out."""
-    out = windows.copy()
-    for b, (parent, child) in enumerate(HUMAN_BONES):
-        p, c = JOINT_INDEX[parent], JOINT_INDEX[child]
-        out[:, :, c] = out[:, :, p] + factors[:, b, None, None] * (windows[:, :, c] - windows[:, :, p])
-    return out
 
 
 def random_rotations(count: int, max_angle: float, rng: np.random.Generator) -> np.ndarray:
@@ -275,11 +270,13 @@ def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple
     """The training poses (mocap heads, action trials, donors) and the held-out mocap tails, used, skipped."""
     window = config.lifter.receptive_field
     clips, used, skipped = load_clips(config.mocap_dirs, config.lifter.fps, window)
+    clips = [conform(c, config.proportions) for c in clips] if config.proportions is not None else clips
     cut = [max(window, int(len(c) * (1 - config.validation_fraction))) for c in clips]
     train = [c[:n] for c, n in zip(clips, cut)]  # every clip has >= window frames (load_clips)
     held = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
     mix = config.mix
     actions = [c for c in action_clips(mix.action_subjects, config.seed) if len(c) >= window] if mix.action_fraction > 0 else []
+    actions = [conform(c, config.proportions) for c in actions] if config.proportions is not None else actions
     mocap_weights = np.sqrt([len(c) for c in train])
     share = mix.action_fraction / (1.0 - mix.synthetic_fraction) if actions else 0.0
     weights = np.concatenate([(1.0 - share) * mocap_weights / mocap_weights.sum(), np.full(len(actions), share / max(len(actions), 1))])

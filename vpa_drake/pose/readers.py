@@ -61,16 +61,15 @@ class MocapOptions:
             raise InputError(f"fps must be positive, got {self.fps}")
 
 
+VIDEO_SUFFIXES = (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v")
+IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png", ".bmp", ".webp")
 # Extension -> (kind, "module:function"). Video/image kinds go to the video pipeline.
 READERS: dict[str, tuple[str, str]] = {
     ".bvh": ("bvh", "vpa_drake.pose.bvh:read_bvh"),
     ".c3d": ("c3d", "vpa_drake.pose.c3d:read_c3d"),
     ".npz": ("npz", "vpa_drake.pose.named_arrays:read_npz"),
     ".txt": ("deepmimic", "vpa_drake.pose.deepmimic:read_deepmimic"),
-    **{
-        ext: ("video", "vpa_drake.pose.video:read_video")
-        for ext in (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v", ".jpg", ".jpeg", ".png", ".bmp")
-    },
+    **{ext: ("video", "vpa_drake.pose.video:read_video") for ext in VIDEO_SUFFIXES + IMAGE_SUFFIXES},
 }
 KIND_READERS: dict[str, str] = {kind: target for kind, target in READERS.values()}
 MOCAP_KINDS = ("bvh", "c3d", "npz", "deepmimic")

@@ -25,9 +25,8 @@ from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, detect_land
 from vpa_drake.pose.lifting import load_lifter
 from vpa_drake.pose.methods import METHODS, hip_relative_joints, needs_lifter
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, MAX_PERSON_GAP_S, HumanMotion
+from vpa_drake.pose.readers import IMAGE_SUFFIXES, VIDEO_SUFFIXES
 
-VIDEO_SUFFIXES = (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v")
-IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png", ".bmp", ".webp")
 # Joints that place the body in the camera (root translation): the near-rigid torso and the legs; the
 # elbows and wrists are left out, their 3D is the least sure and would make the depth breathe.
 ROOT_JOINTS: tuple[str, ...] = (
