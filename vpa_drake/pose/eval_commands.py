@@ -37,7 +37,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     t.add_argument("--seed", type=int, default=0, help="one seed for sampling, init and dropout")
     t.add_argument("--threads", type=int, default=1, help="torch CPU threads (the machine is shared)")
     t.add_argument("--conform-proportions", dest="conform", action="store_true", help="conform every clip to MediaPipe's "
-                   "landmark bone proportions first (tried in session 7: worse on real images; BENCHMARKS.md)")
+                   "landmark bone proportions first (an experiment: worse than the default on the real-image references, BENCHMARKS.md)")
     t.add_argument("--resume", action="store_true", help="continue the run whose state is in --log-dir/latest.pt")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     t.set_defaults(func=run_train_lifter)
@@ -52,6 +52,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     c.add_argument("lifters", nargs="+", help="lifter checkpoints (at least two)")
     c.add_argument("--mocap", nargs="+", default=None, help="the training mocap folders, for the held-out tails "
                    "(default: as train-lifter's)")
+    c.add_argument("--conform-proportions", dest="conform", action="store_true", help="the members were trained with it")
     c.add_argument("-o", "--output", default="models/pose/lifter.pt", help="ensemble checkpoint path")
     c.set_defaults(func=run_combine_lifters)
 
@@ -102,8 +103,10 @@ def run_train_lifter(args: argparse.Namespace) -> int:
 def run_combine_lifters(args: argparse.Namespace) -> int:
     """Combine and print each member's and the ensemble's held-out MPJPE."""
     from vpa_drake.pose.lifter_training import combine_lifters
+    from vpa_drake.pose.proportions import MEDIAPIPE_PROPORTIONS
 
-    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap))
+    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap),
+                             proportions=MEDIAPIPE_PROPORTIONS if args.conform else None)
     for name, per_set in scores.items():
         print(f"{name}: " + ", ".join(f"held-out {k} {v:.1f} mm" for k, v in per_set.items()))
     print(f"wrote {args.output}")

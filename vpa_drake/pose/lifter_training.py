@@ -266,17 +266,22 @@ def mpjpe_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     return torch.linalg.norm(prediction - target, dim=-1).mean()
 
 
+def _conformed(clips: list[np.ndarray], proportions: BoneProportions | None) -> list[np.ndarray]:
+    """The clips conformed to `proportions` (None: as they are)."""
+    return clips if proportions is None else [conform(c, proportions) for c in clips]
+
+
 def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple[TrainingPoses, list[np.ndarray], list[str], list[str]]:
     """The training poses (mocap heads, action trials, donors) and the held-out mocap tails, used, skipped."""
     window = config.lifter.receptive_field
     clips, used, skipped = load_clips(config.mocap_dirs, config.lifter.fps, window)
-    clips = [conform(c, config.proportions) for c in clips] if config.proportions is not None else clips
+    clips = _conformed(clips, config.proportions)  # before the split: donors and held-out tails share it
     cut = [max(window, int(len(c) * (1 - config.validation_fraction))) for c in clips]
     train = [c[:n] for c, n in zip(clips, cut)]  # every clip has >= window frames (load_clips)
     held = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
     mix = config.mix
     actions = [c for c in action_clips(mix.action_subjects, config.seed) if len(c) >= window] if mix.action_fraction > 0 else []
-    actions = [conform(c, config.proportions) for c in actions] if config.proportions is not None else actions
+    actions = _conformed(actions, config.proportions)
     mocap_weights = np.sqrt([len(c) for c in train])
     share = mix.action_fraction / (1.0 - mix.synthetic_fraction) if actions else 0.0
     weights = np.concatenate([(1.0 - share) * mocap_weights / mocap_weights.sum(), np.full(len(actions), share / max(len(actions), 1))])
@@ -305,15 +310,18 @@ def held_out_mm(model: Lifter, batches: dict[str, tuple[np.ndarray, np.ndarray]]
         return {name: 1000 * mpjpe_loss(model(torch.from_numpy(x)), torch.from_numpy(y)).item() for name, (x, y) in batches.items()}
 
 
-def combine_lifters(paths: list[Path], out: Path, mocap_dirs: tuple[Path, ...], seed: int = 0) -> dict:
+def combine_lifters(
+    paths: list[Path], out: Path, mocap_dirs: tuple[Path, ...], seed: int = 0, proportions: BoneProportions | None = None
+) -> dict:
     """Average independently trained lifters into one ensemble checkpoint; score every member and the
-    ensemble on the same held-out batches (`validation_batches` of `seed`). Returns those scores (mm)."""
+    ensemble on the same held-out batches (`validation_batches` of `seed`; clips conformed to `proportions`
+    as the members were trained). Returns those scores (mm)."""
     checkpoints = [read_checkpoint(p) for p in paths]
     members = [lifter_from_checkpoint(c) for c in checkpoints]
     if any(isinstance(m, LifterEnsemble) for m in members) or len(members) < 2:
         raise InputError("combine at least two single lifters (not ensembles)")
     ensemble = LifterEnsemble(members)
-    config = TrainLifterConfig(mocap_dirs=mocap_dirs, seed=seed, lifter=ensemble.config)
+    config = TrainLifterConfig(mocap_dirs=mocap_dirs, seed=seed, lifter=ensemble.config, proportions=proportions)
     poses, held, _, _ = training_poses(config, np.random.default_rng(seed))
     batches = validation_batches(config, poses, held)
     scores = {str(p): held_out_mm(m, batches) for p, m in zip(paths, members)}
