@@ -112,3 +112,19 @@ def test_run_with_the_ik_retargeter_verifies_the_ik_reference(zero_policy, tmp_p
     expected, _ = retarget_ik(HumanMotion.load(source), IKConfig(fps=50.0))
     assert robot.fps == 50.0
     np.testing.assert_allclose(robot.qpos, expected.qpos, atol=1e-6)
+
+
+
+def test_run_offers_every_retargeter_the_pipeline_knows(capsys):
+    import re
+
+    from vpa_drake.cli import build_parser
+    from vpa_drake.pipeline import RETARGETERS
+
+    parser = build_parser()
+    for kind in RETARGETERS:
+        assert parser.parse_args(["run", "in.mp4", "--output", "out", "--retargeter", kind]).retargeter == kind
+    with pytest.raises(SystemExit):
+        parser.parse_args(["run", "in.mp4", "--output", "out", "--retargeter", "bogus"])
+    offered = re.search(r"choose from (.*)\)", capsys.readouterr().err).group(1)
+    assert set(re.findall(r"'(\w+)'", offered)) == set(RETARGETERS)

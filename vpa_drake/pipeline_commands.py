@@ -12,7 +12,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("input", help="video (.mp4 ...), image or image folder, .bvh, .c3d or .npz")
     run.add_argument("--kind", default=None, help="input type (bvh, c3d, npz, video) when the extension misleads")
     run.add_argument("--fov-deg", type=float, default=None, help="camera field of view across the long side (video)")
-    run.add_argument("--retargeter", choices=("network", "ik"), default="network",
+    run.add_argument("--retargeter", choices=("network", "ik"), default="network",  # pipeline.RETARGETERS (a test keeps them equal)
                      help="human -> G1: the learned network with its limb stage (default) or the Drake IK ground truth")
     _common(run)
     run.set_defaults(func=_run)
