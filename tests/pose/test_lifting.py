@@ -204,3 +204,25 @@ def test_combined_lifters_average_their_members(tmp_path) -> None:
     np.testing.assert_allclose(lift_sequence(ensemble, pixels, camera), mean, atol=1e-5)
     with pytest.raises(InputError, match="at least two"):
         combine_lifters(paths[:1], tmp_path / "one.pt", (tmp_path,))
+
+
+def test_whole_clips_held_out_by_name(tmp_path) -> None:
+    from dataclasses import replace
+
+    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter, training_poses
+
+    for name, frames in (("walk.npz", 90), ("jog_fast.npz", 60)):
+        HumanMotion(synthetic_clip(frames), 30.0, np.ones((frames, len(HUMAN_JOINTS)))).save(tmp_path / name)
+    config = TrainLifterConfig(
+        mocap_dirs=(tmp_path,), out=tmp_path / "lifter.pt", log_dir=tmp_path / "log", steps=2, batch_size=8,
+        lifter=LifterConfig(channels=16), mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0), held_out_clips=("jog*",),
+    )  # fmt: skip
+    poses, held, used, _ = training_poses(config, np.random.default_rng(0))
+    assert [len(c) for c in held["clips"]] == [60] and [len(c) for c in poses.clips] == [81]  # jog: never trained on
+    assert [u for u in used if u.endswith("(held out)")] == [f"{tmp_path / 'jog_fast.npz'} (held out)"]
+    summary = train_lifter(config, progress=False)
+    assert np.isfinite(summary["held_out_clips_mpjpe_mm"]) and np.isfinite(summary["held_out_mpjpe_mm"])
+    with pytest.raises(InputError, match="'run\\*' matches none of the 2 mocap clips"):
+        training_poses(replace(config, held_out_clips=("run*",)), np.random.default_rng(0))
+    with pytest.raises(InputError, match="leave no mocap clip to train on"):
+        training_poses(replace(config, held_out_clips=("*.npz",)), np.random.default_rng(0))

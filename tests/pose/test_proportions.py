@@ -61,7 +61,7 @@ def test_lifter_training_clips_are_conformed(tmp_path) -> None:
     config = TrainLifterConfig(mocap_dirs=(tmp_path,), mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0))
     raw, _, _, _ = training_poses(config, np.random.default_rng(0))
     poses, held, _, _ = training_poses(replace(config, proportions=MEDIAPIPE_PROPORTIONS), np.random.default_rng(0))
-    for clip in (poses.clips[0], held[0]):
+    for clip in (poses.clips[0], held["mocap"][0]):
         assert measure(clip).forearm == pytest.approx(MEDIAPIPE_PROPORTIONS.forearm, abs=2e-3)
     assert measure(raw.clips[0]).hip_width == pytest.approx(measure(synthetic_clip(90)).hip_width, abs=0.01)  # as captured
 

@@ -36,6 +36,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     t.add_argument("--batch-size", type=int, default=256)
     t.add_argument("--seed", type=int, default=0, help="one seed for sampling, init and dropout")
     t.add_argument("--threads", type=int, default=1, help="torch CPU threads (the machine is shared)")
+    t.add_argument("--hold-out", dest="hold_out", nargs="+", default=(), metavar="PATTERN", help="file-name patterns "
+                   "(e.g. 'humanoid3d_*') of whole mocap clips never trained on and scored apart, to judge a data source blind")
     t.add_argument("--conform-proportions", dest="conform", action="store_true", help="conform every clip to MediaPipe's "
                    "landmark bone proportions first (an experiment: worse than the default on the real-image references, BENCHMARKS.md)")
     t.add_argument("--resume", action="store_true", help="continue the run whose state is in --log-dir/latest.pt")
@@ -53,6 +55,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     c.add_argument("--mocap", nargs="+", default=None, help="the training mocap folders, for the held-out tails "
                    "(default: as train-lifter's)")
     c.add_argument("--conform-proportions", dest="conform", action="store_true", help="the members were trained with it")
+    c.add_argument("--hold-out", dest="hold_out", nargs="+", default=(), metavar="PATTERN", help="the members' --hold-out")
     c.add_argument("-o", "--output", default="models/pose/lifter.pt", help="ensemble checkpoint path")
     c.set_defaults(func=run_combine_lifters)
 
@@ -89,11 +92,13 @@ def run_train_lifter(args: argparse.Namespace) -> int:
         seed=args.seed,
         threads=args.threads,
         proportions=MEDIAPIPE_PROPORTIONS if args.conform else None,
+        held_out_clips=tuple(args.hold_out),
     )
     summary = train_lifter(config, progress=args.progress, resume=args.resume)
+    whole = f", held-out clips {summary['held_out_clips_mpjpe_mm']} mm" if args.hold_out else ""
     print(
         f"wrote {args.output}: {len(summary['clips'])} clips, held-out MPJPE {summary['held_out_mpjpe_mm']} mm "
-        f"(synthetic 2D), skipped {len(summary['skipped'])}"
+        f"(synthetic 2D){whole}, skipped {len(summary['skipped'])}"
     )
     for line in summary["skipped"]:
         print(f"  skipped {line}")
@@ -106,7 +111,7 @@ def run_combine_lifters(args: argparse.Namespace) -> int:
     from vpa_drake.pose.proportions import MEDIAPIPE_PROPORTIONS
 
     scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap),
-                             proportions=MEDIAPIPE_PROPORTIONS if args.conform else None)
+                             proportions=MEDIAPIPE_PROPORTIONS if args.conform else None, held_out_clips=tuple(args.hold_out))
     for name, per_set in scores.items():
         print(f"{name}: " + ", ".join(f"held-out {k} {v:.1f} mm" for k, v in per_set.items()))
     print(f"wrote {args.output}")

@@ -10,10 +10,13 @@ random pinhole camera around the person and projected to 2D with MediaPipe-like 
 level, larger at wrists and ankles, occasional gross outliers, landmark definitions offset from the mocap
 joint centres), normalized like video keypoints; the target is the centre frame's 21 joints in that
 camera's frame relative to the hips. One seed drives the sampling, the initialization and dropout.
+Held out: the last part of every mocap clip and, by file name (`held_out_clips`), whole clips, so that what a
+new data source adds can be scored on clips of it that were never trained on.
 """
 
 from __future__ import annotations
 
+import fnmatch
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -115,6 +118,7 @@ class TrainLifterConfig:
     seed: int = 0
     threads: int = 1
     validation_fraction: float = 0.1  # the last part of every mocap clip, never trained on
+    held_out_clips: tuple[str, ...] = ()  # file-name patterns (fnmatch) of whole clips never trained on, scored apart
     checkpoint_every: int = 1000  # steps between resumable training states
     lifter: LifterConfig = field(default_factory=LifterConfig)
     cameras: VirtualCameraConfig = field(default_factory=VirtualCameraConfig)
@@ -271,11 +275,29 @@ def _conformed(clips: list[np.ndarray], proportions: BoneProportions | None) -> 
     return clips if proportions is None else [conform(c, proportions) for c in clips]
 
 
-def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple[TrainingPoses, list[np.ndarray], list[str], list[str]]:
-    """The training poses (mocap heads, action trials, donors) and the held-out mocap tails, used, skipped."""
+def split_held_out_clips(
+    clips: list[np.ndarray], used: list[str], patterns: tuple[str, ...]
+) -> tuple[list[np.ndarray], list[np.ndarray], list[str]]:
+    """(clips to train on, whole clips held out, `used` with the held-out ones marked): a clip is held out when its
+    file name matches one of `patterns`; a pattern that matches nothing, or leaves nothing to train on, is an error."""
+    names = [Path(u).name for u in used]
+    for pattern in patterns:
+        if not any(fnmatch.fnmatch(n, pattern) for n in names):
+            raise InputError(f"held-out clip pattern {pattern!r} matches none of the {len(names)} mocap clips")
+    held = [any(fnmatch.fnmatch(n, p) for p in patterns) for n in names]
+    if all(held):
+        raise InputError(f"held-out clip patterns {list(patterns)} leave no mocap clip to train on")
+    marked = [f"{u} (held out)" if h else u for u, h in zip(used, held)]
+    return [c for c, h in zip(clips, held) if not h], [c for c, h in zip(clips, held) if h], marked
+
+
+def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple[TrainingPoses, dict[str, list[np.ndarray]], list[str], list[str]]:
+    """The training poses (mocap heads, action trials, donors), the held-out clips ("mocap": every training clip's
+    tail; "clips": the whole clips of `held_out_clips`, if any), used, skipped."""
     window = config.lifter.receptive_field
     clips, used, skipped = load_clips(config.mocap_dirs, config.lifter.fps, window)
     clips = _conformed(clips, config.proportions)  # before the split: donors and held-out tails share it
+    clips, whole, used = split_held_out_clips(clips, used, config.held_out_clips)
     cut = [max(window, int(len(c) * (1 - config.validation_fraction))) for c in clips]
     train = [c[:n] for c, n in zip(clips, cut)]  # every clip has >= window frames (load_clips)
     held = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
@@ -287,19 +309,28 @@ def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple
     weights = np.concatenate([(1.0 - share) * mocap_weights / mocap_weights.sum(), np.full(len(actions), share / max(len(actions), 1))])
     donors = make_donors(train, mix.donors_per_clip, rng) if mix.synthetic_fraction > 0 else None
     poses = TrainingPoses(train + actions, weights, donors, mix.synthetic_fraction, mix.moving_fraction)
-    return poses, held or train, used + [f"vpa_drake.actions: {len(actions)} generated trials"], skipped
+    held_out = {"mocap": held or train, **({"clips": whole} if whole else {})}
+    return poses, held_out, used + [f"vpa_drake.actions: {len(actions)} generated trials"], skipped
 
 
-def validation_batches(config: TrainLifterConfig, poses: TrainingPoses, held: list[np.ndarray]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Fixed held-out batches (1024 windows, drawn with seed + 1): the mocap clips' tails, and composed
-    poses on the training donors."""
+def _uniform(clips: list[np.ndarray]) -> TrainingPoses:
+    return TrainingPoses(clips, np.full(len(clips), 1.0 / len(clips)))
+
+
+def validation_batches(
+    config: TrainLifterConfig, poses: TrainingPoses, held: dict[str, list[np.ndarray]]
+) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Fixed held-out batches (1024 windows, drawn with seed + 1): the mocap clips' tails, composed poses on
+    the training donors and, if any, the whole held-out clips."""
     window = config.lifter.receptive_field
     rng = np.random.default_rng(config.seed + 1)
-    uniform = np.full(len(held), 1.0 / len(held))
-    batches = {"mocap": sample_batch(TrainingPoses(held, uniform), 1024, window, config.cameras, config.noise, rng)}
+    tails = _uniform(held["mocap"])
+    batches = {"mocap": sample_batch(tails, 1024, window, config.cameras, config.noise, rng)}
     if poses.donors is not None:
-        composed = TrainingPoses(held, uniform, poses.donors, 1.0, poses.moving_fraction)
+        composed = TrainingPoses(tails.clips, tails.weights, poses.donors, 1.0, poses.moving_fraction)
         batches["synthetic"] = sample_batch(composed, 1024, window, config.cameras, config.noise, rng)
+    if "clips" in held:  # drawn last: the other batches stay what they were without held-out clips
+        batches["clips"] = sample_batch(_uniform(held["clips"]), 1024, window, config.cameras, config.noise, rng)
     return batches
 
 
@@ -311,17 +342,19 @@ def held_out_mm(model: Lifter, batches: dict[str, tuple[np.ndarray, np.ndarray]]
 
 
 def combine_lifters(
-    paths: list[Path], out: Path, mocap_dirs: tuple[Path, ...], seed: int = 0, proportions: BoneProportions | None = None
+    paths: list[Path], out: Path, mocap_dirs: tuple[Path, ...], seed: int = 0, proportions: BoneProportions | None = None,
+    held_out_clips: tuple[str, ...] = (),
 ) -> dict:
     """Average independently trained lifters into one ensemble checkpoint; score every member and the
     ensemble on the same held-out batches (`validation_batches` of `seed`; clips conformed to `proportions`
-    as the members were trained). Returns those scores (mm)."""
+    and `held_out_clips` held out as the members were trained). Returns those scores (mm)."""
     checkpoints = [read_checkpoint(p) for p in paths]
     members = [lifter_from_checkpoint(c) for c in checkpoints]
     if any(isinstance(m, LifterEnsemble) for m in members) or len(members) < 2:
         raise InputError("combine at least two single lifters (not ensembles)")
     ensemble = LifterEnsemble(members)
-    config = TrainLifterConfig(mocap_dirs=mocap_dirs, seed=seed, lifter=ensemble.config, proportions=proportions)
+    config = TrainLifterConfig(mocap_dirs=mocap_dirs, seed=seed, lifter=ensemble.config, proportions=proportions,
+                               held_out_clips=held_out_clips)
     poses, held, _, _ = training_poses(config, np.random.default_rng(seed))
     batches = validation_batches(config, poses, held)
     scores = {str(p): held_out_mm(m, batches) for p, m in zip(paths, members)}
@@ -404,6 +437,7 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
         "final_train_mpjpe_mm": round(train_mm, 1),
         "held_out_mpjpe_mm": round(val_mm["mocap"], 1),
         "held_out_synthetic_mpjpe_mm": round(val_mm.get("synthetic", float("nan")), 1),
+        "held_out_clips_mpjpe_mm": round(val_mm.get("clips", float("nan")), 1),
         "clips": used,
         "skipped": skipped,
         "config": {k: str(v) for k, v in asdict(config).items()},
