@@ -329,7 +329,7 @@ def validation_batches(
     if poses.donors is not None:
         composed = TrainingPoses(tails.clips, tails.weights, poses.donors, 1.0, poses.moving_fraction)
         batches["synthetic"] = sample_batch(composed, 1024, window, config.cameras, config.noise, rng)
-    if "clips" in held:  # drawn last: the other batches stay what they were without held-out clips
+    if "clips" in held:  # drawn last: without held-out clips the batches are those of earlier runs
         batches["clips"] = sample_batch(_uniform(held["clips"]), 1024, window, config.cameras, config.noise, rng)
     return batches
 
