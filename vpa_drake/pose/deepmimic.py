@@ -21,6 +21,7 @@ from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.pose.readers import MocapOptions, finish_motion, map_skeleton
 from vpa_drake.pose.skeletons import SKELETONS
+from vpa_drake.rotations import quat_to_matrix
 
 # (joint, parent, offset from the parent joint in the parent's frame (m), rotation columns: 4 quaternion, 1 hinge)
 HUMANOID3D: tuple[tuple[str, str | None, tuple[float, float, float], int], ...] = (
@@ -50,16 +51,6 @@ HUMANOID3D_POINTS: tuple[tuple[str, str, tuple[float, float, float]], ...] = (
 FRAME_COLUMNS = 4 + sum(columns for *_, columns in HUMANOID3D)  # duration, root position, rotations
 
 
-def quaternion_matrices(q: np.ndarray) -> np.ndarray:
-    """Unit quaternions (T, 4) as (w, x, y, z) -> rotation matrices (T, 3, 3)."""
-    w, x, y, z = (q / np.linalg.norm(q, axis=1, keepdims=True)).T
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-    ], axis=1)  # fmt: skip
-
-
 def hinge_matrices(angle: np.ndarray) -> np.ndarray:
     """Angles (T,) about z -> rotation matrices (T, 3, 3)."""
     c, s, zero, one = np.cos(angle), np.sin(angle), np.zeros_like(angle), np.ones_like(angle)
@@ -74,7 +65,7 @@ def humanoid3d_positions(frames: np.ndarray) -> tuple[np.ndarray, tuple[str, ...
     for name, parent, offset, columns in HUMANOID3D:
         values = frames[:, column : column + columns]
         column += columns
-        local = quaternion_matrices(values) if columns == 4 else hinge_matrices(values[:, 0])
+        local = quat_to_matrix(values) if columns == 4 else hinge_matrices(values[:, 0])
         if parent is None:
             rotation[name] = local
             continue

@@ -19,6 +19,13 @@ def mocap_dirs(given: list[str] | None) -> tuple[Path, ...]:
     return (Path(SHARED_DATA) / "mocap",) + ((clips,) if clips else ())
 
 
+def training_data_options(args: argparse.Namespace) -> dict:
+    """`--conform-proportions` and `--hold-out` as `TrainLifterConfig` / `combine_lifters` keywords."""
+    from vpa_drake.pose.proportions import MEDIAPIPE_PROPORTIONS
+
+    return {"proportions": MEDIAPIPE_PROPORTIONS if args.conform else None, "held_out_clips": tuple(args.hold_out)}
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `train-lifter`, `combine-lifters` and `eval-pose` commands."""
     t = subparsers.add_parser(
@@ -81,7 +88,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run_train_lifter(args: argparse.Namespace) -> int:
     """Train and report the held-out error."""
     from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
-    from vpa_drake.pose.proportions import MEDIAPIPE_PROPORTIONS
 
     config = TrainLifterConfig(
         mocap_dirs=mocap_dirs(args.mocap),
@@ -91,8 +97,7 @@ def run_train_lifter(args: argparse.Namespace) -> int:
         batch_size=args.batch_size,
         seed=args.seed,
         threads=args.threads,
-        proportions=MEDIAPIPE_PROPORTIONS if args.conform else None,
-        held_out_clips=tuple(args.hold_out),
+        **training_data_options(args),
     )
     summary = train_lifter(config, progress=args.progress, resume=args.resume)
     whole = f", held-out clips {summary['held_out_clips_mpjpe_mm']} mm" if args.hold_out else ""
@@ -108,10 +113,8 @@ def run_train_lifter(args: argparse.Namespace) -> int:
 def run_combine_lifters(args: argparse.Namespace) -> int:
     """Combine and print each member's and the ensemble's held-out MPJPE."""
     from vpa_drake.pose.lifter_training import combine_lifters
-    from vpa_drake.pose.proportions import MEDIAPIPE_PROPORTIONS
 
-    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap),
-                             proportions=MEDIAPIPE_PROPORTIONS if args.conform else None, held_out_clips=tuple(args.hold_out))
+    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap), **training_data_options(args))
     for name, per_set in scores.items():
         print(f"{name}: " + ", ".join(f"held-out {k} {v:.1f} mm" for k, v in per_set.items()))
     print(f"wrote {args.output}")

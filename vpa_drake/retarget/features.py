@@ -11,6 +11,7 @@ import numpy as np
 from vpa_drake import robot
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
 from vpa_drake.retarget.targets import HUMAN_FOR_KEYPOINT, body_frame
+from vpa_drake.rotations import quat_to_matrix
 
 # Keypoint bones compared by BAE (Eq. 1): the eight limb bones and the hip and shoulder lines. Both skeletons
 # have them with the same meaning (the spine and pelvis->hip offsets differ between skeletons by design).
@@ -52,16 +53,6 @@ def canonical_human(joints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     bones = local[:, HUMAN_BONE_INDEX[:, 1]] - local[:, HUMAN_BONE_INDEX[:, 0]]
     bones /= np.maximum(np.linalg.norm(bones, axis=-1, keepdims=True), 1e-9)
     return bones, local[:, HUMAN_KEYPOINT_INDEX]
-
-
-def quat_to_matrix(quat: np.ndarray) -> np.ndarray:
-    """Unit quaternions wxyz (T, 4) -> rotation matrices (T, 3, 3)."""
-    w, x, y, z = np.moveaxis(quat / np.linalg.norm(quat, axis=-1, keepdims=True), -1, 0)
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-    ], -2)
 
 
 def root_yaw_tilt(quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
