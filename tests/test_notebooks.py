@@ -13,7 +13,7 @@ from vpa_drake.fileio import write_json_atomic
 from vpa_drake.paths import models_dir
 from vpa_drake.retarget.evaluate import mpjpe_groups
 from vpa_drake.retarget.motion import RobotMotion
-from vpa_drake.retarget.targets import make_targets, resample
+from vpa_drake.retarget.targets import make_targets
 from vpa_drake.sim.verify import verify
 
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
@@ -72,7 +72,7 @@ def test_retarget_quality_runs_on_a_motion_pair_and_an_eval_report(tmp_path, mon
     motion = RobotMotion.load(models_dir() / "motions/eight/pipe_carry.npz")
     human.save(tmp_path / "human.npz")
     motion.save(tmp_path / "robot.npz")
-    targets = make_targets(resample(human, motion.fps)).keypoints
+    targets = make_targets(human.resample(motion.fps)).keypoints
     n = min(len(targets), motion.num_frames)
     groups = mpjpe_groups(motion.keypoints[:n], targets[:n])  # the eval-retarget report's fields, real values
     write_json_atomic(tmp_path / "eval.json", {"mpjpe_world_mm": groups, "mpjpe_canonical_mm": groups})

@@ -180,8 +180,8 @@ def retarget_errors(human, motion) -> np.ndarray:
     the two are dropped.
     """
     from vpa_drake.evaluation import keypoint_errors
-    from vpa_drake.retarget.targets import make_targets, resample
+    from vpa_drake.retarget.targets import make_targets
 
-    targets = make_targets(resample(human, motion.fps)).keypoints
+    targets = make_targets(human.resample(motion.fps)).keypoints
     n = min(len(targets), motion.num_frames)
     return keypoint_errors(motion.keypoints[:n], targets[:n])

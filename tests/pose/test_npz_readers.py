@@ -1,10 +1,10 @@
-"""npz readers: HumanMotion files, named joint arrays (OMOMO, climb), bad arrays; the input kind from the extension."""
+"""HumanMotion resampling; npz readers: HumanMotion files, named joint arrays (OMOMO, climb), bad arrays; the input kind from the extension."""
 
 import numpy as np
 import pytest
 
 from vpa_drake.errors import InputError
-from vpa_drake.pose.motion import HUMAN_JOINTS
+from vpa_drake.pose.motion import HUMAN_JOINTS, HumanMotion
 from vpa_drake.pose.readers import read_motion
 
 from .test_bvh import assert_mocap_quality, write_tiny_bvh
@@ -52,6 +52,20 @@ def test_humanmotion_npz_loads(tmp_path):
     loaded = read_motion(tmp_path / "motion.npz")
     np.testing.assert_array_equal(loaded.joints, reference.joints)
     assert loaded.source == reference.source
+
+
+def test_resample_is_linear_in_joints_and_confidence():
+    t = np.arange(11) / 100.0  # 0.1 s at 100 fps
+    joints = np.ones((11, len(HUMAN_JOINTS), 3), np.float32) * (1.0 + t)[:, None, None]
+    motion = HumanMotion(joints, 100.0, np.tile(np.linspace(0, 1, 11)[:, None], (1, len(HUMAN_JOINTS))), "ramp")
+    half = motion.resample(50.0)
+    assert half.fps == 50.0 and half.num_frames == 6 and half.source == "ramp"
+    np.testing.assert_allclose(half.joints[:, 0, 0], 1.0 + np.arange(6) / 50.0, atol=1e-6)
+    np.testing.assert_allclose(half.confidence[:, 0], np.linspace(0, 1, 6), atol=1e-6)
+    assert motion.resample(100.0) is motion
+    held = motion.at_times(np.array([-1.0, 0.05, 1.0]), 30.0, "cropped")
+    np.testing.assert_allclose(held.joints[:, 3, 2], [1.0, 1.05, 1.1], atol=1e-6)
+    assert held.source == "cropped"
 
 
 def test_bad_named_arrays(tmp_path):

@@ -4,11 +4,10 @@ import pytest
 
 from vpa_drake.actions import make_action
 from vpa_drake.pose.motion import HumanMotion
-from vpa_drake.retarget.targets import resample
 
 
 @pytest.fixture(scope="session")
 def walk() -> HumanMotion:
     """0.6 s of `concrete_block_carry` at 50 fps."""
-    motion = resample(make_action("concrete_block_carry", 0), 50.0)
+    motion = make_action("concrete_block_carry", 0).resample(50.0)
     return HumanMotion(motion.joints[:30], motion.fps, motion.confidence[:30], "test walk")

@@ -8,13 +8,12 @@ from vpa_drake.paths import models_dir
 from vpa_drake.retarget import RobotMotion
 from vpa_drake.retarget.evaluate import joint_limit_violations
 from vpa_drake.retarget.feet import sole_heights
-from vpa_drake.retarget.targets import resample
 
 
 @pytest.mark.parametrize("action", catalogue().suite("eight"))
 def test_committed_motion(action):
     motion = RobotMotion.load(models_dir() / "motions" / "eight" / f"{action}.npz")
     assert motion.fps == 50.0
-    assert motion.num_frames == resample(make_action(action, 0), 50.0).num_frames
+    assert motion.num_frames == make_action(action, 0).resample(50.0).num_frames
     assert joint_limit_violations(motion.qpos) == 0
     assert sole_heights(motion.qpos).min() > -0.01

@@ -80,10 +80,7 @@ def _read_recording(action: Action, data_dir: Path, fps: float) -> HumanMotion:
     t = np.arange(action.recording.start_s, end, 1.0 / fps)
     if len(t) < 2:
         raise InputError(f"action {action.name}: recording window {action.recording.start_s}-{end} s is empty")
-    flat = motion.joints.reshape(motion.num_frames, -1)
-    joints = np.stack([np.interp(t, t_src, flat[:, k]) for k in range(flat.shape[1])], -1)
-    conf = np.stack([np.interp(t, t_src, motion.confidence[:, k]) for k in range(len(HUMAN_JOINTS))], -1)
-    return HumanMotion(joints.reshape(len(t), -1, 3), fps, conf, f"{path} ({action.name})")
+    return motion.at_times(t, fps, f"{path} ({action.name})")
 
 
 def _recorded_height(motion: HumanMotion) -> float:

@@ -127,15 +127,6 @@ class TrainLifterConfig:
     proportions: BoneProportions | None = None  # every clip conformed to these first (None: as captured)
 
 
-def resample(motion: HumanMotion, fps: float) -> np.ndarray:
-    """Joints (T', 21, 3) linearly resampled to `fps`."""
-    times = np.arange(0.0, motion.duration_s - 1.0 / motion.fps + 1e-9, 1.0 / fps)
-    source = np.arange(motion.num_frames) / motion.fps
-    flat = motion.joints.reshape(motion.num_frames, -1)
-    out = np.stack([np.interp(times, source, flat[:, k]) for k in range(flat.shape[1])], axis=1)
-    return out.reshape(len(times), *motion.joints.shape[1:]).astype(np.float32)
-
-
 def load_clips(mocap_dirs: tuple[Path, ...], fps: float, min_frames: int) -> tuple[list[np.ndarray], list[str], list[str]]:
     """Every readable human mocap file under each of `mocap_dirs` with at least `min_frames` frames once
     resampled to `fps`. Returns (clips, used, skipped)."""
@@ -146,7 +137,7 @@ def load_clips(mocap_dirs: tuple[Path, ...], fps: float, min_frames: int) -> tup
     files = [sorted(p for p in Path(d).rglob("*") if p.suffix.lower() in suffixes) for d in mocap_dirs]
     for path in (p for folder in files for p in folder):
         try:
-            clip = resample(read_motion(path), fps)
+            clip = read_motion(path).resample(fps).joints
         except InputError as err:
             skipped.append(f"{path}: {err}")
             continue

@@ -126,6 +126,22 @@ class HumanMotion:
         stops = np.concatenate([seen[breaks], [seen[-1]]]) + 1
         return [(int(a), int(b)) for a, b in zip(starts, stops) if b - a >= min_s * self.fps]
 
+    def resample(self, fps: float) -> "HumanMotion":
+        """Linear resampling to `fps`: frames at k / fps, k = 0 .. within the clip (the same motion if fps is its own)."""
+        if np.isclose(fps, self.fps):
+            return self
+        return self.at_times(np.arange(0.0, (self.num_frames - 1) / self.fps + 1e-9, 1.0 / fps), fps)
+
+    def at_times(self, times: np.ndarray, fps: float, source: str | None = None) -> "HumanMotion":
+        """The motion linearly interpolated at `times` (s from its first frame; held outside it), as a clip at
+        `fps` (joints and confidence alike)."""
+        own = np.arange(self.num_frames) / self.fps
+        flat = np.concatenate([self.joints.reshape(self.num_frames, -1), self.confidence], axis=1)
+        out = np.stack([np.interp(times, own, col) for col in flat.T], axis=1)
+        joints, conf = np.split(out, [self.joints[0].size], axis=1)
+        return HumanMotion(joints.reshape(len(times), *self.joints.shape[1:]), fps, conf,
+                           self.source if source is None else source)
+
     def frames(self, start: int, stop: int) -> "HumanMotion":
         """The sub-clip of frames [start, stop)."""
         return HumanMotion(self.joints[start:stop], self.fps, self.confidence[start:stop],

@@ -5,7 +5,7 @@ Public API:
 - `IKRetargeter(IKConfig()).retarget(human) -> (RobotMotion, IKReport)` (ik.py): the ground truth; Newton SQP by default, the same problem as a Drake InverseKinematics program
   with SNOPT selectable (IKConfig.solver).
 - `load_retargeter(path=None).retarget(human) -> RobotMotion` (network.py): the paper's network (`limb_stage=True`: + the limb stage).
-- `make_targets`, `resample` (targets.py); `foot_metrics`, `sole_heights` (feet.py).
+- `make_targets` (targets.py; a human is resampled to the robot's rate first: `HumanMotion.resample`); `foot_metrics`, `sole_heights` (feet.py).
 - `vpa_drake.sim.retargeter_system.RetargeterSystem`: the network as a Drake LeafSystem.
 Heavy modules are imported on use; only RobotMotion is imported here.
 """

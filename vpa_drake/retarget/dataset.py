@@ -13,7 +13,6 @@ from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.features import canonical_human, canonical_robot
 from vpa_drake.retarget.motion import RobotMotion
-from vpa_drake.retarget.targets import resample
 
 
 @dataclass(frozen=True)
@@ -51,7 +50,7 @@ class PairSet:
 def ground_truth(name: str, human: HumanMotion, folder: Path, fps: float, retargeter=None) -> RobotMotion:
     """The IK RobotMotion of a clip from `folder/<name>.npz`, solved (and saved there) if absent or stale."""
     path = folder / f"{name}.npz"
-    expected = resample(human, fps).num_frames
+    expected = human.resample(fps).num_frames
     if path.is_file():
         motion = RobotMotion.load(path)
         if motion.num_frames == expected and np.isclose(motion.fps, fps):
@@ -69,7 +68,7 @@ def build_pairs(humans: dict[str, HumanMotion], robots: dict[str, RobotMotion], 
     parts = []
     names = tuple(sorted(humans))
     for i, name in enumerate(tqdm(names, desc="pairs", unit="clip", leave=False)):
-        human = resample(humans[name], fps)
+        human = humans[name].resample(fps)
         motion = robots[name]
         if motion.num_frames != human.num_frames:
             raise InputError(f"{name}: {human.num_frames} human frames but {motion.num_frames} robot frames")

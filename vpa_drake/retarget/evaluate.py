@@ -44,9 +44,8 @@ class ClipResult:
 
 def evaluate_clip(net: NetRetargeter, ik, human: HumanMotion, fps: float) -> ClipResult:
     """Retarget one clip with both methods (human resampled once to `fps`, so the frames are the same)."""
-    from vpa_drake.retarget.targets import resample
-
-    human = resample(human, fps)
+    
+    human = human.resample(fps)
     t0 = time.perf_counter()
     ik_motion, _ = ik.retarget(human)
     t1 = time.perf_counter()

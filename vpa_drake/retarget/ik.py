@@ -37,7 +37,7 @@ from vpa_drake.retarget.feet import SIDES, FootMetrics, foot_metrics, sole_spher
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.qp import solve_qp
 from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id, quat_velocity_map
-from vpa_drake.retarget.targets import LIMBS, TargetConfig, Targets, make_targets, resample
+from vpa_drake.retarget.targets import LIMBS, TargetConfig, Targets, make_targets
 from vpa_drake.sim.plant import parse_g1, qpos_to_drake_order
 
 # Human body frame -> G1 body whose orientation follows it.
@@ -374,7 +374,7 @@ class IKRetargeter:
         """Retarget a whole motion (resampled to config.fps first); failed frames are listed in the report."""
         c = self.config
         if c.fps is not None:
-            motion = resample(motion, c.fps)
+            motion = motion.resample(c.fps)
         targets = make_targets(motion, c.targets)
         T = motion.num_frames
         q = self.initial_guess(targets)

@@ -210,10 +210,10 @@ class NetRetargeter:
         """Retarget a motion: joints and pelvis tilt from the network, root position (scaled, on the ground) and
         heading from the human, as in the IK retargeter's targets; a root below ground is lifted."""
         from vpa_drake.retarget.feet import sole_heights
-        from vpa_drake.retarget.targets import make_targets, resample
+        from vpa_drake.retarget.targets import make_targets
 
         if fps is not None:
-            motion = resample(motion, fps)
+            motion = motion.resample(fps)
         targets = make_targets(motion)
         bones, _ = canonical_human(motion.joints)
         joints, tilt, _ = self.predict(bones)

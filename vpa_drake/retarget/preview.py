@@ -12,7 +12,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.motion import RobotMotion
-from vpa_drake.retarget.targets import make_targets, resample
+from vpa_drake.retarget.targets import make_targets
 from vpa_drake.sim.meshcat_io import AddMeshcatRecording, make_meshcat, save_recording, start_recording
 from vpa_drake.sim.retargeter_system import AddG1Puppet
 from vpa_drake.sim.skeleton import SKELETON_OFFSET_M, animate_skeleton
@@ -21,7 +21,7 @@ from vpa_drake.sim.skeleton import SKELETON_OFFSET_M, animate_skeleton
 def write_preview(motion: RobotMotion, human: HumanMotion, path: str | os.PathLike) -> None:
     """Write a Meshcat HTML that replays `motion` with `human` (resampled to the motion's rate, scaled to the
     G1's leg length) beside it."""
-    human = resample(human, motion.fps)
+    human = human.resample(motion.fps)
     frames = min(motion.num_frames, human.num_frames)
     times = np.arange(frames) / motion.fps
     builder = DiagramBuilder()

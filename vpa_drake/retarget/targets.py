@@ -130,18 +130,6 @@ def check_motion(motion: HumanMotion) -> None:
         raise InputError(f"{motion.source or 'motion'}: the legs have no length; not a human body")
 
 
-def resample(motion: HumanMotion, fps: float) -> HumanMotion:
-    """Linear resampling of a motion to `fps` (frames at k / fps, k = 0 .. within the clip)."""
-    if np.isclose(fps, motion.fps):
-        return motion
-    t_src = np.arange(motion.num_frames) / motion.fps
-    t_new = np.arange(0.0, t_src[-1] + 1e-9, 1.0 / fps)
-    flat = motion.joints.reshape(motion.num_frames, -1)
-    joints = np.stack([np.interp(t_new, t_src, col) for col in flat.T], axis=1).reshape(len(t_new), -1, 3)
-    conf = np.stack([np.interp(t_new, t_src, col) for col in motion.confidence.T], axis=1)
-    return HumanMotion(joints, fps, conf, motion.source)
-
-
 def human_leg_length(joints: np.ndarray) -> float:
     """Median thigh + shank length over the clip, both legs averaged (m)."""
     lengths = []
