@@ -63,6 +63,7 @@ def test_resample_is_linear_in_joints_and_confidence():
     np.testing.assert_allclose(half.joints[:, 0, 0], 1.0 + np.arange(6) / 50.0, atol=1e-6)
     np.testing.assert_allclose(half.confidence[:, 0], np.linspace(0, 1, 6), atol=1e-6)
     assert motion.resample(100.0) is motion
+    assert motion.resample(99.9999).num_frames == 10  # a nearly equal rate is resampled (the lifter's recipe relies on it)
     held = motion.at_times(np.array([-1.0, 0.05, 1.0]), 30.0, "cropped")
     np.testing.assert_allclose(held.joints[:, 3, 2], [1.0, 1.05, 1.1], atol=1e-6)
     assert held.source == "cropped"

@@ -127,8 +127,9 @@ class HumanMotion:
         return [(int(a), int(b)) for a, b in zip(starts, stops) if b - a >= min_s * self.fps]
 
     def resample(self, fps: float) -> "HumanMotion":
-        """Linear resampling to `fps`: frames at k / fps, k = 0 .. within the clip (the same motion if fps is its own)."""
-        if np.isclose(fps, self.fps):
+        """Linear resampling to `fps`: frames at k / fps, k = 0 .. within the clip (the same motion if fps is exactly
+        its own; a nearly equal rate, e.g. 30.00003 fps, is resampled, which may drop the last frame)."""
+        if fps == self.fps:
             return self
         return self.at_times(np.arange(0.0, (self.num_frames - 1) / self.fps + 1e-9, 1.0 / fps), fps)
 
