@@ -44,7 +44,6 @@ class ClipResult:
 
 def evaluate_clip(net: NetRetargeter, ik, human: HumanMotion, fps: float) -> ClipResult:
     """Retarget one clip with both methods (human resampled once to `fps`, so the frames are the same)."""
-    
     human = human.resample(fps)
     t0 = time.perf_counter()
     ik_motion, _ = ik.retarget(human)
