@@ -38,7 +38,7 @@ from vpa_drake.pose.lifting import (
     read_checkpoint,
     save_lifter,
 )
-from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX, HumanMotion
+from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX
 from vpa_drake.pose.proportions import BoneProportions, conform, scale_bones
 from vpa_drake.pose.synthetic_poses import Donors, make_donors, synthetic_windows
 
