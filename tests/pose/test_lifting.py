@@ -14,6 +14,7 @@ from vpa_drake.pose.lifter_training import (
     KeypointNoiseConfig,
     TrainingPoses,
     VirtualCameraConfig,
+    keypoint_noise,
     mpjpe_loss,
     sample_batch,
 )
@@ -128,6 +129,32 @@ def test_loss_decreases_on_a_tiny_batch() -> None:
     assert losses[-1] < 0.5 * losses[0]
 
 
+def test_keypoint_noise_is_correlated_over_frames_and_held_on_single_images() -> None:
+    rng = np.random.default_rng(0)
+    white = rng.normal(size=(4000, 27, 3, 2))
+    np.testing.assert_array_equal(keypoint_noise(white, 0.0, None), white)
+    noise = keypoint_noise(white, 0.6, None)
+    assert abs(noise.std() - 1.0) < 0.02
+    for lag in (1, 2, 4):
+        assert abs(np.corrcoef(noise[:, 20 - lag].ravel(), noise[:, 20].ravel())[0, 1] - 0.6**lag) < 0.03
+    held = np.arange(4000) < 100
+    still = keypoint_noise(white, 0.6, held)
+    assert np.ptp(still[held], axis=1).max() == 0.0 and np.ptp(still[~held], axis=1).min() > 0.0
+    np.testing.assert_array_equal(still[~held], noise[~held])
+    with pytest.raises(InputError, match="temporal_correlation"):
+        KeypointNoiseConfig(temporal_correlation=1.0)
+
+
+def test_single_image_samples_hold_their_noise_when_asked() -> None:
+    poses = TrainingPoses([synthetic_clip()], np.ones(1))
+    cams = VirtualCameraConfig(static_fraction=1.0)
+    for hold in (False, True):
+        noise = KeypointNoiseConfig(hold_static=hold, temporal_correlation=0.5)
+        inputs, _ = sample_batch(poses, 8, 27, cams, noise, np.random.default_rng(1))
+        spread = np.ptp(inputs, axis=1).max()
+        assert (spread < 1e-6) if hold else (spread > 1e-3)
+
+
 def test_enforced_bone_lengths_are_constant_and_symmetric() -> None:
     rng = np.random.default_rng(1)
     clip = synthetic_clip(30)
@@ -226,3 +253,21 @@ def test_whole_clips_held_out_by_name(tmp_path) -> None:
         training_poses(replace(config, held_out_clips=("run*",)), np.random.default_rng(0))
     with pytest.raises(InputError, match="leave no mocap clip to train on"):
         training_poses(replace(config, held_out_clips=("*.npz",)), np.random.default_rng(0))
+
+
+def test_train_and_combine_commands_take_the_noise_options(tmp_path, capsys) -> None:
+    from vpa_drake.cli import main
+    from vpa_drake.pose.lifting import read_checkpoint
+
+    HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
+    noise = ["--noise-correlation", "0.6", "--hold-static-noise"]
+    for seed in (0, 1):
+        args = ["train-lifter", "--mocap", str(tmp_path), "--steps", "2", "--batch-size", "8", "--seed", str(seed),
+                "-o", str(tmp_path / f"l{seed}.pt"), "--log-dir", str(tmp_path / f"log{seed}"), "--no-progress"]  # fmt: skip
+        assert main(args + noise) == 0
+    config = read_checkpoint(tmp_path / "l0.pt")["meta"]["config"]
+    assert "'temporal_correlation': 0.6" in config["noise"] and "'hold_static': True" in config["noise"]
+    combine = ["combine-lifters", str(tmp_path / "l0.pt"), str(tmp_path / "l1.pt"), "--mocap", str(tmp_path), "-o", str(tmp_path / "e.pt")]
+    assert main(combine + noise) == 0 and "ensemble: held-out mocap" in capsys.readouterr().out
+    assert main(combine + ["--noise-correlation", "1.5", "-o", str(tmp_path / "bad.pt")]) == 2
+    assert "temporal_correlation must be in [0, 1), got 1.5" in capsys.readouterr().err and not (tmp_path / "bad.pt").exists()

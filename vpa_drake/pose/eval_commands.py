@@ -20,10 +20,23 @@ def mocap_dirs(given: list[str] | None) -> tuple[Path, ...]:
 
 
 def training_data_options(args: argparse.Namespace) -> dict:
-    """`--conform-proportions` and `--hold-out` as `TrainLifterConfig` / `combine_lifters` keywords."""
+    """`--conform-proportions`, `--hold-out` and the 2D noise options as `TrainLifterConfig` / `combine_lifters` keywords."""
+    from vpa_drake.pose.lifter_training import KeypointNoiseConfig
     from vpa_drake.pose.proportions import MEDIAPIPE_PROPORTIONS
 
-    return {"proportions": MEDIAPIPE_PROPORTIONS if args.conform else None, "held_out_clips": tuple(args.hold_out)}
+    return {
+        "proportions": MEDIAPIPE_PROPORTIONS if args.conform else None,
+        "held_out_clips": tuple(args.hold_out),
+        "noise": KeypointNoiseConfig(temporal_correlation=args.noise_correlation, hold_static=args.hold_static),
+    }
+
+
+def add_noise_arguments(parser: argparse.ArgumentParser, suffix: str = "") -> None:
+    """The 2D noise options of `vpa train-lifter` (`suffix` ends each help text)."""
+    parser.add_argument("--noise-correlation", dest="noise_correlation", type=float, default=0.0, metavar="RHO",
+                        help=f"AR(1) coefficient of the 2D noise between frames at the lifter's 30 fps (default 0: independent){suffix}")
+    parser.add_argument("--hold-static-noise", dest="hold_static", action="store_true", help="single-image samples keep "
+                        f"one noise draw on every frame of their window (one detection), instead of a new draw per frame{suffix}")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -47,6 +60,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "(e.g. 'humanoid3d_*') of whole mocap clips never trained on and scored apart, to judge a data source blind")
     t.add_argument("--conform-proportions", dest="conform", action="store_true", help="conform every clip to MediaPipe's "
                    "landmark bone proportions first (an experiment: worse than the default on the real-image references, BENCHMARKS.md)")
+    add_noise_arguments(t)
     t.add_argument("--resume", action="store_true", help="continue the run whose state is in --log-dir/latest.pt")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     t.set_defaults(func=run_train_lifter)
@@ -63,6 +77,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "(default: as train-lifter's)")
     c.add_argument("--conform-proportions", dest="conform", action="store_true", help="the members were trained with it")
     c.add_argument("--hold-out", dest="hold_out", nargs="+", default=(), metavar="PATTERN", help="the members' --hold-out")
+    add_noise_arguments(c, suffix="; the members' value, for the held-out batches")
     c.add_argument("-o", "--output", default="models/pose/lifter.pt", help="ensemble checkpoint path")
     c.set_defaults(func=run_combine_lifters)
 

@@ -7,8 +7,8 @@ Optionally every clip is first conformed to one set of bone proportions (`propor
 whatever its source's joint convention (tried; not the committed recipe: BENCHMARKS.md).
 Every window is optionally mirrored, scaled, frozen into one repeated frame (single images), viewed by a
 random pinhole camera around the person and projected to 2D with MediaPipe-like errors (per-sample noise
-level, larger at wrists and ankles, occasional gross outliers, landmark definitions offset from the mocap
-joint centres), normalized like video keypoints; the target is the centre frame's 21 joints in that
+level, larger at wrists and ankles, optionally correlated from frame to frame and held on single images,
+occasional gross outliers, landmark definitions offset from the mocap joint centres), normalized like video keypoints; the target is the centre frame's 21 joints in that
 camera's frame relative to the hips. One seed drives the sampling, the initialization and dropout.
 Held out: the last part of every mocap clip and, by file name (`held_out_clips`), whole clips, so that what a
 new data source adds can be scored on clips of it that were never trained on.
@@ -81,6 +81,12 @@ class KeypointNoiseConfig:
     outlier_probability: float = 0.04  # per joint and sample: a gross error held over the window
     outlier_std: float = 0.3
     definition_offset_m: float = 0.02  # per joint and sample: the landmark is not the mocap joint centre
+    temporal_correlation: float = 0.0  # AR(1) coefficient of the noise from one frame to the next (0: independent)
+    hold_static: bool = False  # a single image's repeated frame is one detection: its noise held over the window
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.temporal_correlation < 1.0:
+            raise InputError(f"keypoint noise temporal_correlation must be in [0, 1), got {self.temporal_correlation}")
 
 
 @dataclass(frozen=True)
@@ -212,6 +218,17 @@ def pose_windows(poses: TrainingPoses, batch: int, window: int, rng: np.random.G
     return windows
 
 
+def keypoint_noise(white: np.ndarray, correlation: float, held: np.ndarray | None) -> np.ndarray:
+    """Unit-variance noise (B, T, ...) from white noise: AR(1) over the frames with `correlation` (0: the white
+    noise itself), and for the samples in `held` (B,) (None: none) the first frame's noise on every frame."""
+    noise = white.copy()
+    for t in range(1, white.shape[1]) if correlation > 0 else ():
+        noise[:, t] = correlation * noise[:, t - 1] + np.sqrt(1.0 - correlation**2) * white[:, t]
+    if held is not None:
+        noise[held] = noise[held, :1]
+    return noise
+
+
 def view_windows(
     windows: np.ndarray, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -241,7 +258,7 @@ def view_windows(
     seen = camera[:, :, INPUT_INDEX] + rng.normal(0.0, noise.definition_offset_m, (batch, 1, len(INPUT_INDEX), 3))
     inputs = normalize_keypoints(seen[..., :2] / seen[..., 2:3])
     std = noise.std * rng.uniform(*noise.level, (batch, 1, 1, 1)) * np.where(DISTAL, noise.distal_factor, 1.0)[:, None]
-    inputs += rng.normal(0.0, 1.0, inputs.shape) * std
+    inputs += keypoint_noise(rng.normal(0.0, 1.0, inputs.shape), noise.temporal_correlation, static if noise.hold_static else None) * std
     outliers = rng.random((batch, 1, len(INPUT_INDEX), 1)) < noise.outlier_probability
     inputs += outliers * rng.normal(0.0, noise.outlier_std, (batch, 1, len(INPUT_INDEX), 2))
     centre = camera[:, half]
@@ -334,18 +351,18 @@ def held_out_mm(model: Lifter, batches: dict[str, tuple[np.ndarray, np.ndarray]]
 
 def combine_lifters(
     paths: list[Path], out: Path, mocap_dirs: tuple[Path, ...], seed: int = 0, proportions: BoneProportions | None = None,
-    held_out_clips: tuple[str, ...] = (),
+    held_out_clips: tuple[str, ...] = (), noise: KeypointNoiseConfig = KeypointNoiseConfig(),
 ) -> dict:
     """Average independently trained lifters into one ensemble checkpoint; score every member and the
-    ensemble on the same held-out batches (`validation_batches` of `seed`; clips conformed to `proportions`
-    and `held_out_clips` held out as the members were trained). Returns those scores (mm)."""
+    ensemble on the same held-out batches (`validation_batches` of `seed`; clips conformed to `proportions`,
+    `held_out_clips` held out and 2D errors drawn by `noise`, as the members were trained). Returns those scores (mm)."""
     checkpoints = [read_checkpoint(p) for p in paths]
     members = [lifter_from_checkpoint(c) for c in checkpoints]
     if any(isinstance(m, LifterEnsemble) for m in members) or len(members) < 2:
         raise InputError("combine at least two single lifters (not ensembles)")
     ensemble = LifterEnsemble(members)
     config = TrainLifterConfig(mocap_dirs=mocap_dirs, seed=seed, lifter=ensemble.config, proportions=proportions,
-                               held_out_clips=held_out_clips)
+                               held_out_clips=held_out_clips, noise=noise)
     poses, held, _, _ = training_poses(config, np.random.default_rng(seed))
     batches = validation_batches(config, poses, held)
     scores = {str(p): held_out_mm(m, batches) for p, m in zip(paths, members)}
