@@ -32,11 +32,16 @@ def training_data_options(args: argparse.Namespace) -> dict:
 
 
 def add_noise_arguments(parser: argparse.ArgumentParser, suffix: str = "") -> None:
-    """The 2D noise options of `vpa train-lifter` (`suffix` ends each help text)."""
-    parser.add_argument("--noise-correlation", dest="noise_correlation", type=float, default=0.0, metavar="RHO",
-                        help=f"AR(1) coefficient of the 2D noise between frames at the lifter's 30 fps (default 0: independent){suffix}")
-    parser.add_argument("--hold-static-noise", dest="hold_static", action="store_true", help="single-image samples keep "
-                        f"one noise draw on every frame of their window (one detection), instead of a new draw per frame{suffix}")
+    """The 2D noise options of `vpa train-lifter`, defaults from `KeypointNoiseConfig` (`suffix` ends each help text)."""
+    from vpa_drake.pose.lifter_training import KeypointNoiseConfig
+
+    default = KeypointNoiseConfig()
+    parser.add_argument("--noise-correlation", dest="noise_correlation", type=float, default=default.temporal_correlation,
+                        metavar="RHO", help="AR(1) coefficient of the 2D noise between frames at the lifter's 30 fps, 0: "
+                        f"independent (default {default.temporal_correlation}){suffix}")
+    parser.add_argument("--hold-static-noise", dest="hold_static", action=argparse.BooleanOptionalAction, default=default.hold_static,
+                        help="single-image samples keep one noise draw on every frame of their window (one detection), "
+                        f"instead of a new draw per frame (default {'on' if default.hold_static else 'off'}){suffix}")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
