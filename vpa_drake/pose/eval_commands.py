@@ -38,7 +38,8 @@ def add_noise_arguments(parser: argparse.ArgumentParser, suffix: str = "") -> No
     default = KeypointNoiseConfig()
     parser.add_argument("--noise-correlation", dest="noise_correlation", type=float, default=default.temporal_correlation,
                         metavar="RHO", help="AR(1) coefficient of the 2D noise between frames at the lifter's 30 fps, 0: "
-                        f"independent (default {default.temporal_correlation}){suffix}")
+                        f"independent (default {default.temporal_correlation}; 0.63, measured on MediaPipe, was no better on "
+                        f"the real-image references: BENCHMARKS.md){suffix}")
     parser.add_argument("--hold-static-noise", dest="hold_static", action=argparse.BooleanOptionalAction, default=default.hold_static,
                         help="single-image samples keep one noise draw on every frame of their window (one detection), "
                         f"instead of a new draw per frame (default {'on' if default.hold_static else 'off'}){suffix}")
