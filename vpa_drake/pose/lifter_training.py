@@ -8,8 +8,8 @@ whatever its source's joint convention (tried; not the committed recipe: BENCHMA
 Every window is optionally mirrored, scaled, frozen into one repeated frame (single images), viewed by a
 random pinhole camera around the person and projected to 2D with MediaPipe-like errors (per-sample noise
 level, larger at wrists and ankles, optionally correlated from frame to frame and held on single images,
-occasional gross outliers, landmark definitions offset from the mocap joint centres), normalized like video keypoints; the target is the centre frame's 21 joints in that
-camera's frame relative to the hips. One seed drives the sampling, the initialization and dropout.
+occasional gross outliers, landmark definitions offset from the mocap joint centres), normalized like video
+keypoints; the target is the centre frame's 21 joints in that camera's frame relative to the hips. One seed drives the sampling, the initialization and dropout.
 Held out: the last part of every mocap clip and, by file name (`held_out_clips`), whole clips, so that what a
 new data source adds can be scored on clips of it that were never trained on.
 """
@@ -222,8 +222,9 @@ def keypoint_noise(white: np.ndarray, correlation: float, held: np.ndarray | Non
     """Unit-variance noise (B, T, ...) from white noise: AR(1) over the frames with `correlation` (0: the white
     noise itself), and for the samples in `held` (B,) (None: none) the first frame's noise on every frame."""
     noise = white.copy()
-    for t in range(1, white.shape[1]) if correlation > 0 else ():
-        noise[:, t] = correlation * noise[:, t - 1] + np.sqrt(1.0 - correlation**2) * white[:, t]
+    if correlation > 0:
+        for t in range(1, white.shape[1]):
+            noise[:, t] = correlation * noise[:, t - 1] + np.sqrt(1.0 - correlation**2) * white[:, t]
     if held is not None:
         noise[held] = noise[held, :1]
     return noise
