@@ -9,7 +9,8 @@ Every window is optionally mirrored, scaled, frozen into one repeated frame (sin
 random pinhole camera around the person and projected to 2D with MediaPipe-like errors (per-sample noise
 level, larger at wrists and ankles, optionally correlated from frame to frame and held on single images,
 occasional gross outliers, landmark definitions offset from the mocap joint centres), normalized like video
-keypoints; the target is the centre frame's 21 joints in that camera's frame relative to the hips. One seed drives the sampling, the initialization and dropout.
+keypoints; the target is the centre frame's 21 joints in that camera's frame relative to the hips. One seed
+drives the sampling, the initialization and dropout.
 Held out: the last part of every mocap clip and, by file name (`held_out_clips`), whole clips, so that what a
 new data source adds can be scored on clips of it that were never trained on.
 """
