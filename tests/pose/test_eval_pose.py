@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from vpa_drake.cli import main as vpa
-from vpa_drake.pose.evaluation import H36M_TO_HUMAN, joint_errors
+from vpa_drake.pose.evaluation import H36M_TO_HUMAN, depth_order, joint_errors
 from vpa_drake.pose.methods import blend_world_landmarks, procrustes_align
 from vpa_drake.pose.motion import JOINT_INDEX
 
@@ -59,8 +59,30 @@ def test_eval_pose_h36m_table_and_json(shared_data: Path, tmp_path: Path) -> Non
         assert set(result["per_joint_pa_mpjpe_mm"]) == set(H36M_TO_HUMAN.values())
         assert 0 < result["pa_mpjpe_mm"] <= result["mpjpe_mm"] < 500
         assert len(result["per_frame_pa_mpjpe_mm"]) == len(report["h36m"]["frames"]) == 4
+        order = result["limb_depth_order"]
+        assert 0 < order["bones"] <= 32 and 0.0 <= order["agreement"] <= 1.0
         # The aligned skeletons behind the figure reproduce the reported error.
         aligned, truth = np.asarray(result["pa_aligned_joints_m"]), np.asarray(report["h36m"]["truth_joints_m"])
         assert abs(1000 * np.linalg.norm(aligned - truth, axis=-1).mean() - result["pa_mpjpe_mm"]) < 0.2
     figure = out.with_suffix(".png")
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and figure.stat().st_size > 20_000
+
+
+def test_depth_order_counts_limbs_that_point_the_way_the_reference_does() -> None:
+    names = list(H36M_TO_HUMAN.values())
+    truth = np.zeros((1, len(names), 3))
+    for side in ("left", "right"):  # every limb bone 10 cm deeper at its lower end
+        for depth, joint in enumerate(("arm", "forearm", "hand")):
+            truth[0, names.index(f"{side}_{joint}"), 2] = 0.1 * depth
+        for depth, joint in enumerate(("up_leg", "leg", "foot")):
+            truth[0, names.index(f"{side}_{joint}"), 2] = 0.1 * depth
+    bones = [f"{s}_{a}->{s}_{b}" for s in ("left", "right") for a, b in (("arm", "forearm"), ("forearm", "hand"))]
+    bones += [f"{s}_{a}->{s}_{b}" for s in ("left", "right") for a, b in (("up_leg", "leg"), ("leg", "foot"))]
+    assert depth_order(truth, truth) == {"agreement": 1.0, "bones": 8, "per_bone": dict.fromkeys(bones, 1.0)}
+    flipped = truth.copy()
+    flipped[0, names.index("left_hand"), 2] = 0.0  # the left forearm now points towards the camera
+    order = depth_order(flipped, truth)
+    assert order["agreement"] == 0.875 and order["per_bone"]["left_forearm->left_hand"] == 0.0
+    shallow = truth.copy()
+    shallow[..., 2] *= 0.5  # 5 cm apart: below the threshold, nothing counted
+    assert depth_order(truth, shallow) == {"agreement": None, "bones": 0, "per_bone": dict.fromkeys(order["per_bone"])}

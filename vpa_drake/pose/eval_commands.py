@@ -165,7 +165,9 @@ def run_eval_pose(args: argparse.Namespace) -> int:
         p2s = report["pose2sim"]
         titles["pose2sim"] = f"Pose2Sim {p2s['reference_view']} vs {len(p2s['views'])}-view triangulation, {p2s['scored_frames']} frames"
     for section, title in titles.items():
-        console.print(_error_table(report[section]["methods"], f"{title} (mm; MPJPE root-aligned | PA-MPJPE)"))
+        methods = report[section]["methods"]
+        console.print(_error_table(methods, f"{title} (mm; MPJPE root-aligned | PA-MPJPE)"))
+        console.print(_depth_order_line(methods), soft_wrap=True)
     if "bone_length_cv" in report:
         bones = Table(title="bone-length coefficient of variation over each video (mean | max over bones)")
         bones.add_column("video")
@@ -181,6 +183,19 @@ def run_eval_pose(args: argparse.Namespace) -> int:
     write_h36m_figure(report["h36m"], figure)
     console.print(f"wrote {args.output} and {figure} (the H36M frames' skeletons)")
     return 0
+
+
+def _depth_order_line(methods: dict) -> str:
+    """One line: each method's limb depth order agreement with the reference."""
+    from vpa_drake.pose.evaluation import MIN_DEPTH_ORDER_M
+
+    parts = []
+    for method, result in methods.items():
+        order = result["limb_depth_order"]
+        share = "n/a" if order["agreement"] is None else f"{order['agreement']:.0%}"
+        parts.append(f"{method} {share} of {order['bones']}")
+    return (f"limb depth order as in the reference (limbs whose ends are > {100 * MIN_DEPTH_ORDER_M:.0f} cm apart in "
+            "depth): " + ", ".join(parts))
 
 
 def _error_table(methods: dict, title: str):

@@ -12,6 +12,12 @@ Pose2Sim (`--pose2sim`): the 4 calibrated views are triangulated (MediaPipe 2D p
 that view is scored against it over the same 13 joints, on the frames where all of them triangulate.
 The reference inherits MediaPipe's joint definitions (its hips, ankles, ...), so part of the error is
 definition, not estimate.
+
+Limb depth order (both references): for the 8 limb bones among those joints (upper arms, forearms, thighs,
+shanks), whether the estimate puts the bone's lower end nearer to or farther from the camera than its upper end,
+as the reference does, counted where the reference's two ends differ in depth by more than `MIN_DEPTH_ORDER_M`.
+It is the one thing 2D keypoints leave open (a limb seen foreshortened points towards or away from the camera),
+and the wrists' error is mostly that (BENCHMARKS.md, "Pose from video").
 """
 
 from __future__ import annotations
@@ -45,6 +51,12 @@ H36M_TO_HUMAN: dict[int, str] = {
     16: "right_hand",
 }
 
+# Limb bones between `H36M_TO_HUMAN` joints (not the hips' two), scored for depth order.
+DEPTH_ORDER_BONES: tuple[tuple[str, str], ...] = tuple(
+    (p, c) for p, c in HUMAN_BONES if p != "hips" and {p, c} <= set(H36M_TO_HUMAN.values())
+)
+MIN_DEPTH_ORDER_M = 0.06  # a bone counts where its ends' camera depths differ by more than this in the reference
+
 
 @dataclass(frozen=True)
 class EvalConfig:
@@ -67,6 +79,23 @@ def joint_errors(prediction: np.ndarray, target: np.ndarray, *, procrustes: bool
     else:
         prediction = prediction - prediction[:, :1] + target[:, :1]
     return np.linalg.norm(prediction - target, axis=-1)
+
+
+def depth_order(prediction: np.ndarray, truth: np.ndarray) -> dict:
+    """Limb depth order of camera-frame `prediction` and `truth` (N, 13, 3) over `H36M_TO_HUMAN` joints: the share
+    of the bones (`DEPTH_ORDER_BONES`, |depth difference| > `MIN_DEPTH_ORDER_M` in `truth`) whose lower end the
+    prediction puts on the same side (nearer / farther) of the upper end, overall and per bone (None: none counted)."""
+    names = list(H36M_TO_HUMAN.values())
+    agree, per_bone = [], {}
+    for parent, child in DEPTH_ORDER_BONES:
+        a, b = names.index(parent), names.index(child)
+        true_dz, dz = truth[:, b, 2] - truth[:, a, 2], prediction[:, b, 2] - prediction[:, a, 2]
+        counted = np.abs(true_dz) > MIN_DEPTH_ORDER_M
+        same = np.sign(dz[counted]) == np.sign(true_dz[counted])
+        agree.append(same)
+        per_bone[f"{parent}->{child}"] = round(float(same.mean()), 3) if counted.any() else None
+    agreed = np.concatenate(agree)
+    return {"agreement": round(float(agreed.mean()), 3) if agreed.size else None, "bones": int(agreed.size), "per_bone": per_bone}
 
 
 def _camera(cameras: dict, image_name: str) -> PinholeCamera:
@@ -107,7 +136,8 @@ def h36m_predictions(h36m_dir: Path, lifter_path: Path | None, methods: tuple[st
 
 
 def score(predictions: dict[str, np.ndarray], truth: np.ndarray, *, keep_joints: bool = False) -> dict:
-    """MPJPE and PA-MPJPE (mm) per method over the `H36M_TO_HUMAN` joints, overall, per frame and per joint;
+    """MPJPE and PA-MPJPE (mm) per method over the `H36M_TO_HUMAN` joints, overall, per frame and per joint, and
+    the limb depth order (`depth_order`); predictions (N, 21, 3) and truth (N, 13, 3) in the camera frame;
     `keep_joints`: also each frame's Procrustes-aligned joints (m), for the figure."""
     ours = [JOINT_INDEX[n] for n in H36M_TO_HUMAN.values()]
     result = {}
@@ -121,6 +151,7 @@ def score(predictions: dict[str, np.ndarray], truth: np.ndarray, *, keep_joints:
             "per_frame_pa_mpjpe_mm": [round(float(v), 1) for v in pa.mean(1)],
             "per_joint_mpjpe_mm": {n: round(float(v), 1) for n, v in zip(H36M_TO_HUMAN.values(), root.mean(0))},
             "per_joint_pa_mpjpe_mm": {n: round(float(v), 1) for n, v in zip(H36M_TO_HUMAN.values(), pa.mean(0))},
+            "limb_depth_order": depth_order(pred[:, ours], truth),
         }
         if keep_joints:
             aligned = np.stack([procrustes_align(p, t) for p, t in zip(pred[:, ours], truth)])
