@@ -10,6 +10,7 @@ import pytest
 
 from vpa_drake.cli import main as vpa
 from vpa_drake.errors import InputError
+from vpa_drake.pose.motion import JOINT_INDEX
 from vpa_drake.pose.multiview import TriangulationConfig, read_qualisys, triangulate
 
 CAMERA_XML = """<camera serial="{name}">
@@ -93,3 +94,62 @@ def test_eval_pose_pose2sim(shared_data: Path, tmp_path: Path) -> None:
     assert vpa(["eval-pose", "--h36m", str(tmp_path), "--videos", "", "--pose2sim", str(folder), "-o", str(out)]) == 2
     assert not out.exists()  # the H36M folder is bad: clear error, no partial report
     json.dumps(report)
+
+
+def _pose2sim(shared_data: Path) -> tuple[list[Path], Path]:
+    folder = shared_data / "video" / "pose2sim_single_person"
+    return sorted((folder / "videos").glob("cam0*.mp4")), next((folder / "calibration").glob("*.qca.txt"))
+
+
+def test_calibrated_views_triangulate_into_a_grounded_motion(shared_data: Path) -> None:
+    from vpa_drake.pose.multiview import read_views
+
+    videos, calibration = _pose2sim(shared_data)
+    motion = read_views(videos, calibration, progress=False, max_frames=30)
+    assert motion.num_frames == 30 and motion.fps == 60.0 and np.isfinite(motion.joints).all()
+    lengths = motion.bone_lengths()
+    assert (lengths.std(axis=0) / lengths.mean(axis=0)).max() < 0.2  # the video criterion; bones are not forced
+    feet = [JOINT_INDEX[n] for n in ("left_foot", "left_toe_base", "right_foot", "right_toe_base")]
+    assert np.mean(np.abs(motion.joints[:, feet, 2].min(axis=1)) < 0.05) > 0.8
+    assert 0.6 < np.median(motion.joints[:, JOINT_INDEX["hips"], 2]) < 1.1  # a standing adult, in metres
+    assert motion.confidence.mean() > 0.5 and "4 calibrated views" in motion.source
+
+
+def _blank_video(path: Path, size: tuple[int, int], fps: float, frames: int = 3) -> Path:
+    """A video of `frames` grey frames (no person) at `size` (width, height) and `fps`."""
+    import cv2
+
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
+    for _ in range(frames):
+        writer.write(np.full((size[1], size[0], 3), 128, np.uint8))
+    writer.release()
+    return path
+
+
+def test_calibrated_views_that_do_not_fit_are_clear_errors(shared_data: Path, tmp_path: Path) -> None:
+    from vpa_drake.pose.multiview import read_views
+
+    videos, calibration = _pose2sim(shared_data)
+    with pytest.raises(InputError, match=r"cam09.mp4 not calibrated"):
+        read_views([videos[0], _blank_video(tmp_path / "cam09.mp4", (1080, 1920), 60.0)], calibration, progress=False)
+    with pytest.raises(InputError, match=r"cam02.mp4: 540x960 frames, but camera cam02 is calibrated for 1088x1920"):
+        read_views([videos[0], _blank_video(tmp_path / "cam02.mp4", (540, 960), 60.0)], calibration, progress=False, max_frames=3)
+    with pytest.raises(InputError, match=r"not at one frame rate \(cam01.mp4 60 fps, cam02.mp4 30 fps\)"):
+        read_views([videos[0], _blank_video(tmp_path / "cam02.mp4", (1080, 1920), 30.0)], calibration, progress=False, max_frames=3)
+    blank = [_blank_video(tmp_path / f"cam0{k}.mp4", (1080, 1920), 60.0) for k in (1, 2)]
+    with pytest.raises(InputError, match=r"hips, .* never seen in 2 views at once \(of 3 frames\)"):
+        read_views(blank, calibration, progress=False)
+
+
+def test_pose_cli_with_calibration(shared_data: Path, tmp_path: Path) -> None:
+    from vpa_drake.pose.motion import HumanMotion
+
+    videos, calibration = _pose2sim(shared_data)
+    out = tmp_path / "views.npz"
+    assert vpa(["pose", *map(str, videos[:2]), "-o", str(out), "--no-progress"]) == 2  # no calibration
+    assert vpa(["pose", str(videos[0]), "--calibration", str(calibration), "-o", str(out)]) == 2  # one view
+    assert vpa(["pose", *map(str, videos[:2]), "--calibration", str(calibration), "--method", "lifted", "-o", str(out)]) == 2
+    assert not out.exists()
+    assert vpa(["pose", *map(str, videos[:2]), "--calibration", str(calibration), "-o", str(out), "--no-progress"]) == 0
+    motion = HumanMotion.load(out)
+    assert motion.num_frames == 100 and "2 calibrated views" in motion.source

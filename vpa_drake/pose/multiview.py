@@ -1,5 +1,6 @@
-"""A multi-view 3D reference: calibrated cameras (Qualisys `.qca.txt`) and robust DLT triangulation of 2D
-keypoints, to score a monocular estimate from one of the views.
+"""Calibrated views: cameras (Qualisys `.qca.txt`) and robust DLT triangulation of 2D keypoints, for a 3D
+reference to score a monocular estimate from one of the views (`vpa eval-pose --pose2sim`), and for human
+motion from synchronized videos of those cameras (`read_views`, `vpa pose VIDEO... --calibration FILE`).
 
 Calibration convention, as Pose2Sim converts Qualisys files: the `transform` rotation M (rows r1., r2.,
 r3.) and the camera position t (mm) give world -> camera R = diag(1, -1, -1) M and translation -R t / 1000
@@ -20,6 +21,7 @@ import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
+from vpa_drake.pose.motion import HUMAN_JOINTS, MAX_PERSON_GAP_S, HumanMotion
 
 SUBPIXELS = 64.0
 QUALISYS_TO_OPENCV = np.diag([1.0, -1.0, -1.0])
@@ -154,3 +156,56 @@ def triangulate(
         error[columns] = leave_out[view[columns], columns]
     valid = ((weights > 0).sum(0) >= config.min_views) & (error <= config.max_reprojection_px)
     return points.reshape(*shape, 3), valid.reshape(shape)
+
+
+MAX_SIZE_MISMATCH = 0.05  # a video may differ from its camera's calibrated image size by this fraction (padding)
+
+
+def read_views(
+    videos: list[str | os.PathLike], calibration: str | os.PathLike, *, progress: bool = True, max_frames: int | None = None,
+    triangulation: TriangulationConfig = TriangulationConfig(),
+) -> HumanMotion:
+    """Human motion from synchronized videos of calibrated cameras, one file per camera named after its serial
+    in the Qualisys `calibration` (cam01.mp4, ...): BlazePose 2D in every view, each joint triangulated
+    (`triangulate`), per-joint gaps up to `MAX_PERSON_GAP_S` interpolated, One-Euro smoothing, then placed as
+    mocap is (`finish_motion`: the calibration's axes, up from the body, ground at z = 0). Confidence: the
+    joint's mean BlazePose visibility over the views, 0 where it did not triangulate."""
+    from vpa_drake.pose.filtering import fill_gaps, one_euro
+    from vpa_drake.pose.readers import MocapOptions, finish_motion
+    from vpa_drake.pose.video import VideoPoseConfig, landmark_track
+
+    cameras = read_qualisys(calibration)
+    paths = [Path(v) for v in videos]
+    unknown = [p.name for p in paths if p.stem not in cameras]
+    if unknown or len(paths) < 2 or len({p.stem for p in paths}) < len(paths):
+        raise InputError(f"{calibration}: needs two or more videos named after its cameras ({', '.join(cameras)}); "
+                         f"got {', '.join(p.name for p in paths)}" + (f" ({', '.join(unknown)} not calibrated)" if unknown else ""))
+    config = VideoPoseConfig()
+    tracks, rates = [], []
+    for path in paths:
+        source, track = landmark_track(path, config, max_frames, progress)
+        size, calibrated = np.array(source.size), np.array(cameras[path.stem].size)
+        if np.any(np.abs(size - calibrated) > MAX_SIZE_MISMATCH * calibrated):
+            raise InputError(f"{path}: {size[0]}x{size[1]} frames, but camera {path.stem} is calibrated for "
+                             f"{calibrated[0]}x{calibrated[1]} (resized or cropped?)")
+        tracks.append(track)
+        rates.append(source.fps)
+    if max(rates) > 1.01 * min(rates):
+        raise InputError(f"the videos are not at one frame rate ({', '.join(f'{p.name} {r:g} fps' for p, r in zip(paths, rates))})")
+    frames = min(len(t.found) for t in tracks)
+    projections = np.stack([cameras[p.stem].projection for p in paths])
+    pixels = np.stack([t.pixels[:frames] for t in tracks])
+    visibility = np.stack([t.visibility[:frames] * t.found[:frames, None] for t in tracks])
+    points, valid = triangulate(projections, pixels, visibility, triangulation)
+    unseen = [HUMAN_JOINTS[j] for j in np.flatnonzero(~valid.any(axis=0))]
+    if unseen:
+        raise InputError(f"{', '.join(p.name for p in paths)}: {', '.join(unseen)} never seen in {triangulation.min_views} views "
+                         f"at once (of {frames} frames)")
+    fps = float(np.mean(rates))
+    max_gap = int(round(MAX_PERSON_GAP_S * fps))
+    for j in range(len(HUMAN_JOINTS)):
+        points[:, j], _ = fill_gaps(points[:, j], valid[:, j], max_gap)
+    confidence = (visibility.mean(axis=0) * valid).astype(np.float32)
+    source = f"{len(paths)} calibrated views ({', '.join(p.name for p in paths)}; {calibration})"
+    return finish_motion(one_euro(points, fps), fps=fps, source=source, options=MocapOptions(units="m"),
+                         confidence=confidence, right_handed=True)
