@@ -219,7 +219,7 @@ def write_h36m_figure(section: dict, path: str | Path) -> None:
 
 def evaluate_pose2sim(config: EvalConfig) -> dict:
     """The reference view's monocular estimates scored against the multi-view triangulation (mm)."""
-    from vpa_drake.pose.multiview import read_qualisys, triangulate
+    from vpa_drake.pose.multiview import read_qualisys, triangulate_tracks
     from vpa_drake.pose.video import VideoPoseConfig, landmark_track
 
     folder = Path(config.pose2sim_dir)
@@ -236,12 +236,9 @@ def evaluate_pose2sim(config: EvalConfig) -> dict:
             raise InputError(f"{video}: the video of calibrated camera {name} is missing")
         source, tracks[name] = landmark_track(video, VideoPoseConfig(), config.max_frames, progress=False)
         fps[name] = source.fps
-    frames = min(len(t.found) for t in tracks.values())
-    projections = np.stack([cameras[n].projection for n in tracks])
-    pixels = np.stack([t.pixels[:frames] for t in tracks.values()])
-    visibility = np.stack([t.visibility[:frames] * t.found[:frames, None] for t in tracks.values()])
     ours = [JOINT_INDEX[n] for n in H36M_TO_HUMAN.values()]
-    points, valid = triangulate(projections, pixels[:, :, ours], visibility[:, :, ours])
+    points, valid = triangulate_tracks(cameras, tracks, ours)
+    frames = len(points)
     reference = cameras[config.reference_view]
     seen = valid.all(axis=1) & tracks[config.reference_view].found[:frames]
     if not seen.any():

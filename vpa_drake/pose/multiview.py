@@ -21,6 +21,7 @@ import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
+from vpa_drake.pose.landmarks import LandmarkTrack
 from vpa_drake.pose.motion import HUMAN_JOINTS, MAX_PERSON_GAP_S, HumanMotion
 
 SUBPIXELS = 64.0
@@ -158,6 +159,20 @@ def triangulate(
     return points.reshape(*shape, 3), valid.reshape(shape)
 
 
+def triangulate_tracks(
+    cameras: dict[str, CalibratedCamera], tracks: dict[str, LandmarkTrack], joints: list[int] | None = None,
+    config: TriangulationConfig = TriangulationConfig(),
+) -> tuple[np.ndarray, np.ndarray]:
+    """The views' BlazePose tracks (keyed by camera) triangulated over their common frames, all 21 joints or
+    `joints`: points (T, J, 3) and the validity mask (T, J) of `triangulate`."""
+    frames = min(len(t.found) for t in tracks.values())
+    joints = list(range(len(HUMAN_JOINTS))) if joints is None else joints
+    projections = np.stack([cameras[name].projection for name in tracks])
+    pixels = np.stack([t.pixels[:frames, joints] for t in tracks.values()])
+    visibility = np.stack([t.visibility[:frames, joints] * t.found[:frames, None] for t in tracks.values()])
+    return triangulate(projections, pixels, visibility, config)
+
+
 MAX_SIZE_MISMATCH = 0.05  # a video may differ from its camera's calibrated image size by this fraction (padding)
 
 
@@ -181,31 +196,27 @@ def read_views(
         raise InputError(f"{calibration}: needs two or more videos named after its cameras ({', '.join(cameras)}); "
                          f"got {', '.join(p.name for p in paths)}" + (f" ({', '.join(unknown)} not calibrated)" if unknown else ""))
     config = VideoPoseConfig()
-    tracks, rates = [], []
+    tracks, rates = {}, []
     for path in paths:
-        source, track = landmark_track(path, config, max_frames, progress)
+        source, tracks[path.stem] = landmark_track(path, config, max_frames, progress)
         size, calibrated = np.array(source.size), np.array(cameras[path.stem].size)
         if np.any(np.abs(size - calibrated) > MAX_SIZE_MISMATCH * calibrated):
             raise InputError(f"{path}: {size[0]}x{size[1]} frames, but camera {path.stem} is calibrated for "
                              f"{calibrated[0]}x{calibrated[1]} (resized or cropped?)")
-        tracks.append(track)
         rates.append(source.fps)
     if max(rates) > 1.01 * min(rates):
         raise InputError(f"the videos are not at one frame rate ({', '.join(f'{p.name} {r:g} fps' for p, r in zip(paths, rates))})")
-    frames = min(len(t.found) for t in tracks)
-    projections = np.stack([cameras[p.stem].projection for p in paths])
-    pixels = np.stack([t.pixels[:frames] for t in tracks])
-    visibility = np.stack([t.visibility[:frames] * t.found[:frames, None] for t in tracks])
-    points, valid = triangulate(projections, pixels, visibility, triangulation)
+    points, valid = triangulate_tracks(cameras, tracks, config=triangulation)
     unseen = [HUMAN_JOINTS[j] for j in np.flatnonzero(~valid.any(axis=0))]
     if unseen:
         raise InputError(f"{', '.join(p.name for p in paths)}: {', '.join(unseen)} never seen in {triangulation.min_views} views "
-                         f"at once (of {frames} frames)")
+                         f"at once (of {len(points)} frames)")
     fps = float(np.mean(rates))
     max_gap = int(round(MAX_PERSON_GAP_S * fps))
     for j in range(len(HUMAN_JOINTS)):
         points[:, j], _ = fill_gaps(points[:, j], valid[:, j], max_gap)
-    confidence = (visibility.mean(axis=0) * valid).astype(np.float32)
+    visibility = np.mean([t.visibility[: len(points)] * t.found[: len(points), None] for t in tracks.values()], axis=0)
+    confidence = (visibility * valid).astype(np.float32)
     source = f"{len(paths)} calibrated views ({', '.join(p.name for p in paths)}; {calibration})"
     return finish_motion(one_euro(points, fps), fps=fps, source=source, options=MocapOptions(units="m"),
                          confidence=confidence, right_handed=True)
