@@ -35,7 +35,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     video = p.add_argument_group("video options")
     video.add_argument("--fov-deg", dest="fov_deg", type=float, help="camera horizontal field of view (default 60)")
     video.add_argument("--method", help="3D method: blend (default: our lifter averaged with MediaPipe's 3D), lifted (our lifter alone) or mediapipe (baseline)")
-    p.add_argument("--preview", help="also write a preview: PNG of 3D stick figures (mocap) or overlay (video)")
+    p.add_argument("--preview", help="also write a preview: PNG of 3D stick figures (mocap) or overlay (video; on the last "
+                   "view with --calibration)")
     p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     p.set_defaults(func=run_pose)
 

@@ -182,9 +182,10 @@ def read_views(
 ) -> HumanMotion:
     """Human motion from synchronized videos of calibrated cameras, one file per camera named after its serial
     in the Qualisys `calibration` (cam01.mp4, ...): BlazePose 2D in every view, each joint triangulated
-    (`triangulate`), per-joint gaps up to `MAX_PERSON_GAP_S` interpolated, One-Euro smoothing, then placed as
-    mocap is (`finish_motion`: the calibration's axes, up from the body, ground at z = 0). Confidence: the
-    joint's mean BlazePose visibility over the views, 0 where it did not triangulate."""
+    (`triangulate`) where two views see it, its gaps up to `MAX_PERSON_GAP_S` interpolated (longer ones hold
+    the nearest position), One-Euro smoothing, then placed as mocap is (`finish_motion`: the calibration's axes,
+    up from the body, ground at z = 0). Confidence: the joint's mean BlazePose visibility over the views, 0 in
+    the frames where it did not triangulate."""
     from vpa_drake.pose.filtering import fill_gaps, one_euro
     from vpa_drake.pose.readers import MocapOptions, finish_motion
     from vpa_drake.pose.video import VideoPoseConfig, landmark_track
