@@ -153,3 +153,34 @@ def test_pose_cli_with_calibration(shared_data: Path, tmp_path: Path) -> None:
     assert vpa(["pose", *map(str, videos[:2]), "--calibration", str(calibration), "-o", str(out), "--no-progress"]) == 0
     motion = HumanMotion.load(out)
     assert motion.num_frames == 100 and "2 calibrated views" in motion.source
+
+
+def test_views_are_made_to_agree_on_one_person_and_its_sides(tmp_path: Path) -> None:
+    from vpa_drake.pose.landmarks import LandmarkTrack
+    from vpa_drake.pose.motion import MIRROR_JOINTS
+    from vpa_drake.pose.multiview import consistent_tracks, triangulate_tracks
+
+    _qualisys_file(tmp_path / "calib.qca.txt", count=4)
+    cameras = read_qualisys(tmp_path / "calib.qca.txt")
+    rng = np.random.default_rng(3)
+    person = rng.uniform(-0.3, 0.3, (6, 21, 3)) + np.array([0.0, 0.0, 1.0])  # 6 frames of 21 joints
+    other = person + np.array([0.8, -0.5, 0.0])  # a second person beside the first
+    tracks = {}
+    for k, (name, cam) in enumerate(cameras.items()):
+        seen = person.copy()
+        if k == 3:
+            seen[:3] = other[:3]  # cam04 follows the other person in frames 0-2 ...
+        if k == 1:
+            seen[4:] = seen[4:, list(MIRROR_JOINTS)]  # ... and cam02 has left and right swapped in frames 4-5
+        homogeneous = np.einsum("ij,tkj->tki", cam.projection, np.concatenate([seen, np.ones((6, 21, 1))], -1))
+        pixels = homogeneous[..., :2] / homogeneous[..., 2:]
+        tracks[name] = LandmarkTrack(pixels, seen, np.ones((6, 21)), np.ones(6, bool), cam.size)
+    fixed = consistent_tracks(cameras, tracks)
+    assert fixed["cam01"].found.all() and fixed["cam02"].found.all() and fixed["cam03"].found.all()
+    assert fixed["cam04"].found.tolist() == [False, False, False, True, True, True]
+    np.testing.assert_array_equal(fixed["cam02"].world, person)  # swapped back
+    points, valid = triangulate_tracks(cameras, fixed)
+    assert valid.all()
+    np.testing.assert_allclose(points, person, atol=1e-6)
+    points, _ = triangulate_tracks(cameras, tracks)
+    assert np.abs(points - person).max() > 0.05  # as detected, some joint mixes the two people or the two sides

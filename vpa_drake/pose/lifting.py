@@ -20,7 +20,7 @@ from torch import nn
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
-from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX
+from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX, MIRROR_JOINTS, mirror_name
 
 LIFTER_INPUT_JOINTS: tuple[str, ...] = (
     "left_arm", "left_forearm", "left_hand", "right_arm", "right_forearm", "right_hand",
@@ -31,16 +31,11 @@ INPUT_INDEX: tuple[int, ...] = tuple(JOINT_INDEX[n] for n in LIFTER_INPUT_JOINTS
 _HIP_PAIR = (LIFTER_INPUT_JOINTS.index("left_up_leg"), LIFTER_INPUT_JOINTS.index("right_up_leg"))
 
 
-def _mirror_name(name: str) -> str:
-    return name.replace("left_", "@").replace("right_", "left_").replace("@", "right_")
-
-
-# Index permutations that swap left and right (for mirroring and symmetric bone lengths).
-MIRROR_JOINTS: tuple[int, ...] = tuple(JOINT_INDEX[_mirror_name(n)] for n in HUMAN_JOINTS)
+# Index permutations that swap left and right (for mirroring and symmetric bone lengths; joints: MIRROR_JOINTS).
 MIRROR_BONES: tuple[int, ...] = tuple(
-    HUMAN_BONES.index((_mirror_name(p), _mirror_name(c))) for p, c in HUMAN_BONES
+    HUMAN_BONES.index((mirror_name(p), mirror_name(c))) for p, c in HUMAN_BONES
 )
-MIRROR_INPUT: tuple[int, ...] = tuple(LIFTER_INPUT_JOINTS.index(_mirror_name(n)) for n in LIFTER_INPUT_JOINTS)
+MIRROR_INPUT: tuple[int, ...] = tuple(LIFTER_INPUT_JOINTS.index(mirror_name(n)) for n in LIFTER_INPUT_JOINTS)
 DEFAULT_WEIGHTS = "pose/lifter.pt"
 LIFT_BATCH = 2048  # windows per forward pass in `lift_sequence`
 

@@ -42,6 +42,14 @@ HUMAN_JOINTS: tuple[str, ...] = (
 )
 JOINT_INDEX: dict[str, int] = {name: i for i, name in enumerate(HUMAN_JOINTS)}
 
+
+def mirror_name(name: str) -> str:
+    """The name with left and right swapped ("left_hand" -> "right_hand"; "hips" stays)."""
+    return name.replace("left_", "@").replace("right_", "left_").replace("@", "right_")
+
+
+MIRROR_JOINTS: tuple[int, ...] = tuple(JOINT_INDEX[mirror_name(n)] for n in HUMAN_JOINTS)  # left <-> right
+
 # Bones as (parent, child) joint names: the skeleton's tree, used for bone lengths and drawing.
 HUMAN_BONES: tuple[tuple[str, str], ...] = (
     ("hips", "spine"),

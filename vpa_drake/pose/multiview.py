@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import os
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +22,7 @@ import numpy as np
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
 from vpa_drake.pose.landmarks import LandmarkTrack
-from vpa_drake.pose.motion import HUMAN_JOINTS, MAX_PERSON_GAP_S, HumanMotion
+from vpa_drake.pose.motion import HUMAN_JOINTS, JOINT_INDEX, MAX_PERSON_GAP_S, HumanMotion, mirror_name
 
 SUBPIXELS = 64.0
 QUALISYS_TO_OPENCV = np.diag([1.0, -1.0, -1.0])
@@ -173,6 +173,54 @@ def triangulate_tracks(
     return triangulate(projections, pixels, visibility, config)
 
 
+# The two halves whose sides BlazePose can swap independently, keyed by the part whose left/right pair judges them
+# (the shoulder joints for the arms, the hip joints for the legs): the parts swapped with it.
+SIDE_GROUPS: dict[str, tuple[str, ...]] = {
+    "arm": ("shoulder", "arm", "forearm", "hand"),
+    "up_leg": ("up_leg", "leg", "foot", "toe_base"),
+}
+
+
+def _half_mirror(parts: tuple[str, ...]) -> np.ndarray:
+    """The joint permutation (21,) that swaps left and right for the joints named `{side}_{part}` only."""
+    return np.array([JOINT_INDEX[mirror_name(n)] if n.split("_", 1)[-1] in parts else j for j, n in enumerate(HUMAN_JOINTS)])
+
+
+def _pair_error(camera: CalibratedCamera, points: np.ndarray, pixels: np.ndarray) -> np.ndarray:
+    """Per frame, the mean pixel distance between a left/right pair of points (T, 2, 3) projected by `camera`
+    and pixels (T, 2, 2) (infinite where the view has no pixels)."""
+    errors = reprojection_errors(camera.projection[None], points.reshape(-1, 3), np.nan_to_num(pixels, nan=1e9).reshape(1, -1, 2))
+    return errors.reshape(pixels.shape[:2]).mean(axis=1)
+
+
+def consistent_tracks(
+    cameras: dict[str, CalibratedCamera], tracks: dict[str, LandmarkTrack], config: TriangulationConfig = TriangulationConfig()
+) -> dict[str, LandmarkTrack]:
+    """The tracks made to agree, frame by frame, with the person the views agree on: the shoulder and hip joints
+    triangulated from all views (where they agree on all four). In each view the arms, then the legs, are kept
+    if their pair of joints reprojects within `config.max_reprojection_px` (mean) and swapped left for right if
+    only then they do (BlazePose mislabels one half of a person seen from behind); a view where a half fits
+    neither way is left out for that frame (it follows someone else). So no joint is triangulated from two
+    people or from a left and a right limb."""
+    pairs = {part: [JOINT_INDEX[f"{side}_{part}"] for side in ("left", "right")] for part in SIDE_GROUPS}
+    consensus, valid = triangulate_tracks(cameras, tracks, [j for pair in pairs.values() for j in pair], config)
+    judged = valid.all(axis=1)  # elsewhere every view stays as it is
+    frames, out = len(consensus), {}
+    for name, track in tracks.items():
+        order = np.broadcast_to(np.arange(len(HUMAN_JOINTS)), (frames, len(HUMAN_JOINTS))).copy()
+        seen = track.found[:frames].copy()
+        for k, (part, pair) in enumerate(pairs.items()):
+            points, pixels = consensus[:, 2 * k : 2 * k + 2], track.pixels[:frames, pair]
+            fits = ~judged | (_pair_error(cameras[name], points, pixels) <= config.max_reprojection_px)
+            swap = ~fits & (_pair_error(cameras[name], points[:, ::-1], pixels) <= config.max_reprojection_px)
+            order[swap] = order[swap][:, _half_mirror(SIDE_GROUPS[part])]
+            seen &= fits | swap
+        rows = np.arange(frames)[:, None]
+        out[name] = replace(track, pixels=track.pixels[:frames][rows, order], world=track.world[:frames][rows, order],
+                            visibility=track.visibility[:frames][rows, order], found=seen)
+    return out
+
+
 MAX_SIZE_MISMATCH = 0.05  # a video may differ from its camera's calibrated image size by this fraction (padding)
 
 
@@ -182,7 +230,7 @@ def read_views(
 ) -> HumanMotion:
     """Human motion from synchronized videos of calibrated cameras, one file per camera named after its serial
     in the Qualisys `calibration` (cam01.mp4, ...): BlazePose 2D in every view, each joint triangulated
-    (`triangulate`) where two views see it, its gaps up to `MAX_PERSON_GAP_S` interpolated (longer ones hold
+    (`triangulate`) where two views agree (`consistent_tracks`) on it, its gaps up to `MAX_PERSON_GAP_S` interpolated (longer ones hold
     the nearest position), One-Euro smoothing, then placed as mocap is (`finish_motion`: the calibration's axes,
     up from the body, ground at z = 0). Confidence: the joint's mean BlazePose visibility over the views, 0 in
     the frames where it did not triangulate."""
@@ -207,6 +255,7 @@ def read_views(
         rates.append(source.fps)
     if max(rates) > 1.01 * min(rates):
         raise InputError(f"the videos are not at one frame rate ({', '.join(f'{p.name} {r:g} fps' for p, r in zip(paths, rates))})")
+    tracks = consistent_tracks(cameras, tracks, triangulation)
     points, valid = triangulate_tracks(cameras, tracks, config=triangulation)
     unseen = [HUMAN_JOINTS[j] for j in np.flatnonzero(~valid.any(axis=0))]
     if unseen:
@@ -216,7 +265,7 @@ def read_views(
     max_gap = int(round(MAX_PERSON_GAP_S * fps))
     for j in range(len(HUMAN_JOINTS)):
         points[:, j], _ = fill_gaps(points[:, j], valid[:, j], max_gap)
-    visibility = np.mean([t.visibility[: len(points)] * t.found[: len(points), None] for t in tracks.values()], axis=0)
+    visibility = np.mean([t.visibility * t.found[:, None] for t in tracks.values()], axis=0)
     confidence = (visibility * valid).astype(np.float32)
     source = f"{len(paths)} calibrated views ({', '.join(p.name for p in paths)}; {calibration})"
     return finish_motion(one_euro(points, fps), fps=fps, source=source, options=MocapOptions(units="m"),
