@@ -7,9 +7,10 @@ measure the definition, not the estimate. MPJPE is root-aligned (pelvis on pelvi
 H36M protocol-1 style, pelvis included); PA-MPJPE first aligns scale, rotation and translation
 (Procrustes), per frame.
 
-Pose2Sim (`--pose2sim`): the 4 calibrated views are triangulated (MediaPipe 2D per view, robust DLT,
-`multiview.py`) into a 3D reference in the reference view's camera frame, and the monocular estimate of
-that view is scored against it over the same 13 joints, on the frames where all of them triangulate.
+Pose2Sim (`--pose2sim`): the 4 calibrated views are triangulated (MediaPipe 2D per view, made to agree on one
+person and its left and right first, then robust DLT; `multiview.py`) into a 3D reference in the reference
+view's camera frame, and the monocular estimate of that view is scored against it over the same 13 joints, on
+the frames where all of them triangulate.
 The reference inherits MediaPipe's joint definitions (its hips, ankles, ...), so part of the error is
 definition, not estimate.
 
@@ -219,7 +220,7 @@ def write_h36m_figure(section: dict, path: str | Path) -> None:
 
 def evaluate_pose2sim(config: EvalConfig) -> dict:
     """The reference view's monocular estimates scored against the multi-view triangulation (mm)."""
-    from vpa_drake.pose.multiview import read_qualisys, triangulate_tracks
+    from vpa_drake.pose.multiview import consistent_tracks, read_qualisys, triangulate_tracks
     from vpa_drake.pose.video import VideoPoseConfig, landmark_track
 
     folder = Path(config.pose2sim_dir)
@@ -237,7 +238,7 @@ def evaluate_pose2sim(config: EvalConfig) -> dict:
         source, tracks[name] = landmark_track(video, VideoPoseConfig(), config.max_frames, progress=False)
         fps[name] = source.fps
     ours = [JOINT_INDEX[n] for n in H36M_TO_HUMAN.values()]
-    points, valid = triangulate_tracks(cameras, tracks, ours)
+    points, valid = triangulate_tracks(cameras, consistent_tracks(cameras, tracks), ours)
     frames = len(points)
     reference = cameras[config.reference_view]
     seen = valid.all(axis=1) & tracks[config.reference_view].found[:frames]
