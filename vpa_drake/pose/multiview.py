@@ -229,11 +229,11 @@ def read_views(
     triangulation: TriangulationConfig = TriangulationConfig(),
 ) -> HumanMotion:
     """Human motion from synchronized videos of calibrated cameras, one file per camera named after its serial
-    in the Qualisys `calibration` (cam01.mp4, ...): BlazePose 2D in every view, each joint triangulated
-    (`triangulate`) where two views agree (`consistent_tracks`) on it, its gaps up to `MAX_PERSON_GAP_S` interpolated (longer ones hold
-    the nearest position), One-Euro smoothing, then placed as mocap is (`finish_motion`: the calibration's axes,
-    up from the body, ground at z = 0). Confidence: the joint's mean BlazePose visibility over the views, 0 in
-    the frames where it did not triangulate."""
+    in the Qualisys `calibration` (cam01.mp4, ...): BlazePose 2D in every view, the views made to agree on one
+    person and its sides (`consistent_tracks`), each joint triangulated (`triangulate`) where two views see it,
+    its gaps up to `MAX_PERSON_GAP_S` interpolated (longer ones hold the nearest position), One-Euro smoothing,
+    then placed as mocap is (`finish_motion`: the calibration's axes, up from the body, ground at z = 0).
+    Confidence: the joint's mean BlazePose visibility over the views, 0 in the frames where it did not triangulate."""
     from vpa_drake.pose.filtering import fill_gaps, one_euro
     from vpa_drake.pose.readers import MocapOptions, finish_motion
     from vpa_drake.pose.video import VideoPoseConfig, landmark_track
