@@ -12,6 +12,7 @@ from vpa_drake.cli import main as vpa
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import FOOT_JOINTS, PinholeCamera, camera_to_world, solve_root_translation
 from vpa_drake.pose.filtering import fill_gaps, one_euro
+from vpa_drake.pose.landmarks import LandmarkTrack
 from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
 from vpa_drake.pose.video import read_video, write_overlay_preview
 
@@ -135,3 +136,43 @@ def test_gap_filling_and_one_euro() -> None:
     rng = np.random.default_rng(0)
     noisy = 1.0 + rng.normal(0, 0.05, (300, 3))
     assert one_euro(noisy, 30.0).std(axis=0).max() < 0.5 * noisy.std(axis=0).min()
+
+
+def _walking_track(frames: int = 16) -> LandmarkTrack:
+    """A person moving smoothly across the image: arms and legs apart on their sides, world depth per joint."""
+    rng = np.random.default_rng(4)
+    base = rng.uniform(-60, 60, (21, 2))
+    for side, sign in (("left", 1.0), ("right", -1.0)):  # sides well apart in the image
+        for joint in JOINT_INDEX:
+            if joint.startswith(side):
+                base[JOINT_INDEX[joint], 0] += sign * 80.0
+    pixels = base[None] + np.linspace(0, 30, frames)[:, None, None] * np.array([1.0, 0.2]) + np.array([320.0, 240.0])
+    world = np.concatenate([pixels / 400.0, rng.uniform(-0.2, 0.2, (1, 21, 1)).repeat(frames, 0)], -1)
+    return LandmarkTrack(pixels, world, np.ones((frames, 21)), np.ones(frames, bool), (640, 480))
+
+
+def test_left_right_mislabels_of_one_half_are_undone() -> None:
+    from dataclasses import replace
+
+    from vpa_drake.pose.landmarks import consistent_sides
+    from vpa_drake.pose.motion import SIDE_GROUPS, half_mirror
+
+    track = _walking_track()
+    same = consistent_sides(track)
+    np.testing.assert_array_equal(same.pixels, track.pixels)  # nothing mislabelled: nothing changes
+    np.testing.assert_array_equal(same.world, track.world)
+    legs = half_mirror(SIDE_GROUPS["up_leg"])
+    bad = [5, 6, 7, 11]  # the legs' labels swapped in a stretch and in one frame; a gap at frame 9
+    found = np.ones(16, bool)
+    found[9] = False
+    mislabelled = replace(track, pixels=track.pixels.copy(), world=track.world.copy(), found=found)
+    mislabelled.pixels[bad] = track.pixels[bad][:, legs]
+    mislabelled.world[bad] = track.world[bad][:, legs]
+    fixed = consistent_sides(mislabelled)
+    np.testing.assert_allclose(fixed.pixels[found], track.pixels[found])
+    leg_joints = [JOINT_INDEX[f"{s}_{p}"] for s in ("left", "right") for p in SIDE_GROUPS["up_leg"]]
+    np.testing.assert_allclose(fixed.world[bad][:, leg_joints, :2], track.world[bad][:, leg_joints, :2])
+    np.testing.assert_allclose(fixed.world[bad][:, leg_joints, 2], -track.world[bad][:, leg_joints, 2])  # depth mirrored
+    np.testing.assert_allclose(fixed.world[:5], track.world[:5])
+    whole = replace(track, pixels=track.pixels[:, legs])  # mislabelled from the first frame on: one view cannot tell
+    np.testing.assert_array_equal(consistent_sides(whole).pixels, whole.pixels)

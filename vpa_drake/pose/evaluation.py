@@ -31,7 +31,7 @@ import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
-from vpa_drake.pose.landmarks import LandmarkTrack
+from vpa_drake.pose.landmarks import LandmarkTrack, consistent_sides
 from vpa_drake.pose.lifting import Lifter, load_lifter
 from vpa_drake.pose.methods import METHOD_LABELS, hip_relative_joints, needs_lifter, procrustes_align
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
@@ -244,7 +244,7 @@ def evaluate_pose2sim(config: EvalConfig) -> dict:
     seen = valid.all(axis=1) & tracks[config.reference_view].found[:frames]
     if not seen.any():
         raise InputError(f"{folder}: no frame where all {len(ours)} joints triangulate")
-    track = tracks[config.reference_view]
+    track = consistent_sides(tracks[config.reference_view])  # as `vpa pose` reads the video
     lifter = load_lifter(config.lifter_path) if needs_lifter(config.methods) else None
     predictions = predict(_frames(track, frames), fps[config.reference_view], reference.pinhole, lifter, config.methods)
     truth = reference.to_camera(points[seen])

@@ -15,12 +15,12 @@ mid-shoulders and that side's shoulder landmark.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Iterable, Iterator
 
 import numpy as np
 
-from vpa_drake.pose.motion import HUMAN_JOINTS
+from vpa_drake.pose.motion import HUMAN_JOINTS, JOINT_INDEX, SIDE_GROUPS, half_mirror
 
 # BlazePose's 33 landmarks, in model output order.
 BLAZEPOSE_LANDMARKS: tuple[str, ...] = (
@@ -152,3 +152,49 @@ def track_from_detections(
         world[t] = matrix @ world_lm
         visibility[t] = matrix @ vis
     return LandmarkTrack(pixels, world, np.clip(visibility, 0.0, 1.0), found, image_size)
+
+
+SIDE_SWAP_COST = 0.01  # per frame a half is swapped, in body radii: a tie-breaker in favour of BlazePose's labels
+
+
+def _smoothest_labels(halves: np.ndarray, radius: np.ndarray, swap_cost: float) -> np.ndarray:
+    """Viterbi over one stretch of frames: halves (T, 2, K, 2) = a half's K side joints as labelled [:, 0] and
+    swapped [:, 1], radius (T,) the body's size in pixels. Returns the states (T,) (1: swapped) whose summed
+    frame-to-frame motion (mean joint distance / radius) plus `swap_cost` per swapped frame is least."""
+    step = np.array([0.0, swap_cost])
+    cost, back = step.copy(), []
+    for t in range(1, len(halves)):
+        moves = np.linalg.norm(halves[t][None] - halves[t - 1][:, None], axis=-1).mean(-1) / radius[t]  # (from, to)
+        total = cost[:, None] + moves
+        back.append(total.argmin(axis=0))
+        cost = total.min(axis=0) + step
+    states = [int(cost.argmin())]
+    for choice in reversed(back):
+        states.append(int(choice[states[-1]]))
+    return np.array(states[::-1])
+
+
+def consistent_sides(track: LandmarkTrack, swap_cost: float = SIDE_SWAP_COST) -> LandmarkTrack:
+    """The video track with BlazePose's left/right mislabels undone, for the arms and the legs apart
+    (`SIDE_GROUPS`): over each stretch of frames with a person, each frame's half is taken as labelled or
+    swapped so that its side joints move least from frame to frame, with `swap_cost` per swapped frame so that
+    BlazePose's labels win every tie (`_smoothest_labels`). Pixels, world landmarks and visibility follow. A
+    stretch mislabelled as a whole cannot be told from one view and stays as it is (calibrated views correct
+    it: `multiview.consistent_tracks`)."""
+    found = np.flatnonzero(track.found)
+    stretches = np.split(found, np.flatnonzero(np.diff(found) > 1) + 1) if len(found) else []
+    centred = track.pixels - track.pixels.mean(axis=1, keepdims=True)
+    radius = np.sqrt((centred**2).sum(axis=-1).mean(axis=1))
+    order = np.tile(np.arange(len(HUMAN_JOINTS)), (len(track.found), 1))
+    depth = np.ones(track.world.shape[:2])  # -1: a swapped half's world depth is mirrored too
+    for parts in SIDE_GROUPS.values():
+        mirror = half_mirror(parts)
+        joints = [JOINT_INDEX[f"{side}_{p}"] for side in ("left", "right") for p in parts]
+        halves = np.stack([track.pixels[:, joints], track.pixels[:, mirror[joints]]], axis=1)
+        for frames in stretches:
+            swapped = frames[_smoothest_labels(halves[frames], radius[frames], swap_cost) == 1]
+            order[swapped] = order[swapped][:, mirror]
+            depth[np.ix_(swapped, joints)] = -1.0
+    rows = np.arange(len(order))[:, None]
+    world = track.world[rows, order] * np.stack([np.ones_like(depth), np.ones_like(depth), depth], axis=-1)
+    return replace(track, pixels=track.pixels[rows, order], world=world.astype(track.world.dtype), visibility=track.visibility[rows, order])

@@ -49,6 +49,17 @@ def mirror_name(name: str) -> str:
 
 
 MIRROR_JOINTS: tuple[int, ...] = tuple(JOINT_INDEX[mirror_name(n)] for n in HUMAN_JOINTS)  # left <-> right
+# The two halves whose sides BlazePose can mislabel independently (`{side}_{part}` joints), keyed by the part whose
+# left/right pair judges them across views (the shoulder joints for the arms, the hip joints for the legs).
+SIDE_GROUPS: dict[str, tuple[str, ...]] = {
+    "arm": ("shoulder", "arm", "forearm", "hand"),
+    "up_leg": ("up_leg", "leg", "foot", "toe_base"),
+}
+
+
+def half_mirror(parts: tuple[str, ...]) -> np.ndarray:
+    """The joint permutation (21,) that swaps left and right for the joints named `{side}_{part}` only."""
+    return np.array([JOINT_INDEX[mirror_name(n)] if n.split("_", 1)[-1] in parts else j for j, n in enumerate(HUMAN_JOINTS)])
 
 # Bones as (parent, child) joint names: the skeleton's tree, used for bone lengths and drawing.
 HUMAN_BONES: tuple[tuple[str, str], ...] = (

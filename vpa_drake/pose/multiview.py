@@ -22,7 +22,7 @@ import numpy as np
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
 from vpa_drake.pose.landmarks import LandmarkTrack
-from vpa_drake.pose.motion import HUMAN_JOINTS, JOINT_INDEX, MAX_PERSON_GAP_S, HumanMotion, mirror_name
+from vpa_drake.pose.motion import HUMAN_JOINTS, JOINT_INDEX, MAX_PERSON_GAP_S, SIDE_GROUPS, HumanMotion, half_mirror
 
 SUBPIXELS = 64.0
 QUALISYS_TO_OPENCV = np.diag([1.0, -1.0, -1.0])
@@ -173,19 +173,6 @@ def triangulate_tracks(
     return triangulate(projections, pixels, visibility, config)
 
 
-# The two halves whose sides BlazePose can swap independently, keyed by the part whose left/right pair judges them
-# (the shoulder joints for the arms, the hip joints for the legs): the parts swapped with it.
-SIDE_GROUPS: dict[str, tuple[str, ...]] = {
-    "arm": ("shoulder", "arm", "forearm", "hand"),
-    "up_leg": ("up_leg", "leg", "foot", "toe_base"),
-}
-
-
-def _half_mirror(parts: tuple[str, ...]) -> np.ndarray:
-    """The joint permutation (21,) that swaps left and right for the joints named `{side}_{part}` only."""
-    return np.array([JOINT_INDEX[mirror_name(n)] if n.split("_", 1)[-1] in parts else j for j, n in enumerate(HUMAN_JOINTS)])
-
-
 def _pair_error(camera: CalibratedCamera, points: np.ndarray, pixels: np.ndarray) -> np.ndarray:
     """Per frame, the mean pixel distance between a left/right pair of points (T, 2, 3) projected by `camera`
     and pixels (T, 2, 2) (infinite where the view has no pixels)."""
@@ -213,7 +200,7 @@ def consistent_tracks(
             points, pixels = consensus[:, 2 * k : 2 * k + 2], track.pixels[:frames, pair]
             fits = ~judged | (_pair_error(cameras[name], points, pixels) <= config.max_reprojection_px)
             swap = ~fits & (_pair_error(cameras[name], points[:, ::-1], pixels) <= config.max_reprojection_px)
-            order[swap] = order[swap][:, _half_mirror(SIDE_GROUPS[part])]
+            order[swap] = order[swap][:, half_mirror(SIDE_GROUPS[part])]
             seen &= fits | swap
         rows = np.arange(frames)[:, None]
         out[name] = replace(track, pixels=track.pixels[:frames][rows, order], world=track.world[:frames][rows, order],

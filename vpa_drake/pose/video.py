@@ -1,6 +1,6 @@
 """RGB video, image folders and single images -> HumanMotion, and an overlay preview to check by eye.
 
-Pipeline: BlazePose 2D + world landmarks per frame (`landmarks.py`) -> short gaps interpolated, frames
+Pipeline: BlazePose 2D + world landmarks per frame (`landmarks.py`; left/right mislabels undone) -> short gaps interpolated, frames
 with no person get confidence 0 (`filtering.py`) -> hip-relative 3D by one of `methods.py`'s methods
 ("blend" of the lifting network and MediaPipe's world landmarks, the default; "lifted"; "mediapipe", the
 baseline) -> root translation from the 2D joints and a pinhole camera of `fov_deg` (`camera.py`) -> One-Euro
@@ -21,7 +21,7 @@ from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import GroundConfig, PinholeCamera, camera_to_world, solve_root_translation
 from vpa_drake.pose.contacts import FootPlantConfig, plant_feet
 from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
-from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, detect_landmarks, track_from_detections
+from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, consistent_sides, detect_landmarks, track_from_detections
 from vpa_drake.pose.lifting import load_lifter
 from vpa_drake.pose.methods import METHODS, hip_relative_joints, needs_lifter
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, MAX_PERSON_GAP_S, HumanMotion
@@ -174,6 +174,14 @@ def landmark_track(
     return _TRACKS[key][1:]
 
 
+def person_track(
+    path: str | os.PathLike, config: VideoPoseConfig, max_frames: int | None = None, progress: bool = True
+) -> tuple[FrameSource, LandmarkTrack]:
+    """`landmark_track` with, for a video, BlazePose's left/right mislabels undone (`consistent_sides`)."""
+    source, track = landmark_track(path, config, max_frames, progress)
+    return source, consistent_sides(track) if source.is_video else track
+
+
 def read_video(
     path: str | os.PathLike,
     *,
@@ -195,7 +203,7 @@ def read_video(
         raise InputError(f"unknown pose method {method!r}; choose one of {METHODS}")
     if not 1.0 < fov_deg < 179.0:
         raise InputError(f"fov_deg must be within (1, 179) degrees, got {fov_deg}")
-    source, track = landmark_track(path, config, max_frames, progress)
+    source, track = person_track(path, config, max_frames, progress)
     if not track.found.any():
         raise InputError(f"{path}: no person detected in any of the {len(track.found)} frame(s)")
     max_gap = int(round(config.max_gap_s * source.fps))
@@ -286,7 +294,7 @@ def write_overlay_preview(
     preview_path = Path(preview_path)
     if preview_path.suffix.lower() not in PREVIEW_SUFFIXES:
         raise InputError(f"{preview_path}: preview must be one of {PREVIEW_SUFFIXES}")
-    source, track = landmark_track(input_path, config, motion.num_frames, progress=False)
+    source, track = person_track(input_path, config, motion.num_frames, progress=False)
     if len(track.found) != motion.num_frames:
         raise InputError(f"{input_path}: has {len(track.found)} frames but the motion has {motion.num_frames}")
     frames = iter_frames(source, motion.num_frames)
