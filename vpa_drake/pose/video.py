@@ -177,9 +177,10 @@ def landmark_track(
 def person_track(
     path: str | os.PathLike, config: VideoPoseConfig, max_frames: int | None = None, progress: bool = True
 ) -> tuple[FrameSource, LandmarkTrack]:
-    """`landmark_track` with, for a video, BlazePose's left/right mislabels undone (`consistent_sides`)."""
+    """`landmark_track` with BlazePose's left/right mislabels undone over the frame sequence (`consistent_sides`;
+    an image folder is a sequence too, as everywhere in `read_video`)."""
     source, track = landmark_track(path, config, max_frames, progress)
-    return source, consistent_sides(track) if source.is_video else track
+    return source, consistent_sides(track)
 
 
 def read_video(
