@@ -1,4 +1,5 @@
-"""MediaPipe BlazePose landmarks: running the bundled model, and mapping its 33 landmarks to HUMAN_JOINTS.
+"""MediaPipe BlazePose landmarks: running the bundled model, mapping its 33 landmarks to HUMAN_JOINTS, and
+undoing its left/right mislabels over a frame sequence (`consistent_sides`).
 
 mediapipe 0.10.14 ships only the legacy solution's models inside the wheel (`pose_detection.tflite`,
 `pose_landmark_full.tflite`); the Tasks API `PoseLandmarker` needs a `.task` bundle with metadata that
@@ -175,18 +176,19 @@ def _smoothest_labels(halves: np.ndarray, radius: np.ndarray, swap_cost: float) 
 
 
 def consistent_sides(track: LandmarkTrack, swap_cost: float = SIDE_SWAP_COST) -> LandmarkTrack:
-    """The video track with BlazePose's left/right mislabels undone, for the arms and the legs apart
+    """The track (a frame sequence) with BlazePose's left/right mislabels undone, for the arms and the legs apart
     (`SIDE_GROUPS`): over each stretch of frames with a person, each frame's half is taken as labelled or
     swapped so that its side joints move least from frame to frame, with `swap_cost` per swapped frame so that
-    BlazePose's labels win every tie (`_smoothest_labels`). Pixels, world landmarks and visibility follow. A
-    stretch mislabelled as a whole cannot be told from one view and stays as it is (calibrated views correct
+    BlazePose's labels win every tie (`_smoothest_labels`). Pixels, world landmarks and visibility follow, and a
+    swapped half's world depth is mirrored: relabelling alone would turn BlazePose's 3D of it into its mirror
+    image, which no rotation undoes. A stretch mislabelled as a whole cannot be told from one view and stays as it is (calibrated views correct
     it: `multiview.consistent_tracks`)."""
     found = np.flatnonzero(track.found)
     stretches = np.split(found, np.flatnonzero(np.diff(found) > 1) + 1) if len(found) else []
     centred = track.pixels - track.pixels.mean(axis=1, keepdims=True)
     radius = np.sqrt((centred**2).sum(axis=-1).mean(axis=1))
     order = np.tile(np.arange(len(HUMAN_JOINTS)), (len(track.found), 1))
-    depth = np.ones(track.world.shape[:2])  # -1: a swapped half's world depth is mirrored too
+    depth = np.ones(track.world.shape[:2])  # -1 where a swapped half's world depth is mirrored too
     for parts in SIDE_GROUPS.values():
         mirror = half_mirror(parts)
         joints = [JOINT_INDEX[f"{side}_{p}"] for side in ("left", "right") for p in parts]
@@ -196,5 +198,6 @@ def consistent_sides(track: LandmarkTrack, swap_cost: float = SIDE_SWAP_COST) ->
             order[swapped] = order[swapped][:, mirror]
             depth[np.ix_(swapped, joints)] = -1.0
     rows = np.arange(len(order))[:, None]
-    world = track.world[rows, order] * np.stack([np.ones_like(depth), np.ones_like(depth), depth], axis=-1)
-    return replace(track, pixels=track.pixels[rows, order], world=world.astype(track.world.dtype), visibility=track.visibility[rows, order])
+    world = track.world[rows, order]
+    world[..., 2] *= depth
+    return replace(track, pixels=track.pixels[rows, order], world=world, visibility=track.visibility[rows, order])
