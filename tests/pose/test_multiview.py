@@ -184,3 +184,40 @@ def test_views_are_made_to_agree_on_one_person_and_its_sides(tmp_path: Path) -> 
     np.testing.assert_allclose(points, person, atol=1e-6)
     points, _ = triangulate_tracks(cameras, tracks)
     assert np.abs(points - person).max() > 0.05  # as detected, some joint mixes the two people or the two sides
+
+
+def _toml_file(path: Path, cameras: dict) -> None:
+    """The cameras in Pose2Sim's TOML layout (its `toml_write`: Rodrigues rotation, metres, sizes as floats)."""
+    import cv2
+
+    tables = []
+    for name, cam in cameras.items():
+        k, r, t = cam.intrinsics, cv2.Rodrigues(cam.rotation)[0].ravel(), cam.translation
+        tables.append(f'[{name}]\nname = "{name}"\nsize = [ {float(cam.size[0])}, {float(cam.size[1])}]\n'
+                      f"matrix = [ [ {k[0, 0]}, 0.0, {k[0, 2]}], [ 0.0, {k[1, 1]}, {k[1, 2]}], [ 0.0, 0.0, 1.0]]\n"
+                      f"distortions = [ 0.0, 0.0, 0.0, 0.0]\nrotation = [ {r[0]}, {r[1]}, {r[2]}]\n"
+                      f"translation = [ {t[0]}, {t[1]}, {t[2]}]\nfisheye = false\n")
+    path.write_text("\n".join(tables) + "\n[metadata]\nadjusted = false\nerror = 0.0\n")
+
+
+def test_toml_calibration_reads_as_the_same_cameras(tmp_path: Path) -> None:
+    from vpa_drake.pose.multiview import read_calibration
+
+    _qualisys_file(tmp_path / "calib.qca.txt")
+    qualisys = read_qualisys(tmp_path / "calib.qca.txt")
+    _toml_file(tmp_path / "Calib.toml", qualisys)
+    toml = read_calibration(tmp_path / "Calib.toml")
+    assert list(toml) == list(qualisys)
+    for name, cam in qualisys.items():
+        np.testing.assert_allclose(toml[name].projection, cam.projection, atol=1e-9)
+        assert toml[name].size == cam.size
+    text = (tmp_path / "Calib.toml").read_text()
+    (tmp_path / "bad.toml").write_text(text.replace("rotation = ", "rotations = ", 1))
+    with pytest.raises(InputError, match=r"bad.toml \[cam01\]: missing rotation"):
+        read_calibration(tmp_path / "bad.toml")
+    (tmp_path / "broken.toml").write_text(text[: len(text) // 3] + "[[[")
+    with pytest.raises(InputError, match="not a readable TOML calibration"):
+        read_calibration(tmp_path / "broken.toml")
+    (tmp_path / "one.toml").write_text(text.split("\n[cam02]")[0])
+    with pytest.raises(InputError, match="needs at least 2 cameras, found 1"):
+        read_calibration(tmp_path / "one.toml")

@@ -23,8 +23,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "Several videos with --calibration are synchronized views of one recording: each joint is triangulated.",
     )
     p.add_argument("input", nargs="+", help="input file or image folder; or, with --calibration, one video per camera")
-    p.add_argument("--calibration", help="Qualisys calibration (.qca.txt) of the cameras whose videos are the inputs, "
-                   "each named after its camera (cam01.mp4, ...)")
+    p.add_argument("--calibration", help="calibration of the cameras whose videos are the inputs, each named after its "
+                   "camera (cam01.mp4, ...): Qualisys .qca.txt or Pose2Sim / Anipose .toml")
     p.add_argument("-o", "--output", required=True, help="output HumanMotion .npz")
     p.add_argument("--kind", help="input type: bvh, c3d, npz, deepmimic or video (default: from the extension)")
     mocap = p.add_argument_group("mocap options (bvh, c3d, npz, deepmimic)")

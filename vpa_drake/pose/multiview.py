@@ -1,13 +1,14 @@
-"""Calibrated views: cameras (Qualisys `.qca.txt`) and robust DLT triangulation of 2D keypoints, for a 3D
-reference to score a monocular estimate from one of the views (`vpa eval-pose --pose2sim`), and for human
-motion from synchronized videos of those cameras (`read_views`, `vpa pose VIDEO... --calibration FILE`).
+"""Calibrated views: cameras (Qualisys `.qca.txt` or Pose2Sim / Anipose `.toml`) and robust DLT triangulation of
+2D keypoints, for a 3D reference to score a monocular estimate from one of the views (`vpa eval-pose --pose2sim`),
+and for human motion from synchronized videos of those cameras (`read_views`, `vpa pose VIDEO... --calibration`).
 
-Calibration convention, as Pose2Sim converts Qualisys files: the `transform` rotation M (rows r1., r2.,
+Qualisys convention, as Pose2Sim converts Qualisys files: the `transform` rotation M (rows r1., r2.,
 r3.) and the camera position t (mm) give world -> camera R = diag(1, -1, -1) M and translation -R t / 1000
 (OpenCV camera: x right, y down, z forward); focal length and principal point are in sub-pixel units
 (/64), the principal point relative to the video window's top-left corner. Lens distortion is ignored
 (undistorting the MediaPipe keypoints of the shared Pose2Sim views changed the median reprojection
-residual by under 0.1 px).
+residual by under 0.1 px). A TOML calibration holds the OpenCV camera directly: intrinsics, and the world ->
+camera rotation (Rodrigues vector) and translation (metres), as Pose2Sim writes them.
 """
 
 from __future__ import annotations
@@ -96,6 +97,56 @@ def read_qualisys(path: str | os.PathLike) -> dict[str, CalibratedCamera]:
     if len(cameras) < 2:
         raise InputError(f"{path}: needs at least 2 cameras, found {len(cameras)}")
     return cameras
+
+
+def _rodrigues(vector: np.ndarray) -> np.ndarray:
+    """The rotation matrix of a rotation vector (axis times angle, radians), as OpenCV's Rodrigues."""
+    angle = float(np.linalg.norm(vector))
+    if angle < 1e-12:
+        return np.eye(3)
+    x, y, z = vector / angle
+    skew = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    return np.eye(3) + np.sin(angle) * skew + (1.0 - np.cos(angle)) * skew @ skew
+
+
+def read_toml_calibration(path: str | os.PathLike) -> dict[str, CalibratedCamera]:
+    """The cameras of a Pose2Sim / Anipose TOML calibration, keyed by `name`: per camera a table with `name`,
+    `size` [width, height], `matrix` (3x3 intrinsics, pixels), `rotation` (Rodrigues vector) and `translation`
+    (metres), world -> OpenCV camera; `distortions` are ignored, as for Qualisys files."""
+    import tomllib
+
+    path = Path(path)
+    try:
+        tables = tomllib.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
+        raise InputError(f"{path}: not a readable TOML calibration ({err})") from None
+    cameras = {}
+    for key, table in tables.items():
+        if not isinstance(table, dict) or "matrix" not in table:
+            continue  # [metadata], [capture_volume], ...
+        where = f"{path} [{key}]"
+        missing = [k for k in ("size", "rotation", "translation") if k not in table]
+        if missing:
+            raise InputError(f"{where}: missing {', '.join(missing)}")
+        try:
+            k = np.array(table["matrix"], float)
+            rotation = _rodrigues(np.array(table["rotation"], float))
+            translation = np.array(table["translation"], float)
+            size = tuple(int(v) for v in table["size"])
+        except (TypeError, ValueError) as err:
+            raise InputError(f"{where}: not numbers of the right shape ({err})") from None
+        if k.shape != (3, 3) or translation.shape != (3,) or len(size) != 2 or not np.isfinite(k).all():
+            raise InputError(f"{where}: matrix must be 3x3, translation 3 numbers and size [width, height]")
+        name = str(table.get("name", key))
+        cameras[name] = CalibratedCamera(name, k, rotation, translation, size)
+    if len(cameras) < 2:
+        raise InputError(f"{path}: needs at least 2 cameras, found {len(cameras)}")
+    return cameras
+
+
+def read_calibration(path: str | os.PathLike) -> dict[str, CalibratedCamera]:
+    """The cameras of a calibration file: Pose2Sim / Anipose TOML (`.toml`) or Qualisys XML (`.qca.txt`, other)."""
+    return read_toml_calibration(path) if Path(path).suffix.lower() == ".toml" else read_qualisys(path)
 
 
 @dataclass(frozen=True)
@@ -215,8 +266,8 @@ def read_views(
     videos: list[str | os.PathLike], calibration: str | os.PathLike, *, progress: bool = True, max_frames: int | None = None,
     triangulation: TriangulationConfig = TriangulationConfig(),
 ) -> HumanMotion:
-    """Human motion from synchronized videos of calibrated cameras, one file per camera named after its serial
-    in the Qualisys `calibration` (cam01.mp4, ...): BlazePose 2D in every view, the views made to agree on one
+    """Human motion from synchronized videos of calibrated cameras, one file per camera named after it in
+    `calibration` (Qualisys serial or TOML name: cam01.mp4, ...; `read_calibration`): BlazePose 2D in every view, the views made to agree on one
     person and its sides (`consistent_tracks`), each joint triangulated (`triangulate`) where two views see it,
     its gaps up to `MAX_PERSON_GAP_S` interpolated (longer ones hold the nearest position), One-Euro smoothing,
     then placed as mocap is (`finish_motion`: the calibration's axes, up from the body, ground at z = 0).
@@ -225,7 +276,7 @@ def read_views(
     from vpa_drake.pose.readers import MocapOptions, finish_motion
     from vpa_drake.pose.video import VideoPoseConfig, landmark_track
 
-    cameras = read_qualisys(calibration)
+    cameras = read_calibration(calibration)
     paths = [Path(v) for v in videos]
     unknown = [p.name for p in paths if p.stem not in cameras]
     if unknown or len(paths) < 2 or len({p.stem for p in paths}) < len(paths):
