@@ -96,7 +96,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     e.add_argument("--h36m", default=f"{SHARED_DATA}/images/h36m", help="folder with test_h36m_body3d.npz and cameras.json")
     e.add_argument("--videos", default=f"{SHARED_DATA}/video", help="folder of .mp4 videos for bone stability ('' to skip)")
-    e.add_argument("--pose2sim", default="", help="Pose2Sim folder (calibration/*.qca.txt, videos/camNN.mp4): score the "
+    e.add_argument("--pose2sim", default="", help="Pose2Sim folder (calibration/*.qca.txt or *.toml, videos/camNN.mp4): score the "
                    f"monocular estimate of --reference-view against the multi-view triangulation, e.g. {SHARED_DATA}/video/pose2sim_single_person")
     e.add_argument("--reference-view", dest="reference_view", default="cam01", help="the Pose2Sim view scored monocularly")
     e.add_argument("--lifter", help="lifter checkpoint (default: the committed models/pose/lifter.pt)")

@@ -68,7 +68,7 @@ class EvalConfig:
     lifter_path: Path | None = None
     fov_deg: float = 60.0
     methods: tuple[str, ...] = field(default=("mediapipe", "lifted", "blend"))
-    pose2sim_dir: Path | None = None  # calibration/*.qca.txt and videos/<camera>.mp4
+    pose2sim_dir: Path | None = None  # calibration/*.qca.txt (or *.toml) and videos/<camera>.mp4
     reference_view: str = "cam01"
     max_frames: int | None = None  # per Pose2Sim view (None: all)
 
@@ -220,14 +220,14 @@ def write_h36m_figure(section: dict, path: str | Path) -> None:
 
 def evaluate_pose2sim(config: EvalConfig) -> dict:
     """The reference view's monocular estimates scored against the multi-view triangulation (mm)."""
-    from vpa_drake.pose.multiview import consistent_tracks, read_qualisys, triangulate_tracks
+    from vpa_drake.pose.multiview import consistent_tracks, read_calibration, triangulate_tracks
     from vpa_drake.pose.video import VideoPoseConfig, landmark_track
 
     folder = Path(config.pose2sim_dir)
-    calibrations = sorted((folder / "calibration").glob("*.qca.txt"))
+    calibrations = sorted((folder / "calibration").glob("*.qca.txt")) + sorted((folder / "calibration").glob("*.toml"))
     if not calibrations:
-        raise InputError(f"{folder}: no calibration/*.qca.txt")
-    cameras = read_qualisys(calibrations[0])
+        raise InputError(f"{folder}: no calibration/*.qca.txt or calibration/*.toml")
+    cameras = read_calibration(calibrations[0])
     if config.reference_view not in cameras:
         raise InputError(f"{folder}: reference view {config.reference_view!r} not in the calibration ({', '.join(cameras)})")
     tracks, fps = {}, {}
