@@ -177,10 +177,11 @@ def landmark_track(
 def person_track(
     path: str | os.PathLike, config: VideoPoseConfig, max_frames: int | None = None, progress: bool = True
 ) -> tuple[FrameSource, LandmarkTrack]:
-    """`landmark_track` with BlazePose's left/right mislabels undone over the frame sequence (`consistent_sides`;
-    an image folder is a sequence too, as everywhere in `read_video`)."""
+    """`landmark_track` with, for a video, BlazePose's left/right mislabels undone (`consistent_sides`). Not for
+    image folders: their images may be unrelated (BlazePose detects in each one afresh), and relabelling one image
+    by its neighbours would then be a guess."""
     source, track = landmark_track(path, config, max_frames, progress)
-    return source, consistent_sides(track)
+    return source, consistent_sides(track) if source.is_video else track
 
 
 def read_video(
