@@ -155,6 +155,18 @@ def track_from_detections(
     return LandmarkTrack(pixels, world, np.clip(visibility, 0.0, 1.0), found, image_size)
 
 
+def relabelled(track: LandmarkTrack, order: np.ndarray, depth: np.ndarray | None = None) -> LandmarkTrack:
+    """The first T frames of `track` with each frame's joints taken in `order` (T, 21), a left/right relabelling:
+    pixels, world landmarks and visibility; `depth` (T, 21), if given, multiplies the world landmarks' depth."""
+    frames = len(order)
+    rows = np.arange(frames)[:, None]
+    world = track.world[:frames][rows, order]
+    if depth is not None:
+        world[..., 2] *= depth
+    return replace(track, pixels=track.pixels[:frames][rows, order], world=world,
+                   visibility=track.visibility[:frames][rows, order], found=track.found[:frames])
+
+
 SIDE_SWAP_COST = 0.01  # per frame a half is swapped, in body radii: a tie-breaker in favour of BlazePose's labels
 
 
@@ -181,8 +193,8 @@ def consistent_sides(track: LandmarkTrack, swap_cost: float = SIDE_SWAP_COST) ->
     swapped so that its side joints move least from frame to frame, with `swap_cost` per swapped frame so that
     BlazePose's labels win every tie (`_smoothest_labels`). Pixels, world landmarks and visibility follow, and a
     swapped half's world depth is mirrored: relabelling alone would turn BlazePose's 3D of it into its mirror
-    image, which no rotation undoes. A stretch mislabelled as a whole cannot be told from one view and stays as it is (calibrated views correct
-    it: `multiview.consistent_tracks`)."""
+    image, which no rotation undoes. A stretch mislabelled as a whole cannot be told from one view and stays as
+    it is (calibrated views correct it: `multiview.consistent_tracks`)."""
     found = np.flatnonzero(track.found)
     stretches = np.split(found, np.flatnonzero(np.diff(found) > 1) + 1) if len(found) else []
     centred = track.pixels - track.pixels.mean(axis=1, keepdims=True)
@@ -197,7 +209,4 @@ def consistent_sides(track: LandmarkTrack, swap_cost: float = SIDE_SWAP_COST) ->
             swapped = frames[_smoothest_labels(halves[frames], radius[frames], swap_cost) == 1]
             order[swapped] = order[swapped][:, mirror]
             depth[np.ix_(swapped, joints)] = -1.0
-    rows = np.arange(len(order))[:, None]
-    world = track.world[rows, order]
-    world[..., 2] *= depth
-    return replace(track, pixels=track.pixels[rows, order], world=world, visibility=track.visibility[rows, order])
+    return relabelled(track, order, depth)

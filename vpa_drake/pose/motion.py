@@ -61,6 +61,7 @@ def half_mirror(parts: tuple[str, ...]) -> np.ndarray:
     """The joint permutation (21,) that swaps left and right for the joints named `{side}_{part}` only."""
     return np.array([JOINT_INDEX[mirror_name(n)] if n.split("_", 1)[-1] in parts else j for j, n in enumerate(HUMAN_JOINTS)])
 
+
 # Bones as (parent, child) joint names: the skeleton's tree, used for bone lengths and drawing.
 HUMAN_BONES: tuple[tuple[str, str], ...] = (
     ("hips", "spine"),

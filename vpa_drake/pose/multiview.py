@@ -22,7 +22,7 @@ import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
-from vpa_drake.pose.landmarks import LandmarkTrack
+from vpa_drake.pose.landmarks import LandmarkTrack, relabelled
 from vpa_drake.pose.motion import HUMAN_JOINTS, JOINT_INDEX, MAX_PERSON_GAP_S, SIDE_GROUPS, HumanMotion, half_mirror
 
 SUBPIXELS = 64.0
@@ -253,9 +253,7 @@ def consistent_tracks(
             swap = ~fits & (_pair_error(cameras[name], points[:, ::-1], pixels) <= config.max_reprojection_px)
             order[swap] = order[swap][:, half_mirror(SIDE_GROUPS[part])]
             seen &= fits | swap
-        rows = np.arange(frames)[:, None]
-        out[name] = replace(track, pixels=track.pixels[:frames][rows, order], world=track.world[:frames][rows, order],
-                            visibility=track.visibility[:frames][rows, order], found=seen)
+        out[name] = replace(relabelled(track, order), found=seen)
     return out
 
 

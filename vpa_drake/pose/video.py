@@ -3,9 +3,9 @@
 Pipeline: BlazePose 2D + world landmarks per frame (`landmarks.py`; its left/right mislabels undone) -> short
 gaps interpolated, frames with no person get confidence 0 (`filtering.py`) -> hip-relative 3D by one of
 `methods.py`'s methods ("blend" of the lifting network and MediaPipe's world landmarks, the default; "lifted";
-"mediapipe", the baseline) -> root translation from the 2D joints and a pinhole camera of `fov_deg` (`camera.py`) -> One-Euro
-smoothing -> world frame from the feet: z up, ground at z = 0 -> stance feet planted (`contacts.py`: the body
-follows its feet on the ground, so the root path and the stride agree).
+"mediapipe", the baseline) -> root translation from the 2D joints and a pinhole camera of `fov_deg`
+(`camera.py`) -> One-Euro smoothing -> world frame from the feet: z up, ground at z = 0 -> stance feet planted
+(`contacts.py`: the body follows its feet on the ground, so the root path and the stride agree).
 """
 
 from __future__ import annotations
