@@ -271,3 +271,51 @@ def test_train_and_combine_commands_take_the_noise_options(tmp_path, capsys) -> 
     assert main(combine + noise) == 0 and "ensemble: held-out mocap" in capsys.readouterr().out
     assert main(combine + ["--noise-correlation", "1.5", "-o", str(tmp_path / "bad.pt")]) == 2
     assert "temporal_correlation must be in [0, 1), got 1.5" in capsys.readouterr().err and not (tmp_path / "bad.pt").exists()
+
+
+def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, capsys) -> None:
+    from dataclasses import replace
+
+    from vpa_drake.cli import main
+    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, combine_lifters, train_lifter, training_poses
+    from vpa_drake.pose.lifting import LifterEnsemble
+
+    mocap, own = tmp_path / "mocap", tmp_path / "own"
+    mocap.mkdir(), own.mkdir()
+    HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(mocap / "walk.npz")
+    HumanMotion(synthetic_clip(300) * 0.9, 30.0, np.ones((300, len(HUMAN_JOINTS)))).save(own / "site.npz")
+    base = TrainLifterConfig(
+        mocap_dirs=(mocap,), out=tmp_path / "l0.pt", log_dir=tmp_path / "log0", steps=2, batch_size=8,
+        lifter=LifterConfig(channels=16), mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0),
+    )  # fmt: skip
+    train_lifter(base, progress=False)
+    train_lifter(replace(base, out=tmp_path / "l1.pt", log_dir=tmp_path / "log1", seed=1), progress=False)
+    tuned = replace(base, own_dirs=(own,), mix=replace(base.mix, own_fraction=0.4), init=tmp_path / "l0.pt", lifter=LifterConfig())
+    # The own clip gets its share of the clip draws (all of them but the mocap's: no actions here), its tail held out.
+    poses, held, used, _ = training_poses(replace(tuned, lifter=LifterConfig(channels=16)), np.random.default_rng(0))
+    assert poses.weights[-1] == pytest.approx(0.4) and [len(c) for c in held["own"]] == [43]
+    assert used[1] == f"{own / 'site.npz'} (own)"
+    # One network: its shape comes from the checkpoint (not `lifter`), its weights move from there.
+    summary = train_lifter(replace(tuned, out=tmp_path / "t.pt", log_dir=tmp_path / "logt"), progress=False)
+    assert summary["initialized_from"] == str(tmp_path / "l0.pt") and np.isfinite(summary["held_out_own_mpjpe_mm"])
+    start, done = load_lifter(tmp_path / "l0.pt"), load_lifter(tmp_path / "t.pt")
+    assert done.config == start.config and done.config.channels == 16
+    assert any(not torch.equal(a, b) for a, b in zip(start.state_dict().values(), done.state_dict().values()))
+    # An ensemble is fine-tuned member by member and stays an ensemble.
+    combine_lifters([tmp_path / "l0.pt", tmp_path / "l1.pt"], tmp_path / "e.pt", (mocap,))
+    args = ["train-lifter", "--mocap", str(mocap), "--init", str(tmp_path / "e.pt"), "--own", str(own), "--steps", "2",
+            "--batch-size", "8", "--learning-rate", "1e-4", "-o", str(tmp_path / "te.pt"), "--log-dir", str(tmp_path / "loge"), "--no-progress"]  # fmt: skip
+    assert main(args) == 0 and "own recordings' tails" in capsys.readouterr().out
+    ensemble = load_lifter(tmp_path / "te.pt")
+    assert isinstance(ensemble, LifterEnsemble) and len(ensemble.members) == 2
+    # Clear errors, nothing written: a missing start, an own folder with nothing usable, a mix with no mocap left.
+    missing = ["train-lifter", "--mocap", str(mocap), "--init", str(tmp_path / "none.pt"), "--steps", "2", "-o", str(tmp_path / "x.pt"),
+               "--log-dir", str(tmp_path / "logx"), "--no-progress"]  # fmt: skip
+    assert main(missing) == 2
+    assert "none.pt: lifter weights not found" in capsys.readouterr().err
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(InputError, match="empty: no readable mocap clips"):
+        train_lifter(replace(tuned, own_dirs=(tmp_path / "empty",), out=tmp_path / "x.pt"), progress=False)
+    with pytest.raises(InputError, match="leave no real mocap"):
+        training_poses(replace(tuned, mix=replace(tuned.mix, own_fraction=1.0), lifter=LifterConfig(channels=16)), np.random.default_rng(0))
+    assert not (tmp_path / "x.pt").exists()

@@ -57,3 +57,5 @@ def test_video_flags_rejected_for_mocap(tmp_path, capsys):
     out = tmp_path / "out.npz"
     assert main(["pose", str(write_tiny_bvh(tmp_path / "tiny.bvh")), "-o", str(out), "--fov-deg", "50"]) == 2
     assert "--fov-deg" in capsys.readouterr().err and not out.exists()
+    assert main(["pose", str(write_tiny_bvh(tmp_path / "tiny.bvh")), "-o", str(out), "--lifter", "x.pt"]) == 2
+    assert "--lifter" in capsys.readouterr().err and not out.exists()

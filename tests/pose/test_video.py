@@ -72,6 +72,21 @@ def test_single_image_and_png_preview(shared_data: Path, tmp_path: Path) -> None
     assert sheet is not None and sheet.shape[0] >= 360
 
 
+def test_pose_takes_another_lifter(shared_data: Path, tmp_path: Path, capsys) -> None:
+    """`vpa pose --lifter` (e.g. a fine-tuned one): the committed file given explicitly is the default; a missing
+    file is a one-line error with nothing written; mocap refuses the flag."""
+    from vpa_drake.paths import models_dir
+
+    image = tmp_path / "frame.png"
+    cv2.imwrite(str(image), _frames(shared_data / "video" / "walk_side_whitebg.mp4", 1)[0])
+    args = ["pose", str(image), "--method", "lifted", "--no-progress", "-o"]
+    assert vpa(args + [str(tmp_path / "default.npz")]) == 0
+    assert vpa(args + [str(tmp_path / "given.npz"), "--lifter", str(models_dir() / "pose" / "lifter.pt")]) == 0
+    np.testing.assert_array_equal(HumanMotion.load(tmp_path / "default.npz").joints, HumanMotion.load(tmp_path / "given.npz").joints)
+    assert vpa(args + [str(tmp_path / "bad.npz"), "--lifter", str(tmp_path / "none.pt")]) == 2
+    assert "none.pt: lifter weights not found" in capsys.readouterr().err and not (tmp_path / "bad.npz").exists()
+
+
 def test_image_without_a_person_is_an_error_and_writes_nothing(tmp_path: Path) -> None:
     ramp = np.linspace(0, 255, 640, dtype=np.uint8)
     image = tmp_path / "empty_room.png"

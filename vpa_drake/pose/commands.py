@@ -10,7 +10,7 @@ from vpa_drake.pose.motion import HumanMotion
 
 # CLI flag (argparse dest) -> reader option, per input family. Flags of the other family are rejected.
 MOCAP_FLAGS = {"units": "units", "up_axis": "up_axis", "skeleton": "skeleton", "fps": "fps"}
-VIDEO_FLAGS = {"fov_deg": "fov_deg", "method": "method"}
+VIDEO_FLAGS = {"fov_deg": "fov_deg", "method": "method", "lifter": "lifter_path"}
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -35,6 +35,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     video = p.add_argument_group("video options")
     video.add_argument("--fov-deg", dest="fov_deg", type=float, help="camera horizontal field of view (default 60)")
     video.add_argument("--method", help="3D method: blend (default: our lifter averaged with MediaPipe's 3D), lifted (our lifter alone) or mediapipe (baseline)")
+    video.add_argument("--lifter", help="lifter checkpoint for blend and lifted, e.g. one fine-tuned by `vpa train-lifter --init "
+                       "--own` (default: the committed models/pose/lifter.pt)")
     p.add_argument("--preview", help="also write a preview: PNG of 3D stick figures (mocap) or overlay (video; on the last "
                    "view with --calibration)")
     p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")

@@ -47,6 +47,8 @@ def add_noise_arguments(parser: argparse.ArgumentParser, suffix: str = "") -> No
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `train-lifter`, `combine-lifters` and `eval-pose` commands."""
+    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig
+
     t = subparsers.add_parser(
         "train-lifter",
         help="train the temporal 2D->3D pose lifter on mocap seen by random virtual cameras",
@@ -59,6 +61,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     t.add_argument("-o", "--output", default="models/pose/lifter.pt", help="checkpoint path")
     t.add_argument("--log-dir", default="runs/lifter", help="TensorBoard log folder")
     t.add_argument("--steps", type=int, default=3000, help="optimizer steps")
+    t.add_argument("--learning-rate", dest="learning_rate", type=float, default=TrainLifterConfig.learning_rate,
+                   help="peak of the one-cycle schedule (default %(default)s; lower, e.g. 1e-4, to fine-tune)")
+    t.add_argument("--init", default=None, metavar="CHECKPOINT", help="start from this lifter (one network or an ensemble, "
+                   "e.g. the committed models/pose/lifter.pt) instead of random weights: to fine-tune")
+    t.add_argument("--own", nargs="+", default=(), metavar="DIR", help="folders of your own recordings (any mocap format, e.g. "
+                   "`vpa pose --calibration` outputs) that get --own-fraction of every batch; their tails are scored apart")
+    t.add_argument("--own-fraction", dest="own_fraction", type=float, default=PoseMixConfig.own_fraction,
+                   help="share of every batch drawn from --own (default %(default)s)")
     t.add_argument("--batch-size", type=int, default=256)
     t.add_argument("--seed", type=int, default=0, help="one seed for sampling, init and dropout")
     t.add_argument("--threads", type=int, default=1, help="torch CPU threads (the machine is shared)")
@@ -108,7 +118,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run_train_lifter(args: argparse.Namespace) -> int:
     """Train and report the held-out error."""
-    from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
+    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter
 
     config = TrainLifterConfig(
         mocap_dirs=mocap_dirs(args.mocap),
@@ -116,12 +126,19 @@ def run_train_lifter(args: argparse.Namespace) -> int:
         log_dir=Path(args.log_dir),
         steps=args.steps,
         batch_size=args.batch_size,
+        learning_rate=args.learning_rate,
         seed=args.seed,
         threads=args.threads,
+        mix=PoseMixConfig(own_fraction=args.own_fraction),
+        own_dirs=tuple(Path(d) for d in args.own),
+        init=Path(args.init) if args.init else None,
         **training_data_options(args),
     )
     summary = train_lifter(config, progress=args.progress, resume=args.resume)
     whole = f", held-out clips {summary['held_out_clips_mpjpe_mm']} mm" if args.hold_out else ""
+    own = summary["held_out_own_mpjpe_mm"]
+    if args.own:
+        whole += f", own recordings' tails {own} mm" if own == own else ", own recordings too short to hold a tail out"
     print(
         f"wrote {args.output}: {len(summary['clips'])} clips, held-out MPJPE {summary['held_out_mpjpe_mm']} mm "
         f"(synthetic 2D){whole}, skipped {len(summary['skipped'])}"

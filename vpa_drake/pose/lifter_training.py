@@ -13,12 +13,15 @@ keypoints; the target is the centre frame's 21 joints in that camera's frame rel
 drives the sampling, the initialization and dropout.
 Held out: the last part of every mocap clip and, by file name (`held_out_clips`), whole clips, so that what a
 new data source adds can be scored on clips of it that were never trained on.
+Fine-tuning (`init`, `own_dirs`): start from a trained lifter (one network or an ensemble, each member fitting the
+targets) and give the user's own recordings (e.g. `vpa pose --calibration` outputs) a fixed share of every batch,
+the rest drawn as in training so that the general prior is kept.
 """
 
 from __future__ import annotations
 
 import fnmatch
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -99,6 +102,7 @@ class PoseMixConfig:
     moving_fraction: float = 0.5  # synthetic windows that move between two poses instead of holding one
     action_subjects: int = 3  # generated trials per catalogue action (one repetition each)
     donors_per_clip: int = 200  # upright mocap frames per clip lending torsos to the synthetic poses
+    own_fraction: float = 0.3  # of every batch from the own recordings (`TrainLifterConfig.own_dirs`), if any
 
 
 @dataclass(frozen=True)
@@ -132,6 +136,8 @@ class TrainLifterConfig:
     noise: KeypointNoiseConfig = field(default_factory=KeypointNoiseConfig)
     mix: PoseMixConfig = field(default_factory=PoseMixConfig)
     proportions: BoneProportions | None = None  # every clip conformed to these first (None: as captured)
+    own_dirs: tuple[Path, ...] = ()  # folders of the user's own recordings, `mix.own_fraction` of every batch
+    init: Path | None = None  # start from this lifter checkpoint (its shape replaces `lifter`), e.g. to fine-tune
 
 
 def load_clips(mocap_dirs: tuple[Path, ...], fps: float, min_frames: int) -> tuple[list[np.ndarray], list[str], list[str]]:
@@ -280,6 +286,20 @@ def mpjpe_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     return torch.linalg.norm(prediction - target, dim=-1).mean()
 
 
+def training_loss(model: Lifter, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+    """`mpjpe_loss` of one network, or the mean of an ensemble's members' own (each stays a lifter by itself)."""
+    members = model.members if isinstance(model, LifterEnsemble) else [model]
+    return torch.stack([mpjpe_loss(m(inputs), targets) for m in members]).mean()
+
+
+def initial_model(config: TrainLifterConfig) -> tuple[Lifter, TrainLifterConfig]:
+    """A fresh `TemporalLifter`, or the lifter of `config.init` (with `config.lifter` set to its shape)."""
+    if config.init is None:
+        return TemporalLifter(config.lifter), config
+    model = lifter_from_checkpoint(read_checkpoint(config.init))
+    return model, replace(config, lifter=model.config)
+
+
 def _conformed(clips: list[np.ndarray], proportions: BoneProportions | None) -> list[np.ndarray]:
     """The clips conformed to `proportions` (None: as they are)."""
     return clips if proportions is None else [conform(c, proportions) for c in clips]
@@ -301,25 +321,46 @@ def split_held_out_clips(
     return [c for c, h in zip(clips, held) if not h], [c for c, h in zip(clips, held) if h], marked
 
 
+def split_tails(clips: list[np.ndarray], fraction: float, window: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """(heads to train on, held-out tails): the last `fraction` of every clip (>= `window` frames) is held out,
+    where that leaves a whole window beyond the head's last centre frame."""
+    cut = [max(window, int(len(c) * (1 - fraction))) for c in clips]
+    heads = [c[:n] for c, n in zip(clips, cut)]
+    tails = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
+    return heads, tails
+
+
 def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple[TrainingPoses, dict[str, list[np.ndarray]], list[str], list[str]]:
-    """The training poses (mocap heads, action trials, donors), the held-out clips ("mocap": every training clip's
-    tail; "clips": the whole clips of `held_out_clips`, if any), used, skipped."""
+    """The training poses (mocap heads, action trials, own recordings' heads, donors), the held-out clips
+    ("mocap": every training clip's tail; "clips": the whole clips of `held_out_clips`, if any; "own": the own
+    recordings' tails, if long enough), used, skipped."""
     window = config.lifter.receptive_field
     clips, used, skipped = load_clips(config.mocap_dirs, config.lifter.fps, window)
     clips = _conformed(clips, config.proportions)  # before the split: donors and held-out tails share it
     clips, whole, used = split_held_out_clips(clips, used, config.held_out_clips)
-    cut = [max(window, int(len(c) * (1 - config.validation_fraction))) for c in clips]
-    train = [c[:n] for c, n in zip(clips, cut)]  # every clip has >= window frames (load_clips)
-    held = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
+    train, held = split_tails(clips, config.validation_fraction, window)  # every clip has >= window frames (load_clips)
+    own_train, own_held = [], []
+    if config.own_dirs:
+        own, own_used, own_skipped = load_clips(config.own_dirs, config.lifter.fps, window)
+        own_train, own_held = split_tails(_conformed(own, config.proportions), config.validation_fraction, window)
+        used, skipped = used + [f"{u} (own)" for u in own_used], skipped + own_skipped
     mix = config.mix
     actions = [c for c in action_clips(mix.action_subjects, config.seed) if len(c) >= window] if mix.action_fraction > 0 else []
     actions = _conformed(actions, config.proportions)
+    action_share = mix.action_fraction / (1.0 - mix.synthetic_fraction) if actions else 0.0
+    own_share = mix.own_fraction / (1.0 - mix.synthetic_fraction) if own_train else 0.0
+    if action_share + own_share >= 1.0:
+        raise InputError(f"lifter training mix: actions {mix.action_fraction} + own recordings {mix.own_fraction} leave no real mocap")
     mocap_weights = np.sqrt([len(c) for c in train])
-    share = mix.action_fraction / (1.0 - mix.synthetic_fraction) if actions else 0.0
-    weights = np.concatenate([(1.0 - share) * mocap_weights / mocap_weights.sum(), np.full(len(actions), share / max(len(actions), 1))])
+    own_weights = np.sqrt([len(c) for c in own_train])
+    weights = np.concatenate([
+        (1.0 - action_share - own_share) * mocap_weights / mocap_weights.sum(),
+        np.full(len(actions), action_share / max(len(actions), 1)),
+        own_share * own_weights / max(own_weights.sum(), 1.0),
+    ])  # fmt: skip
     donors = make_donors(train, mix.donors_per_clip, rng) if mix.synthetic_fraction > 0 else None
-    poses = TrainingPoses(train + actions, weights, donors, mix.synthetic_fraction, mix.moving_fraction)
-    held_out = {"mocap": held or train, **({"clips": whole} if whole else {})}
+    poses = TrainingPoses(train + actions + own_train, weights, donors, mix.synthetic_fraction, mix.moving_fraction)
+    held_out = {"mocap": held or train, **({"clips": whole} if whole else {}), **({"own": own_held} if own_held else {})}
     return poses, held_out, used + [f"vpa_drake.actions: {len(actions)} generated trials"], skipped
 
 
@@ -331,7 +372,7 @@ def validation_batches(
     config: TrainLifterConfig, poses: TrainingPoses, held: dict[str, list[np.ndarray]]
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Fixed held-out batches (1024 windows, drawn with seed + 1): the mocap clips' tails, composed poses on
-    the training donors and, if any, the whole held-out clips."""
+    the training donors and, if any, the whole held-out clips and the own recordings' tails."""
     window = config.lifter.receptive_field
     rng = np.random.default_rng(config.seed + 1)
     tails = _uniform(held["mocap"])
@@ -339,8 +380,9 @@ def validation_batches(
     if poses.donors is not None:
         composed = TrainingPoses(tails.clips, tails.weights, poses.donors, 1.0, poses.moving_fraction)
         batches["synthetic"] = sample_batch(composed, 1024, window, config.cameras, config.noise, rng)
-    if "clips" in held:  # drawn last: without held-out clips the batches are those of earlier runs
-        batches["clips"] = sample_batch(_uniform(held["clips"]), 1024, window, config.cameras, config.noise, rng)
+    for name in ("clips", "own"):  # drawn last: without them the batches are those of earlier runs
+        if name in held:
+            batches[name] = sample_batch(_uniform(held[name]), 1024, window, config.cameras, config.noise, rng)
     return batches
 
 
@@ -398,10 +440,10 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
 
     torch.set_num_threads(config.threads)
     torch.manual_seed(config.seed)
+    model, config = initial_model(config)
     rng = np.random.default_rng(config.seed)
     poses, held, used, skipped = training_poses(config, rng)
     validation = validation_batches(config, poses, held)
-    model = TemporalLifter(config.lifter)
     optimizer = torch.optim.AdamW(model.parameters(), lr=config.learning_rate, weight_decay=1e-4)
     schedule = torch.optim.lr_scheduler.OneCycleLR(optimizer, config.learning_rate, total_steps=config.steps)
     state_path = Path(config.log_dir) / "latest.pt"
@@ -423,7 +465,7 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
     bar = tqdm(range(start, config.steps), desc="train-lifter", disable=not progress, initial=start, total=config.steps)
     for step, (inputs, targets) in zip(bar, stream):
         model.train()
-        loss = mpjpe_loss(model(inputs), targets)
+        loss = training_loss(model, inputs, targets)
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
@@ -448,6 +490,8 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
         "held_out_mpjpe_mm": round(val_mm["mocap"], 1),
         "held_out_synthetic_mpjpe_mm": round(val_mm.get("synthetic", float("nan")), 1),
         "held_out_clips_mpjpe_mm": round(val_mm.get("clips", float("nan")), 1),
+        "held_out_own_mpjpe_mm": round(val_mm.get("own", float("nan")), 1),
+        "initialized_from": str(config.init) if config.init else None,
         "clips": used,
         "skipped": skipped,
         "config": {k: str(v) for k, v in asdict(config).items()},
