@@ -317,5 +317,9 @@ def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, 
     with pytest.raises(InputError, match="empty: no readable mocap clips"):
         train_lifter(replace(tuned, own_dirs=(tmp_path / "empty",), out=tmp_path / "x.pt"), progress=False)
     with pytest.raises(InputError, match="leave no real mocap"):
-        training_poses(replace(tuned, mix=replace(tuned.mix, own_fraction=1.0), lifter=LifterConfig(channels=16)), np.random.default_rng(0))
+        no_mocap = replace(tuned.mix, own_fraction=0.5, synthetic_fraction=0.5)
+        training_poses(replace(tuned, mix=no_mocap, lifter=LifterConfig(channels=16)), np.random.default_rng(0))
+    too_much = ["--own-fraction", "1.5", "-o", str(tmp_path / "x.pt"), "--log-dir", str(tmp_path / "logx"), "--no-progress"]
+    assert main(args[:-5] + too_much) == 2
+    assert "own_fraction must be in [0, 1), got 1.5" in capsys.readouterr().err
     assert not (tmp_path / "x.pt").exists()

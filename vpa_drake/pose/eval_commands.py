@@ -4,6 +4,7 @@ several into an ensemble, score video pose."""
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 SHARED_DATA = "../shared/data"
@@ -138,7 +139,7 @@ def run_train_lifter(args: argparse.Namespace) -> int:
     whole = f", held-out clips {summary['held_out_clips_mpjpe_mm']} mm" if args.hold_out else ""
     own = summary["held_out_own_mpjpe_mm"]
     if args.own:
-        whole += f", own recordings' tails {own} mm" if own == own else ", own recordings too short to hold a tail out"
+        whole += ", own recordings too short to hold a tail out" if math.isnan(own) else f", own recordings' tails {own} mm"
     print(
         f"wrote {args.output}: {len(summary['clips'])} clips, held-out MPJPE {summary['held_out_mpjpe_mm']} mm "
         f"(synthetic 2D){whole}, skipped {len(summary['skipped'])}"

@@ -104,6 +104,10 @@ class PoseMixConfig:
     donors_per_clip: int = 200  # upright mocap frames per clip lending torsos to the synthetic poses
     own_fraction: float = 0.3  # of every batch from the own recordings (`TrainLifterConfig.own_dirs`), if any
 
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.own_fraction < 1.0:
+            raise InputError(f"lifter training mix: own_fraction must be in [0, 1), got {self.own_fraction}")
+
 
 @dataclass(frozen=True)
 class TrainingPoses:
