@@ -46,6 +46,33 @@ def test_named_human_joints_round_trip(tmp_path):
     np.testing.assert_allclose(motion.joints, reference.joints, atol=1e-5)
 
 
+def bent_over_clip() -> np.ndarray:
+    """(25, 21, 3) z-up: 20 frames bent down to the floor (trunk 130 deg forward about the hips, head below
+    hip height and further forward than it is above the feet) and 5 upright frames."""
+    from .test_lifting import STANDING
+
+    upright = np.array([STANDING[n] for n in HUMAN_JOINTS], dtype=float)
+    hips = upright[HUMAN_JOINTS.index("hips")]
+    upper = [i for i, n in enumerate(HUMAN_JOINTS) if not n.endswith(("up_leg", "_leg", "_foot", "_toe_base")) and n != "hips"]
+    c, s = np.cos(np.radians(130.0)), np.sin(np.radians(130.0))
+    bent = upright.copy()
+    bent[upper] = hips + (upright[upper] - hips) @ np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
+    return np.stack([bent] * 20 + [upright] * 5)
+
+
+def test_up_axis_of_a_body_bent_to_the_floor(tmp_path):
+    """Most frames bent down (feet-to-head nearer horizontal than vertical): the thighs still say which way is up,
+    for a z-up and a y-up source alike."""
+    z_up = bent_over_clip()
+    head, feet = z_up[:, HUMAN_JOINTS.index("head")], z_up[:, HUMAN_JOINTS.index("left_foot")]
+    assert np.all(np.abs(head - feet)[:20, 1] > np.abs(head - feet)[:20, 2])  # the old feet-to-head test: -y
+    y_up = z_up[..., [0, 2, 1]] * np.array([1.0, 1.0, -1.0])  # source y = world z
+    for name, source, axis in (("z", z_up, "up=z"), ("y", y_up, "up=y")):
+        motion = read_motion(_named(tmp_path, source, list(HUMAN_JOINTS)), fps=30.0)
+        assert axis in motion.source
+        np.testing.assert_allclose(motion.joints[-1, :, 2] - motion.joints[-1, :, 2].min(), z_up[-1, :, 2] - z_up[-1, :, 2].min(), atol=1e-6)
+
+
 def test_humanmotion_npz_loads(tmp_path):
     reference = read_motion(write_tiny_bvh(tmp_path / "tiny.bvh"))
     reference.save(tmp_path / "motion.npz")

@@ -183,13 +183,23 @@ def guess_units(joints: np.ndarray) -> str:
     return min(UNIT_SCALES, key=lambda u: abs(np.log(chain * UNIT_SCALES[u] / TYPICAL_ANKLE_TO_HEAD_M)))
 
 
+def _median_direction(vectors: np.ndarray) -> np.ndarray:
+    """The median of the unit vectors (N, 3) (NaN rows ignored)."""
+    return np.nanmedian(vectors / np.linalg.norm(vectors, axis=-1, keepdims=True), axis=0)
+
+
 def _up_direction(joints: np.ndarray) -> np.ndarray:
-    feet = 0.5 * (joints[:, JOINT_INDEX["left_foot"]] + joints[:, JOINT_INDEX["right_foot"]])
-    return np.nanmedian(joints[:, JOINT_INDEX["head"]] - feet, axis=0)
+    """Where the body's vertical segments point: the feet-to-head direction plus the knee-to-hip one. The trunk
+    stays upright when the thighs do not (squatting, sitting), the thighs when the trunk does not (bending down
+    to the floor, climbing onto a box with the hands)."""
+    j = {n: joints[:, JOINT_INDEX[n]] for n in ("head", "left_foot", "right_foot", "left_up_leg", "right_up_leg", "left_leg", "right_leg")}
+    trunk = _median_direction(j["head"] - 0.5 * (j["left_foot"] + j["right_foot"]))
+    thighs = _median_direction(np.concatenate([j["left_up_leg"] - j["left_leg"], j["right_up_leg"] - j["right_leg"]]))
+    return trunk + thighs
 
 
 def detect_up_axis(joints: np.ndarray) -> str:
-    """The signed source axis ("y", "-z", ...) closest to the median feet-to-head direction."""
+    """The signed source axis ("y", "-z", ...) closest to the body's median up direction (`_up_direction`)."""
     up = _up_direction(joints)
     axis = int(np.argmax(np.abs(up)))
     return ("" if up[axis] > 0 else "-") + "xyz"[axis]
