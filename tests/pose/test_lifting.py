@@ -304,7 +304,8 @@ def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, 
     # An ensemble is fine-tuned member by member and stays an ensemble.
     combine_lifters([tmp_path / "l0.pt", tmp_path / "l1.pt"], tmp_path / "e.pt", (mocap,))
     args = ["train-lifter", "--mocap", str(mocap), "--init", str(tmp_path / "e.pt"), "--own", str(own), "--steps", "2",
-            "--batch-size", "8", "--learning-rate", "1e-4", "-o", str(tmp_path / "te.pt"), "--log-dir", str(tmp_path / "loge"), "--no-progress"]  # fmt: skip
+            "--batch-size", "8", "--learning-rate", "1e-4", "-o", str(tmp_path / "te.pt"), "--log-dir", str(tmp_path / "loge"),
+            "--no-progress"]  # fmt: skip
     assert main(args) == 0 and "own recordings' tails" in capsys.readouterr().out
     ensemble = load_lifter(tmp_path / "te.pt")
     assert isinstance(ensemble, LifterEnsemble) and len(ensemble.members) == 2
@@ -323,3 +324,19 @@ def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, 
     assert main(args[:-5] + too_much) == 2
     assert "own_fraction must be in [0, 1), got 1.5" in capsys.readouterr().err
     assert not (tmp_path / "x.pt").exists()
+
+
+def test_missing_mocap_folders_are_named(tmp_path, capsys) -> None:
+    """A mistyped --mocap or --own folder is an error naming it (not a run on less data than asked for)."""
+    from vpa_drake.cli import main
+    from vpa_drake.pose.lifter_training import load_clips
+
+    HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
+    with pytest.raises(InputError, match="mocap folder\\(s\\) not found: .*mocapp"):
+        load_clips((tmp_path, tmp_path / "mocapp"), 30.0, 27)
+    args = ["train-lifter", "--mocap", str(tmp_path), "--steps", "2", "-o", str(tmp_path / "x.pt"), "--log-dir", str(tmp_path / "log"),
+            "--no-progress"]  # fmt: skip
+    assert main(args + ["--own", str(tmp_path / "mine")]) == 2
+    assert f"not found: {tmp_path / 'mine'}" in capsys.readouterr().err and not (tmp_path / "x.pt").exists()
+    with pytest.raises(InputError, match="no mocap folder: no readable mocap clips"):
+        load_clips((), 30.0, 27)

@@ -11,13 +11,14 @@ SHARED_DATA = "../shared/data"
 
 
 def mocap_dirs(given: list[str] | None) -> tuple[Path, ...]:
-    """The `--mocap` folders, by default the shared recordings and pybullet's DeepMimic clips."""
+    """The `--mocap` folders, by default those of the shared recordings (where they are beside the repo) and
+    pybullet's DeepMimic clips."""
     from vpa_drake.pose.deepmimic import deepmimic_motions_dir
 
     if given:
         return tuple(Path(p) for p in given)
-    clips = deepmimic_motions_dir()
-    return (Path(SHARED_DATA) / "mocap",) + ((clips,) if clips else ())
+    defaults = (Path(SHARED_DATA) / "mocap", deepmimic_motions_dir())
+    return tuple(d for d in defaults if d is not None and d.is_dir())
 
 
 def training_data_options(args: argparse.Namespace) -> dict:
@@ -58,7 +59,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "(sitting, kneeling, ...) on mocap torsos. Logs to TensorBoard, writes a checkpoint atomically.",
     )
     t.add_argument("--mocap", nargs="+", default=None, help="folders of mocap files, searched recursively (default: "
-                   f"{SHARED_DATA}/mocap and pybullet's DeepMimic clips, pybullet_data/data/motions)")
+                   f"{SHARED_DATA}/mocap and pybullet's DeepMimic clips, pybullet_data/data/motions, where present)")
     t.add_argument("-o", "--output", default="models/pose/lifter.pt", help="checkpoint path")
     t.add_argument("--log-dir", default="runs/lifter", help="TensorBoard log folder")
     t.add_argument("--steps", type=int, default=3000, help="optimizer steps")

@@ -150,6 +150,9 @@ def load_clips(mocap_dirs: tuple[Path, ...], fps: float, min_frames: int) -> tup
     from vpa_drake.pose.readers import MOCAP_KINDS, READERS, read_motion
 
     suffixes = tuple(ext for ext, (kind, _) in READERS.items() if kind in MOCAP_KINDS)
+    missing = [str(d) for d in mocap_dirs if not Path(d).is_dir()]
+    if missing:
+        raise InputError(f"mocap folder(s) not found: {', '.join(missing)}")
     clips, used, skipped = [], [], []
     files = [sorted(p for p in Path(d).rglob("*") if p.suffix.lower() in suffixes) for d in mocap_dirs]
     for path in (p for folder in files for p in folder):
@@ -164,7 +167,7 @@ def load_clips(mocap_dirs: tuple[Path, ...], fps: float, min_frames: int) -> tup
         clips.append(clip)
         used.append(str(path))
     if not clips:
-        raise InputError(f"{', '.join(map(str, mocap_dirs))}: no readable mocap clips ({', '.join(suffixes)}) "
+        raise InputError(f"{', '.join(map(str, mocap_dirs)) or 'no mocap folder'}: no readable mocap clips ({', '.join(suffixes)}) "
                          f"of at least {min_frames} frames found")
     return clips, used, skipped
 
