@@ -340,3 +340,52 @@ def test_missing_mocap_folders_are_named(tmp_path, capsys) -> None:
     assert f"not found: {tmp_path / 'mine'}" in capsys.readouterr().err and not (tmp_path / "x.pt").exists()
     with pytest.raises(InputError, match="no mocap folder: no readable mocap clips"):
         load_clips((), 30.0, 27)
+
+
+def _camera_view(world: np.ndarray) -> np.ndarray:
+    """Z-up world joints (..., 21, 3) of a person facing -y, seen from 3 m in front: camera frame (x right, y down)."""
+    return np.stack([world[..., 0], 1.0 - world[..., 2], world[..., 1] + 3.0], axis=-1)
+
+
+def test_synthetic_visibility_hides_what_the_body_covers() -> None:
+    from vpa_drake.pose.lifter_training import occluded, synthetic_visibility
+
+    standing = np.array([STANDING[n] for n in HUMAN_JOINTS], dtype=float)
+    behind, in_front, crossed = standing.copy(), standing.copy(), standing.copy()
+    behind[JOINT_INDEX["left_hand"]] = (0.0, 0.25, 1.1)  # behind the back, inside the torso's outline
+    in_front[JOINT_INDEX["left_hand"]] = (0.0, -0.25, 1.1)  # on the belly
+    crossed[JOINT_INDEX["right_leg"]] = (0.08, 0.15, 0.5)  # the right knee behind the left thigh
+    hidden = {name: [n for n, h in zip(LIFTER_INPUT_JOINTS, occluded(_camera_view(p))) if h]
+              for name, p in (("standing", standing), ("behind", behind), ("in_front", in_front), ("crossed", crossed))}  # fmt: skip
+    assert hidden == {"standing": [], "behind": ["left_hand"], "in_front": [], "crossed": ["right_leg"]}
+    # Seen from behind, the shoulders and hips are still seen (as BlazePose rates them); the belly hand and the toes
+    # (beyond the heels) are hidden.
+    from_behind = np.stack([-in_front[:, 0], 1.0 - in_front[:, 2], 3.0 - in_front[:, 1]], axis=-1)
+    assert [n for n, h in zip(LIFTER_INPUT_JOINTS, occluded(from_behind)) if h] == ["left_hand", "left_toe_base", "right_toe_base"]
+    windows = np.stack([_camera_view(np.stack([behind] * 27))] * 64)
+    values = synthetic_visibility(windows, KeypointNoiseConfig(visibility_flip=0.0), np.zeros(64, bool), np.random.default_rng(0))
+    hand = LIFTER_INPUT_JOINTS.index("left_hand")
+    assert values[..., hand].max() <= 0.3 and np.delete(values, hand, axis=-1).min() >= 0.8
+
+
+def test_visibility_input_starts_as_the_given_lifter_and_mirrors() -> None:
+    from vpa_drake.pose.lifter_training import with_visibility_input
+
+    torch.manual_seed(3)
+    base = TemporalLifter(LifterConfig(channels=32)).eval()
+    grown = with_visibility_input(base).eval()
+    assert grown.config.visibility_input and grown.config.input_channels == 3
+    camera = PinholeCamera.from_fov(640, 480, 60.0)
+    camera_frame = _camera_view(synthetic_clip(9))
+    visibility = np.random.default_rng(0).uniform(0, 1, (9, len(HUMAN_JOINTS)))
+    pixels = camera.project(camera_frame)
+    np.testing.assert_allclose(lift_sequence(grown, pixels, camera, visibility=visibility), lift_sequence(base, pixels, camera), atol=1e-5)
+    with pytest.raises(ValueError, match="visibility too"):
+        lift_sequence(grown, pixels, camera)
+    # Once the visibility weights are not zero: the flip keeps each joint's visibility with the joint.
+    torch.nn.init.normal_(grown.expand[0].weight)
+    mirrored = camera_frame[:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0])
+    direct = lift_sequence(grown, pixels, camera, visibility=visibility)
+    of_mirror = lift_sequence(grown, camera.project(mirrored), camera, visibility=visibility[:, list(MIRROR_JOINTS)])
+    np.testing.assert_allclose(of_mirror, direct[:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0]), atol=1e-4)
+    assert np.abs(lift_sequence(grown, pixels, camera, visibility=1.0 - visibility) - direct).max() > 1e-3

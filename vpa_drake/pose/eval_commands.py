@@ -71,6 +71,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "`vpa pose --calibration` outputs) that get --own-fraction of every batch; their tails are scored apart")
     t.add_argument("--own-fraction", dest="own_fraction", type=float, default=PoseMixConfig.own_fraction,
                    help="share of every batch drawn from --own (default %(default)s)")
+    t.add_argument("--visibility-input", dest="visibility_input", action="store_true", help="the network also takes each "
+                   "joint's visibility (synthetic in training, BlazePose's in use): evidence of which limb is behind the body; "
+                   "with --init, the start's weights get zero-weight visibility inputs")
     t.add_argument("--batch-size", type=int, default=256)
     t.add_argument("--seed", type=int, default=0, help="one seed for sampling, init and dropout")
     t.add_argument("--threads", type=int, default=1, help="torch CPU threads (the machine is shared)")
@@ -121,6 +124,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run_train_lifter(args: argparse.Namespace) -> int:
     """Train and report the held-out error."""
     from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter
+    from vpa_drake.pose.lifting import LifterConfig
 
     config = TrainLifterConfig(
         mocap_dirs=mocap_dirs(args.mocap),
@@ -132,6 +136,7 @@ def run_train_lifter(args: argparse.Namespace) -> int:
         seed=args.seed,
         threads=args.threads,
         mix=PoseMixConfig(own_fraction=args.own_fraction),
+        lifter=LifterConfig(visibility_input=args.visibility_input),
         own_dirs=tuple(Path(d) for d in args.own),
         init=Path(args.init) if args.init else None,
         **training_data_options(args),

@@ -110,7 +110,7 @@ def predict(
     track: LandmarkTrack, fps: float, camera: PinholeCamera, lifter: Lifter | None, methods: tuple[str, ...]
 ) -> dict[str, np.ndarray]:
     """Hip-relative camera-frame joints (T, 21, 3) of a gap-free landmark track at `fps`, per method."""
-    return hip_relative_joints(methods, track.pixels, track.world, track.visibility.mean(axis=1), camera, lifter, fps)
+    return hip_relative_joints(methods, track.pixels, track.world, track.visibility, camera, lifter, fps)
 
 
 def h36m_predictions(h36m_dir: Path, lifter_path: Path | None, methods: tuple[str, ...]) -> tuple[dict[str, np.ndarray], np.ndarray, list[str]]:

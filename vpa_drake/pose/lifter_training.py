@@ -87,6 +87,7 @@ class KeypointNoiseConfig:
     definition_offset_m: float = 0.02  # per joint and sample: the landmark is not the mocap joint centre
     temporal_correlation: float = 0.0  # AR(1) coefficient of the noise from one frame to the next (0: independent)
     hold_static: bool = False  # a single image's repeated frame is one detection: its noise held over the window
+    visibility_flip: float = 0.05  # per joint and frame: the synthetic visibility says the opposite (detector errors)
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.temporal_correlation < 1.0:
@@ -218,6 +219,50 @@ def action_clips(subjects: int, seed: int) -> list[np.ndarray]:
 
 DISTAL = np.array([n.endswith(("_hand", "_foot", "_toe_base")) for n in LIFTER_INPUT_JOINTS])
 
+# The body for synthetic visibility: the torso as the quadrilateral of shoulder and hip joints, limbs and head as
+# capsules (from joint, to joint, radius in metres).
+TORSO_QUAD = tuple(JOINT_INDEX[n] for n in ("left_arm", "right_arm", "right_up_leg", "left_up_leg"))
+# BlazePose rates the shoulders and hips visible from any side (measured on the non-test videos): so does the model.
+ALWAYS_SEEN = np.array([j in TORSO_QUAD for j in INPUT_INDEX])
+CAPSULES: tuple[tuple[int, int, float], ...] = tuple(
+    (JOINT_INDEX[a], JOINT_INDEX[b], r)
+    for side in ("left", "right")
+    for a, b, r in ((f"{side}_arm", f"{side}_forearm", 0.05), (f"{side}_forearm", f"{side}_hand", 0.04),
+                    (f"{side}_up_leg", f"{side}_leg", 0.08), (f"{side}_leg", f"{side}_foot", 0.06))
+) + ((JOINT_INDEX["neck"], JOINT_INDEX["head"], 0.1),)  # fmt: skip
+
+
+def occluded(camera: np.ndarray) -> np.ndarray:
+    """(..., 14) True where an input joint of the camera-frame joints (..., 21, 3) is hidden: its image point is
+    inside the torso's quadrilateral and farther than the torso's centre, or within a limb's or the head's
+    capsule (not one ending at the joint) and farther than the capsule's axis there; never for `ALWAYS_SEEN`."""
+    z = camera[..., 2]
+    uv = camera[..., :2] / z[..., None]
+    point, depth = uv[..., INPUT_INDEX, :], z[..., INPUT_INDEX]
+    corners = uv[..., TORSO_QUAD, :]
+    edges = np.roll(corners, -1, axis=-2) - corners
+    to_point = point[..., None, :, :] - corners[..., :, None, :]  # (..., 4, 14, 2)
+    side = edges[..., :, None, 0] * to_point[..., 1] - edges[..., :, None, 1] * to_point[..., 0]
+    hidden = ((side > 0).all(-2) | (side < 0).all(-2)) & (depth > z[..., TORSO_QUAD].mean(-1, keepdims=True))
+    for a, b, radius in CAPSULES:
+        axis = uv[..., b, :] - uv[..., a, :]
+        t = np.clip(np.einsum("...jk,...k->...j", point - uv[..., a, None, :], axis) / np.maximum((axis**2).sum(-1), 1e-12)[..., None], 0, 1)
+        nearest = uv[..., a, None, :] + t[..., None] * axis[..., None, :]
+        axis_depth = z[..., a, None] + t * (z[..., b] - z[..., a])[..., None]
+        covered = (np.linalg.norm(point - nearest, axis=-1) < radius / axis_depth) & (depth > axis_depth)
+        covered[..., [i for i, j in enumerate(INPUT_INDEX) if j in (a, b)]] = False
+        hidden |= covered
+    return hidden & ~ALWAYS_SEEN
+
+
+def synthetic_visibility(camera: np.ndarray, noise: KeypointNoiseConfig, held: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Visibility like BlazePose's (B, T, 14) for camera-frame windows (B, T, 21, 3): near 1 where a joint is in
+    view, near 0 where `occluded`, the opposite for a `visibility_flip` share; one draw per window for `held` (B,)."""
+    hidden = occluded(camera) ^ ((rng.random(camera.shape[:2] + (len(INPUT_INDEX),)) < noise.visibility_flip) & ~ALWAYS_SEEN)
+    value = np.where(hidden, rng.uniform(0.0, 0.3, hidden.shape), rng.uniform(0.8, 1.0, hidden.shape))
+    value[held] = value[held, camera.shape[1] // 2 : camera.shape[1] // 2 + 1]
+    return value
+
 
 def pose_windows(poses: TrainingPoses, batch: int, window: int, rng: np.random.Generator) -> np.ndarray:
     """World windows (batch, window, 21, 3): random clip windows, and composed poses for a fraction."""
@@ -245,10 +290,11 @@ def keypoint_noise(white: np.ndarray, correlation: float, held: np.ndarray | Non
 
 
 def view_windows(
-    windows: np.ndarray, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator
+    windows: np.ndarray, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator, visibility: bool = False
 ) -> tuple[np.ndarray, np.ndarray]:
     """Augment world windows (B, T, 21, 3), view them by random cameras: inputs (B, T, 14, 2) with 2D
-    errors, targets (B, 21, 3) = the centre frame in the camera frame relative to the hips."""
+    errors (and `synthetic_visibility` as a third channel), targets (B, 21, 3) = the centre frame in the camera
+    frame relative to the hips."""
     batch, window = windows.shape[:2]
     half = window // 2
     windows = windows.copy()
@@ -276,16 +322,19 @@ def view_windows(
     inputs += keypoint_noise(rng.normal(0.0, 1.0, inputs.shape), noise.temporal_correlation, static if noise.hold_static else None) * std
     outliers = rng.random((batch, 1, len(INPUT_INDEX), 1)) < noise.outlier_probability
     inputs += outliers * rng.normal(0.0, noise.outlier_std, (batch, 1, len(INPUT_INDEX), 2))
+    if visibility:
+        inputs = np.concatenate([inputs, synthetic_visibility(camera, noise, static, rng)[..., None]], axis=-1)
     centre = camera[:, half]
     targets = centre - centre[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
     return inputs.astype(np.float32), targets.astype(np.float32)
 
 
 def sample_batch(
-    poses: TrainingPoses, batch: int, window: int, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator
+    poses: TrainingPoses, batch: int, window: int, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator,
+    visibility: bool = False,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Inputs (B, window, 14, 2) and targets (B, 21, 3): random poses seen by random cameras."""
-    return view_windows(pose_windows(poses, batch, window, rng), cams, noise, rng)
+    """Inputs (B, window, 14, 2, or 3 with `visibility`) and targets (B, 21, 3): random poses seen by random cameras."""
+    return view_windows(pose_windows(poses, batch, window, rng), cams, noise, rng, visibility)
 
 
 def mpjpe_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
@@ -299,11 +348,28 @@ def training_loss(model: Lifter, inputs: torch.Tensor, targets: torch.Tensor) ->
     return torch.stack([mpjpe_loss(m(inputs), targets) for m in members]).mean()
 
 
+def with_visibility_input(model: TemporalLifter) -> TemporalLifter:
+    """The same network taking each joint's visibility too: the new input channels start at zero weight, so its
+    estimates start as the given network's."""
+    grown = TemporalLifter(replace(model.config, visibility_input=True))
+    state = model.state_dict()
+    weight = state["expand.0.weight"]  # (channels, 14 * 2, width): per joint x, y
+    wide = weight.new_zeros(weight.shape[0], len(LIFTER_INPUT_JOINTS), 3, weight.shape[2])
+    wide[:, :, :2] = weight.reshape(weight.shape[0], len(LIFTER_INPUT_JOINTS), 2, weight.shape[2])
+    grown.load_state_dict({**state, "expand.0.weight": wide.reshape(weight.shape[0], -1, weight.shape[2])})
+    return grown
+
+
 def initial_model(config: TrainLifterConfig) -> tuple[Lifter, TrainLifterConfig]:
-    """A fresh `TemporalLifter`, or the lifter of `config.init` (with `config.lifter` set to its shape)."""
+    """A fresh `TemporalLifter`, or the lifter of `config.init` (with `config.lifter` set to its shape), given
+    the visibility input if `config.lifter` asks for it and it has none."""
     if config.init is None:
         return TemporalLifter(config.lifter), config
     model = lifter_from_checkpoint(read_checkpoint(config.init))
+    if config.lifter.visibility_input and not model.config.visibility_input:
+        members = model.members if isinstance(model, LifterEnsemble) else [model]
+        grown = [with_visibility_input(m) for m in members]
+        model = grown[0] if len(grown) == 1 else LifterEnsemble(grown)
     return model, replace(config, lifter=model.config)
 
 
@@ -383,13 +449,13 @@ def validation_batches(
     window = config.lifter.receptive_field
     rng = np.random.default_rng(config.seed + 1)
     tails = _uniform(held["mocap"])
-    batches = {"mocap": sample_batch(tails, 1024, window, config.cameras, config.noise, rng)}
+    batches = {"mocap": sample_batch(tails, 1024, window, config.cameras, config.noise, rng, config.lifter.visibility_input)}
     if poses.donors is not None:
         composed = TrainingPoses(tails.clips, tails.weights, poses.donors, 1.0, poses.moving_fraction)
-        batches["synthetic"] = sample_batch(composed, 1024, window, config.cameras, config.noise, rng)
+        batches["synthetic"] = sample_batch(composed, 1024, window, config.cameras, config.noise, rng, config.lifter.visibility_input)
     for name in ("clips", "own"):  # drawn last: without them the batches are those of earlier runs
         if name in held:
-            batches[name] = sample_batch(_uniform(held[name]), 1024, window, config.cameras, config.noise, rng)
+            batches[name] = sample_batch(_uniform(held[name]), 1024, window, config.cameras, config.noise, rng, config.lifter.visibility_input)
     return batches
 
 
@@ -433,7 +499,7 @@ class BatchStream(torch.utils.data.IterableDataset):
         rng = np.random.default_rng(self.seed)
         c = self.config
         while True:
-            inputs, targets = sample_batch(self.poses, c.batch_size, c.lifter.receptive_field, c.cameras, c.noise, rng)
+            inputs, targets = sample_batch(self.poses, c.batch_size, c.lifter.receptive_field, c.cameras, c.noise, rng, c.lifter.visibility_input)
             yield torch.from_numpy(inputs), torch.from_numpy(targets)
 
 

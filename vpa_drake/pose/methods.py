@@ -56,11 +56,12 @@ def blend_world_landmarks(lifted: np.ndarray, world: np.ndarray, weight: float =
 
 
 def hip_relative_joints(
-    methods: tuple[str, ...], pixels: np.ndarray, world: np.ndarray, weights: np.ndarray, camera: PinholeCamera,
+    methods: tuple[str, ...], pixels: np.ndarray, world: np.ndarray, visibility: np.ndarray, camera: PinholeCamera,
     lifter: Lifter | None, fps: float,
 ) -> dict[str, np.ndarray]:
-    """Hip-relative joints per method. pixels (T, 21, 2) and world (T, 21, 3) gap-free, at `fps`; weights (T,)
-    the frames' confidence for the bone lengths; `lifter` may be None when only "mediapipe" is asked for."""
+    """Hip-relative joints per method. pixels (T, 21, 2) and world (T, 21, 3) gap-free, at `fps`; visibility
+    (T, 21) BlazePose's (0 where no person was found), whose frame means weight the bone lengths; `lifter` may be
+    None when only "mediapipe" is asked for."""
     unknown = [m for m in methods if m not in METHODS]
     if unknown:
         raise InputError(f"unknown pose method {unknown[0]!r}; choose one of {METHODS}")
@@ -69,7 +70,8 @@ def hip_relative_joints(
     if needs_lifter(methods):
         if lifter is None:
             raise ValueError("the lifted and blend methods need a lifter")
-        lifted = lift_sequence(lifter, pixels, camera, fps)
+        lifted = lift_sequence(lifter, pixels, camera, fps, visibility=visibility)
+        weights = visibility.mean(axis=1)
         if "lifted" in methods:
             out["lifted"] = enforce_bone_lengths(lifted, weights)
         if "blend" in methods:

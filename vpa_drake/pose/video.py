@@ -214,7 +214,7 @@ def read_video(
     camera = PinholeCamera.from_fov(*source.size, fov_deg)
     world, _ = fill_gaps(track.world, track.found, max_gap)
     lifter = load_lifter(lifter_path) if needs_lifter((method,)) else None
-    relative = hip_relative_joints((method,), pixels, world, confidence.mean(axis=1), camera, lifter, source.fps)[method]
+    relative = hip_relative_joints((method,), pixels, world, confidence, camera, lifter, source.fps)[method]
     observed = [JOINT_INDEX[n] for n in ROOT_JOINTS]
     translation = solve_root_translation(relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera)
     joints_cam = one_euro(relative + translation[:, None], source.fps, config.smoothing)
