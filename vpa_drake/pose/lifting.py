@@ -3,10 +3,10 @@
 Input: the 14 limb joints in `LIFTER_INPUT_JOINTS` as normalized image coordinates over a window of
 `receptive_field` frames, each frame centred on its mid-hip point and divided by its RMS radius (so the
 camera's focal length, the distance and the image size drop out), and optionally (`visibility_input`) each
-joint's visibility: BlazePose's estimate that it is not hidden behind the body, evidence of depth order. Output: all 21 HUMAN_JOINTS of each
-window's centre frame, camera frame (x right, y down, z forward), metres, relative to the hips. The
-torso joints (spine, thorax, neck, clavicles) and the head are not taken from MediaPipe: the network
-places them as real mocap skeletons do. A single image is a window of one repeated frame.
+joint's visibility: BlazePose's estimate that it is not hidden behind the body, evidence of depth order.
+Output: all 21 HUMAN_JOINTS of each window's centre frame, camera frame (x right, y down, z forward), metres,
+relative to the hips. The torso joints (spine, thorax, neck, clavicles) and the head are not taken from
+MediaPipe: the network places them as real mocap skeletons do. A single image is a window of one repeated frame.
 """
 
 from __future__ import annotations
@@ -72,8 +72,8 @@ class TemporalLifter(nn.Module):
         self.config = config
         c, widths = config.channels, config.filter_widths
         self.expand = nn.Sequential(
-            nn.Conv1d(config.input_channels * len(LIFTER_INPUT_JOINTS), c, widths[0], stride=widths[0], bias=False), nn.BatchNorm1d(c),
-            nn.ReLU(), nn.Dropout(config.dropout),
+            nn.Conv1d(config.input_channels * len(LIFTER_INPUT_JOINTS), c, widths[0], stride=widths[0], bias=False),
+            nn.BatchNorm1d(c), nn.ReLU(), nn.Dropout(config.dropout),
         )  # fmt: skip
         self.blocks = nn.ModuleList(
             nn.Sequential(
