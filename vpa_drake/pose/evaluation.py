@@ -220,8 +220,7 @@ def write_h36m_figure(section: dict, path: str | Path) -> None:
 
 def evaluate_pose2sim(config: EvalConfig) -> dict:
     """The reference view's monocular estimates scored against the multi-view triangulation (mm)."""
-    from vpa_drake.pose.multiview import consistent_tracks, read_calibration, triangulate_tracks
-    from vpa_drake.pose.video import VideoPoseConfig, landmark_track
+    from vpa_drake.pose.multiview import consistent_tracks, read_calibration, triangulate_tracks, view_tracks
 
     folder = Path(config.pose2sim_dir)
     calibrations = sorted((folder / "calibration").glob("*.qca.txt")) + sorted((folder / "calibration").glob("*.toml"))
@@ -230,13 +229,11 @@ def evaluate_pose2sim(config: EvalConfig) -> dict:
     cameras = read_calibration(calibrations[0])
     if config.reference_view not in cameras:
         raise InputError(f"{folder}: reference view {config.reference_view!r} not in the calibration ({', '.join(cameras)})")
-    tracks, fps = {}, {}
-    for name in cameras:
-        video = folder / "videos" / f"{name}.mp4"
+    videos = {name: folder / "videos" / f"{name}.mp4" for name in cameras}
+    for name, video in videos.items():
         if not video.is_file():
             raise InputError(f"{video}: the video of calibrated camera {name} is missing")
-        source, tracks[name] = landmark_track(video, VideoPoseConfig(), config.max_frames, progress=False)
-        fps[name] = source.fps
+    tracks, fps = view_tracks(cameras, videos, config.max_frames, progress=False)
     ours = [JOINT_INDEX[n] for n in H36M_TO_HUMAN.values()]
     points, valid = triangulate_tracks(cameras, consistent_tracks(cameras, tracks), ours)
     frames = len(points)
@@ -246,7 +243,7 @@ def evaluate_pose2sim(config: EvalConfig) -> dict:
         raise InputError(f"{folder}: no frame where all {len(ours)} joints triangulate")
     track = consistent_sides(tracks[config.reference_view])  # as `vpa pose` reads the video
     lifter = load_lifter(config.lifter_path) if needs_lifter(config.methods) else None
-    predictions = predict(_frames(track, frames), fps[config.reference_view], reference.pinhole, lifter, config.methods)
+    predictions = predict(_frames(track, frames), fps, reference.pinhole, lifter, config.methods)
     truth = reference.to_camera(points[seen])
     return {
         "reference_view": config.reference_view,

@@ -260,19 +260,40 @@ def consistent_tracks(
 MAX_SIZE_MISMATCH = 0.05  # a video may differ from its camera's calibrated image size by this fraction (padding)
 
 
+def view_tracks(
+    cameras: dict[str, CalibratedCamera], videos: dict[str, Path], max_frames: int | None = None, progress: bool = True
+) -> tuple[dict[str, LandmarkTrack], float]:
+    """BlazePose tracks of synchronized videos keyed by their camera, and their frame rate; each video must have
+    its camera's calibrated image size (within `MAX_SIZE_MISMATCH`) and all one frame rate (within 1 %)."""
+    from vpa_drake.pose.video import VideoPoseConfig, landmark_track
+
+    tracks, rates = {}, []
+    for name, path in videos.items():
+        source, tracks[name] = landmark_track(path, VideoPoseConfig(), max_frames, progress)
+        size, calibrated = np.array(source.size), np.array(cameras[name].size)
+        if np.any(np.abs(size - calibrated) > MAX_SIZE_MISMATCH * calibrated):
+            raise InputError(f"{path}: {size[0]}x{size[1]} frames, but camera {name} is calibrated for "
+                             f"{calibrated[0]}x{calibrated[1]} (resized or cropped?)")
+        rates.append(source.fps)
+    if max(rates) > 1.01 * min(rates):
+        raise InputError("the videos are not at one frame rate ("
+                         + ", ".join(f"{Path(p).name} {r:g} fps" for p, r in zip(videos.values(), rates)) + ")")
+    return tracks, float(np.mean(rates))
+
+
 def read_views(
     videos: list[str | os.PathLike], calibration: str | os.PathLike, *, progress: bool = True, max_frames: int | None = None,
     triangulation: TriangulationConfig = TriangulationConfig(),
 ) -> HumanMotion:
     """Human motion from synchronized videos of calibrated cameras, one file per camera named after it in
-    `calibration` (Qualisys serial or TOML name: cam01.mp4, ...; `read_calibration`): BlazePose 2D in every view, the views made to agree on one
-    person and its sides (`consistent_tracks`), each joint triangulated (`triangulate`) where two views see it,
+    `calibration` (Qualisys serial or TOML name: cam01.mp4, ...; `read_calibration`): BlazePose 2D in every view
+    (`view_tracks`), the views made to agree on one person and its sides (`consistent_tracks`), each joint
+    triangulated (`triangulate`) where two views see it,
     its gaps up to `MAX_PERSON_GAP_S` interpolated (longer ones hold the nearest position), One-Euro smoothing,
     then placed as mocap is (`finish_motion`: the calibration's axes, up from the body, ground at z = 0).
     Confidence: the joint's mean BlazePose visibility over the views, 0 in the frames where it did not triangulate."""
     from vpa_drake.pose.filtering import fill_gaps, one_euro
     from vpa_drake.pose.readers import MocapOptions, finish_motion
-    from vpa_drake.pose.video import VideoPoseConfig, landmark_track
 
     cameras = read_calibration(calibration)
     paths = [Path(v) for v in videos]
@@ -280,24 +301,13 @@ def read_views(
     if unknown or len(paths) < 2 or len({p.stem for p in paths}) < len(paths):
         raise InputError(f"{calibration}: needs two or more videos named after its cameras ({', '.join(cameras)}); "
                          f"got {', '.join(p.name for p in paths)}" + (f" ({', '.join(unknown)} not calibrated)" if unknown else ""))
-    config = VideoPoseConfig()
-    tracks, rates = {}, []
-    for path in paths:
-        source, tracks[path.stem] = landmark_track(path, config, max_frames, progress)
-        size, calibrated = np.array(source.size), np.array(cameras[path.stem].size)
-        if np.any(np.abs(size - calibrated) > MAX_SIZE_MISMATCH * calibrated):
-            raise InputError(f"{path}: {size[0]}x{size[1]} frames, but camera {path.stem} is calibrated for "
-                             f"{calibrated[0]}x{calibrated[1]} (resized or cropped?)")
-        rates.append(source.fps)
-    if max(rates) > 1.01 * min(rates):
-        raise InputError(f"the videos are not at one frame rate ({', '.join(f'{p.name} {r:g} fps' for p, r in zip(paths, rates))})")
+    tracks, fps = view_tracks(cameras, {p.stem: p for p in paths}, max_frames, progress)
     tracks = consistent_tracks(cameras, tracks, triangulation)
     points, valid = triangulate_tracks(cameras, tracks, config=triangulation)
     unseen = [HUMAN_JOINTS[j] for j in np.flatnonzero(~valid.any(axis=0))]
     if unseen:
         raise InputError(f"{', '.join(p.name for p in paths)}: {', '.join(unseen)} never seen in {triangulation.min_views} views "
                          f"at once (of {len(points)} frames)")
-    fps = float(np.mean(rates))
     max_gap = int(round(MAX_PERSON_GAP_S * fps))
     for j in range(len(HUMAN_JOINTS)):
         points[:, j], _ = fill_gaps(points[:, j], valid[:, j], max_gap)
