@@ -7,6 +7,7 @@ import pytest
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.bvh import parse_bvh
+from vpa_drake.pose.motion import HUMAN_JOINTS
 from vpa_drake.pose.readers import read_motion
 
 # Motive-native names, cm, Y-up, facing +z (left = +x): (name, parent, offset).
@@ -143,6 +144,30 @@ def test_unknown_skeleton_is_named(tmp_path):
     path.write_text(tiny_bvh_text(tiny_frames()).replace("LThigh", "Leg_L_Upper"))
     with pytest.raises(InputError, match="skeleton not recognised.*LThigh"):
         read_motion(path)
+
+
+# TINY_JOINTS renamed to the Biovision layout with an abdomen joint and toes (assimp's Boxing_Toes.bvh).
+BIOVISION_AB_NAMES = {
+    "Hip": "Hips", "LShoulder": "LeftCollar", "LUArm": "LeftShoulder", "LFArm": "LeftElbow", "LHand": "LeftWrist",
+    "RShoulder": "RightCollar", "RUArm": "RightShoulder", "RFArm": "RightElbow", "RHand": "RightWrist",
+    "LThigh": "LeftHip", "LShin": "LeftKnee", "LFoot": "LeftAnkle", "LToe": "LeftToes",
+    "RThigh": "RightHip", "RShin": "RightKnee", "RFoot": "RightAnkle", "RToe": "RightToes",
+}
+
+
+def test_biovision_layout_with_abdomen_and_toes(tmp_path):
+    text = tiny_bvh_text(tiny_frames())
+    for old, new in BIOVISION_AB_NAMES.items():
+        text = text.replace(f"JOINT {old}\n", f"JOINT {new}\n").replace(f"ROOT {old}\n", f"ROOT {new}\n")
+    path = tmp_path / "boxing_like.bvh"
+    path.write_text(text)
+    motion, native = read_motion(path), read_motion(write_tiny_bvh(tmp_path / "tiny.bvh"))
+    assert "skeleton=biovision_ab" in motion.source
+    same = [j for j in HUMAN_JOINTS if not j.endswith("_shoulder")]
+    np.testing.assert_allclose(np.stack([motion.joint(j) for j in same]), np.stack([native.joint(j) for j in same]), atol=1e-6)
+    # The collar starts on the spine here, so the shoulder girdle point is halfway from the thorax to the arm.
+    halfway = 0.5 * (motion.joint("thorax") + motion.joint("left_arm"))
+    np.testing.assert_allclose(motion.joint("left_shoulder"), halfway, atol=1e-6)
 
 
 # file -> (skeleton, fps)
