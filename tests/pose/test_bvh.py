@@ -164,7 +164,8 @@ def test_biovision_layout_with_abdomen_and_toes(tmp_path):
     motion, native = read_motion(path), read_motion(write_tiny_bvh(tmp_path / "tiny.bvh"))
     assert "skeleton=biovision_ab" in motion.source
     same = [j for j in HUMAN_JOINTS if not j.endswith("_shoulder")]
-    np.testing.assert_allclose(np.stack([motion.joint(j) for j in same]), np.stack([native.joint(j) for j in same]), atol=1e-6)
+    for joint in same:
+        np.testing.assert_allclose(motion.joint(joint), native.joint(joint), atol=1e-6, err_msg=joint)
     # The collar starts on the spine here, so the shoulder girdle point is halfway from the thorax to the arm.
     halfway = 0.5 * (motion.joint("thorax") + motion.joint("left_arm"))
     np.testing.assert_allclose(motion.joint("left_shoulder"), halfway, atol=1e-6)

@@ -202,7 +202,7 @@ SKELETONS: dict[str, dict] = {
         "fps": 30.0,
     },
     # Biovision-style rig with an abdomen joint and toes (assimp's Boxing_Toes.bvh test model): Hips, Ab, Chest,
-    # Neck, Head; LeftCollar starts at the neck, so the shoulder girdle point is halfway along it.
+    # Neck, Head; LeftCollar sits on the spine at the neck, so the shoulder girdle point is halfway from thorax to arm.
     "biovision_ab": {
         "joints": {
             "hips": "Hips",
