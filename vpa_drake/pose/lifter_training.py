@@ -342,10 +342,14 @@ def mpjpe_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     return torch.linalg.norm(prediction - target, dim=-1).mean()
 
 
+def _networks(model: Lifter) -> list[TemporalLifter]:
+    """The networks of a lifter: an ensemble's members, or the one network."""
+    return list(model.members) if isinstance(model, LifterEnsemble) else [model]
+
+
 def training_loss(model: Lifter, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
     """`mpjpe_loss` of one network, or the mean of an ensemble's members' own (each stays a lifter by itself)."""
-    members = model.members if isinstance(model, LifterEnsemble) else [model]
-    return torch.stack([mpjpe_loss(m(inputs), targets) for m in members]).mean()
+    return torch.stack([mpjpe_loss(m(inputs), targets) for m in _networks(model)]).mean()
 
 
 def with_visibility_input(model: TemporalLifter) -> TemporalLifter:
@@ -367,8 +371,7 @@ def initial_model(config: TrainLifterConfig) -> tuple[Lifter, TrainLifterConfig]
         return TemporalLifter(config.lifter), config
     model = lifter_from_checkpoint(read_checkpoint(config.init))
     if config.lifter.visibility_input and not model.config.visibility_input:
-        members = model.members if isinstance(model, LifterEnsemble) else [model]
-        grown = [with_visibility_input(m) for m in members]
+        grown = [with_visibility_input(m) for m in _networks(model)]
         model = grown[0] if len(grown) == 1 else LifterEnsemble(grown)
     return model, replace(config, lifter=model.config)
 
