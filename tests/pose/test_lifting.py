@@ -26,6 +26,7 @@ from vpa_drake.pose.lifting import (
     enforce_bone_lengths,
     lift_sequence,
     load_lifter,
+    mid_hips,
 )
 from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX, HumanMotion
 
@@ -71,7 +72,7 @@ def test_forward_shapes_and_receptive_field() -> None:
         model(torch.zeros(2, 31, len(LIFTER_INPUT_JOINTS), 2))
 
 
-def test_single_frame_and_sequence_lifting_are_hip_relative() -> None:
+def test_single_frame_and_sequence_lifting_are_relative_to_the_mid_hips() -> None:
     model = TemporalLifter(LifterConfig(channels=32)).eval()
     camera = PinholeCamera.from_fov(640, 480, 60.0)
     points = synthetic_clip(5) + np.array([0.0, 4.0, 0.0])
@@ -81,6 +82,20 @@ def test_single_frame_and_sequence_lifting_are_hip_relative() -> None:
         lifted = lift_sequence(model, track, camera)
         assert lifted.shape == (len(track), len(HUMAN_JOINTS), 3)
         np.testing.assert_allclose(lifted[:, JOINT_INDEX["hips"]], 0.0, atol=1e-6)
+        hip_joints = lifted[:, [JOINT_INDEX["left_up_leg"], JOINT_INDEX["right_up_leg"]]]
+        np.testing.assert_allclose(hip_joints.mean(axis=1), 0.0, atol=1e-6)  # the hips are their midpoint
+        assert np.abs(hip_joints).max() > 1e-3
+
+
+def test_mid_hips_moves_only_the_hips_to_the_hip_joints_midpoint() -> None:
+    clip = synthetic_clip(4)
+    clip[:, JOINT_INDEX["hips"], 2] += 0.1  # a CMU-style root, above the hip joints
+    moved = mid_hips(clip)
+    expected = 0.5 * (clip[:, JOINT_INDEX["left_up_leg"]] + clip[:, JOINT_INDEX["right_up_leg"]])
+    np.testing.assert_allclose(moved[:, JOINT_INDEX["hips"]], expected)
+    others = [i for i, n in enumerate(HUMAN_JOINTS) if n != "hips"]
+    np.testing.assert_array_equal(moved[:, others], clip[:, others])
+    assert clip[0, JOINT_INDEX["hips"], 2] - moved[0, JOINT_INDEX["hips"], 2] > 0.09  # the input is left as it was
 
 
 def test_windows_are_sampled_at_the_lifters_frame_rate() -> None:
@@ -255,18 +270,40 @@ def test_whole_clips_held_out_by_name(tmp_path) -> None:
         training_poses(replace(config, held_out_clips=("*.npz",)), np.random.default_rng(0))
 
 
-def test_train_and_combine_commands_take_the_noise_options(tmp_path, capsys) -> None:
+def test_training_clips_can_take_the_mid_hips_definition(tmp_path) -> None:
+    from dataclasses import replace
+
+    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, training_poses
+
+    clip = synthetic_clip(60)
+    clip[:, JOINT_INDEX["hips"], 2] += 0.1  # a CMU-style root, above the hip joints
+    HumanMotion(clip, 30.0, np.ones((60, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
+    config = TrainLifterConfig(mocap_dirs=(tmp_path,), lifter=LifterConfig(channels=16),
+                               mix=PoseMixConfig(synthetic_fraction=0.35, action_fraction=0.2, action_subjects=1))
+    def offsets(joints: np.ndarray) -> np.ndarray:
+        mid = 0.5 * (joints[..., JOINT_INDEX["left_up_leg"], :] + joints[..., JOINT_INDEX["right_up_leg"], :])
+        return np.linalg.norm(joints[..., JOINT_INDEX["hips"], :] - mid, axis=-1)
+
+    raw, raw_held, _, _ = training_poses(config, np.random.default_rng(0))
+    assert offsets(raw.clips[0]).min() > 0.1 and offsets(raw_held["mocap"][0]).min() > 0.1
+    poses, held, _, _ = training_poses(replace(config, mid_hips=True), np.random.default_rng(0))
+    assert len(poses.clips) > 1  # the mocap clip and the generated action trials
+    for joints in [*poses.clips, *held["mocap"], poses.donors.torsos]:
+        assert offsets(joints).max() < 1e-6
+
+
+def test_train_and_combine_commands_take_the_training_data_options(tmp_path, capsys) -> None:
     from vpa_drake.cli import main
     from vpa_drake.pose.lifting import read_checkpoint
 
     HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
-    noise = ["--noise-correlation", "0.6", "--hold-static-noise"]
+    noise = ["--noise-correlation", "0.6", "--hold-static-noise", "--mid-hips"]
     for seed in (0, 1):
         args = ["train-lifter", "--mocap", str(tmp_path), "--steps", "2", "--batch-size", "8", "--seed", str(seed),
                 "-o", str(tmp_path / f"l{seed}.pt"), "--log-dir", str(tmp_path / f"log{seed}"), "--no-progress"]  # fmt: skip
         assert main(args + noise) == 0
     config = read_checkpoint(tmp_path / "l0.pt")["meta"]["config"]
-    assert "'temporal_correlation': 0.6" in config["noise"] and "'hold_static': True" in config["noise"]
+    assert "'temporal_correlation': 0.6" in config["noise"] and "'hold_static': True" in config["noise"] and config["mid_hips"] == "True"
     combine = ["combine-lifters", str(tmp_path / "l0.pt"), str(tmp_path / "l1.pt"), "--mocap", str(tmp_path), "-o", str(tmp_path / "e.pt")]
     assert main(combine + noise) == 0 and "ensemble: held-out mocap" in capsys.readouterr().out
     assert main(combine + ["--noise-correlation", "1.5", "-o", str(tmp_path / "bad.pt")]) == 2

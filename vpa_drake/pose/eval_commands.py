@@ -22,12 +22,13 @@ def mocap_dirs(given: list[str] | None) -> tuple[Path, ...]:
 
 
 def training_data_options(args: argparse.Namespace) -> dict:
-    """`--conform-proportions`, `--hold-out` and the 2D noise options as `TrainLifterConfig` / `combine_lifters` keywords."""
+    """`--conform-proportions`, `--mid-hips`, `--hold-out` and the 2D noise options as `TrainLifterConfig` / `combine_lifters` keywords."""
     from vpa_drake.pose.lifter_training import KeypointNoiseConfig
     from vpa_drake.pose.proportions import MEDIAPIPE_PROPORTIONS
 
     return {
         "proportions": MEDIAPIPE_PROPORTIONS if args.conform else None,
+        "mid_hips": args.mid_hips,
         "held_out_clips": tuple(args.hold_out),
         "noise": KeypointNoiseConfig(temporal_correlation=args.noise_correlation, hold_static=args.hold_static),
     }
@@ -81,6 +82,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "(e.g. 'humanoid3d_*') of whole mocap clips never trained on and scored apart, to judge a data source blind")
     t.add_argument("--conform-proportions", dest="conform", action="store_true", help="conform every clip to MediaPipe's "
                    "landmark bone proportions first (an experiment: worse than the default on the real-image references, BENCHMARKS.md)")
+    t.add_argument("--mid-hips", dest="mid_hips", action="store_true", help="put every clip's hips at its hip joints' "
+                   "midpoint first, the definition `vpa pose` gives the lifter's output (CMU-style BVH roots sit ~10 cm above it)")
     add_noise_arguments(t)
     t.add_argument("--resume", action="store_true", help="continue the run whose state is in --log-dir/latest.pt")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
@@ -97,6 +100,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     c.add_argument("--mocap", nargs="+", default=None, help="the training mocap folders, for the held-out tails "
                    "(default: as train-lifter's)")
     c.add_argument("--conform-proportions", dest="conform", action="store_true", help="the members were trained with it")
+    c.add_argument("--mid-hips", dest="mid_hips", action="store_true", help="the members were trained with it")
     c.add_argument("--hold-out", dest="hold_out", nargs="+", default=(), metavar="PATTERN", help="the members' --hold-out")
     add_noise_arguments(c, suffix="; the members' value, for the held-out batches")
     c.add_argument("-o", "--output", default="models/pose/lifter.pt", help="ensemble checkpoint path")

@@ -4,7 +4,8 @@ The poses: windows of the real mocap clips (resampled to the lifter's `fps`), of
 trials (`vpa_drake.actions`: squats, bends, lifts, carries), and procedurally composed poses
 (`synthetic_poses`: sitting, kneeling, squatting, reaching, arms raised) on mocap torsos and bone lengths.
 Optionally every clip is first conformed to one set of bone proportions (`proportions`, e.g. MediaPipe's landmarks'),
-whatever its source's joint convention (tried; not the committed recipe: BENCHMARKS.md).
+whatever its source's joint convention, or has its hips put at its hip joints' midpoint (`mid_hips`, the definition
+`lift_sequence` gives the output) (both tried; not the committed recipe: BENCHMARKS.md).
 Every window is optionally mirrored, scaled, frozen into one repeated frame (single images), viewed by a
 random pinhole camera around the person and projected to 2D with MediaPipe-like errors (per-sample noise
 level, larger at wrists and ankles, optionally correlated from frame to frame and held on single images,
@@ -38,6 +39,7 @@ from vpa_drake.pose.lifting import (
     LifterEnsemble,
     TemporalLifter,
     lifter_from_checkpoint,
+    mid_hips,
     normalize_keypoints,
     read_checkpoint,
     save_lifter,
@@ -141,6 +143,7 @@ class TrainLifterConfig:
     noise: KeypointNoiseConfig = field(default_factory=KeypointNoiseConfig)
     mix: PoseMixConfig = field(default_factory=PoseMixConfig)
     proportions: BoneProportions | None = None  # every clip conformed to these first (None: as captured)
+    mid_hips: bool = False  # every clip's hips put at its hip joints' midpoint first (`lifting.mid_hips`)
     own_dirs: tuple[Path, ...] = ()  # folders of the user's own recordings, `mix.own_fraction` of every batch
     init: Path | None = None  # start from this lifter checkpoint (its shape replaces `lifter`), e.g. to fine-tune
 
@@ -376,9 +379,11 @@ def initial_model(config: TrainLifterConfig) -> tuple[Lifter, TrainLifterConfig]
     return model, replace(config, lifter=model.config)
 
 
-def _conformed(clips: list[np.ndarray], proportions: BoneProportions | None) -> list[np.ndarray]:
-    """The clips conformed to `proportions` (None: as they are)."""
-    return clips if proportions is None else [conform(c, proportions) for c in clips]
+def _conformed(clips: list[np.ndarray], config: TrainLifterConfig) -> list[np.ndarray]:
+    """The clips with their hips at the hip joints' midpoint (if `config.mid_hips`), then conformed to
+    `config.proportions` (if any)."""
+    clips = [mid_hips(c) for c in clips] if config.mid_hips else clips
+    return clips if config.proportions is None else [conform(c, config.proportions) for c in clips]
 
 
 def split_held_out_clips(
@@ -412,17 +417,17 @@ def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple
     recordings' tails, if long enough), used, skipped."""
     window = config.lifter.receptive_field
     clips, used, skipped = load_clips(config.mocap_dirs, config.lifter.fps, window)
-    clips = _conformed(clips, config.proportions)  # before the split: donors and held-out tails share it
+    clips = _conformed(clips, config)  # before the split: donors and held-out tails share it
     clips, whole, used = split_held_out_clips(clips, used, config.held_out_clips)
     train, held = split_tails(clips, config.validation_fraction, window)  # every clip has >= window frames (load_clips)
     own_train, own_held = [], []
     if config.own_dirs:
         own, own_used, own_skipped = load_clips(config.own_dirs, config.lifter.fps, window)
-        own_train, own_held = split_tails(_conformed(own, config.proportions), config.validation_fraction, window)
+        own_train, own_held = split_tails(_conformed(own, config), config.validation_fraction, window)
         used, skipped = used + [f"{u} (own)" for u in own_used], skipped + own_skipped
     mix = config.mix
     actions = [c for c in action_clips(mix.action_subjects, config.seed) if len(c) >= window] if mix.action_fraction > 0 else []
-    actions = _conformed(actions, config.proportions)
+    actions = _conformed(actions, config)
     action_share = mix.action_fraction / (1.0 - mix.synthetic_fraction) if actions else 0.0
     own_share = mix.own_fraction / (1.0 - mix.synthetic_fraction) if own_train else 0.0
     if action_share + own_share >= 1.0:
@@ -471,10 +476,10 @@ def held_out_mm(model: Lifter, batches: dict[str, tuple[np.ndarray, np.ndarray]]
 
 def combine_lifters(
     paths: list[Path], out: Path, mocap_dirs: tuple[Path, ...], seed: int = 0, proportions: BoneProportions | None = None,
-    held_out_clips: tuple[str, ...] = (), noise: KeypointNoiseConfig = KeypointNoiseConfig(),
+    held_out_clips: tuple[str, ...] = (), noise: KeypointNoiseConfig = KeypointNoiseConfig(), mid_hips: bool = False,
 ) -> dict:
     """Average independently trained lifters into one ensemble checkpoint; score every member and the
-    ensemble on the same held-out batches (`validation_batches` of `seed`; clips conformed to `proportions`,
+    ensemble on the same held-out batches (`validation_batches` of `seed`; clips conformed to `proportions` and `mid_hips`,
     `held_out_clips` held out and 2D errors drawn by `noise`, as the members were trained). Returns those scores (mm)."""
     checkpoints = [read_checkpoint(p) for p in paths]
     members = [lifter_from_checkpoint(c) for c in checkpoints]
@@ -482,7 +487,7 @@ def combine_lifters(
         raise InputError("combine at least two single lifters (not ensembles)")
     ensemble = LifterEnsemble(members)
     config = TrainLifterConfig(mocap_dirs=mocap_dirs, seed=seed, lifter=ensemble.config, proportions=proportions,
-                               held_out_clips=held_out_clips, noise=noise)
+                               held_out_clips=held_out_clips, noise=noise, mid_hips=mid_hips)
     poses, held, _, _ = training_poses(config, np.random.default_rng(seed))
     batches = validation_batches(config, poses, held)
     scores = {str(p): held_out_mm(m, batches) for p, m in zip(paths, members)}

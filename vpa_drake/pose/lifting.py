@@ -5,7 +5,7 @@ Input: the 14 limb joints in `LIFTER_INPUT_JOINTS` as normalized image coordinat
 camera's focal length, the distance and the image size drop out), and optionally (`visibility_input`) each
 joint's visibility: BlazePose's estimate that it is not hidden behind the body, evidence of depth order.
 Output: all 21 HUMAN_JOINTS of each window's centre frame, camera frame (x right, y down, z forward), metres,
-relative to the hips. The torso joints (spine, thorax, neck, clavicles) and the head are not taken from
+relative to the hips, which `lift_sequence` puts at the midpoint of the two hip joints (`with_mid_hips`). The torso joints (spine, thorax, neck, clavicles) and the head are not taken from
 MediaPipe: the network places them as real mocap skeletons do. A single image is a window of one repeated frame.
 """
 
@@ -206,7 +206,23 @@ def lift_sequence(
             for v in views
         ]
     joints = 0.5 * (out[0] + out[1][:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0])) if flip else out[0]
-    return joints - joints[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
+    return with_mid_hips(joints)
+
+
+def mid_hips(joints: np.ndarray) -> np.ndarray:
+    """Joints (..., 21, 3) with the hips put at the midpoint of the two hip joints (up legs): the video path's
+    definition (MediaPipe's mid-hips, Human3.6M's pelvis). The training mocap roots differ (CMU-style BVH and
+    OMOMO roots sit ~10 cm above that midpoint, the other sources at it), so a network trained on them as they
+    are outputs a mix of both, which `lift_sequence` replaces."""
+    out = joints.copy()
+    out[..., JOINT_INDEX["hips"], :] = 0.5 * (joints[..., JOINT_INDEX["left_up_leg"], :] + joints[..., JOINT_INDEX["right_up_leg"], :])
+    return out
+
+
+def with_mid_hips(joints: np.ndarray) -> np.ndarray:
+    """`mid_hips`, moved to put the hips at the origin."""
+    out = mid_hips(joints)
+    return out - out[..., JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1, :]
 
 
 def enforce_bone_lengths(joints: np.ndarray, weights: np.ndarray) -> np.ndarray:
