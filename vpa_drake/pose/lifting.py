@@ -5,8 +5,9 @@ Input: the 14 limb joints in `LIFTER_INPUT_JOINTS` as normalized image coordinat
 camera's focal length, the distance and the image size drop out), and optionally (`visibility_input`) each
 joint's visibility: BlazePose's estimate that it is not hidden behind the body, evidence of depth order.
 Output: all 21 HUMAN_JOINTS of each window's centre frame, camera frame (x right, y down, z forward), metres,
-relative to the hips, which `lift_sequence` puts at the midpoint of the two hip joints (`with_mid_hips`). The torso joints (spine, thorax, neck, clavicles) and the head are not taken from
-MediaPipe: the network places them as real mocap skeletons do. A single image is a window of one repeated frame.
+relative to the hips, which `lift_sequence` puts at the midpoint of the two hip joints (`mid_hips`). The torso
+joints (spine, thorax, neck, clavicles) and the head are not taken from MediaPipe: the network places them as
+real mocap skeletons do. A single image is a window of one repeated frame.
 """
 
 from __future__ import annotations
@@ -185,7 +186,8 @@ def lift_sequence(
     model: Lifter, pixels: np.ndarray, camera: PinholeCamera, fps: float | None = None, flip: bool = True,
     visibility: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Lift a gap-free 2D track (T, 21, 2) in pixels to hip-relative camera-frame joints (T, 21, 3).
+    """Lift a gap-free 2D track (T, 21, 2) in pixels to hip-relative camera-frame joints (T, 21, 3), the hips at
+    the midpoint of the two hip joints (`mid_hips`).
 
     Each frame's window is sampled at the lifter's frame rate (`LifterConfig.fps`) from a track at `fps`
     (None: the same rate), interpolated, the ends clamped, so any T >= 1 works (one image too).
@@ -206,7 +208,8 @@ def lift_sequence(
             for v in views
         ]
     joints = 0.5 * (out[0] + out[1][:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0])) if flip else out[0]
-    return with_mid_hips(joints)
+    joints = mid_hips(joints)
+    return joints - joints[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
 
 
 def mid_hips(joints: np.ndarray) -> np.ndarray:
@@ -217,12 +220,6 @@ def mid_hips(joints: np.ndarray) -> np.ndarray:
     out = joints.copy()
     out[..., JOINT_INDEX["hips"], :] = 0.5 * (joints[..., JOINT_INDEX["left_up_leg"], :] + joints[..., JOINT_INDEX["right_up_leg"], :])
     return out
-
-
-def with_mid_hips(joints: np.ndarray) -> np.ndarray:
-    """`mid_hips`, moved to put the hips at the origin."""
-    out = mid_hips(joints)
-    return out - out[..., JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1, :]
 
 
 def enforce_bone_lengths(joints: np.ndarray, weights: np.ndarray) -> np.ndarray:
