@@ -18,7 +18,9 @@ MAX_PERSON_GAP_S = 0.5  # video: shorter stretches without a person are interpol
 
 # The paper's 21-joint human skeleton, in this order.
 HUMAN_JOINTS: tuple[str, ...] = (
-    "hips",  # pelvis centre
+    "hips",  # pelvis centre: video and C3D put it at the hip joints' midpoint; BVH and npz files keep their root
+    # joint, which CMU-style skeletons and OMOMO put ~10 cm above it (the retargeter places the G1 pelvis from
+    # the hip joints)
     "spine",
     "thorax",
     "neck",
