@@ -280,6 +280,7 @@ def test_training_clips_can_take_the_mid_hips_definition(tmp_path) -> None:
     HumanMotion(clip, 30.0, np.ones((60, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
     config = TrainLifterConfig(mocap_dirs=(tmp_path,), lifter=LifterConfig(channels=16),
                                mix=PoseMixConfig(synthetic_fraction=0.35, action_fraction=0.2, action_subjects=1))
+
     def offsets(joints: np.ndarray) -> np.ndarray:
         mid = 0.5 * (joints[..., JOINT_INDEX["left_up_leg"], :] + joints[..., JOINT_INDEX["right_up_leg"], :])
         return np.linalg.norm(joints[..., JOINT_INDEX["hips"], :] - mid, axis=-1)
