@@ -16,25 +16,20 @@ def test_zmp_of_a_swaying_com_leads_it_by_the_cart_table_factor():
     omega, z = 2.0, 0.7
     com = np.stack([0.05 * np.sin(omega * T), np.zeros_like(T), np.full_like(T, z)], axis=1)
     zmp = analysis.zmp_xy(T, com)
-    expected = 0.05 * np.sin(omega * T) * (1 + z * omega**2 / analysis.GRAVITY)  # x'' = -omega^2 x
+    expected = 0.05 * np.sin(omega * T) * (1 + z * omega**2 / robot.GRAVITY)  # x'' = -omega^2 x
     assert np.allclose(zmp[2:-2, 0], expected[2:-2], atol=1e-5)
     still = analysis.zmp_xy(T, com * [0, 0, 1] + [0.1, 0.2, 0])
     assert np.allclose(still, [0.1, 0.2])  # a static CoM has its ZMP below it
 
 
-def test_steps_air_time_and_slip_per_stance():
+def test_steps_and_air_time():
     times = np.arange(10) * 0.1
     contact = np.ones((10, 2), bool)
     contact[3:6, 0] = False  # left swings 0.3 s and lands; right stays down
     contact[8:, 1] = False  # right lifts at the end: an open swing, not a step
-    velocity = np.zeros((10, 2, 3))
-    velocity[6:, 0, 0] = 0.5  # left slides at 0.5 m/s after landing (4 samples of 0.1 s)
-    velocity[:, 1, 2] = 1.0  # vertical speed is not slip
     assert analysis.runs(contact[:, 0]) == [(0, 3), (6, 10)]
     air = analysis.air_times(contact, times)
     assert np.allclose(air["left"], [0.3]) and len(air["right"]) == 0
-    slip = analysis.slip_per_step(contact, velocity, times)
-    assert np.allclose(slip["left"], [0.0, 0.2]) and np.allclose(slip["right"], [0.0])
     assert analysis.stance_phases(contact, times)["right"] == [(0.0, pytest.approx(0.8))]
 
 
@@ -58,15 +53,17 @@ def test_polygon_margins_skip_padding_and_missing_polygons():
 
 def test_reward_terms_on_a_log_that_tracks_perfectly():
     kp = np.tile(robot_rest_keypoints(), (5, 1, 1))
+    force = np.full((5, 2), 150.0)
+    force[:, 1] = 5.0  # the right foot carries under 5 % of body weight: not in contact
     log = RunLog(times=T[:5], keypoints=kp, reference_keypoints=kp, pelvis_z=kp[:, 0, 2],
-                 pelvis_quat_wxyz=np.tile([1.0, 0, 0, 0], (5, 1)), foot_force_n=np.full((5, 2), 150.0),
-                 support_margin_m=np.full(5, 0.05), foot_velocity=np.zeros((5, 2, 3)), wall_time_s=0.1)
+                 pelvis_quat_wxyz=np.tile([1.0, 0, 0, 0], (5, 1)), foot_force_n=force,
+                 support_margin_m=np.full(5, 0.05), foot_velocity=np.zeros((5, 2, 3)), wall_time_s=0.1,
+                 reference_stance=np.tile([True, False], (5, 1)))
     terms = analysis.logged_reward_terms(log)
     assert np.allclose(terms["keypoint_tracking"], 1.0) and np.allclose(terms["upper_body_coherence"], 1.0)
     assert np.allclose(terms["feet_air_time"], 0.0) and np.allclose(terms["feet_slip"], 0.0)
     moving = RunLog(**{**log.__dict__, "foot_velocity": np.full((5, 2, 3), 0.5)})
-    flat = analysis.contact_from_height(kp, 0.05)
-    assert np.allclose(analysis.logged_reward_terms(moving)["feet_slip"], 0.5 * flat.sum(axis=1))
+    assert np.allclose(analysis.logged_reward_terms(moving)["feet_slip"], 0.5)  # the loaded foot only
 
 
 def robot_rest_keypoints() -> np.ndarray:

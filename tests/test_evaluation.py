@@ -8,7 +8,6 @@ from vpa_drake.evaluation import (
     LOSS_OF_BALANCE,
     TRACKING_BREAKDOWN,
     UNSTABLE_RECOVERY,
-    edge_excursions,
     failure_mode,
     recoveries,
     tracking_metrics,
@@ -36,12 +35,6 @@ def test_root_relative_error_ignores_a_global_shift():
 def test_wrong_keypoint_count_is_refused():
     with pytest.raises(ValueError, match="14"):
         tracking_metrics(np.zeros((3, 13, 3)), np.zeros((3, 13, 3)))
-
-
-def test_cop_edge_excursions_count_separate_visits():
-    once = np.array([0.05, 0.03, 0.0, -0.01, -0.02, -0.05, np.nan, np.nan])
-    twice = np.array([0.05, -0.01, 0.02, 0.03, -0.01, -0.05, np.nan, np.nan])
-    assert edge_excursions(once) == 1 and edge_excursions(twice) == 2
 
 
 def test_failure_modes():

@@ -87,6 +87,13 @@ def test_joint_names_order_and_limits_agree(mj_model, drake_g1):
         assert mj_model.actuator_forcerange[aid, 1] == pytest.approx(robot.EFFORT_LIMIT[name])
 
 
+def test_sole_spheres_and_mass_in_robot_py_are_the_models(mj_model):
+    spheres = [g for g in range(mj_model.ngeom) if (mj_model.geom(g).name or "").startswith("left_foot_contact")]
+    assert np.allclose(mj_model.geom_pos[spheres], robot.SOLE_SPHERES)
+    assert np.allclose(mj_model.geom_size[spheres, 0], robot.SOLE_SPHERE_RADIUS)
+    assert robot.MASS_KG == pytest.approx(float(mj_model.body_mass.sum()), rel=1e-6)
+
+
 def test_default_pose_soles_touch_the_ground(mj_model):
     data = mujoco.MjData(mj_model)
     data.qpos[:] = robot.default_qpos()

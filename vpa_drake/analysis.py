@@ -1,8 +1,8 @@
-"""Contact and balance analysis of run logs (the notebooks' figures): zero-moment point, support polygons,
-stance/swing phases, air time and slip per step, reward terms on logged data, and sim-to-sim divergence.
+"""Contact and balance analysis of run logs (the notebooks' figures): stance/swing phases, air time and slip per
+step, reward terms on logged data, and sim-to-sim divergence. What "in contact" means, the support geometry
+and the ZMP are `vpa_drake.contact`'s and `vpa_drake.feasibility`'s, re-exported here for the notebooks.
 
-Numpy on `vpa_drake.evaluation.RunLog` arrays; the functions that reuse other modules' code (support
-margin: pydrake; reward terms: torch) import them when called, so the module itself stays light.
+Numpy on `vpa_drake.evaluation.RunLog` arrays; the reward terms (torch) are imported when called.
 """
 
 from __future__ import annotations
@@ -10,66 +10,14 @@ from __future__ import annotations
 import numpy as np
 
 from vpa_drake import robot
-from vpa_drake.evaluation import CONTACT_FORCE_N
-
-GRAVITY = 9.81
-SIDES = ("left", "right")
-_ANKLES = [robot.KEYPOINT_NAMES.index(f"{s}_ankle") for s in SIDES]
+from vpa_drake.contact import SIDES, loaded, polygon_margins, polygon_vertices, runs  # noqa: F401 (re-exported)
+from vpa_drake.feasibility import ZMP_SMOOTH_SAMPLES, sample_dt, zmp_xy  # noqa: F401 (re-exported)
 
 
-def moving_average(x: np.ndarray, window: int) -> np.ndarray:
-    """Centred moving average over `window` samples along axis 0 (edges repeat the end samples)."""
-    from scipy.ndimage import uniform_filter1d
-
-    return uniform_filter1d(np.asarray(x, float), max(int(window), 1), axis=0, mode="nearest")
-
-
-def zmp_xy(times: np.ndarray, com: np.ndarray, *, ground_z: float = 0.0, smooth_samples: int = 1) -> np.ndarray:
-    """Zero-moment point of the cart-table model: CoM_xy - (CoM_z - ground) / g * CoM_acc_xy. (T, 3) -> (T, 2).
-
-    The acceleration is the second finite difference of the (optionally smoothed) CoM, so the ZMP is only as
-    clean as the log's sampling; `smooth_samples` > 1 averages the CoM over that many samples first.
-    """
-    times = np.asarray(times, float)
-    com = moving_average(com, smooth_samples)
-    acc = np.gradient(np.gradient(com[:, :2], times, axis=0), times, axis=0)
-    return com[:, :2] - (com[:, 2:3] - ground_z) / GRAVITY * acc
-
-
-def polygon_vertices(polygon: np.ndarray) -> np.ndarray:
-    """The finite rows of one NaN-padded support polygon (V, 2) -> (H, 2)."""
-    polygon = np.asarray(polygon, float)
-    return polygon[np.isfinite(polygon).all(axis=1)]
-
-
-def polygon_margins(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
-    """Signed distance (m, positive inside) of each point (T, 2) to its support polygon (T, V, 2); NaN without one."""
-    from vpa_drake.sim.monitors import support_margin  # the monitors' own definition (imports pydrake)
-
-    return np.array([support_margin(np.asarray(p, float), polygon_vertices(poly)) for p, poly in zip(points, polygons)])
-
-
-def contact_from_force(foot_force_n: np.ndarray, threshold_n: float = CONTACT_FORCE_N) -> np.ndarray:
-    """(T, 2) bool: a foot is in contact above `threshold_n` of normal force (the evaluation's rule)."""
-    return np.asarray(foot_force_n, float) > threshold_n
-
-
-def contact_from_height(keypoints: np.ndarray, height_m: float) -> np.ndarray:
-    """(T, 2) bool: a foot is in contact while its ankle keypoint is below `height_m` (the reward's rule)."""
-    return np.asarray(keypoints)[:, _ANKLES, 2] < height_m
-
-
-def runs(flags: np.ndarray) -> list[tuple[int, int]]:
-    """Maximal runs of True in a (T,) bool array as (first, last + 1) index pairs."""
-    padded = np.concatenate([[False], np.asarray(flags, bool), [False]])
-    edges = np.flatnonzero(np.diff(padded.astype(int)))
-    return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
-
-
-def _sample_dt(times: np.ndarray) -> np.ndarray:
-    """Per-sample duration (T,): the step to the next sample (the last repeats the previous step)."""
-    dt = np.diff(np.asarray(times, float))
-    return np.append(dt, dt[-1] if len(dt) else 0.0)
+def loaded_feet(log) -> np.ndarray:
+    """(T, 2) bool: the robot's feet in contact in a RunLog, by the one rule for simulated feet (`contact.loaded`)."""
+    weight = log.body_weight_n if log.body_weight_n is not None else robot.BODY_WEIGHT_N
+    return loaded(log.foot_force_n, weight, float(np.median(sample_dt(log.times))))
 
 
 def air_times(contact: np.ndarray, times: np.ndarray) -> dict[str, np.ndarray]:
@@ -77,52 +25,45 @@ def air_times(contact: np.ndarray, times: np.ndarray) -> dict[str, np.ndarray]:
 
     A swing still open at the end of the log is not a step and is left out; so is one before the first contact.
     """
-    dt, out = _sample_dt(times), {}
+    dt, out = sample_dt(times), {}
     for i, side in enumerate(SIDES):
         c = np.asarray(contact[:, i], bool)
         out[side] = np.array([dt[a:b].sum() for a, b in runs(~c) if a > 0 and b < len(c)])
     return out
 
 
-def slip_per_step(contact: np.ndarray, foot_velocity: np.ndarray, times: np.ndarray) -> dict[str, np.ndarray]:
-    """Per foot, the horizontal distance (m) the foot slid during each stance phase, in order."""
-    dt = _sample_dt(times)
-    speed = np.linalg.norm(np.asarray(foot_velocity)[..., :2], axis=-1)  # (T, 2)
-    return {side: np.array([(speed[a:b, i] * dt[a:b]).sum() for a, b in runs(contact[:, i])])
-            for i, side in enumerate(SIDES)}
-
-
 def stance_phases(contact: np.ndarray, times: np.ndarray) -> dict[str, list[tuple[float, float]]]:
     """Per foot, (start, end) times (s) of each stance phase (for shading plots)."""
-    dt = _sample_dt(times)
+    dt = sample_dt(times)
     return {side: [(float(times[a]), float(times[b - 1] + dt[b - 1])) for a, b in runs(contact[:, i])]
             for i, side in enumerate(SIDES)}
 
 
-def logged_reward_terms(log, contact_height_m: float | None = None) -> dict[str, np.ndarray]:
+def logged_reward_terms(log) -> dict[str, np.ndarray]:
     """The training reward terms computable from a RunLog, per sample (T,), by vpa_drake.rl.rewards itself.
 
-    Contact follows the training rule (ankle keypoint below `contact_height_m`, default the env config's), for
-    the robot and for the reference alike. Terms needing joint angles, actions or torques are not in a log.
+    Contact follows the training rule (the loaded-foot rule for the robot, the reference's stance from the log);
+    terms needing actions are not in a log. The scales are the env config's defaults.
     """
     import torch
 
     from vpa_drake.rl import rewards
     from vpa_drake.rl.config import EnvConfig
 
-    cfg = EnvConfig()
-    scales = cfg.reward_scales
-    h = scales.contact_height_m if contact_height_m is None else contact_height_m
+    scales = EnvConfig().reward_scales
     tensor = lambda a: torch.as_tensor(np.asarray(a), dtype=torch.float32)  # noqa: E731
     kp, ref_kp = tensor(log.keypoints), tensor(log.reference_keypoints)
-    contact = torch.as_tensor(contact_from_height(log.keypoints, h))
-    ref_contact = torch.as_tensor(contact_from_height(log.reference_keypoints, h))
+    contact = torch.as_tensor(loaded_feet(log))
     terms = {
         "keypoint_tracking": rewards.keypoint_tracking(kp, ref_kp, scales.keypoint_sigma_m),
         "upper_body_coherence": rewards.upper_body_coherence(kp, ref_kp, scales.upper_body_sigma_m),
-        "feet_air_time": rewards.feet_air_time(contact, ref_contact),
         "feet_slip": rewards.feet_slip(contact, tensor(log.foot_velocity)),
     }
+    if log.reference_stance is not None:
+        terms["feet_air_time"] = rewards.feet_air_time(contact, torch.as_tensor(log.reference_stance))
+    if log.foot_force_mean_n is not None:
+        terms["feet_impact"] = rewards.feet_impact(tensor(log.foot_force_mean_n), robot.BODY_WEIGHT_N,
+                                                   scales.impact_threshold_body_weights)
     return {name: value.numpy().astype(float) for name, value in terms.items()}
 
 

@@ -1,5 +1,6 @@
-"""Evaluation shared by every simulator and report: MPJPE (global, root-relative, per group), balance and
-contact figures, success and the paper's failure modes. Keypoints are robot.KEYPOINT_NAMES (14).
+"""Evaluation shared by every simulator and report: MPJPE (global, root-relative, per group), the feasibility
+figures (contact, impacts, limits, self-collision, balance: feasibility.py), the gate's checks (gate.py), success
+and the failure modes. Keypoints are robot.KEYPOINT_NAMES (14).
 """
 
 from __future__ import annotations
@@ -9,8 +10,11 @@ from dataclasses import MISSING, dataclass, fields
 import numpy as np
 
 from vpa_drake import robot
+from vpa_drake.contact import loaded
 from vpa_drake.errors import InputError
+from vpa_drake.feasibility import feasibility_figures, sample_dt
 from vpa_drake.fileio import save_npz_atomic
+from vpa_drake.gate import Gate, gate_checks, gate_failures, load_gate
 from vpa_drake.sim.metrics import fall_index
 
 # Success requires the mean keypoint deviation to stay below this (m) throughout (the paper's criterion).
@@ -47,17 +51,13 @@ def tracking_metrics(actual: np.ndarray, reference: np.ndarray) -> dict:
     }
 
 
-# A foot is in contact above this normal force (N) for slip figures.
-CONTACT_FORCE_N = 20.0
-# The CoP counts as at the support edge below this margin (m).
-EDGE_MARGIN_M = 0.0
 # The robot is disturbed when its mean keypoint deviation exceeds the first (m), and has recovered when it
 # comes back under the second.
 DISTURBED_DEVIATION_M = 0.25
 RECOVERED_DEVIATION_M = 0.15
 # A tracking breakdown followed by a fall within this time (s) is the fall's doing, not a breakdown.
 FALL_GRACE_S = 0.5
-# Failure modes named in the verdict (the paper's three).
+# Failure modes named in the verdict (the paper's three; the gate's in vpa_drake/gate.py).
 LOSS_OF_BALANCE = "loss of balance"
 UNSTABLE_RECOVERY = "unstable recovery"
 TRACKING_BREAKDOWN = "tracking breakdown"
@@ -68,11 +68,17 @@ class RunLog:
     """What one tracking run recorded, sampled at common times, from either simulator.
 
     Shapes: times (T,); keypoints, reference_keypoints (T, 14, 3); pelvis_z (T,); pelvis_quat_wxyz (T, 4);
-    foot_force_n (T, 2) normal force left/right; support_margin_m (T,) CoP to support edge, NaN without
-    contact; foot_velocity (T, 2, 3) world velocity of each foot. Optional (None in older logs): com (T, 3)
-    centre of mass; cop_xy (T, 2) centre of pressure, NaN without contact; support_polygon_xy (T, V, 2) the
-    support polygon's vertices (counter-clockwise), NaN-padded; joint_pos, reference_joint_pos (T, 23)
-    joint angles of the robot and of the reference (robot.JOINT_NAMES).
+    foot_force_n (T, 2) normal force left/right; support_margin_m (T,) CoP to support edge
+    (`contact.support_margin`), NaN without contact; foot_velocity (T, 2, 3) world velocity of each foot.
+    Optional (None in older logs): com (T, 3) centre of mass; cop_xy (T, 2) centre of pressure, NaN without
+    contact; support_polygon_xy (T, V, 2) the polygon of the loaded contact points (counter-clockwise),
+    NaN-padded; joint_pos, reference_joint_pos (T, 23) joint angles of the robot and of the reference
+    (robot.JOINT_NAMES); foot_pos (T, 2, 3), foot_quat_wxyz (T, 2, 4) foot body poses; foot_force_mean_n
+    (T, 2) the normal force per foot averaged over the physics steps since the previous sample (the impulse
+    over the control period, as a force plate low-passed at the control rate reads it); torque (T, 23)
+    applied actuator torques; self_collision_m (T,) deepest arm-into-body penetration; reference_stance (T, 2)
+    the reference's feet in stance (`contact.ROBOT_SOLE`); body_weight_n the weight the feet carry (robot and
+    payload).
     """
 
     times: np.ndarray
@@ -89,6 +95,21 @@ class RunLog:
     support_polygon_xy: np.ndarray | None = None
     joint_pos: np.ndarray | None = None
     reference_joint_pos: np.ndarray | None = None
+    foot_pos: np.ndarray | None = None
+    foot_quat_wxyz: np.ndarray | None = None
+    foot_force_mean_n: np.ndarray | None = None
+    torque: np.ndarray | None = None
+    self_collision_m: np.ndarray | None = None
+    reference_stance: np.ndarray | None = None
+    body_weight_n: float | None = None
+
+    def qpos(self) -> np.ndarray | None:
+        """(T, 30) configurations (robot.QPOS_NAMES order) from the logged pelvis pose and joints; None without
+        joints. The pelvis keypoint is the floating base's origin."""
+        if self.joint_pos is None:
+            return None
+        pelvis = self.keypoints[:, robot.KEYPOINT_NAMES.index("pelvis")]
+        return np.concatenate([pelvis, self.pelvis_quat_wxyz, self.joint_pos], axis=1)
 
     def save(self, path) -> None:
         """Write the arrays to `.npz` atomically (notebooks and reports read them back with `load`)."""
@@ -103,14 +124,10 @@ class RunLog:
             if missing:
                 raise InputError(f"{path}: not a run log, missing arrays {sorted(missing)}")
             values = {f.name: data[f.name] for f in fields(cls) if f.name in data.files}
-        values["wall_time_s"] = float(values["wall_time_s"])
+        for name in ("wall_time_s", "body_weight_n"):
+            if name in values:
+                values[name] = float(values[name])
         return cls(**values)
-
-
-def edge_excursions(margin: np.ndarray) -> int:
-    """How many separate times the CoP reached the support edge (NaN samples ignored)."""
-    at_edge = np.nan_to_num(margin, nan=1.0) <= EDGE_MARGIN_M
-    return int(np.count_nonzero(at_edge[1:] & ~at_edge[:-1]) + int(at_edge[0]))
 
 
 def recoveries(deviation: np.ndarray) -> int:
@@ -138,31 +155,48 @@ def failure_mode(times: np.ndarray, fell_index: int | None, breakdown_index: int
     return UNSTABLE_RECOVERY if recoveries(deviation[: fell_index + 1]) >= 1 else LOSS_OF_BALANCE
 
 
-def evaluate_run(log: RunLog) -> dict:
-    """Tracking, balance and contact figures of a run, its success and its failure mode."""
+def evaluate_run(log: RunLog, gate: Gate | None = None) -> dict:
+    """Tracking, contact, limit and balance figures of a run, its gate checks, success and failure mode.
+
+    The run succeeds when it neither falls nor breaks down (the paper's criterion) and passes every check of
+    `gate` (default: systems/verify.yaml). Figures cover the run up to its fall or breakdown.
+    `gate_failures` lists every failure mode; `failure_mode` is the first (the paper's, else the gate's).
+    """
+    gate = gate or load_gate()
     fell = fall_index(log.pelvis_z, log.pelvis_quat_wxyz)
     deviation = mean_keypoint_deviation(log.keypoints, log.reference_keypoints)
     broke = np.flatnonzero(deviation > MAX_MEAN_KEYPOINT_DEVIATION_M)
     breakdown = int(broke[0]) if len(broke) else None
     stop = min(i for i in (fell, breakdown, len(log.times) - 1) if i is not None)
-    in_contact = log.foot_force_n > CONTACT_FORCE_N  # (T, 2)
-    slip_speed = np.linalg.norm(log.foot_velocity[..., :2], axis=-1)  # (T, 2)
-    dt = np.diff(log.times, prepend=log.times[0])
     mode = failure_mode(log.times, fell, breakdown, deviation)
-    margins = log.support_margin_m[: stop + 1]
-    return {
+    figures = {
         **tracking_metrics(log.keypoints[: stop + 1], log.reference_keypoints[: stop + 1]),
-        "success": mode is None,
-        "failure_mode": mode,
+        **feasibility_figures(log, stop, self_collision_depth_m=gate.self_collision_depth_m),
+        "foot_slip_m": foot_slip_m(log, stop),
+        "peak_contact_force_n": float(log.foot_force_n[: stop + 1].sum(axis=1).max()),
+    }
+    checks = gate_checks(figures, gate)
+    failures = ([mode] if mode else []) + gate_failures(checks)
+    return {
+        **figures,
+        "completed": mode is None,
+        "success": not failures,
+        "failure_mode": failures[0] if failures else None,
+        "gate_failures": failures,
+        "gate_checks": checks,
         "fell": fell is not None,
         "fell_at_s": None if fell is None else float(log.times[fell]),
         "tracking_breakdown_at_s": None if breakdown is None else float(log.times[breakdown]),
-        "min_support_margin_m": float(np.nanmin(margins)) if np.isfinite(margins).any() else None,
-        "support_margin_p5_m": float(np.nanpercentile(margins, 5)) if np.isfinite(margins).any() else None,
-        "cop_edge_excursions": edge_excursions(margins),
-        "foot_slip_m": float((slip_speed * in_contact * dt[:, None])[: stop + 1].sum()),
-        "peak_contact_force_n": float(log.foot_force_n.sum(axis=1).max()),
         "duration_s": float(log.times[-1]),
         "wall_time_s": float(log.wall_time_s),
         "realtime_factor": float(log.times[-1] / log.wall_time_s) if log.wall_time_s > 0 else None,
     }
+
+
+def foot_slip_m(log: RunLog, stop: int) -> float:
+    """Horizontal distance the loaded feet travelled over the run, both feet summed (m): the run total."""
+    dt = sample_dt(log.times)
+    weight = log.body_weight_n if log.body_weight_n is not None else robot.BODY_WEIGHT_N
+    stance = loaded(log.foot_force_n, weight, float(np.median(dt)))
+    speed = np.linalg.norm(log.foot_velocity[..., :2], axis=-1)
+    return float((speed * stance * dt[:, None])[: stop + 1].sum())

@@ -15,6 +15,7 @@ from rich.console import Console
 
 from vpa_drake.errors import InputError
 from vpa_drake.evaluation import RunLog
+from vpa_drake.gate import Gate
 from vpa_drake.paths import models_dir
 from vpa_drake.plots import write_run_plots
 from vpa_drake.pose.motion import HumanMotion
@@ -65,6 +66,7 @@ def _retarget_function(kind: str) -> Callable[[HumanMotion], RobotMotion]:
 def verify_humans(
     humans: dict[str, HumanMotion], output_dir: Path, *, title: str, policy: Path,
     simulators: tuple[str, ...], console: Console, humans_saved: bool = False, retargeter: str = "network",
+    gate: Gate | None = None,
 ) -> dict:
     """Retarget each human motion (`retargeter`: the network with its limb stage, or the IK ground truth), verify
     the policy on it; write the human (unless `humans_saved`: the caller wrote them already) and robot motions,
@@ -81,10 +83,11 @@ def verify_humans(
             robots[name].save(output_dir / f"{name}_robot_motion.npz")
     console.print(f"[green]retargeted[/green] {len(robots)} motion(s) to the G1 at 50 fps ({RETARGETERS[retargeter]})")
     report = verify_motions(policy, robots, title=title, simulators=simulators, output_dir=output_dir,
-                            decorate=_skeleton_decorator(humans))
+                            decorate=_skeleton_decorator(humans), gate=gate)
     for name in robots:
         write_run_plots(RunLog.load(output_dir / f"{name}_drake_log.npz"), output_dir / f"{name}_plots.png",
-                        title=f"{name} in Drake: {report['actions'][name]['verdict']}")
+                        title=f"{name} in Drake: {report['actions'][name]['verdict']}",
+                        evaluation=report["actions"][name]["drake"])
     return report
 
 
@@ -102,20 +105,28 @@ def person_stretches(name: str, human: HumanMotion, console: Console) -> dict[st
 
 
 def verdict_line(report: dict) -> str:
-    """One sentence per action: passes in Drake, or which check failed and when."""
+    """One sentence per action: passes in Drake, or which checks failed (a fall or breakdown with its time)."""
     lines = []
     for name, r in report["actions"].items():
+        d = r["drake"]
+        figures = (f"MPJPE {d['mpjpe_mm']:.1f} mm, stance slip p95 {_fmt(d['stance_slip_mm_p95'], 0)} mm, "
+                   f"touchdown p99 {_fmt(d['touchdown_peak_body_weights_p99'], 2)} BW")
         if r["verdict"] == "pass":
-            lines.append(f"{name}: passes in Drake (MPJPE {r['drake']['mpjpe_mm']:.1f} mm)")
+            lines.append(f"{name}: passes in Drake ({figures})")
         else:
-            lines.append(f"{name}: FAILS in Drake: {r['failure']} at {r['at_s']:.2f} s")
+            at = "" if r["at_s"] is None else f" at {r['at_s']:.2f} s"
+            lines.append(f"{name}: FAILS in Drake: {', '.join(r['failures'])}{at} ({figures})")
     return "\n".join(lines)
+
+
+def _fmt(value, digits: int) -> str:
+    return "–" if value is None else f"{value:.{digits}f}"
 
 
 def run_pipeline(
     input_path: str | Path, output_dir: str | Path, *, policy: str | Path | None = None,
     simulators: tuple[str, ...] = ("drake",), kind: str | None = None, fov_deg: float | None = None,
-    retargeter: str = "network", console: Console | None = None,
+    retargeter: str = "network", console: Console | None = None, gate: Gate | None = None,
 ) -> dict:
     """Video / image / BVH / C3D / npz -> verified report in output_dir."""
     from vpa_drake.pose.readers import motion_kind, read_motion
@@ -135,14 +146,14 @@ def run_pipeline(
     humans = person_stretches(name, human, console)
     console.print("[bold]2/3 retarget[/bold] and [bold]3/3 verify[/bold] in Drake")
     report = verify_humans(humans, output_dir, title=input_path.name, policy=policy, simulators=simulators,
-                           console=console, humans_saved=list(humans) == [name], retargeter=retargeter)
+                           console=console, humans_saved=list(humans) == [name], retargeter=retargeter, gate=gate)
     console.print(verdict_line(report))
     return report
 
 
 def run_demo(
     output_dir: str | Path, *, policy: str | Path | None = None, simulators: tuple[str, ...] = ("drake",),
-    seed: int = 0, console: Console | None = None,
+    seed: int = 0, console: Console | None = None, gate: Gate | None = None,
 ) -> dict:
     """The eight construction actions, generated here (no shared data), retargeted and verified in Drake."""
     from vpa_drake.actions import suite
@@ -155,7 +166,7 @@ def run_demo(
         humans = suite("eight", seed=seed, real=False)
     console.print(f"[green]generated[/green] {len(humans)} human motions")
     report = verify_humans(humans, output_dir, title="demo: eight construction actions", policy=policy,
-                           simulators=simulators, console=console)
+                           simulators=simulators, console=console, gate=gate)
     console.print(verdict_line(report))
     s = report["summary"]
     console.print(f"[bold]{s['passed']}/{s['actions']} actions pass in Drake[/bold]; report: {output_dir}/report.md")

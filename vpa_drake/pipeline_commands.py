@@ -27,19 +27,25 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--policy", default=None, help="exported policy (default: the committed student)")
     p.add_argument("--simulators", default="drake", help="comma-separated: drake (default) or mujoco,drake")
+    p.add_argument("--gate", default=None, help="verification gate YAML (default: systems/verify.yaml)")
     p.add_argument("--output", required=True, help="output folder")
 
 
 def _run(args: argparse.Namespace) -> int:
     from vpa_drake.pipeline import run_pipeline
 
+    from vpa_drake.gate import load_gate
+
     run_pipeline(args.input, args.output, policy=args.policy, simulators=tuple(args.simulators.split(",")),
-                 kind=args.kind, fov_deg=args.fov_deg, retargeter=args.retargeter)
+                 kind=args.kind, fov_deg=args.fov_deg, retargeter=args.retargeter, gate=load_gate(args.gate))
     return 0
 
 
 def _demo(args: argparse.Namespace) -> int:
     from vpa_drake.pipeline import run_demo
 
-    run_demo(args.output, policy=args.policy, simulators=tuple(args.simulators.split(",")), seed=args.seed)
+    from vpa_drake.gate import load_gate
+
+    run_demo(args.output, policy=args.policy, simulators=tuple(args.simulators.split(",")), seed=args.seed,
+             gate=load_gate(args.gate))
     return 0

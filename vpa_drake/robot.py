@@ -135,6 +135,24 @@ KEYPOINT_GROUPS: dict[str, tuple[str, ...]] = {
     "foot": ("left_ankle", "right_ankle"),
 }
 FOOT_BODIES = {"left": "left_ankle_roll_link", "right": "right_ankle_roll_link"}
+# The foot's contact spheres in the foot body frame (m): centres (toe left, toe right, heel left, heel right) and
+# radius, as the model defines them (tests check it). A foot touches the ground at its lowest sphere.
+SOLE_SPHERES = ((0.12, 0.03, -0.025), (0.12, -0.03, -0.025), (-0.05, 0.025, -0.025), (-0.05, -0.025, -0.025))
+SOLE_SPHERE_RADIUS = 0.01
+# The sole's centre in the foot body frame (m): the mean of the sphere centres.
+SOLE_CENTRE = tuple(float(sum(c[i] for c in SOLE_SPHERES) / len(SOLE_SPHERES)) for i in range(3))
+
+# Total mass (kg) of the model (tests check it against both simulators), and its weight (N).
+MASS_KG = 35.525142
+GRAVITY = 9.81
+BODY_WEIGHT_N = MASS_KG * GRAVITY
+
+# Self-collision that the verdict checks: an arm (upper arm, forearm) against the trunk, head or legs. Body names;
+# their collision geometry is the model's. The simulators themselves let the robot pass through itself (as
+# MuJoCo's contype/conaffinity and Drake's filters are set), so a run that does is flagged, not prevented.
+SELF_COLLISION_ARMS = tuple(f"{s}_{link}" for s in ("left", "right") for link in ("shoulder_yaw_link", "elbow_link"))
+SELF_COLLISION_BODY = ("pelvis", "torso_link", *(f"{s}_{link}" for s in ("left", "right")
+                                                 for link in ("hip_yaw_link", "knee_link")))
 
 CONTROL_RATE_HZ = 50.0
 CONTROL_PERIOD_S = 1.0 / CONTROL_RATE_HZ

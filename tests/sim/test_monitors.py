@@ -5,32 +5,12 @@ import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from vpa_drake.sim.monitors import (
-    BODY_FIELDS,
-    CONTACT_FIELDS,
-    AddMonitors,
-    convex_hull,
-    field_slice,
-    support_margin,
-)
+from vpa_drake.sim.monitors import BODY_FIELDS, CONTACT_FIELDS, AddMonitors, field_slice
 from vpa_drake.sim.plant import AddG1, qpos_to_drake_order
 from vpa_drake.sim.scenario import Scenario
 from vpa_drake.sim.motion_source import AddRobotMotionSource
 from vpa_drake.sim.stand import initial_positions, make_stand_controller, standing_motion
 from vpa_drake.sim.tracking import AddController
-
-SQUARE = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0.5, 0.5]])
-
-
-def test_convex_hull_drops_interior_points():
-    hull = convex_hull(SQUARE)
-    assert len(hull) == 4 and not any(np.allclose(p, [0.5, 0.5]) for p in hull)
-
-
-@pytest.mark.parametrize("point, margin", [([0.5, 0.5], 0.5), ([0.9, 0.5], 0.1), ([1.5, 0.5], -0.5), ([2, 2], -np.sqrt(2))])
-def test_support_margin_is_signed_distance(point, margin):
-    assert support_margin(np.array(point, float), convex_hull(SQUARE)) == pytest.approx(margin)
-
 
 @pytest.mark.parametrize("contact_model", ["point", "hydroelastic_feet"])
 def test_standing_robot_weight_rests_on_both_feet_with_cop_inside(contact_model):

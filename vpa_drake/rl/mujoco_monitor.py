@@ -8,9 +8,10 @@ import mujoco
 import numpy as np
 
 from vpa_drake import robot
+from vpa_drake.contact import POINT_LOAD_N, SIDES, centre_of_pressure, support_margin
 from vpa_drake.evaluation import RunLog
 from vpa_drake.sim.metrics import FALL_PELVIS_HEIGHT_M
-from vpa_drake.sim.monitors import MIN_CONTACT_FORCE_N, SIDES, convex_hull, padded_polygon, support_margin
+from vpa_drake.sim.monitors import padded_polygon
 
 
 def _foot_geoms(model: mujoco.MjModel) -> dict[int, int]:
@@ -36,14 +37,19 @@ class MujocoRecorder:
         self._keypoint_ids = np.array([mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in bodies])
         self._foot_ids = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, robot.FOOT_BODIES[s]) for s in SIDES]
         self._root_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "pelvis")  # its subtree is the robot
+        self._robot_bodies = np.arange(1, self.model.nbody)  # every body but the world
         self._pelvis_index = robot.KEYPOINT_NAMES.index("pelvis")
         self._samples = {k: [] for k in ("times", "keypoints", "reference", "quat", "force", "margin", "foot_v",
-                                         "com", "cop", "polygon", "joints", "reference_joints")}
+                                         "com", "cop", "polygon", "joints", "reference_joints", "foot_pos",
+                                         "foot_quat", "mean_force", "torque", "reference_stance")}
 
-    def record(self, data: mujoco.MjData, reference_keypoints: np.ndarray, reference_joint_pos=None) -> None:
+    def record(self, data: mujoco.MjData, reference_keypoints: np.ndarray, reference_joint_pos=None,
+               foot_force_mean: np.ndarray | None = None, reference_stance: np.ndarray | None = None) -> None:
         """Sample the current state (after mj_step; contacts and xpos are those of the last step).
 
         The data's ctrl must be what was applied: contact forces come from the constraint solve.
+        `foot_force_mean` (2,): the normal force per foot averaged over the physics steps since the last sample
+        (the env's touch sensors); default this sample's. `reference_stance` (2,): the reference's feet in stance.
         """
         forces, points, weights = np.zeros(2), [], []
         wrench = np.zeros(6)
@@ -55,15 +61,11 @@ class MujocoRecorder:
             mujoco.mj_contactForce(self.model, data, i, wrench)
             fz = abs(wrench[0])  # normal force in the contact frame; the floor is horizontal
             forces[foot] += fz
-            if fz > MIN_CONTACT_FORCE_N:
+            if fz > POINT_LOAD_N:
                 points.append(contact.pos[:2].copy())
                 weights.append(fz)
-        if points:
-            pts, w = np.array(points), np.array(weights)
-            cop, hull = (w[:, None] * pts).sum(axis=0) / w.sum(), convex_hull(pts)
-            margin = support_margin(cop, hull)
-        else:
-            cop, hull, margin = np.full(2, np.nan), np.zeros((0, 2)), float("nan")
+        cop, hull = centre_of_pressure(np.array(points).reshape(-1, 2), np.array(weights))
+        margin = support_margin(cop, hull)
         velocity = np.zeros(6)
         foot_v = []
         for body in self._foot_ids:
@@ -82,6 +84,11 @@ class MujocoRecorder:
         s["polygon"].append(padded_polygon(hull))
         s["joints"].append(data.qpos[robot.QPOS_JOINTS].copy())
         s["reference_joints"].append(None if reference_joint_pos is None else np.asarray(reference_joint_pos, float))
+        s["foot_pos"].append(data.xpos[self._foot_ids].copy())
+        s["foot_quat"].append(data.xquat[self._foot_ids].copy())
+        s["mean_force"].append(forces.copy() if foot_force_mean is None else np.asarray(foot_force_mean, float))
+        s["torque"].append(data.actuator_force.copy())
+        s["reference_stance"].append(None if reference_stance is None else np.asarray(reference_stance, bool))
 
     def samples_since_fall(self) -> int | None:
         """Samples recorded since the pelvis first dropped below the fall height, or None if it has not."""
@@ -91,8 +98,9 @@ class MujocoRecorder:
 
     def run_log(self, wall_time_s: float) -> RunLog:
         """The samples so far as a RunLog."""
-        references = self._samples["reference_joints"]
-        s = {k: np.array(v) for k, v in self._samples.items() if k != "reference_joints"}
+        optional = {k: self._samples[k] for k in ("reference_joints", "reference_stance")}
+        optional = {k: None if any(x is None for x in v) else np.array(v) for k, v in optional.items()}
+        s = {k: np.array(v) for k, v in self._samples.items() if k not in optional}
         return RunLog(
             times=s["times"],
             keypoints=s["keypoints"],
@@ -107,5 +115,11 @@ class MujocoRecorder:
             cop_xy=s["cop"],
             support_polygon_xy=s["polygon"],
             joint_pos=s["joints"],
-            reference_joint_pos=None if any(r is None for r in references) else np.array(references),
+            reference_joint_pos=optional["reference_joints"],
+            reference_stance=optional["reference_stance"],
+            foot_pos=s["foot_pos"],
+            foot_quat_wxyz=s["foot_quat"],
+            foot_force_mean_n=s["mean_force"],
+            torque=s["torque"],
+            body_weight_n=float(self.model.body_mass[self._robot_bodies].sum() * robot.GRAVITY),
         )

@@ -49,7 +49,9 @@ def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None, *,
         mujoco.mj_setState(backend.models[0], data, backend.full[0], backend.spec)
         data.ctrl[:] = backend.ctrl[0]  # FULLPHYSICS has no ctrl: without it the contact forces are wrong
         mujoco.mj_forward(backend.models[0], data)
-        recorder.record(data, env.reference().keypoints[0].numpy())
+        reference = env.reference()
+        recorder.record(data, reference.keypoints[0].numpy(), reference.joint_pos[0].numpy(),
+                        foot_force_mean=backend.foot_force_mean[0], reference_stance=reference.stance[0].numpy())
 
     record()
     start = time.perf_counter()

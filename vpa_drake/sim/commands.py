@@ -25,6 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     v.add_argument("--simulators", default="mujoco,drake", help="comma-separated; must include drake")
     v.add_argument("--actions", default=None, help="comma-separated subset of the suite's actions")
     v.add_argument("--scenario", default=None, help="scenario YAML for the Drake runs (default: systems/stand.yaml)")
+    v.add_argument("--gate", default=None, help="verification gate YAML (default: systems/verify.yaml)")
     v.add_argument("--no-recording", action="store_true", help="skip the Meshcat HTML recordings")
     v.add_argument("--sweep", action="store_true", help="robustness sweep instead: friction, payload, push, time step")
     v.add_argument("--output", required=True, help="output folder")
@@ -48,23 +49,28 @@ def _stand(args: argparse.Namespace) -> int:
 
 
 def _verify(args: argparse.Namespace) -> int:
+    from vpa_drake.gate import load_gate
     from vpa_drake.sim.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
+    gate = load_gate(args.gate)
     actions = args.actions.split(",") if args.actions else None
     if args.sweep:
         from vpa_drake.sim.sweep import sweep
 
-        report = sweep(args.policy, suite=args.suite, output_dir=args.output, scenario=scenario, actions=actions)
+        report = sweep(args.policy, suite=args.suite, output_dir=args.output, scenario=scenario, actions=actions,
+                       gate=gate)
         print(f"wrote {args.output}/sweep.md and sweep.json ({len(report['actions'])} actions)")
         return 0
     from vpa_drake.sim.verify import verify
 
     report = verify(args.policy, suite=args.suite, simulators=tuple(args.simulators.split(",")),
-                    output_dir=args.output, scenario=scenario, actions=actions, record=not args.no_recording)
-    for name, r in report["actions"].items():
-        tail = "" if r["failure"] is None else f": {r['failure']} at {r['at_s']:.2f} s"
-        print(f"{name:24s} {r['verdict'].upper()}{tail}  (Drake MPJPE {r['drake']['mpjpe_mm']:.1f} mm)")
+                    output_dir=args.output, scenario=scenario, actions=actions, record=not args.no_recording,
+                    gate=gate)
+    from vpa_drake.pipeline import verdict_line
+
+    print(verdict_line(report))
     s = report["summary"]
-    print(f"{s['passed']}/{s['actions']} pass in Drake; report: {args.output}/report.md")
+    mujoco = f"; {s['mujoco_passed']}/{s['actions']} pass the gate in MuJoCo" if "mujoco_passed" in s else ""
+    print(f"{s['passed']}/{s['actions']} pass in Drake{mujoco}; report: {args.output}/report.md")
     return 0

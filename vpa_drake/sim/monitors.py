@@ -16,9 +16,9 @@ from pydrake.systems.framework import BasicVector, Context, DiagramBuilder, Leaf
 from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
 from vpa_drake import robot
+from vpa_drake.contact import POINT_LOAD_N, SIDES, centre_of_pressure, support_margin
 from vpa_drake.sim.plant import G1Handles, qpos_to_drake_order
 
-SIDES = ("left", "right")
 # The support polygon is logged as up to this many hull vertices (NaN padding); four spheres per foot give <= 8.
 SUPPORT_VERTICES = 16
 # ContactMonitor output: normal force per foot (N), centre of pressure (m, world), its signed distance to
@@ -28,17 +28,19 @@ CONTACT_FIELDS = (
     "left_force_n", "right_force_n", "cop_x", "cop_y", "support_margin_m", "num_foot_contacts",
     *(f"support_{i}_{c}" for i in range(SUPPORT_VERTICES) for c in "xy"),
 )
+# ContactMonitor's second output, `foot_force`: the normal force per foot (N) alone, cheap enough to log at every
+# plant step (touchdown impacts last a few milliseconds).
+FOOT_FORCE_FIELDS = ("left_force_n", "right_force_n")
 # BodyMonitor output: centre of mass (m), pelvis orientation (quaternion wxyz), the 14 keypoints (m), and
-# each foot's world velocity (m/s), the joint angles (rad).
+# each foot's world velocity (m/s), the joint angles (rad), each foot's position (m) and orientation (wxyz).
 BODY_FIELDS = (
     "com_x", "com_y", "com_z",
     "pelvis_qw", "pelvis_qx", "pelvis_qy", "pelvis_qz",
     *(f"{k}_{c}" for k in robot.KEYPOINT_NAMES for c in "xyz"),
     *(f"{s}_foot_v{c}" for s in SIDES for c in "xyz"),
     *robot.JOINT_NAMES,
+    *(f"{s}_foot_{c}" for s in SIDES for c in ("x", "y", "z", "qw", "qx", "qy", "qz")),
 )
-# A contact point counts toward the support polygon above this normal force (N).
-MIN_CONTACT_FORCE_N = 1.0
 
 
 def field_slice(fields: tuple[str, ...], first: str, count: int = 1) -> slice:
@@ -47,48 +49,12 @@ def field_slice(fields: tuple[str, ...], first: str, count: int = 1) -> slice:
     return slice(start, start + count)
 
 
-def cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """z component of the cross product of 2D vectors (broadcasts)."""
-    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-
-
-def convex_hull(points: np.ndarray) -> np.ndarray:
-    """2D convex hull, counter-clockwise (Andrew's monotone chain). points: (N, 2) -> (H, 2)."""
-    pts = np.unique(np.asarray(points, dtype=float), axis=0)
-    if len(pts) < 3:
-        return pts
-
-    def half(sequence: np.ndarray) -> list:
-        chain: list = []
-        for p in sequence:
-            while len(chain) >= 2 and cross2(chain[-1] - chain[-2], p - chain[-2]) <= 0:
-                chain.pop()
-            chain.append(p)
-        return chain
-
-    lower, upper = half(pts), half(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1])
-
-
-def support_margin(point: np.ndarray, hull: np.ndarray) -> float:
-    """Signed distance (m) from `point` to the boundary of `hull` (positive inside); NaN without a hull."""
-    if len(hull) == 0 or not np.isfinite(point).all():
-        return float("nan")
-    if len(hull) == 1:
-        return -float(np.linalg.norm(point - hull[0]))
-    edges = np.roll(hull, -1, axis=0) - hull
-    rel = point - hull
-    t = np.clip(np.einsum("ij,ij->i", rel, edges) / np.einsum("ij,ij->i", edges, edges), 0.0, 1.0)
-    distance = float(np.min(np.linalg.norm(rel - t[:, None] * edges, axis=1)))
-    inside = len(hull) >= 3 and bool(np.all(cross2(edges, rel) >= 0))
-    return distance if inside else -distance
-
-
 class ContactMonitor(LeafSystem):
     """Per-foot normal force, centre of pressure and support-polygon margin from the plant's contacts.
 
-    Input port `contact_results` (the plant's contact results). Output port `contact` (CONTACT_FIELDS).
-    Works for point contact (the foot spheres) and for hydroelastic feet (contact-surface vertices).
+    Input port `contact_results` (the plant's contact results). Output ports `contact` (CONTACT_FIELDS) and
+    `foot_force` (FOOT_FORCE_FIELDS). Works for point contact (the foot spheres) and for hydroelastic feet
+    (contact-surface vertices).
     """
 
     def __init__(self, plant: MultibodyPlant, scene_graph: SceneGraph, model: ModelInstanceIndex):
@@ -104,8 +70,18 @@ class ContactMonitor(LeafSystem):
             "contact_results", plant.get_contact_results_output_port().Allocate()
         )
         self.DeclareVectorOutputPort("contact", len(CONTACT_FIELDS), self._calc)
+        self.DeclareVectorOutputPort("foot_force", len(FOOT_FORCE_FIELDS), self._calc_foot_force)
+
+    def _calc_foot_force(self, context: Context, output: BasicVector) -> None:
+        forces = self._forces_and_points(context)[0]
+        output.SetFromVector([forces[s] for s in SIDES])
 
     def _calc(self, context: Context, output: BasicVector) -> None:
+        forces, points, weights = self._forces_and_points(context)
+        output.SetFromVector(foot_contact_vector(forces, np.array(points).reshape(-1, 2), np.array(weights)))
+
+    def _forces_and_points(self, context: Context) -> tuple[dict[str, float], list, list]:
+        """Normal force per foot, and the loaded foot contact points (xy, above POINT_LOAD_N) with their forces."""
         results: ContactResults = self._contact_input.Eval(context)
         forces = {s: 0.0 for s in SIDES}
         points, weights = [], []
@@ -116,7 +92,7 @@ class ContactMonitor(LeafSystem):
                 continue
             fz = sign * info.contact_force()[2]  # force on the foot, world z
             forces[side] += fz
-            if fz > MIN_CONTACT_FORCE_N:
+            if fz > POINT_LOAD_N:
                 points.append(info.contact_point()[:2])
                 weights.append(fz)
         for i in range(results.num_hydroelastic_contacts()):
@@ -127,12 +103,12 @@ class ContactMonitor(LeafSystem):
                 continue
             fz = sign * info.F_Ac_W().translational()[2]
             forces[side] += fz
-            if fz > MIN_CONTACT_FORCE_N:
+            if fz > POINT_LOAD_N:  # a loaded surface: its vertices share the force
                 mesh = surface.poly_mesh_W() if not surface.is_triangle() else surface.tri_mesh_W()
                 vertices = np.array([mesh.vertex(v)[:2] for v in range(mesh.num_vertices())])
                 points.extend(vertices)
                 weights.extend([fz / len(vertices)] * len(vertices))
-        output.SetFromVector(foot_contact_vector(forces, np.array(points).reshape(-1, 2), np.array(weights)))
+        return forces, points, weights
 
     def _side(self, body_a, body_b) -> tuple[str | None, float]:
         """Which foot a contact between two bodies touches, and the sign of the force on that foot."""
@@ -149,15 +125,10 @@ class ContactMonitor(LeafSystem):
 
 
 def foot_contact_vector(forces: dict[str, float], points: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """CONTACT_FIELDS from per-foot normal forces and the weighted foot contact points (N, 2)."""
-    hull = convex_hull(points) if len(points) else np.zeros((0, 2))
-    if len(points):
-        cop = (weights[:, None] * points).sum(axis=0) / weights.sum()
-        margin = support_margin(cop, hull)
-    else:
-        cop, margin = np.full(2, np.nan), float("nan")
-    return np.concatenate([[forces["left"], forces["right"], cop[0], cop[1], margin, float(len(points))],
-                           padded_polygon(hull).ravel()])
+    """CONTACT_FIELDS from per-foot normal forces and the foot contact points (N, 2) with their normal forces."""
+    cop, hull = centre_of_pressure(points, weights)
+    return np.concatenate([[forces["left"], forces["right"], cop[0], cop[1], support_margin(cop, hull),
+                            float(len(points))], padded_polygon(hull).ravel()])
 
 
 def padded_polygon(hull: np.ndarray) -> np.ndarray:
@@ -170,7 +141,8 @@ def padded_polygon(hull: np.ndarray) -> np.ndarray:
 
 
 class BodyMonitor(LeafSystem):
-    """Centre of mass, pelvis orientation, keypoints, foot velocities and joint angles from the robot's state.
+    """Centre of mass, pelvis orientation, keypoints, foot velocities, joint angles and foot poses from the robot's
+    state.
 
     Input port `plant_state`. Output port `bodies` (BODY_FIELDS).
     """
@@ -197,19 +169,25 @@ class BodyMonitor(LeafSystem):
         quat = plant.EvalBodyPoseInWorld(ctx, self._pelvis).rotation().ToQuaternion().wxyz()
         keypoints = [plant.EvalBodyPoseInWorld(ctx, b).translation() for b in self._keypoint_bodies]
         feet_v = [plant.EvalBodySpatialVelocityInWorld(ctx, b).translational() for b in self._feet]
-        output.SetFromVector(np.concatenate([com, quat, *keypoints, *feet_v, qpos[robot.QPOS_JOINTS]]))
+        feet = [plant.EvalBodyPoseInWorld(ctx, b) for b in self._feet]
+        feet_pose = [np.concatenate([x.translation(), x.rotation().ToQuaternion().wxyz()]) for x in feet]
+        output.SetFromVector(np.concatenate([com, quat, *keypoints, *feet_v, qpos[robot.QPOS_JOINTS], *feet_pose]))
 
 
 @dataclass(frozen=True)
 class MonitorLogs:
-    """Loggers of the monitors' outputs (read with `.FindLog(root_context)`)."""
+    """Loggers of the monitors' outputs (read with `.FindLog(root_context)`): contact and bodies every control
+    period, the foot forces at every plant step, the actuators' torques (robot.JOINT_NAMES order) every period."""
 
     contact: VectorLogSink
     bodies: VectorLogSink
+    foot_force: VectorLogSink
+    torque: VectorLogSink
 
 
 def AddMonitors(builder: DiagramBuilder, g1: G1Handles, *, period: float = robot.CONTROL_PERIOD_S) -> MonitorLogs:
-    """Add contact and body monitors to a G1 diagram and log them every `period` seconds."""
+    """Add contact and body monitors to a G1 diagram and log them every `period` seconds (the foot forces at
+    every plant step, for touchdown impacts)."""
     contact = builder.AddNamedSystem("contact_monitor", ContactMonitor(g1.plant, g1.scene_graph, g1.model))
     builder.Connect(g1.plant.get_contact_results_output_port(), contact.GetInputPort("contact_results"))
     bodies = builder.AddNamedSystem("body_monitor", BodyMonitor(g1.plant, g1.model))
@@ -217,4 +195,6 @@ def AddMonitors(builder: DiagramBuilder, g1: G1Handles, *, period: float = robot
     return MonitorLogs(
         contact=LogVectorOutput(contact.GetOutputPort("contact"), builder, period),
         bodies=LogVectorOutput(bodies.GetOutputPort("bodies"), builder, period),
+        foot_force=LogVectorOutput(contact.GetOutputPort("foot_force"), builder, g1.plant.time_step()),
+        torque=LogVectorOutput(g1.plant.get_net_actuation_output_port(g1.model), builder, period),
     )

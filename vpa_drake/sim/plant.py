@@ -105,7 +105,7 @@ def _add_ground(plant: MultibodyPlant, friction: float, hydro: bool) -> None:
         AddRigidHydroelasticProperties(props)
     plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(), "ground", props)
     plant.RegisterVisualGeometry(
-        plant.world_body(), RigidTransform([0, 0, -0.005]), Box(6, 6, 0.01), "ground_visual", [0.45, 0.5, 0.55, 1]
+        plant.world_body(), RigidTransform([0, 0, -0.005]), Box(24, 24, 0.01), "ground_visual", [0.45, 0.5, 0.55, 1]
     )
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from vpa_drake.fileio import write_json_atomic, write_text_atomic
+from vpa_drake.gate import Gate
 from vpa_drake.sim.scenario import Scenario
 from vpa_drake.sim.verify import run_drake, suite_motions
 
@@ -46,9 +47,10 @@ AXES = (
 
 def sweep(
     policy_path: str | Path, *, suite: str = "eight", output_dir: str | Path, scenario: Scenario | None = None,
-    actions: list[str] | None = None, axes: tuple[SweepAxis, ...] = AXES,
+    actions: list[str] | None = None, axes: tuple[SweepAxis, ...] = AXES, gate: Gate | None = None,
 ) -> dict:
-    """Run the sweep; write sweep.json and sweep.md in output_dir; return the report."""
+    """Run the sweep (each run judged by `gate`, default systems/verify.yaml); write sweep.json and sweep.md in
+    output_dir; return the report."""
     base = dataclasses.replace(scenario or Scenario(), record_meshcat=False,
                                push=dataclasses.replace((scenario or Scenario()).push, start_s=2.0, duration_s=0.1))
     motions = suite_motions(suite)
@@ -59,7 +61,7 @@ def sweep(
     for name, axis in tqdm(jobs, desc="sweep", unit="axis"):
         runs = []
         for value in axis.values:
-            evaluation, _ = run_drake(policy_path, motions[name], axis.apply(base, value), None)
+            evaluation, _ = run_drake(policy_path, motions[name], axis.apply(base, value), None, gate=gate)
             runs.append({"value": value, "success": evaluation["success"], "failure": evaluation["failure_mode"],
                          "mpjpe_mm": evaluation["mpjpe_mm"]})
             if not evaluation["success"]:

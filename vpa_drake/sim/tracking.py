@@ -19,8 +19,11 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus, Leaf
 
 from vpa_drake import robot
 from vpa_drake.evaluation import RunLog, evaluate_run
+from vpa_drake.gate import Gate
+from vpa_drake.retarget.feet import reference_stance
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.sim.meshcat_io import AddScenarioRecording, save_recording, start_recording
+from vpa_drake.sim.meshcat_overlays import animate_foot_contact, follow_camera
 from vpa_drake.sim.metrics import FALL_PELVIS_HEIGHT_M
 from vpa_drake.sim.monitors import (
     BODY_FIELDS, CONTACT_FIELDS, SUPPORT_VERTICES, AddMonitors, MonitorLogs, field_slice,
@@ -29,6 +32,7 @@ from vpa_drake.sim.motion_source import AddRobotMotionSource, RobotMotionSource,
 from vpa_drake.sim.plant import AddG1, G1Handles, set_robot_state
 from vpa_drake.sim.push import AddPush
 from vpa_drake.sim.scenario import Scenario
+from vpa_drake.sim.self_collision import with_self_collision
 
 # After a fall the simulation runs this much longer (s) so the recording shows it, then stops.
 AFTER_FALL_S = 0.5
@@ -80,8 +84,10 @@ def build_tracking_diagram(
 def run_drake_tracking(
     motion: RobotMotion, make_controller: ControllerFactory, scenario: Scenario, *,
     html_path: str | Path | None = None, decorate: Callable[[object], None] | None = None,
+    gate: Gate | None = None,
 ) -> tuple[dict, RunLog]:
-    """Simulate tracking `motion` from its first frame; return the evaluation and the run's log.
+    """Simulate tracking `motion` from its first frame; return the evaluation (against `gate`, default
+    systems/verify.yaml) and the run's log, self-collision included.
 
     With a recording, `decorate(meshcat)` may add animated objects (e.g. a human skeleton) before it is saved.
     """
@@ -110,24 +116,31 @@ def run_drake_tracking(
     start = time.perf_counter()
     simulator.AdvanceTo(motion.duration_s)
     wall_s = time.perf_counter() - start
-    log = _run_log(built, context, motion, wall_s)
+    weight = plant.CalcTotalMass(plant_context, [model]) * robot.GRAVITY
+    log = with_self_collision(_run_log(built, context, motion, wall_s, weight))
     if built.visualizer is not None and html_path is not None:
+        follow_camera(built.meshcat, log.times, log.keypoints[:, robot.KEYPOINT_NAMES.index("pelvis"), :2])
+        animate_foot_contact(built.meshcat, log)
         if decorate is not None:
             decorate(built.meshcat)
         save_recording(built.visualizer, built.meshcat, html_path)
-    return evaluate_run(log), log
+    return evaluate_run(log, gate), log
 
 
-def _run_log(built: TrackingDiagram, context, motion: RobotMotion, wall_s: float) -> RunLog:
+def _run_log(built: TrackingDiagram, context, motion: RobotMotion, wall_s: float, body_weight_n: float) -> RunLog:
     """Collect the monitors' logs into a RunLog, with the reference sampled at the same times."""
     contact_log = built.logs.contact.FindLog(context)
     bodies = built.logs.bodies.FindLog(context).data().T
     contact = contact_log.data().T
     times = contact_log.sample_times()
+    torque = built.logs.torque.FindLog(context).data().T
+    fine = built.logs.foot_force.FindLog(context)
+    foot_pose = bodies[:, field_slice(BODY_FIELDS, "left_foot_x", 14)].reshape(len(times), 2, 7)
     keypoints = bodies[:, field_slice(BODY_FIELDS, f"{robot.KEYPOINT_NAMES[0]}_x", 3 * len(robot.KEYPOINT_NAMES))]
     keypoints = keypoints.reshape(len(times), -1, 3)
     feet = bodies[:, field_slice(BODY_FIELDS, "left_foot_vx", 6)]
     reference = [sample_frame(motion, t) for t in times]
+    nearest = np.clip(np.rint(times * motion.fps).astype(int), 0, motion.num_frames - 1)
     return RunLog(
         times=times,
         keypoints=keypoints,
@@ -144,4 +157,21 @@ def _run_log(built: TrackingDiagram, context, motion: RobotMotion, wall_s: float
             len(times), SUPPORT_VERTICES, 2),
         joint_pos=bodies[:, field_slice(BODY_FIELDS, robot.JOINT_NAMES[0], robot.NUM_JOINTS)],
         reference_joint_pos=np.stack([frame[0][robot.QPOS_JOINTS] for frame in reference]),
+        foot_pos=foot_pose[..., :3],
+        foot_quat_wxyz=foot_pose[..., 3:],
+        foot_force_mean_n=means_since_previous(times, fine.sample_times(), fine.data().T),
+        torque=torque,
+        reference_stance=reference_stance(motion.qpos, motion.fps)[nearest],
+        body_weight_n=body_weight_n,
     )
+
+
+def means_since_previous(times: np.ndarray, fine_times: np.ndarray, fine: np.ndarray) -> np.ndarray:
+    """(T, K): per sample time, the mean of the finely sampled values (F, K) in (previous time, this time] (the
+    first sample: the values at its time)."""
+    bins = np.searchsorted(times, fine_times, side="left")  # fine sample -> the first coarse time at or after it
+    inside = bins < len(times)
+    sums = np.zeros((len(times), fine.shape[1]))
+    np.add.at(sums, bins[inside], fine[inside])
+    counts = np.bincount(bins[inside], minlength=len(times))[:, None]
+    return np.divide(sums, counts, out=np.zeros_like(sums), where=counts > 0)

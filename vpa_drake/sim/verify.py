@@ -1,9 +1,11 @@
 """`vpa verify`: run a policy on every action of a suite in Drake (and MuJoCo), and give a verdict per action.
 
-Drake is the verification simulator: an action passes when its Drake run succeeds (no fall, mean keypoint
-deviation < 0.5 m throughout). MuJoCo, the training simulator, runs the same policy on the same clip for
-the sim-to-sim gap. Outputs in DIR: report.json, report.md, <action>_drake.html (Meshcat recording),
-<action>_<simulator>_log.npz (time series for the notebooks).
+Drake is the verification simulator: an action passes when its Drake run succeeds: no fall, mean keypoint
+deviation < 0.5 m throughout (the paper's criterion) and every check of the gate (`systems/verify.yaml`: tracking
+error, stance slip, touchdown impacts, torque saturation, self-collision). MuJoCo, the training simulator, runs
+the same policy on the same clip, is judged by the same gate, and gives the sim-to-sim gap. Outputs in DIR:
+report.json, report.md, <action>_drake.html (Meshcat recording), <action>_<simulator>_log.npz (time series for
+the notebooks).
 """
 
 from __future__ import annotations
@@ -18,7 +20,9 @@ from tqdm import tqdm
 
 from vpa_drake import robot
 from vpa_drake.errors import InputError
+from vpa_drake.evaluation import evaluate_run
 from vpa_drake.fileio import write_json_atomic, write_text_atomic
+from vpa_drake.gate import Gate, load_gate
 from vpa_drake.paths import models_dir
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.sim.scenario import Scenario
@@ -39,36 +43,38 @@ def suite_motions(suite: str) -> dict[str, RobotMotion]:
 
 
 def run_drake(policy_path: str | Path, motion: RobotMotion, scenario: Scenario, html_path: Path | None,
-              decorate: Callable[[object], None] | None = None):
-    """Drake run of the policy on one clip: (evaluation, RunLog)."""
+              decorate: Callable[[object], None] | None = None, gate: Gate | None = None):
+    """Drake run of the policy on one clip: (evaluation against `gate`, RunLog)."""
     from vpa_drake.sim.policy_system import StudentPolicySystem
     from vpa_drake.sim.tracking import run_drake_tracking
 
     return run_drake_tracking(motion, lambda g1: StudentPolicySystem(policy_path, g1.plant, g1.model), scenario,
-                              html_path=html_path, decorate=decorate)
+                              html_path=html_path, decorate=decorate, gate=gate)
 
 
-def run_mujoco(policy_path: str | Path, motion: RobotMotion):
-    """MuJoCo run of the policy on one clip: (evaluation, RunLog)."""
+def run_mujoco(policy_path: str | Path, motion: RobotMotion, gate: Gate | None = None):
+    """MuJoCo run of the policy on one clip: (evaluation against `gate`, RunLog with self-collision)."""
     from vpa_drake.rl.export import load_policy
     from vpa_drake.rl.track import rollout_policy
+    from vpa_drake.sim.self_collision import with_self_collision
 
-    evaluation, extra = rollout_policy(load_policy(policy_path), motion, through_terminations=True)
-    return evaluation, extra["log"]
+    _, extra = rollout_policy(load_policy(policy_path), motion, through_terminations=True)
+    log = with_self_collision(extra["log"])
+    return evaluate_run(log, gate), log
 
 
 def verdict(drake: dict) -> dict:
-    """Pass/fail of an action from its Drake run, with the failure named and timed."""
+    """Pass/fail of an action from its Drake run, with the failures named (and, for a fall or a breakdown, timed)."""
     if drake["success"]:
-        return {"verdict": "pass", "failure": None, "at_s": None}
+        return {"verdict": "pass", "failure": None, "failures": [], "at_s": None}
     at = drake["fell_at_s"] if drake["fell_at_s"] is not None else drake["tracking_breakdown_at_s"]
-    return {"verdict": "fail", "failure": drake["failure_mode"], "at_s": at}
+    return {"verdict": "fail", "failure": drake["failure_mode"], "failures": drake["gate_failures"], "at_s": at}
 
 
 def verify(
     policy_path: str | Path, *, suite: str = "eight", simulators: tuple[str, ...] = SIMULATORS,
     output_dir: str | Path, scenario: Scenario | None = None, actions: list[str] | None = None,
-    record: bool = True,
+    record: bool = True, gate: Gate | None = None,
 ) -> dict:
     """Run every action of the suite in the chosen simulators; write report.json/report.md; return the report."""
     motions = suite_motions(suite)
@@ -78,15 +84,16 @@ def verify(
             raise InputError(f"actions not in suite {suite!r}: {sorted(missing)}")
         motions = {k: v for k, v in motions.items() if k in actions}
     return verify_motions(policy_path, motions, title=f"{suite} suite", simulators=simulators,
-                          output_dir=output_dir, scenario=scenario, record=record)
+                          output_dir=output_dir, scenario=scenario, record=record, gate=gate)
 
 
 def verify_motions(
     policy_path: str | Path, motions: dict[str, RobotMotion], *, title: str,
     simulators: tuple[str, ...] = SIMULATORS, output_dir: str | Path, scenario: Scenario | None = None,
-    record: bool = True, decorate: Callable[[str, object], None] | None = None,
+    record: bool = True, decorate: Callable[[str, object], None] | None = None, gate: Gate | None = None,
 ) -> dict:
-    """Verify named reference motions; write report.json/report.md in output_dir; return the report.
+    """Verify named reference motions against `gate` (default systems/verify.yaml); write report.json/report.md
+    in output_dir; return the report.
 
     `decorate(name, meshcat)`, if given, adds to each Drake recording before it is saved (e.g. the human).
     """
@@ -96,6 +103,7 @@ def verify_motions(
     from vpa_drake.rl.export import load_policy
 
     policy = load_policy(policy_path)  # refuse a bad file before any work
+    gate = gate or load_gate()
     output_dir = Path(output_dir)
     scenario = dataclasses.replace(scenario or Scenario(), record_meshcat=record)
     results = {}
@@ -103,14 +111,13 @@ def verify_motions(
         entry = {"clip_duration_s": motion.duration_s}
         html = output_dir / f"{name}_drake.html" if record else None
         hook = None if decorate is None else (lambda meshcat, name=name: decorate(name, meshcat))
-        entry["drake"], log = run_drake(policy_path, motion, scenario, html, hook)
+        entry["drake"], log = run_drake(policy_path, motion, scenario, html, hook, gate)
         log.save(output_dir / f"{name}_drake_log.npz")
         if html is not None:
             entry["drake"]["meshcat_html"] = html.name
         if "mujoco" in simulators:
-            entry["mujoco"], mj_log = run_mujoco(policy_path, motion)
-            if mj_log is not None:
-                mj_log.save(output_dir / f"{name}_mujoco_log.npz")
+            entry["mujoco"], mj_log = run_mujoco(policy_path, motion, gate)
+            mj_log.save(output_dir / f"{name}_mujoco_log.npz")
             entry["drake_minus_mujoco_mpjpe_mm"] = entry["drake"]["mpjpe_mm"] - entry["mujoco"]["mpjpe_mm"]
         entry.update(verdict(entry["drake"]))
         results[name] = entry
@@ -120,6 +127,7 @@ def verify_motions(
         "policy_kind": policy.meta.get("kind"),
         "simulators": list(simulators),
         "scenario": dataclasses.asdict(scenario),
+        "gate": dataclasses.asdict(gate),
         "created": time.strftime("%Y-%m-%d %H:%M:%S"),
         "actions": results,
         "summary": summarize(results, simulators),
@@ -130,58 +138,96 @@ def verify_motions(
 
 
 def summarize(results: dict, simulators: tuple[str, ...]) -> dict:
-    """Suite-level figures: passes and mean MPJPE per simulator."""
+    """Suite-level figures: passes (the verdict: Drake's), and per simulator its passes of the gate, completions
+    (no fall or breakdown) and mean MPJPE."""
     summary = {"actions": len(results), "passed": sum(r["verdict"] == "pass" for r in results.values())}
     for sim in simulators:
         runs = [r[sim] for r in results.values()]
         summary[f"{sim}_mean_mpjpe_mm"] = float(np.mean([r["mpjpe_mm"] for r in runs]))
         summary[f"{sim}_mean_mpjpe_root_relative_mm"] = float(np.mean([r["mpjpe_root_relative_mm"] for r in runs]))
-        summary[f"{sim}_completed"] = sum(bool(r["success"]) for r in runs)
+        summary[f"{sim}_passed"] = sum(bool(r["success"]) for r in runs)
+        summary[f"{sim}_completed"] = sum(bool(r["completed"]) for r in runs)
     summary["drake_realtime_factor_mean"] = float(np.mean([r["drake"]["realtime_factor"] for r in results.values()]))
     return summary
 
 
-def _fmt(value, digits: int = 1) -> str:
-    return "–" if value is None else f"{value:.{digits}f}"
+def _fmt(value, digits: int = 1, scale: float = 1.0) -> str:
+    return "–" if value is None else f"{scale * value:.{digits}f}"
+
+
+# report.md's figure columns: (header, evaluation key, digits, scale).
+FIGURE_COLUMNS = (
+    ("MPJPE mm", "mpjpe_mm", 1, 1.0),
+    ("root-rel. mm", "mpjpe_root_relative_mm", 1, 1.0),
+    ("stance slip mm p95 / max", ("stance_slip_mm_p95", "stance_slip_mm_max"), 0, 1.0),
+    ("touchdown peak BW p99", "touchdown_peak_body_weights_p99", 2, 1.0),
+    ("torque sat. %", "torque_saturation_fraction", 1, 100.0),
+    ("self-coll. s", "self_collision_s", 2, 1.0),
+    ("CoP margin mm p5 (edge support %)", ("support_margin_p5_m", "edge_or_point_support_fraction"), 0, None),
+    ("ZMP outside %", "zmp_outside_fraction", 0, 100.0),
+    ("RTF", "realtime_factor", 1, 1.0),
+)
+
+
+def _cell(run: dict, key, digits: int, scale: float | None) -> str:
+    if key == ("support_margin_p5_m", "edge_or_point_support_fraction"):
+        return f"{_fmt(run[key[0]], 0, 1000.0)} ({_fmt(run[key[1]], 0, 100.0)})"
+    if isinstance(key, tuple):
+        return " / ".join(_fmt(run[k], digits, scale) for k in key)
+    return _fmt(run[key], digits, scale)
+
+
+def _failures(run: dict) -> str:
+    return ", ".join(run["gate_failures"]) if run["gate_failures"] else "pass"
 
 
 def report_markdown(report: dict) -> str:
-    """The report as a page a person reads: verdicts first, then the figures."""
-    s, sims = report["summary"], report["simulators"]
+    """The report as a page a person reads: verdicts first, then the figures against the gate."""
+    s, sims, gate = report["summary"], report["simulators"], report["gate"]
     lines = [
         f"# Verification report: {report['title']}",
         "",
         f"Policy `{report['policy']}` ({report['policy_kind']}); simulators: {', '.join(sims)}; "
         f"{report['created']}.",
         "",
-        f"**{s['passed']} of {s['actions']} actions pass in Drake.** Mean MPJPE "
-        + "; ".join(f"{sim} {s[f'{sim}_mean_mpjpe_mm']:.1f} mm" for sim in sims)
+        f"**{s['passed']} of {s['actions']} actions pass in Drake**"
+        + ("".join(f"; {s[f'{sim}_passed']} of {s['actions']} pass the gate in MuJoCo" for sim in sims
+                   if sim == "mujoco"))
+        + ". Mean MPJPE " + "; ".join(f"{sim} {s[f'{sim}_mean_mpjpe_mm']:.1f} mm" for sim in sims)
         + f" (paper: 82.45 mm). Drake runs at {s['drake_realtime_factor_mean']:.1f}x real time.",
         "",
-        "| action | verdict | failure (time) | Drake MPJPE mm | root-rel. mm | "
-        + ("MuJoCo MPJPE mm | gap mm | " if "mujoco" in sims else "")
-        + "CoP margin mm: min / 5th pct | foot slip m | peak force N | RTF |",
-        "|---|---|---|---|---|" + ("---|---|" if "mujoco" in sims else "") + "---|---|---|---|",
+        "| action | simulator | verdict: failures (time) | " + " | ".join(c[0] for c in FIGURE_COLUMNS) + " |",
+        "|---|---|---|" + "---|" * len(FIGURE_COLUMNS),
     ]
     for name, r in report["actions"].items():
-        d = r["drake"]
-        failure = "" if r["failure"] is None else f"{r['failure']} ({_fmt(r['at_s'], 2)} s)"
-        margin = "–" if d["min_support_margin_m"] is None else (
-            f"{1000 * d['min_support_margin_m']:.1f} / {1000 * d['support_margin_p5_m']:.1f}")
-        row = [name, r["verdict"].upper(), failure, _fmt(d["mpjpe_mm"]), _fmt(d["mpjpe_root_relative_mm"])]
-        if "mujoco" in sims:
-            row += [_fmt(r["mujoco"]["mpjpe_mm"]), _fmt(r["drake_minus_mujoco_mpjpe_mm"])]
-        row += [margin, _fmt(d["foot_slip_m"], 3), _fmt(d["peak_contact_force_n"], 0), _fmt(d["realtime_factor"])]
-        lines.append("| " + " | ".join(row) + " |")
+        for sim in sims:
+            run = r[sim]
+            failures = _failures(run).upper() if run["success"] else _failures(run)
+            if run["fell_at_s"] is not None or run["tracking_breakdown_at_s"] is not None:
+                at = run["fell_at_s"] if run["fell_at_s"] is not None else run["tracking_breakdown_at_s"]
+                failures += f" ({at:.2f} s)"
+            cells = [_cell(run, key, digits, scale) for _, key, digits, scale in FIGURE_COLUMNS]
+            lines.append(f"| {name} | {sim} | {failures} | " + " | ".join(cells) + " |")
+    lines += ["", "## The gate (`systems/verify.yaml`)", "",
+              "| failure mode | figure | limit |", "|---|---|---|"]
+    from vpa_drake.gate import CHECKS
+
+    for mode, figure, field in CHECKS:
+        lines.append(f"| {mode} | `{figure}` | ≤ {gate[field]:g} |")
+    lines += ["", "Besides: no fall (pelvis below 0.5 m or tilted over 1 rad) and no tracking breakdown (mean keypoint "
+              "deviation over 0.5 m). Self-collision counts an arm deeper than "
+              f"{1000 * gate['self_collision_depth_m']:.0f} mm in the trunk, head or legs.", ""]
     groups = list(robot.KEYPOINT_GROUPS)
-    lines += ["", "## MPJPE per joint group (mm), the paper's Table 4 columns", "",
+    lines += ["## MPJPE per joint group (mm), the paper's Table 4 columns", "",
               "| action | simulator | " + " | ".join(groups) + " |", "|---|---|" + "---|" * len(groups)]
     for name, r in report["actions"].items():
         for sim in sims:
             by_group = r[sim]["mpjpe_by_group_mm"]
             lines.append(f"| {name} | {sim} | " + " | ".join(_fmt(by_group[g]) for g in groups) + " |")
-    lines += ["", "Failure modes (the paper's): *loss of balance* (fell after the centre of pressure reached the "
-              "support edge once), *unstable recovery* (fell after the CoP came back from the edge and reached it "
-              "again), *tracking breakdown* (mean keypoint deviation over 0.5 m without a fall). Recordings: "
-              "`<action>_drake.html` (open offline in a browser).", ""]
+    lines += ["", "Failure modes: the paper's *loss of balance* (a fall), *unstable recovery* (a fall after the robot "
+              "was disturbed and recovered once), *tracking breakdown* (mean keypoint deviation over 0.5 m without a "
+              "fall); the gate's *poor tracking*, *foot skating*, *stomping*, *torque saturation*, *self-collision*. "
+              "CoP margin: 5th percentile over the samples whose loaded contacts span an area, with the share of "
+              "support on an edge or a point in brackets. Recordings: `<action>_drake.html` (open offline in a "
+              "browser).", ""]
     return "\n".join(lines)
