@@ -1,4 +1,15 @@
-# Teacher PPO on the eight construction actions (models/motions/eight) and the shared peer box clip.
+# Teacher PPO on the eight construction actions (models/motions/eight, and as the network retargets them) and the
+# shared peer box clip. The committed teacher's stages (each resumed from the one before, `--resume`):
+#   1. iterations 0-2,508: this file's clips, the paper's weights and scales, 256 envs.
+#   2. 2,508-2,956: reference keypoints relative to the robot's own root in the observations; keypoint kernel 0.15 m.
+#   3. 2,956-5,162: keypoint kernel 0.10 m (reward_scales.keypoint_sigma_m).
+#   4. 5,162-8,344: feet air time -3, slip -0.5; 1024 envs from iteration 7,201.
+#   5. from 8,344 (this file): the verification gate's terms (systems/verify.yaml). Contact is the loaded-foot rule
+#      (vpa_drake/contact.py) against the reference's stance; slip -10 (the feet slid 55-120 mm per stance in MuJoCo,
+#      26-41 mm in Drake, against the gate's 30 mm), touchdown impact above 2 body weights -5, torque above 90 % of
+#      the effort limit -2, arms in the trunk -100 (the over-shoulder carry pressed an arm 2 cm into the torso);
+#      air time -1 (was -3): the references' feet leave the ground about 60 ms before the other foot lands, which a
+#      walking robot should not copy.
 env:
   motions:
     - "models/motions/eight/*.npz"
@@ -6,15 +17,14 @@ env:
     - "../shared/data/mocap/omomo/sub3_largebox_003_g1_reference.npz"
   # 1024 (was 256 to iteration 7,201): per-op overheads amortise over 4x the rows (bench/bench_rl_env.py).
   num_envs: 1024
-  # Fine-tuned from iteration 2956 with a tighter global keypoint kernel (was 0.15 m): the policy trailed the
-  # reference by 0.1-0.15 m on the walking carries.
   reward_scales:
     keypoint_sigma_m: 0.10
-  # Fine-tuned from iteration 5,162 (session 3) with stronger feet terms (the paper's: air time -0.81, slip
-  # -0.002): the feet slid 4-5 m per walking-carry clip in MuJoCo (2 m in Drake) and shuffled.
   reward_weights:
-    feet_air_time: -3.0
-    feet_slip: -0.5
+    feet_air_time: -1.0
+    feet_slip: -10.0
+    feet_impact: -5.0
+    torque_limit: -2.0
+    self_collision: -100.0
 seed: 0
 run_dir: runs/teacher
 checkpoint_every_s: 180

@@ -9,9 +9,8 @@ import mujoco
 import numpy as np
 
 from vpa_drake import robot
+from vpa_drake.contact import ROBOT_SOLE, SIDES, kinematic_stance, lowest_point_motion, stance_phases
 from vpa_drake.paths import models_dir
-
-SIDES = ("left", "right")
 
 
 @dataclass(frozen=True)
@@ -40,32 +39,59 @@ def sole_spheres() -> SoleSpheres:
     return SoleSpheres({s: model.geom_pos[g].copy() for s, g in geoms.items()}, radius)
 
 
-def sole_heights(qpos: np.ndarray) -> np.ndarray:
-    """Lowest point of every sole sphere above z = 0. qpos (T, 30) -> (T, 2, 4) (m), sides left, right."""
+def sole_sphere_centres(qpos: np.ndarray) -> np.ndarray:
+    """World centres of every sole sphere. qpos (T, 30) -> (T, 2, 4, 3), sides left, right."""
     model, geoms, _ = _model()
     data = mujoco.MjData(model)
     qpos = np.atleast_2d(qpos)
-    out = np.empty((len(qpos), 2, len(geoms["left"])))
+    out = np.empty((len(qpos), 2, len(geoms["left"]), 3))
     for t, q in enumerate(qpos):
         data.qpos[:] = q
         mujoco.mj_kinematics(model, data)
         for k, side in enumerate(SIDES):
-            out[t, k] = data.geom_xpos[geoms[side], 2] - model.geom_size[geoms[side], 0]
+            out[t, k] = data.geom_xpos[geoms[side]]
     return out
+
+
+def sole_heights(qpos: np.ndarray) -> np.ndarray:
+    """Lowest point of every sole sphere above z = 0. qpos (T, 30) -> (T, 2, 4) (m), sides left, right."""
+    return sole_sphere_centres(qpos)[..., 2] - sole_spheres().radius
 
 
 def sole_centres(qpos: np.ndarray) -> np.ndarray:
     """World position of each sole's centre (mean of its spheres). qpos (T, 30) -> (T, 2, 3)."""
-    model, geoms, _ = _model()
-    data = mujoco.MjData(model)
-    qpos = np.atleast_2d(qpos)
-    out = np.empty((len(qpos), 2, 3))
-    for t, q in enumerate(qpos):
-        data.qpos[:] = q
-        mujoco.mj_kinematics(model, data)
-        for k, side in enumerate(SIDES):
-            out[t, k] = data.geom_xpos[geoms[side]].mean(axis=0)
+    return sole_sphere_centres(qpos).mean(axis=2)
+
+
+def reference_stance(qpos: np.ndarray, fps: float) -> np.ndarray:
+    """(T, 2) bool stance of a robot motion's feet (left, right) by `contact.ROBOT_SOLE`: the lowest sole point
+    near the ground (z = 0) and slow."""
+    height, moves = lowest_point_motion(sole_sphere_centres(qpos))
+    return kinematic_stance(height, np.linalg.norm(moves, axis=-1) * fps, fps, ROBOT_SOLE)
+
+
+def pin_stance_feet(qpos: np.ndarray, stance: np.ndarray) -> np.ndarray:
+    """qpos (T, 30) with the root moved in xy so that the ground-contact points of the feet in `stance` (T, 2) stay
+    put: frame by frame, the mean horizontal slide of those that are also on the ground (lowest point within
+    `contact.ROBOT_SOLE`'s height; the G1's shorter foot leaves the ground before a human's toe does) is taken off
+    the whole robot (holosoma's anti-skate, as a translation). The body then moves as far as its stance feet carry
+    it; poses and heights are unchanged."""
+    height, moves = lowest_point_motion(sole_sphere_centres(qpos))
+    planted = stance & (height < ROBOT_SOLE.height_m)
+    held = planted[1:] & planted[:-1]  # planted in both frames of a step
+    count = held.sum(axis=1, keepdims=True)
+    slide = (moves[1:] * held[..., None]).sum(axis=1) / np.maximum(count, 1)  # (T - 1, 2)
+    out = np.array(qpos, dtype=np.float64, copy=True)
+    out[1:, :2] -= np.cumsum(slide, axis=0)
     return out
+
+
+def stance_drift_mm(qpos: np.ndarray, fps: float) -> np.ndarray:
+    """Per stance phase of a robot motion (`reference_stance`), how far its ground-contact point drifted (mm): the
+    largest horizontal distance from where the stance began (`contact.stance_phases`)."""
+    height, moves = lowest_point_motion(sole_sphere_centres(qpos))
+    stance = kinematic_stance(height, np.linalg.norm(moves, axis=-1) * fps, fps, ROBOT_SOLE)
+    return np.array([phase.slip_m * 1000 for phase in stance_phases(stance, moves)])
 
 
 @dataclass(frozen=True)

@@ -208,8 +208,9 @@ class NetRetargeter:
 
     def retarget(self, motion: HumanMotion, *, fps: float | None = robot.CONTROL_RATE_HZ) -> RobotMotion:
         """Retarget a motion: joints and pelvis tilt from the network, root position (scaled, on the ground) and
-        heading from the human, as in the IK retargeter's targets; a root below ground is lifted."""
-        from vpa_drake.retarget.feet import sole_heights
+        heading from the human, as in the IK retargeter's targets; a root below ground is lifted, and moved in xy
+        so that the feet in stance (the human's, `contact.HUMAN_FOOT`) do not slide (`feet.pin_stance_feet`)."""
+        from vpa_drake.retarget.feet import pin_stance_feet, sole_heights
         from vpa_drake.retarget.targets import make_targets
 
         if fps is not None:
@@ -223,6 +224,7 @@ class NetRetargeter:
         qpos[:, robot.QPOS_ROOT_QUAT] = _matrix_to_quat(rot)
         qpos[:, robot.QPOS_JOINTS] = joints
         qpos[:, 2] += np.maximum(0.0, -sole_heights(qpos).min(axis=(1, 2)))
+        qpos = pin_stance_feet(qpos, targets.stance)
         return RobotMotion.from_qpos(qpos, motion.fps, source=f"net retarget of {motion.source}")
 
 

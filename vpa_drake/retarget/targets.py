@@ -15,9 +15,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.ndimage import binary_closing, binary_opening
-
 from vpa_drake import robot
+from vpa_drake.contact import HUMAN_FOOT, SIDES, KinematicStance, kinematic_stance
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
 
@@ -54,7 +53,6 @@ HUMAN_FOR_KEYPOINT: dict[str, str] = {
     "left_shoulder": "left_arm", "left_elbow": "left_forearm", "left_wrist": "left_hand",
     "right_shoulder": "right_arm", "right_elbow": "right_forearm", "right_wrist": "right_hand",
 }
-SIDES = ("left", "right")
 FOOT_JOINTS = {side: (f"{side}_foot", f"{side}_toe_base") for side in SIDES}
 LEG_CHAIN = {side: (f"{side}_up_leg", f"{side}_leg", f"{side}_foot") for side in SIDES}
 
@@ -64,16 +62,14 @@ class TargetConfig:
     """How targets and stance are derived.
 
     Attributes:
-        stance_speed: A foot (midpoint of ankle and toe) slower than this (m/s, human scale) is in stance.
-        stance_min_s: Stance and swing phases shorter than this are merged away (s).
-        ground_percentile: Percentile of the per-frame lowest human ankle height taken as its stance height.
-        smooth_speed_s: Window of the moving average on foot speed before thresholding (s).
+        stance: When a human foot is in stance (`contact.HUMAN_FOOT`: its ankle or toe near its ground level and
+            the foot slow), the one rule for human clips.
+        ground_percentile: Percentile of the per-frame lowest human ankle height taken as its stance height (and of
+            each foot joint's height, as that joint's ground level for the stance rule).
     """
 
-    stance_speed: float = 0.3
-    stance_min_s: float = 0.06
+    stance: KinematicStance = HUMAN_FOOT
     ground_percentile: float = 10.0
-    smooth_speed_s: float = 0.05
 
 
 @dataclass(frozen=True)
@@ -150,18 +146,15 @@ def body_frame(joints: np.ndarray, name: str) -> np.ndarray:
 
 
 def detect_stance(joints: np.ndarray, fps: float, config: TargetConfig) -> np.ndarray:
-    """(T, 2) bool: each foot (left, right) in stance when its ankle/toe midpoint is slow."""
-    out = np.zeros((len(joints), 2), dtype=bool)
-    window = min(len(joints), max(1, int(round(config.smooth_speed_s * fps))))  # short clips: a shorter window
-    min_len = max(1, int(round(config.stance_min_s * fps)))
-    structure = np.ones(min_len, dtype=bool)
-    for k, side in enumerate(SIDES):
-        mid = joints[:, [JOINT_INDEX[j] for j in FOOT_JOINTS[side]]].mean(axis=1)
-        speed = np.linalg.norm(np.gradient(mid, 1.0 / fps, axis=0), axis=-1)
-        speed = np.convolve(speed, np.ones(window) / window, mode="same")
-        slow = speed < config.stance_speed
-        out[:, k] = binary_opening(binary_closing(slow, structure), structure) if min_len > 1 else slow
-    return out
+    """(T, 2) bool: each human foot (left, right) in stance by `config.stance` (`contact.kinematic_stance`): the
+    lower of its ankle and toe near that joint's ground level, and the foot (their midpoint) slow."""
+    heights, speeds = [], []
+    for side in SIDES:
+        z = joints[:, [JOINT_INDEX[j] for j in FOOT_JOINTS[side]], 2]
+        heights.append((z - np.percentile(z, config.ground_percentile, axis=0)).min(axis=1))
+        mid = joints[:, [JOINT_INDEX[j] for j in FOOT_JOINTS[side]], :2].mean(axis=1)
+        speeds.append(np.linalg.norm(np.gradient(mid, 1.0 / fps, axis=0), axis=-1) if len(mid) > 1 else np.zeros(1))
+    return kinematic_stance(np.stack(heights, axis=1), np.stack(speeds, axis=1), fps, config.stance)
 
 
 def make_targets(motion: HumanMotion, config: TargetConfig = TargetConfig()) -> Targets:

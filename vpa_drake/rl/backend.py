@@ -18,10 +18,20 @@ from vpa_drake import robot
 from vpa_drake.rl.mujoco_model import control_substeps, load_model
 from vpa_drake.sim.scenario import MujocoPhysics
 
-# Name prefixes of the sensors appended to the model (sensordata order: keypoints, foot velocities, torques).
+# Name prefixes of the sensors appended to the model (sensordata order: keypoints, foot velocities, torques,
+# foot normal forces, arm-to-body distances).
 KEYPOINT_SENSOR = "kp_"
 FOOT_VEL_SENSOR = "footvel_"
+FOOT_FORCE_SENSOR = "touch_"
 FEET = (robot.FOOT_BODIES["left"], robot.FOOT_BODIES["right"])
+# Each foot's touch sensor zone (foot body frame, m): a box around the four sole spheres and below them, so it
+# holds every sole contact point (MuJoCo's touch sums the normal forces of the foot's contacts inside its site).
+SOLE_ZONE_HALF_SIZE = (0.11, 0.05, 0.025)
+SOLE_ZONE_CENTRE = (0.035, 0.0, -0.03)
+# Self-collision seen by the env: the signed distance of each arm body of robot.SELF_COLLISION_ARMS to the trunk
+# (torso with head, pelvis), clipped to +-this (m). The model lets the robot pass through itself (as Drake does).
+ARM_DISTANCE_CUTOFF_M = 0.05
+ARM_DISTANCE_PAIRS = tuple((arm, body) for arm in robot.SELF_COLLISION_ARMS for body in ("torso_link", "pelvis"))
 
 
 @dataclass
@@ -39,6 +49,9 @@ class PhysicsState:
     keypoints: np.ndarray  # (N, 14, 3) world positions of robot.KEYPOINT_NAMES
     foot_vel: np.ndarray  # (N, 2, 3) world linear velocity of the left and right foot bodies
     torque: np.ndarray  # (N, 23) actuator torques (N*m)
+    foot_force: np.ndarray  # (N, 2) normal force on the left and right foot (N)
+    foot_force_mean: np.ndarray  # (N, 2) its mean over the physics steps of the last control step (impulse / period)
+    arm_distance: np.ndarray  # (N, len(ARM_DISTANCE_PAIRS)) signed arm-to-trunk distances (m, negative: inside)
 
 
 def add_env_sensors(spec: mujoco.MjSpec) -> None:
@@ -52,12 +65,23 @@ def add_env_sensors(spec: mujoco.MjSpec) -> None:
     for joint in robot.JOINT_NAMES:
         spec.add_sensor(name="tau_" + joint, type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
                         objtype=mujoco.mjtObj.mjOBJ_ACTUATOR, objname=joint.removesuffix("_joint"))
+    for side, body in robot.FOOT_BODIES.items():
+        spec.body(body).add_site(name=f"{side}_sole_zone", type=mujoco.mjtGeom.mjGEOM_BOX,
+                                 size=list(SOLE_ZONE_HALF_SIZE), pos=list(SOLE_ZONE_CENTRE), group=5)
+        spec.add_sensor(name=FOOT_FORCE_SENSOR + side, type=mujoco.mjtSensor.mjSENS_TOUCH,
+                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{side}_sole_zone")
+    for arm, body in ARM_DISTANCE_PAIRS:
+        spec.add_sensor(name=f"dist_{arm}_{body}", type=mujoco.mjtSensor.mjSENS_GEOMDIST,
+                        objtype=mujoco.mjtObj.mjOBJ_BODY, objname=arm, reftype=mujoco.mjtObj.mjOBJ_BODY, refname=body,
+                        cutoff=ARM_DISTANCE_CUTOFF_M)
 
 
 _NK = len(robot.KEYPOINT_NAMES)
 SENSOR_KEYPOINTS = slice(0, 3 * _NK)
 SENSOR_FOOT_VEL = slice(3 * _NK, 3 * _NK + 6)
 SENSOR_TORQUE = slice(3 * _NK + 6, 3 * _NK + 6 + robot.NUM_JOINTS)
+SENSOR_FOOT_FORCE = slice(SENSOR_TORQUE.stop, SENSOR_TORQUE.stop + 2)
+SENSOR_ARM_DISTANCE = slice(SENSOR_FOOT_FORCE.stop, SENSOR_FOOT_FORCE.stop + len(ARM_DISTANCE_PAIRS))
 
 
 class MujocoBackend:
@@ -74,6 +98,7 @@ class MujocoBackend:
         self.nstate = mujoco.mj_stateSize(self.base, self.spec)
         self.full = np.zeros((num_envs, self.nstate))
         self.sensors = np.zeros((num_envs, self.base.nsensordata))
+        self.foot_force_mean = np.zeros((num_envs, 2))
         self.warmstart = np.zeros((num_envs, self.base.nv))
         self._control = np.zeros((num_envs, self.substeps, self.base.nu))
         self._out_state = np.zeros((num_envs, self.substeps, self.nstate))
@@ -86,10 +111,10 @@ class MujocoBackend:
     @property
     def state(self) -> PhysicsState:
         """Views of the current state (float64 numpy, no copies)."""
-        return self.state_of(self.full, self.sensors)
+        return self.state_of(self.full, self.sensors, self.foot_force_mean)
 
-    def state_of(self, full, sensors) -> PhysicsState:
-        """Views into arrays shaped like `full` and `sensors` (e.g. float32 torch copies of them)."""
+    def state_of(self, full, sensors, foot_force_mean) -> PhysicsState:
+        """Views into arrays shaped like `full`, `sensors` and `foot_force_mean` (e.g. float32 torch copies)."""
         n = self.num_envs
         return PhysicsState(
             qpos=full[:, self._qpos],
@@ -97,6 +122,9 @@ class MujocoBackend:
             keypoints=sensors[:, SENSOR_KEYPOINTS].reshape(n, _NK, 3),
             foot_vel=sensors[:, SENSOR_FOOT_VEL].reshape(n, 2, 3),
             torque=sensors[:, SENSOR_TORQUE],
+            foot_force=sensors[:, SENSOR_FOOT_FORCE],
+            foot_force_mean=foot_force_mean,
+            arm_distance=sensors[:, SENSOR_ARM_DISTANCE],
         )
 
     @property
@@ -114,6 +142,7 @@ class MujocoBackend:
         )
         self.full[:] = self._out_state[:, -1]
         self.sensors[:] = self._out_sensors[:, -1]
+        self._out_sensors[:, :, SENSOR_FOOT_FORCE].mean(axis=1, out=self.foot_force_mean)
 
     def set_state(self, env_ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
         """Place envs `env_ids` at (qpos, qvel) and recompute their sensors (forward dynamics)."""
@@ -125,6 +154,7 @@ class MujocoBackend:
             mujoco.mj_forward(self.models[i], data)
             mujoco.mj_getState(self.models[i], data, self.full[i], self.spec)
             self.sensors[i] = data.sensordata
+            self.foot_force_mean[i] = data.sensordata[SENSOR_FOOT_FORCE]
 
     def add_root_velocity(self, env_ids: np.ndarray, delta: np.ndarray) -> None:
         """A push: add `delta` (len(env_ids), 3) m/s to the root linear velocity of envs `env_ids`."""

@@ -43,9 +43,12 @@ class RewardWeights:
     upper_body_coherence: float = 2.0
     feet_air_time: float = -0.81
     feet_slip: float = -0.002
+    feet_impact: float = -1.0
     action_rate: float = -0.1
     torque: float = -1.0e-5
+    torque_limit: float = -1.0
     joint_limit: float = -10.0
+    self_collision: float = -100.0
     termination: float = -200.0
 
 
@@ -60,8 +63,14 @@ class RewardScales:
     upper_body_sigma_m: float = 0.1
     # Below this reference speed (m/s) the velocity direction is undefined and its reward is full.
     direction_min_speed_mps: float = 0.1
-    # A foot whose body origin is below this height (m) is in contact (robot and reference alike).
-    contact_height_m: float = 0.05
+    # A foot's peak normal force above this many body weights in a control step pays the impact penalty (walking
+    # loads a foot with 1.1-1.5; the verification gate allows 3 at the 99th percentile).
+    impact_threshold_body_weights: float = 2.0
+    # Torques above this fraction of an actuator's effort limit pay the torque-limit penalty.
+    torque_limit_fraction: float = 0.9
+    # Arms deeper than this in the trunk (m) pay the self-collision penalty (the primitive geometry of an arm resting
+    # on the body overlaps it by a few mm; the verification gate allows 10).
+    self_collision_tolerance_m: float = 0.005
     # Joints outside this fraction of their range (centred) pay the joint-limit penalty.
     soft_joint_limit: float = 0.95
 

@@ -13,6 +13,7 @@ import torch
 from tensordict import TensorDict
 
 from vpa_drake import robot
+from vpa_drake.contact import loaded_now
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.rl import obs as O
 from vpa_drake.rl.backend import MujocoBackend, PhysicsState
@@ -20,8 +21,6 @@ from vpa_drake.rl.config import EnvConfig
 from vpa_drake.rl.motion_lib import MotionFrame, MotionLibrary
 from vpa_drake.rl.rewards import RewardInputs, compute_terms, soft_limits, total_reward
 from vpa_drake.rl.terminations import failures
-
-_ANKLES = [robot.KEYPOINT_NAMES.index("left_ankle"), robot.KEYPOINT_NAMES.index("right_ankle")]
 
 
 class TrackingEnv:
@@ -42,6 +41,7 @@ class TrackingEnv:
         n, nb = self.num_envs, self.backend.base.nbody - 1
         self._full = torch.from_numpy(self.backend.full)
         self._sensors = torch.from_numpy(self.backend.sensors)
+        self._force_mean = torch.from_numpy(self.backend.foot_force_mean)
         self.clip = torch.zeros(n, dtype=torch.long)
         self.time = torch.zeros(n)
         self.episode_length_buf = torch.zeros(n, dtype=torch.long)
@@ -62,7 +62,7 @@ class TrackingEnv:
     # ----- state read from the backend -----
     def _robot(self) -> PhysicsState:
         """The backend's state as float32 torch views (one conversion per array)."""
-        return self.backend.state_of(self._full.float(), self._sensors.float())
+        return self.backend.state_of(self._full.float(), self._sensors.float(), self._force_mean.float())
 
     def reference(self, dt_ahead: float = 0.0) -> MotionFrame:
         """Each env's reference frame at its current time + dt_ahead."""
@@ -143,13 +143,12 @@ class TrackingEnv:
         time_out = (self.time >= self.lib.duration[self.clip] - 0.5 * self.dt) | (
             self.episode_length_buf >= self.max_episode_length)
         time_out &= ~terminated
-        h = self.cfg.reward_scales.contact_height_m
         terms = compute_terms(RewardInputs(
             joint_pos=qpos[:, 7:], ref_joint_pos=ref.joint_pos, keypoints=kp, ref_keypoints=ref.keypoints,
             root_lin_vel=qvel[:, 0:3], ref_root_lin_vel=ref.root_lin_vel, root_quat=qpos[:, 3:7],
-            ref_root_quat=ref.root_quat, contact=kp[:, _ANKLES, 2] < h, ref_contact=ref.foot_contact(h),
-            foot_vel=r.foot_vel, action=action, prev_action=self.prev_action, torque=r.torque,
-            terminated=terminated,
+            ref_root_quat=ref.root_quat, contact=loaded_now(r.foot_force, robot.BODY_WEIGHT_N),
+            ref_contact=ref.stance, foot_vel=r.foot_vel, foot_force_mean=r.foot_force_mean, action=action,
+            prev_action=self.prev_action, torque=r.torque, arm_distance=r.arm_distance, terminated=terminated,
         ), self.cfg.reward_scales, self.limits)
         reward = total_reward(terms, self.cfg.reward_weights, self.dt)
         self.prev_action = action

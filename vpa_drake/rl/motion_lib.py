@@ -8,10 +8,11 @@ import numpy as np
 import torch
 
 from vpa_drake import robot
+from vpa_drake.retarget.feet import reference_stance
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.rl import quat
 
-_ANKLES = [robot.KEYPOINT_NAMES.index("left_ankle"), robot.KEYPOINT_NAMES.index("right_ankle")]
+_STANCE = slice(101, 103)  # table columns after qpos (30), qvel (29) and keypoints (42)
 
 
 @dataclass
@@ -25,6 +26,7 @@ class MotionFrame:
     root_ang_vel: torch.Tensor  # (N, 3) body frame
     joint_vel: torch.Tensor  # (N, 23)
     keypoints: torch.Tensor  # (N, 14, 3) world
+    stance: torch.Tensor | None = None  # (N, 2) bool: the reference's feet in stance (contact.ROBOT_SOLE)
 
     @property
     def qpos(self) -> torch.Tensor:
@@ -36,10 +38,6 @@ class MotionFrame:
         """(N, 29) in MuJoCo's convention."""
         return torch.cat((self.root_lin_vel, self.root_ang_vel, self.joint_vel), dim=-1)
 
-    def foot_contact(self, contact_height_m: float) -> torch.Tensor:
-        """(N, 2) bool: the reference's left/right ankle is below contact height."""
-        return self.keypoints[:, _ANKLES, 2] < contact_height_m
-
 
 class MotionLibrary:
     """Clips concatenated frame-wise; `frame(clip, t)` interpolates each env's clip at time t (s)."""
@@ -49,9 +47,10 @@ class MotionLibrary:
             raise ValueError("MotionLibrary needs at least one clip")
         self.sources = [m.source for m in motions]
         f32 = lambda a: torch.as_tensor(np.concatenate(a), dtype=torch.float32)  # noqa: E731
-        # One row per frame: qpos (30), qvel (29), keypoints (42): two gathers serve a whole frame.
+        # One row per frame: qpos (30), qvel (29), keypoints (42), stance (2): two gathers serve a whole frame.
         self.table = torch.cat((f32([m.qpos for m in motions]), f32([m.qvel for m in motions]),
-                                f32([m.keypoints.reshape(m.num_frames, -1) for m in motions])), dim=1)
+                                f32([m.keypoints.reshape(m.num_frames, -1) for m in motions]),
+                                f32([reference_stance(m.qpos, m.fps) for m in motions])), dim=1)
         self.num_frames = torch.tensor([m.num_frames for m in motions])
         self.start = torch.cumsum(self.num_frames, 0) - self.num_frames
         self.fps = torch.tensor([m.fps for m in motions], dtype=torch.float32)
@@ -75,5 +74,6 @@ class MotionLibrary:
         return MotionFrame(
             root_pos=row[:, robot.QPOS_ROOT_POS], root_quat=root_quat, joint_pos=row[:, robot.QPOS_JOINTS],
             root_lin_vel=qvel[:, 0:3], root_ang_vel=qvel[:, 3:6], joint_vel=qvel[:, 6:],
-            keypoints=row[:, 59:].reshape(-1, len(robot.KEYPOINT_NAMES), 3),
+            keypoints=row[:, 59:101].reshape(-1, len(robot.KEYPOINT_NAMES), 3),
+            stance=torch.where((frac < 0.5)[:, None], row_a[:, _STANCE], row_b[:, _STANCE]) > 0.5,
         )

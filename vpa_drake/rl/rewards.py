@@ -19,6 +19,7 @@ from vpa_drake.rl.config import RewardScales, RewardWeights
 _UPPER = [robot.KEYPOINT_NAMES.index(n) for n in
           ("torso", "left_shoulder", "left_elbow", "left_wrist", "right_shoulder", "right_elbow", "right_wrist")]
 _PELVIS = robot.KEYPOINT_NAMES.index("pelvis")
+_EFFORT_LIMIT = torch.tensor(robot.as_vector(robot.EFFORT_LIMIT), dtype=torch.float32)
 
 
 def dof_tracking(q: torch.Tensor, ref_q: torch.Tensor, sigma: float) -> torch.Tensor:
@@ -66,6 +67,12 @@ def feet_slip(contact: torch.Tensor, foot_vel: torch.Tensor) -> torch.Tensor:
     return (contact.float() * (foot_vel[..., :2] ** 2).sum(-1)).sum(-1)
 
 
+def feet_impact(force: torch.Tensor, weight_n: float, threshold_body_weights: float) -> torch.Tensor:
+    """Body weights by which each foot's normal force (averaged over the control step) exceeds the threshold,
+    summed over the feet."""
+    return (force / weight_n - threshold_body_weights).clamp(min=0.0).sum(-1)
+
+
 def action_rate(action: torch.Tensor, prev_action: torch.Tensor) -> torch.Tensor:
     """Squared change of the policy output between control steps."""
     return ((action - prev_action) ** 2).sum(-1)
@@ -76,9 +83,19 @@ def torque(tau: torch.Tensor) -> torch.Tensor:
     return (tau**2).sum(-1)
 
 
+def torque_limit(tau: torch.Tensor, effort_limit: torch.Tensor, fraction: float) -> torch.Tensor:
+    """Share of each actuator's effort limit by which its torque exceeds `fraction` of the limit, summed."""
+    return (tau.abs() / effort_limit - fraction).clamp(min=0.0).sum(-1)
+
+
 def joint_limit(q: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor) -> torch.Tensor:
     """Distance (rad) beyond the soft joint limits, summed over joints."""
     return ((lower - q).clamp(min=0.0) + (q - upper).clamp(min=0.0)).sum(-1)
+
+
+def self_collision(arm_distance: torch.Tensor, tolerance: float) -> torch.Tensor:
+    """Depth (m) by which the arms are inside the trunk beyond `tolerance`, summed over the arm-trunk pairs."""
+    return (-arm_distance - tolerance).clamp(min=0.0).sum(-1)
 
 
 def termination(terminated: torch.Tensor) -> torch.Tensor:
@@ -98,12 +115,14 @@ class RewardInputs:
     ref_root_lin_vel: torch.Tensor  # world
     root_quat: torch.Tensor
     ref_root_quat: torch.Tensor
-    contact: torch.Tensor  # (N, 2) bool
-    ref_contact: torch.Tensor  # (N, 2) bool
+    contact: torch.Tensor  # (N, 2) bool: the robot's feet loaded (contact.loaded's rule)
+    ref_contact: torch.Tensor  # (N, 2) bool: the reference's feet in stance (contact.ROBOT_SOLE)
     foot_vel: torch.Tensor  # (N, 2, 3)
+    foot_force_mean: torch.Tensor  # (N, 2) normal force per foot averaged over the control step (N)
     action: torch.Tensor
     prev_action: torch.Tensor
     torque: torch.Tensor
+    arm_distance: torch.Tensor  # (N, pairs) signed arm-to-trunk distances (m)
     terminated: torch.Tensor
 
 
@@ -126,9 +145,12 @@ def compute_terms(x: RewardInputs, s: RewardScales, limits: tuple[torch.Tensor, 
         "upper_body_coherence": upper_body_coherence(x.keypoints, x.ref_keypoints, s.upper_body_sigma_m),
         "feet_air_time": feet_air_time(x.contact, x.ref_contact),
         "feet_slip": feet_slip(x.contact, x.foot_vel),
+        "feet_impact": feet_impact(x.foot_force_mean, robot.BODY_WEIGHT_N, s.impact_threshold_body_weights),
         "action_rate": action_rate(x.action, x.prev_action),
         "torque": torque(x.torque),
+        "torque_limit": torque_limit(x.torque, _EFFORT_LIMIT, s.torque_limit_fraction),
         "joint_limit": joint_limit(x.joint_pos, *limits),
+        "self_collision": self_collision(x.arm_distance, s.self_collision_tolerance_m),
         "termination": termination(x.terminated),
     }
 
