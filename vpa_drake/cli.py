@@ -22,6 +22,7 @@ COMMAND_MODULES = (
     "vpa_drake.pipeline_commands",
     "vpa_drake.actions.commands",
     "vpa_drake.retarget.commands",
+    "vpa_drake.library.commands",
 )
 
 

@@ -8,7 +8,7 @@ import torch
 from vpa_drake import robot
 from vpa_drake.rl import obs as O
 from vpa_drake.rl.clips import load_clips, motion_from_g1_reference
-from vpa_drake.rl.config import EnvConfig
+from vpa_drake.rl.config import EnvConfig, Randomization
 from vpa_drake.rl.env import TrackingEnv
 
 CLIPS = ["models/motions/eight/pipe_carry.npz", "models/motions/eight/flagger_signaling.npz"]
@@ -86,8 +86,8 @@ def test_student_observation_has_no_privileged_data(motions):
 
 
 def test_single_env_numpy_observation_matches_env(motions):
-    """A Drake-side caller (numpy, batch of 1) computes exactly the env's observation."""
-    env = TrackingEnv(EnvConfig(num_envs=2), motions, seed=3)
+    """A Drake-side caller (numpy, batch of 1) computes exactly the env's observation (noise off)."""
+    env = TrackingEnv(EnvConfig(num_envs=2, randomization=Randomization(obs_noise=0.0)), motions, seed=3)
     try:
         env.step(torch.zeros(2, robot.NUM_JOINTS))
         obs = env.get_observations()

@@ -58,6 +58,8 @@ class IKConfig:
         foot_heading_weight: Foot forward-direction (yaw) cost weight.
         foot_flat_weight: Stance foot sole-parallel-to-ground cost weight.
         temporal_weight: Cost on the squared change of the configuration from the previous frame.
+        ankle_temporal_weight: The same cost on the ankle joints: a swinging foot has no target but its heading,
+            and with the light cost alone its ankle could jump from one limit to the other in a frame (70 rad/s).
         stance_tolerance_m: Half-width of the box pinning a stance sole centre's xy.
         solver: One of SOLVERS: "newton" (default, SQP with numpy QPs) or "snopt" (Drake InverseKinematics).
         step_tolerance: The Newton iteration stops after an accepted, lightly damped step with no coordinate
@@ -80,6 +82,7 @@ class IKConfig:
     foot_heading_weight: float = 1.0
     foot_flat_weight: float = 5.0
     temporal_weight: float = 0.05
+    ankle_temporal_weight: float = 1.0
     stance_tolerance_m: float = 2.5e-4
     solver: str = "newton"
     step_tolerance: float = 1e-3
@@ -149,6 +152,9 @@ class IKRetargeter:
         self._foot_lower = np.concatenate([np.full(len(sphere_terms), spheres.radius), np.full(4, -np.inf)])
         self._foot_upper = np.full(len(sphere_terms) + 4, np.inf)
         self._solve = {"newton": self._solve_newton, "snopt": self._solve_snopt}[config.solver]
+        ankles = [robot.QPOS_JOINTS.start + i for i, n in enumerate(robot.JOINT_NAMES) if "_ankle_" in n]
+        self._temporal_weights = np.full(len(robot.QPOS_NAMES), config.temporal_weight)  # per qpos coordinate
+        self._temporal_weights[ankles] = config.ankle_temporal_weight
         if config.solver == "snopt":
             self._build_program()
 
@@ -251,9 +257,9 @@ class IKRetargeter:
     def _solve_snopt(self, guess: np.ndarray, start: np.ndarray, lower: np.ndarray, upper: np.ndarray
                      ) -> tuple[np.ndarray, bool]:
         """One SNOPT solve of the program (qpos in and out)."""
-        w, q_guess = self.config.temporal_weight, self.to_drake(guess)
-        # w |q - q_guess|^2 = 1/2 q'(2w I)q - 2w q_guess'q + w |q_guess|^2
-        self._temporal.UpdateCoefficients(2 * w * np.eye(len(q_guess)), -2 * w * q_guess, w * q_guess @ q_guess)
+        w, q_guess = self.to_drake(self._temporal_weights), self.to_drake(guess)
+        # (q - g)' W (q - g) = 1/2 q'(2W)q - 2(Wg)'q + g'Wg
+        self._temporal.UpdateCoefficients(2 * np.diag(w), -2 * w * q_guess, q_guess @ (w * q_guess))
         zeros = np.zeros(len(self._slack))
         self._feet.set_bounds(np.concatenate([zeros, lower]), np.concatenate([zeros, upper]))
         initial = np.concatenate([self.to_drake(start), self._residual(start)[0][:len(self._slack)]])
@@ -273,6 +279,7 @@ class IKRetargeter:
         lightly damped step is below step_tolerance with the foot rows held to feasibility_tolerance (m)."""
         c = self.config
         model, m, rows = self._residuals.model, 3 * self._num_tracking, self._rows
+        w = self._temporal_weights
         finite_lo, finite_hi = np.isfinite(lower), np.isfinite(upper)
         tangent = np.eye(len(start), model.nv, -1)  # d qpos / d qvel: identity but for the quaternion block
         tangent[:3, :3] = np.eye(3)
@@ -283,7 +290,7 @@ class IKRetargeter:
             values, jac = self._residuals.evaluate(q, self._targets, self._sqrt_weights, velocity=True)
             feet = values[rows[m:]]
             violation = np.maximum(lower - feet, 0.0).sum() + np.maximum(feet - upper, 0.0).sum()
-            cost = 0.5 * values[:m] @ values[:m] + c.temporal_weight * (q - guess) @ (q - guess)
+            cost = 0.5 * values[:m] @ values[:m] + (q - guess) @ (w * (q - guess))
             return values, jac, feet, cost, violation
 
         q = start.copy()  # a unit quaternion within the limits (a constant-velocity start may leave them)
@@ -296,13 +303,13 @@ class IKRetargeter:
             tangent[3:7, 3:6] = quat_velocity_map(q[3:7]).T / 4
             jr, jf = jac[:m], jac[rows[m:]]
             weights[:m], weights[rows[m:]] = values[:m], foot_multipliers
-            hessian = jr.T @ jr + 2 * c.temporal_weight * tangent.T @ tangent  # Gauss-Newton: positive definite
+            hessian = jr.T @ jr + 2 * tangent.T @ (w[:, None] * tangent)  # Gauss-Newton: positive definite
             newton = hessian + self._residuals.curvature(jac, weights)
             if _positive_definite(newton):
                 hessian = newton
             elif iteration >= c.gauss_newton_iterations:  # Gauss-Newton crawls here: Newton, shifted
                 hessian = newton + (1e-6 - np.linalg.eigvalsh(newton)[0]) * np.eye(model.nv)
-            gradient = jr.T @ values[:m] + 2 * c.temporal_weight * tangent.T @ (q - guess)
+            gradient = jr.T @ values[:m] + 2 * tangent.T @ (w * (q - guess))
             normals = np.vstack([joint_normals, jf[finite_lo], -jf[finite_hi]])
             bounds = np.concatenate([robot.POSITION_LOWER - q[7:], q[7:] - robot.POSITION_UPPER, (lower - feet)[finite_lo],
                                      (feet - upper)[finite_hi]])

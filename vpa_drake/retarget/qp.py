@@ -35,7 +35,10 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, normals: np.ndarray, bou
             if active:
                 n_a = normals[active].T
                 hn = h_inv @ n_a
-                r = np.linalg.solve(n_a.T @ hn, hn.T @ n_p)  # the active duals' rate of change
+                try:
+                    r = np.linalg.solve(n_a.T @ hn, hn.T @ n_p)  # the active duals' rate of change
+                except np.linalg.LinAlgError:
+                    return None  # the active rows became dependent: no step from here (the caller retries)
                 z = h_inv @ n_p - hn @ r  # the primal direction, keeping the active rows' values
             else:
                 r, z = np.zeros(0), h_inv @ n_p

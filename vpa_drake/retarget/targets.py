@@ -16,7 +16,7 @@ from functools import lru_cache
 
 import numpy as np
 from vpa_drake import robot
-from vpa_drake.contact import HUMAN_FOOT, SIDES, KinematicStance, kinematic_stance
+from vpa_drake.contact import HUMAN_FOOT, SIDES, KinematicStance, kinematic_stance, runs
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
 
@@ -80,7 +80,7 @@ class Targets:
         keypoints: (T, 14, 3) G1-sized keypoint targets (robot.KEYPOINT_NAMES order), world frame.
         bone_dirs: (T, len(LIMBS), 3) unit human limb directions (LIMBS order).
         frames: {"pelvis", "chest"} -> (T, 3, 3) human body rotations (columns forward, left, up).
-        foot_forward: (T, 2, 3) unit horizontal human foot directions (left, right).
+        foot_forward: (T, 2, 3) unit horizontal human foot directions (left, right), held through each stance.
         stance: (T, 2) bool, foot in stance (left, right).
         scale: G1 leg length / human leg length.
     """
@@ -182,18 +182,22 @@ def make_targets(motion: HumanMotion, config: TargetConfig = TargetConfig()) -> 
         kp[child] = kp[parent] + d * np.linalg.norm(rest.keypoints[child] - rest.keypoints[parent])
         dirs.append(d)
 
+    stance = detect_stance(joints, motion.fps, config)
     forward = []
-    for side in SIDES:
+    for k, side in enumerate(SIDES):
         ankle, toe = (joints[:, JOINT_INDEX[j]] for j in FOOT_JOINTS[side])
         f = toe - ankle
         f[:, 2] = 0.0
-        forward.append(_unit(f))
+        f = _unit(f)
+        for a, b in runs(stance[:, k]):  # a stance foot keeps the heading it landed with: a G1 foot on its sole
+            f[a:b] = f[a]  # spheres can only turn on the ground by sliding (a person pivots on the ball of the foot)
+        forward.append(f)
     return Targets(
         keypoints=np.stack([kp[name] for name in robot.KEYPOINT_NAMES], axis=1),
         bone_dirs=np.stack(dirs, axis=1),
         frames=frames,
         foot_forward=np.stack(forward, axis=1),
-        stance=detect_stance(joints, motion.fps, config),
+        stance=stance,
         scale=float(scale),
     )
 

@@ -107,6 +107,8 @@ class MujocoBackend:
         self._qpos = slice(1, 1 + self.base.nq)
         self._qvel = slice(1 + self.base.nq, 1 + self.base.nq + self.base.nv)
         self._robot_bodies = np.arange(1, self.base.nbody)  # every body but the world
+        self._palms = np.array([mujoco.mj_name2id(self.base, mujoco.mjtObj.mjOBJ_BODY, robot.KEYPOINT_BODIES[f"{s}_wrist"])
+                                for s in ("left", "right")])
 
     @property
     def state(self) -> PhysicsState:
@@ -132,9 +134,18 @@ class MujocoBackend:
         """The joint targets held during the last step (N, 23)."""
         return self._control[:, -1]
 
-    def step(self, ctrl: np.ndarray) -> None:
-        """Hold joint targets `ctrl` (N, 23) for one control period (`substeps` physics steps)."""
+    def hold(self, ctrl: np.ndarray) -> None:
+        """Make `ctrl` (N, 23) the joint targets of the last step (what a latent step holds first; for a resume)."""
         self._control[:] = np.asarray(ctrl, dtype=np.float64)[:, None, :]
+
+    def step(self, ctrl: np.ndarray, latency_substeps: np.ndarray | None = None) -> None:
+        """Hold joint targets `ctrl` (N, 23) for one control period (`substeps` physics steps); with
+        `latency_substeps` (N,) an env keeps its previous targets for that many physics steps first."""
+        previous = self._control[:, -1].copy()
+        self._control[:] = np.asarray(ctrl, dtype=np.float64)[:, None, :]
+        if latency_substeps is not None:
+            late = np.arange(self.substeps)[None, :] < np.asarray(latency_substeps)[:, None]  # (N, substeps)
+            self._control[late] = np.broadcast_to(previous[:, None, :], self._control.shape)[late]
         self.pool.rollout(
             self.models, self.datas, self.full, self._control, nstep=self.substeps, initial_warmstart=self.warmstart,
             state=self._out_state, sensordata=self._out_sensors, control_spec=mujoco.mjtState.mjSTATE_CTRL.value,
@@ -161,10 +172,11 @@ class MujocoBackend:
         self.full[env_ids, self._qvel.start:self._qvel.start + 3] += delta
 
     def randomize(self, env_ids: np.ndarray, friction: np.ndarray, mass_scale: np.ndarray,
-                  kp_scale: np.ndarray, kd_scale: np.ndarray) -> None:
-        """Per-env floor/foot friction, link-mass scale (per body) and PD gain scale (per joint).
+                  kp_scale: np.ndarray, kd_scale: np.ndarray, strength: np.ndarray, payload_kg: np.ndarray) -> None:
+        """Per-env floor/foot friction, link-mass scale (per body), PD gain scale and motor strength (effort-limit
+        scale) per joint, and a payload (kg) split between the two palms.
 
-        friction (n,), mass_scale (n, nbody-1), kp_scale and kd_scale (n, 23).
+        friction (n,), mass_scale (n, nbody-1), kp_scale, kd_scale and strength (n, 23), payload_kg (n,).
         """
         kp0 = self.base.actuator_gainprm[:, 0]
         kd0 = -self.base.actuator_biasprm[:, 2]
@@ -173,9 +185,11 @@ class MujocoBackend:
             m.geom_friction[:, 0] = friction[k]
             m.body_mass[self._robot_bodies] = self.base.body_mass[self._robot_bodies] * mass_scale[k]
             m.body_inertia[self._robot_bodies] = self.base.body_inertia[self._robot_bodies] * mass_scale[k][:, None]
+            m.body_mass[self._palms] += payload_kg[k] / 2  # a point mass at each wrist body's origin, near the palm
             m.actuator_gainprm[:, 0] = kp0 * kp_scale[k]
             m.actuator_biasprm[:, 1] = -kp0 * kp_scale[k]
             m.actuator_biasprm[:, 2] = -kd0 * kd_scale[k]
+            m.actuator_forcerange[:] = self.base.actuator_forcerange * strength[k][:, None]
 
     def close(self) -> None:
         """Stop the thread pool."""

@@ -62,6 +62,13 @@ def resolve_clip_paths(patterns: list[str]) -> list[Path]:
     return paths
 
 
-def load_clips(patterns: list[str]) -> list[RobotMotion]:
-    """Every clip matched by `patterns`."""
-    return [load_clip(p) for p in resolve_clip_paths(patterns)]
+def load_clips(patterns: list[str], library: str | Path = "") -> list[RobotMotion]:
+    """Every clip matched by `patterns`, and the train split of the motion library in `library` ("" = none)."""
+    paths = resolve_clip_paths(patterns) if patterns else []
+    if library:
+        from vpa_drake.library.build import library_clips
+
+        paths += library_clips(library, "train")
+    if not paths:
+        raise InputError("no motion clips: give env.motions patterns or an env.library")
+    return [load_clip(p) for p in paths]

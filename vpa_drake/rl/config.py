@@ -22,13 +22,36 @@ class Randomization:
     """Domain randomisation, re-drawn at every episode reset (uniform ranges, low/high)."""
 
     enabled: bool = True
-    friction: tuple[float, float] = (0.5, 1.25)
+    friction: tuple[float, float] = (0.4, 1.2)
     link_mass_scale: tuple[float, float] = (0.9, 1.1)
     kp_scale: tuple[float, float] = (0.9, 1.1)
     kd_scale: tuple[float, float] = (0.9, 1.1)
+    # Motor strength: each actuator's effort limit scaled by this.
+    motor_strength: tuple[float, float] = (0.9, 1.1)
+    # A payload in the hands (kg), split between the two palms (construction loads; the paper's carries are 2 kg).
+    hand_payload_kg: tuple[float, float] = (0.0, 5.0)
+    # Action latency (s): a new joint target takes effect this long into the control period (in physics steps).
+    latency_s: tuple[float, float] = (0.0, 0.02)
+    # Observation noise: multiplier of the per-term noise of the proprioception (obs.PROPRIO_NOISE); 0 = none.
+    obs_noise: float = 1.0
     # Pushes: each env is pushed on average once per `push_interval_s`, by a random root velocity change.
     push_interval_s: float = 8.0
     push_velocity_mps: float = 0.5
+
+
+@dataclass
+class Sampling:
+    """Where episodes start: a clip and a time, weighted toward where the policy recently failed (BeyondMimic's
+    adaptive sampling), over bins of `bin_s` seconds of every clip."""
+
+    adaptive: bool = True
+    bin_s: float = 1.0
+    # Share of starts drawn uniformly over all clip time, whatever the failures.
+    uniform_share: float = 0.2
+    # Failure counts decay by this factor every control step (0.9995: a half-life of about 28 s of env time).
+    decay: float = 0.9995
+    # A failure in a bin also raises the weight of the bins before it (the cause precedes the fall), by these.
+    lookback_weights: tuple[float, ...] = (1.0, 0.5, 0.25)
 
 
 @dataclass
@@ -90,6 +113,9 @@ class EnvConfig:
 
     # RobotMotion files or peer G1 reference files (glob patterns; "models/..." = installed models folder).
     motions: list[str] = field(default_factory=lambda: ["models/motions/eight/*.npz"])
+    # A motion library folder (`vpa library build`) whose train split (clips that pass its checks) joins `motions`;
+    # "" = none. Its held-out split is never loaded for training.
+    library: str = ""
     num_envs: int = 256
     # Time-out: an episode ends after this long even if the clip goes on (s).
     episode_length_s: float = 10.0
@@ -100,6 +126,7 @@ class EnvConfig:
     nthread: int = 2
     physics: MujocoPhysics = field(default_factory=MujocoPhysics)
     randomization: Randomization = field(default_factory=Randomization)
+    sampling: Sampling = field(default_factory=Sampling)
     reward_weights: RewardWeights = field(default_factory=RewardWeights)
     reward_scales: RewardScales = field(default_factory=RewardScales)
     terminations: Terminations = field(default_factory=Terminations)

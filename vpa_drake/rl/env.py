@@ -19,6 +19,7 @@ from vpa_drake.rl import obs as O
 from vpa_drake.rl.backend import MujocoBackend, PhysicsState
 from vpa_drake.rl.config import EnvConfig
 from vpa_drake.rl.motion_lib import MotionFrame, MotionLibrary
+from vpa_drake.rl.sampling import StartSampler
 from vpa_drake.rl.rewards import RewardInputs, compute_terms, soft_limits, total_reward
 from vpa_drake.rl.terminations import failures
 
@@ -55,7 +56,11 @@ class TrackingEnv:
         # Evaluation turns this off to see the final state of an episode instead of the next one's start.
         self.auto_reset = True
         self.dr = {"friction": torch.ones(n), "mass_scale": torch.ones(n, nb),
-                   "kp_scale": torch.ones(n, self.num_actions), "kd_scale": torch.ones(n, self.num_actions)}
+                   "kp_scale": torch.ones(n, self.num_actions), "kd_scale": torch.ones(n, self.num_actions),
+                   "strength": torch.ones(n, self.num_actions), "payload_kg": torch.zeros(n),
+                   "latency_substeps": torch.zeros(n)}
+        self._noise = O.proprio_noise_scale() * cfg.randomization.obs_noise * float(cfg.randomization.enabled)
+        self.sampler = StartSampler(self.lib, cfg.sampling)
         self._reset(torch.arange(n))
         self._obs = self._observe(torch.arange(n))
 
@@ -74,6 +79,8 @@ class TrackingEnv:
         self._target_ref = self.reference(self.dt)  # the frame the next action aims at
         x = O.ObsInputs.from_state(r.qpos, r.qvel, self.prev_action, self._target_ref, r.keypoints)
         proprio = O.observe("proprioception", x)
+        if self._noise.any():
+            proprio = proprio + self._noise * (2 * torch.rand(proprio.shape, generator=self.gen) - 1)
         if push:
             self.history.push(proprio)
         self.history.reset(reset_ids, proprio[reset_ids])
@@ -92,10 +99,8 @@ class TrackingEnv:
     def _reset(self, ids: torch.Tensor) -> None:
         if len(ids) == 0:
             return
-        k = len(ids)
-        clip = torch.randint(self.lib.num_clips, (k,), generator=self.gen)
-        span = (self.lib.duration[clip] - 2 * self.dt).clamp(min=0.0)
-        self.place(ids, clip, self._rand(k) * span)
+        clip, time = self.sampler.sample(len(ids), self.gen)
+        self.place(ids, clip, time)
 
     def place(self, ids: torch.Tensor, clip: torch.Tensor, time: torch.Tensor) -> None:
         """Start envs `ids` on the reference state of `clip` at `time` (s), re-drawing domain randomisation."""
@@ -107,14 +112,20 @@ class TrackingEnv:
         rc = self.cfg.randomization
         if rc.enabled:
             self.dr["friction"][ids] = self._rand(k, low=rc.friction[0], high=rc.friction[1])
-            for key, rng in (("mass_scale", rc.link_mass_scale), ("kp_scale", rc.kp_scale), ("kd_scale", rc.kd_scale)):
+            for key, rng in (("mass_scale", rc.link_mass_scale), ("kp_scale", rc.kp_scale), ("kd_scale", rc.kd_scale),
+                             ("strength", rc.motor_strength)):
                 self.dr[key][ids] = self._rand(k, self.dr[key].shape[1], low=rng[0], high=rng[1])
+            self.dr["payload_kg"][ids] = self._rand(k, low=rc.hand_payload_kg[0], high=rc.hand_payload_kg[1])
+            physics_dt = self.dt / self.backend.substeps
+            self.dr["latency_substeps"][ids] = torch.floor(
+                self._rand(k, low=rc.latency_s[0], high=rc.latency_s[1]) / physics_dt + 0.5)
             self._apply_randomization(ids)
         self.backend.set_state(ids.numpy(), ref.qpos.double().numpy(), ref.qvel.double().numpy())
 
     def _apply_randomization(self, ids: torch.Tensor) -> None:
         d = {key: v[ids].double().numpy() for key, v in self.dr.items()}
-        self.backend.randomize(ids.numpy(), d["friction"], d["mass_scale"], d["kp_scale"], d["kd_scale"])
+        self.backend.randomize(ids.numpy(), d["friction"], d["mass_scale"], d["kp_scale"], d["kd_scale"],
+                               d["strength"], d["payload_kg"])
 
     def _push(self) -> None:
         rc = self.cfg.randomization
@@ -132,7 +143,7 @@ class TrackingEnv:
         action = actions.detach().float().clamp(-self.cfg.action_clip, self.cfg.action_clip)
         ref = self._target_ref
         target = ref.joint_pos + self.cfg.action_scale * action
-        self.backend.step(target.double().numpy())
+        self.backend.step(target.double().numpy(), self.dr["latency_substeps"].long().numpy())
         self.time += self.dt
         self.episode_length_buf += 1
         r = self._robot()
@@ -153,6 +164,7 @@ class TrackingEnv:
         reward = total_reward(terms, self.cfg.reward_weights, self.dt)
         self.prev_action = action
         dones = terminated | time_out
+        self.sampler.record(self.clip, self.time, terminated)
         logged = {**{f"/reward/{k}": v for k, v in terms.items()},
                   **{f"/termination/{k}": v for k, v in fails.items()},
                   "/metrics/keypoint_error_m": (kp - ref.keypoints).norm(dim=-1).mean(-1),
@@ -170,7 +182,9 @@ class TrackingEnv:
         return {"full": self._full.clone(), "sensors": self._sensors.clone(), "clip": self.clip.clone(),
                 "time": self.time.clone(), "episode_length": self.episode_length_buf.clone(),
                 "prev_action": self.prev_action.clone(), "history": self.history.buffer.clone(),
-                "dr": {k: v.clone() for k, v in self.dr.items()}, "generator": self.gen.get_state()}
+                "dr": {k: v.clone() for k, v in self.dr.items()}, "generator": self.gen.get_state(),
+                "sampler": self.sampler.state_dict(), "ctrl": torch.from_numpy(self.backend.ctrl.copy()),
+                "obs": self._obs.clone()}
 
     def load_state_dict(self, state: dict) -> None:
         """Restore `state_dict()` output (same num_envs)."""
@@ -182,9 +196,12 @@ class TrackingEnv:
         self.history.buffer[:] = state["history"]
         for k, v in state["dr"].items():
             self.dr[k][:] = v
+        self.sampler.load_state_dict(state["sampler"])
         self._apply_randomization(torch.arange(self.num_envs))
         self.gen.set_state(state["generator"])
-        self._obs = self._observe(torch.zeros(0, dtype=torch.long), push=False)
+        self.backend.hold(state["ctrl"].numpy())
+        self._target_ref = self.reference(self.dt)
+        self._obs = state["obs"].clone()
 
     def close(self) -> None:
         """Release the backend's threads."""

@@ -109,6 +109,17 @@ STUDENT_GROUPS: tuple[str, ...] = ("history", "proprioception", "targets")
 TEACHER_GROUPS: tuple[str, ...] = ("short_history", "privileged", "proprioception", "targets")
 
 
+# Observation noise of the proprioception (uniform +-, per unit of Randomization.obs_noise): encoder noise on joint
+# angles, differentiated encoder noise on joint speeds, gyro noise, IMU attitude error; the previous action is exact.
+PROPRIO_NOISE: dict[str, float] = {"joint_pos": 0.01, "joint_vel": 0.5, "prev_action": 0.0, "root_ang_vel": 0.1,
+                                   "roll_pitch_yaw": 0.03}
+
+
+def proprio_noise_scale() -> torch.Tensor:
+    """Per-column noise amplitude of the proprioception vector (GROUP_SIZES["proprioception"],)."""
+    return torch.cat([torch.full((t.size,), PROPRIO_NOISE[t.name]) for t in OBS_TERMS if t.group == "proprioception"])
+
+
 def group_size(group: str) -> int:
     """Width of one env's observation of `group`."""
     if group in HISTORY_FRAMES:

@@ -92,7 +92,7 @@ def build(cfg: TrainConfig, kind: str) -> tuple[TrackingEnv, PPO | Distillation]
     torch.manual_seed(cfg.seed)
     rcfg = rsl_config(cfg, kind)
     groups = dict.fromkeys(g for model_groups in rcfg["obs_groups"].values() for g in model_groups)
-    env = TrackingEnv(cfg.env, load_clips(cfg.env.motions), seed=cfg.seed, groups=tuple(groups))
+    env = TrackingEnv(cfg.env, load_clips(cfg.env.motions, cfg.env.library), seed=cfg.seed, groups=tuple(groups))
     alg_class = PPO if kind == "teacher" else Distillation
     alg = alg_class.construct_algorithm(env.get_observations(), env, rcfg, "cpu")
     if kind == "student":

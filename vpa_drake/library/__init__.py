@@ -1,0 +1,1 @@
+"""The motion library: sources, the committed split, checks and the build (`vpa library`)."""

@@ -1,0 +1,70 @@
+"""Where episodes start: a clip and a time, drawn toward where the policy fails (BeyondMimic's adaptive sampling).
+
+Every clip is cut into bins of `Sampling.bin_s` seconds. A failure (not a time-out) adds one to the bin it happened
+in, and `lookback_weights` to the bins before it (the cause precedes the fall); the counts decay every step. A start
+is drawn from the bins with probability (1 - uniform_share) x failures / total + uniform_share x bin length / total
+time, then uniformly within its bin. Batched torch; one generator (the env's) drives the draws.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from vpa_drake import robot
+from vpa_drake.rl.config import Sampling
+from vpa_drake.rl.motion_lib import MotionLibrary
+
+
+class StartSampler:
+    """Start (clip, time) draws over a motion library's time bins."""
+
+    def __init__(self, lib: MotionLibrary, cfg: Sampling) -> None:
+        self.cfg = cfg
+        # A start leaves at least two control steps of clip after it.
+        self.span = (lib.duration - 2 * robot.CONTROL_PERIOD_S).clamp(min=0.0)
+        self.bins_per_clip = torch.clamp(torch.ceil(self.span / cfg.bin_s), min=1).long()
+        self.first_bin = torch.cumsum(self.bins_per_clip, 0) - self.bins_per_clip
+        self.bin_clip = torch.repeat_interleave(torch.arange(lib.num_clips), self.bins_per_clip)
+        self.bin_start = (torch.arange(len(self.bin_clip)) - self.first_bin[self.bin_clip]).float() * cfg.bin_s
+        span = self.span[self.bin_clip]
+        self.bin_length = (span - self.bin_start).clamp(min=0.0, max=cfg.bin_s)
+        self.bin_length = torch.where(span > 0, self.bin_length, torch.full_like(self.bin_length, 1e-3))
+        self.failures = torch.zeros(len(self.bin_clip))
+
+    def sample(self, k: int, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+        """`k` starts: clip indices (k,) and times (k,) s."""
+        uniform = self.bin_length / self.bin_length.sum()
+        if self.cfg.adaptive and self.failures.sum() > 0:
+            weights = (1 - self.cfg.uniform_share) * self.failures / self.failures.sum() + self.cfg.uniform_share * uniform
+        else:
+            weights = uniform
+        bins = torch.multinomial(weights, k, replacement=True, generator=gen)
+        time = self.bin_start[bins] + torch.rand(k, generator=gen) * self.bin_length[bins]
+        return self.bin_clip[bins], time
+
+    def record(self, clip: torch.Tensor, time: torch.Tensor, failed: torch.Tensor) -> None:
+        """One control step: decay the counts, and count the failures of envs at (clip, time)."""
+        if not self.cfg.adaptive:
+            return
+        self.failures *= self.cfg.decay
+        if not failed.any():
+            return
+        clip, time = clip[failed], time[failed]
+        offset = torch.clamp((time / self.cfg.bin_s).long(), max=self.bins_per_clip[clip] - 1)
+        for back, weight in enumerate(self.cfg.lookback_weights):
+            keep = offset - back >= 0
+            bins = self.first_bin[clip[keep]] + offset[keep] - back
+            self.failures.index_add_(0, bins, torch.full((len(bins),), float(weight)))
+
+    def by_clip(self) -> torch.Tensor:
+        """Each clip's share of the current failure counts (num_clips,): where training looks now."""
+        per_clip = torch.zeros(len(self.bins_per_clip)).index_add_(0, self.bin_clip, self.failures)
+        return per_clip / per_clip.sum().clamp(min=1e-9)
+
+    def state_dict(self) -> dict:
+        """The failure counts (for an exact resume)."""
+        return {"failures": self.failures.clone()}
+
+    def load_state_dict(self, state: dict) -> None:
+        """Restore `state_dict()` output (same library)."""
+        self.failures[:] = state["failures"]
