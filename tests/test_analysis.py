@@ -86,7 +86,7 @@ def zero_policy_logs(tmp_path_factory):
 
     from sim.test_policy_system import ZeroPolicy, write_policy  # tests/ is on sys.path (rootdir import)
 
-    policy = write_policy(tmp_path_factory.mktemp("policy") / "zero.pt", module=ZeroPolicy())
+    policy = write_policy(tmp_path_factory.mktemp("policy") / "zero.onnx", module=ZeroPolicy())
     motion = RobotMotion.load(models_dir() / "motions/eight/flagger_signaling.npz")
     _, drake = run_drake(policy, motion, Scenario(record_meshcat=False), None)
     _, mujoco = run_mujoco(policy, motion)

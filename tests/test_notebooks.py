@@ -27,7 +27,7 @@ def verify_dir(tmp_path_factory) -> Path:
     from sim.test_policy_system import ZeroPolicy, write_policy  # tests/ is on sys.path (rootdir import)
 
     root = tmp_path_factory.mktemp("notebooks")
-    policy = write_policy(root / "zero.pt", module=ZeroPolicy())
+    policy = write_policy(root / "zero.onnx", module=ZeroPolicy())
     verify(policy, simulators=("drake", "mujoco"), output_dir=root / "verify", actions=[ACTION], record=False)
     return root / "verify"
 

@@ -55,19 +55,24 @@ def test_student_distills_and_exports_a_policy_that_refuses_a_wrong_joint_order(
     _, alg = build(again, "student")
     trained = torch.load(tmp_path / "student" / "latest.pt", weights_only=True)["alg"]["student_state_dict"]
     assert all(torch.equal(v, alg.student.state_dict()[k]) for k, v in trained.items())
-    policy_path = tmp_path / "student" / "student_policy.pt"
+    policy_path = tmp_path / "student" / "student_policy.onnx"
     policy = load_policy(policy_path)
     assert policy.input_groups == ("history", "proprioception", "targets")
-    assert policy(torch.zeros(1, sum(policy.meta["input_sizes"]))).shape == (1, 23)
+    # The exported ONNX policy computes what the trained torch student computes (batch of 1 and of 64).
+    x = torch.randn(64, sum(policy.meta["input_sizes"]), generator=torch.Generator().manual_seed(0))
+    with torch.inference_mode():
+        expected = alg.get_policy().export_module().eval()(x)
+    assert (policy(x) - expected).abs().max() <= 1e-5
+    assert (policy(x[:1]) - expected[:1]).abs().max() <= 1e-5 and policy(x[:1]).shape == (1, 23)
 
     bad = tmp_path / "bad"
     bad.mkdir()
-    shutil.copy(policy_path, bad / "p.pt")
+    shutil.copy(policy_path, bad / "p.onnx")
     meta = json.loads(policy_path.with_suffix(".json").read_text())
     meta["joint_names"][0], meta["joint_names"][6] = meta["joint_names"][6], meta["joint_names"][0]
     (bad / "p.json").write_text(json.dumps(meta))
     with pytest.raises(InputError, match="joint order"):
-        load_policy(bad / "p.pt")
+        load_policy(bad / "p.onnx")
 
     # The untrained student tracks a clip in MuJoCo until it ends or fails; metrics.json has the paper's figures.
     metrics = track(policy_path, "models/motions/eight/pipe_carry.npz", tmp_path / "track")

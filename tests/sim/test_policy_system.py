@@ -50,13 +50,13 @@ def build(policy_path: str):
 
 
 def test_wrong_joint_order_is_refused_at_build_time(tmp_path):
-    path = write_policy(tmp_path / "p.pt", joint_names=list(reversed(robot.JOINT_NAMES)))
+    path = write_policy(tmp_path / "p.onnx", joint_names=list(reversed(robot.JOINT_NAMES)))
     with pytest.raises(InputError, match="joint order"):
         build(path)
 
 
 def test_mismatched_gains_are_refused_at_build_time(tmp_path):
-    path = write_policy(tmp_path / "p.pt")
+    path = write_policy(tmp_path / "p.onnx")
     meta = json.loads((tmp_path / "p.json").read_text())
     meta["kp"][0] = 100.0
     (tmp_path / "p.json").write_text(json.dumps(meta))
@@ -70,7 +70,7 @@ def test_mismatched_gains_are_refused_at_build_time(tmp_path):
                          ids=["student", "short_history"])
 def test_observation_equals_the_mujoco_envs_for_the_same_state(tmp_path, motion, groups):
     torch.manual_seed(0)
-    path = write_policy(tmp_path / "p.pt", groups=groups)
+    path = write_policy(tmp_path / "p.onnx", groups=groups)
     cfg = dataclasses.replace(EnvConfig(), num_envs=1, nthread=1, randomization=Randomization(enabled=False))
     env = TrackingEnv(cfg, [motion], seed=0)
     env.place(torch.tensor([0]), torch.tensor([0]), torch.tensor([1.0]))
@@ -100,7 +100,7 @@ def test_observation_equals_the_mujoco_envs_for_the_same_state(tmp_path, motion,
 
 
 def test_zero_policy_falls_and_is_reported_as_a_fall(tmp_path, motion):
-    path = write_policy(tmp_path / "zero.pt", module=ZeroPolicy())
+    path = write_policy(tmp_path / "zero.onnx", module=ZeroPolicy())
     make_policy = lambda g1: StudentPolicySystem(path, g1.plant, g1.model)  # noqa: E731
     result, _ = run_drake_tracking(motion, make_policy, Scenario(record_meshcat=False))
     assert result["fell"] and not result["success"]

@@ -15,7 +15,7 @@ from .test_policy_system import ZeroPolicy, write_policy
 
 @pytest.fixture(scope="module")
 def zero_policy(tmp_path_factory) -> str:
-    return write_policy(tmp_path_factory.mktemp("policy") / "zero.pt", module=ZeroPolicy())
+    return write_policy(tmp_path_factory.mktemp("policy") / "zero.onnx", module=ZeroPolicy())
 
 
 def test_verify_reports_falls_and_round_trips_through_json(zero_policy, tmp_path):

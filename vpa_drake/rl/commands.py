@@ -1,4 +1,5 @@
-"""`vpa train teacher|student|curves` and `vpa track`: training, learning curves and tracking evaluation."""
+"""`vpa train teacher|student|curves`, `vpa track` and `vpa export-onnx`: training, learning curves, tracking
+evaluation, and the conversion of an older TorchScript policy to ONNX."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ import argparse
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the `train` and `track` commands."""
+    """Add the `train`, `track` and `export-onnx` commands."""
     train = subparsers.add_parser("train", help="train the tracking teacher (PPO) or student (DAgger)")
     kinds = train.add_subparsers(dest="kind", metavar="KIND", required=True)
     for kind, text in (("teacher", "PPO teacher with privileged observations"),
@@ -24,12 +25,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     curves.set_defaults(func=_curves)
 
     track = subparsers.add_parser("track", help="track a RobotMotion clip with a policy in a simulator")
-    track.add_argument("--policy", required=True, help="policy file (.pt with its .json metadata)")
+    track.add_argument("--policy", required=True, help="policy file (.onnx, or an older .pt, with its .json metadata)")
     track.add_argument("--motion", required=True, nargs="+",
                        help="RobotMotion .npz (or peer G1 reference .npz); several: one folder each + summary.json")
     track.add_argument("--simulator", choices=["mujoco"], default="mujoco")
     track.add_argument("--output", required=True, help="output folder for metrics.json")
     track.set_defaults(func=_track)
+
+    convert = subparsers.add_parser("export-onnx", help="convert a TorchScript policy (.pt + .json) to ONNX",
+                                    description="Convert an older TorchScript policy to ONNX (+ .json beside it): "
+                                                "same weights, same metadata, also in the model's metadata_props.")
+    convert.add_argument("--policy", required=True, help="TorchScript policy file (.pt with its .json metadata)")
+    convert.add_argument("-o", "--output", required=True, help="ONNX file to write (its .json is written beside it)")
+    convert.set_defaults(func=_export_onnx)
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -75,4 +83,14 @@ def _track(args: argparse.Namespace) -> int:
         return 0
     metrics = track(args.policy, args.motion[0], args.output)
     print(json.dumps({k: metrics[k] for k in ("mpjpe_mm", "mpjpe_root_relative_mm", "success", "fell_at_s")}))
+    return 0
+
+
+def _export_onnx(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from vpa_drake.rl.export import convert_policy
+
+    convert_policy(args.policy, args.output)
+    print(f"wrote {args.output} and {Path(args.output).with_suffix('.json')}")
     return 0

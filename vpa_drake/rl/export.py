@@ -1,17 +1,25 @@
-"""Policy files: a TorchScript module plus JSON metadata; loading refuses metadata that differs from robot.py.
+"""Policy files: an ONNX model plus JSON metadata; loading refuses metadata that differs from robot.py.
 
-`<name>.pt` maps one flat observation (the groups in `input_groups` order, see obs.layout()) to the policy
-output; joint targets = reference joint positions + action_scale * output. `<name>.json` beside it records
-joint order, gains, default pose, action scale, observation layout and control period.
+`<name>.onnx` maps one flat observation `obs` (N, sum(input_sizes)), the groups in `input_groups` order (see
+obs.layout()), to the policy output `actions` (N, 23); joint targets = reference joint positions +
+action_scale * output. `<name>.json` beside it records joint order, gains, default pose, action scale,
+observation layout and control period; the model's `metadata_props` carry the same keys (each value
+JSON-encoded), so a deployment stack that reads the .onnx alone has them too.
+
+Older policies are TorchScript (`<name>.pt`, same JSON); they still load, and `convert_policy` (`vpa
+export-onnx`) turns one into ONNX. TorchScript is deprecated in torch 2.13, so nothing writes it any more.
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+import onnx
+import onnxruntime as ort
 import torch
+from onnxruntime.capi import onnxruntime_pybind11_state as ort_errors
 
 from vpa_drake import robot
 from vpa_drake.errors import InputError
@@ -19,6 +27,9 @@ from vpa_drake.fileio import atomic_path, write_json_atomic
 from vpa_drake.rl import obs as O
 
 FORMAT = "vpa-drake-policy/1"
+INPUT_NAME, OUTPUT_NAME = "obs", "actions"  # the ONNX graph's input and output
+_ORT_LOAD_ERRORS = (ort_errors.InvalidProtobuf, ort_errors.InvalidGraph, ort_errors.InvalidArgument,
+                    ort_errors.NoSuchFile, ort_errors.NotImplemented, ort_errors.Fail)
 
 
 def metadata(kind: str, input_groups: tuple[str, ...], action_scale: float, training: dict) -> dict:
@@ -42,20 +53,29 @@ def metadata(kind: str, input_groups: tuple[str, ...], action_scale: float, trai
 
 
 def export_policy(module: torch.nn.Module, meta: dict, path: str | Path) -> None:
-    """Write `path` (TorchScript) and `path.json` (metadata), atomically."""
+    """Write `path` (ONNX, `meta` in its metadata_props) and `path.json` (the same `meta`), atomically.
+
+    The graph comes from torch.export (torch.onnx's dynamo exporter) with a dynamic batch dimension.
+    """
     path = Path(path)
-    scripted = torch.jit.script(module.cpu().eval())
+    if path.suffix != ".onnx":
+        raise InputError(f"{path}: a policy is exported as .onnx")
+    example = torch.zeros(2, sum(meta["input_sizes"]))  # batch 2: torch.export would specialise a batch of 1
+    program = torch.onnx.export(module.cpu().eval(), (example,), dynamo=True, verbose=False,
+                                input_names=[INPUT_NAME], output_names=[OUTPUT_NAME],
+                                dynamic_shapes=({0: torch.export.Dim("batch")},))
+    model = program.model_proto
+    onnx.helper.set_model_props(model, {key: json.dumps(value) for key, value in meta.items()})
     with atomic_path(path) as tmp:
-        scripted.save(str(tmp))
+        tmp.write_bytes(model.SerializeToString())
     write_json_atomic(path.with_suffix(".json"), meta)
 
 
-@dataclass
 class Policy:
     """A loaded policy: call it on the flat observation (N, sum(input_sizes)) -> outputs (N, 23)."""
 
-    module: torch.jit.ScriptModule
-    meta: dict
+    def __init__(self, meta: dict) -> None:
+        self.meta = meta
 
     @property
     def action_scale(self) -> float:
@@ -66,6 +86,29 @@ class Policy:
     def input_groups(self) -> tuple[str, ...]:
         """Observation groups the policy reads, in input order."""
         return tuple(self.meta["input_groups"])
+
+    def __call__(self, x: torch.Tensor) -> torch.Tensor:
+        raise NotImplementedError
+
+
+class OnnxPolicy(Policy):
+    """An ONNX policy run by onnxruntime on the CPU."""
+
+    def __init__(self, session: ort.InferenceSession, meta: dict) -> None:
+        super().__init__(meta)
+        self.session = session
+
+    def __call__(self, x: torch.Tensor) -> torch.Tensor:
+        obs = np.ascontiguousarray(x.detach().cpu().numpy(), dtype=np.float32)
+        return torch.from_numpy(self.session.run([OUTPUT_NAME], {INPUT_NAME: obs})[0])
+
+
+class TorchScriptPolicy(Policy):
+    """An older TorchScript policy (read only: convert it with `convert_policy`)."""
+
+    def __init__(self, module: torch.jit.ScriptModule, meta: dict) -> None:
+        super().__init__(meta)
+        self.module = module
 
     def __call__(self, x: torch.Tensor) -> torch.Tensor:
         with torch.inference_mode():
@@ -84,9 +127,55 @@ def _check(meta: dict, path: Path) -> None:
             raise InputError(f"{path}: metadata {key!r} does not match this robot/observation definition")
 
 
-def load_policy(path: str | Path) -> Policy:
-    """Load a policy file and its metadata; refuse one made for another joint order, gains or layout."""
+def _load_onnx(path: Path, meta: dict, threads: int) -> OnnxPolicy:
+    """An onnxruntime session on `path`; its metadata_props and shapes must agree with `meta` (the JSON)."""
+    options = ort.SessionOptions()
+    options.intra_op_num_threads = threads
+    options.inter_op_num_threads = 1
+    try:
+        session = ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
+    except _ORT_LOAD_ERRORS as err:
+        raise InputError(f"{path}: not a readable ONNX model ({str(err).splitlines()[0]})") from err
+    props = session.get_modelmeta().custom_metadata_map
+    for key in sorted(set(props) | set(meta)):
+        try:
+            same = key in props and key in meta and json.loads(props[key]) == meta[key]
+        except json.JSONDecodeError:
+            same = False
+        if not same:
+            raise InputError(f"{path}: metadata_props {key!r} disagrees with {path.with_suffix('.json').name}")
+    inputs, outputs = session.get_inputs(), session.get_outputs()
+    if [i.name for i in inputs] != [INPUT_NAME] or inputs[0].shape[1:] != [sum(meta["input_sizes"])] \
+            or [o.name for o in outputs] != [OUTPUT_NAME] or outputs[0].shape[1:] != [robot.NUM_JOINTS]:
+        raise InputError(f"{path}: the graph is not {INPUT_NAME} (N, {sum(meta['input_sizes'])}) -> "
+                         f"{OUTPUT_NAME} (N, {robot.NUM_JOINTS})")
+    return OnnxPolicy(session, meta)
+
+
+def _load_torchscript(path: Path, meta: dict, threads: int) -> TorchScriptPolicy:
+    """A TorchScript policy (torch's global thread setting applies, not `threads`)."""
+    try:
+        module = torch.jit.load(str(path), map_location="cpu")
+    except RuntimeError as err:
+        raise InputError(f"{path}: not a readable TorchScript policy ({str(err).splitlines()[0]})") from err
+    return TorchScriptPolicy(module, meta)
+
+
+_LOADERS = {".onnx": _load_onnx, ".pt": _load_torchscript}
+
+
+def load_policy(path: str | Path, *, threads: int = 1) -> Policy:
+    """Load a policy file (.onnx, or an older TorchScript .pt) and its metadata; refuse one made for another
+    joint order, gains or layout.
+
+    `threads`: onnxruntime's intra-op threads; 1 by default, since the policy runs one observation at a time
+    beside a simulator.
+    """
     path = Path(path)
+    if threads < 1:
+        raise InputError(f"policy threads must be at least 1, not {threads}")
+    if path.suffix not in _LOADERS:
+        raise InputError(f"{path}: not a policy file (.onnx, or an older TorchScript .pt)")
     meta_path = path.with_suffix(".json")
     if not path.is_file() or not meta_path.is_file():
         raise InputError(f"policy file or its metadata missing: {path}, {meta_path}")
@@ -95,4 +184,24 @@ def load_policy(path: str | Path) -> Policy:
     except json.JSONDecodeError as err:
         raise InputError(f"{meta_path}: invalid JSON ({err})") from err
     _check(meta, path)
-    return Policy(torch.jit.load(str(path), map_location="cpu"), meta)
+    return _LOADERS[path.suffix](path, meta, threads)
+
+
+def convert_policy(source: str | Path, target: str | Path) -> None:
+    """Convert a TorchScript policy (`source`.pt) into ONNX (`target`.onnx, and `target`.json).
+
+    The weights go into this project's policy module (rl.models), whose outputs must equal the TorchScript
+    module's, and that module is exported as training exports it.
+    """
+    from vpa_drake.rl.models import exported_policy
+
+    source = Path(source)
+    if source.suffix != ".pt":
+        raise InputError(f"{source}: convert a TorchScript .pt policy")
+    legacy = load_policy(source)
+    module = exported_policy(legacy.meta["kind"], legacy.module.state_dict(), source)
+    probe = torch.randn(8, sum(legacy.meta["input_sizes"]), generator=torch.Generator().manual_seed(0))
+    with torch.inference_mode():
+        if not torch.equal(module(probe), legacy(probe)):
+            raise InputError(f"{source}: its outputs differ from this project's {legacy.meta['kind']} module")
+    export_policy(module, legacy.meta, target)

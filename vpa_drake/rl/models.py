@@ -17,7 +17,10 @@ import torch
 from torch import nn
 
 from rsl_rl.models import MLPModel
+from tensordict import TensorDict
 
+from vpa_drake import robot
+from vpa_drake.errors import InputError
 from vpa_drake.rl import obs as O
 
 
@@ -86,13 +89,19 @@ class _EncodedModel(MLPModel):
                  distribution_cfg: dict | None = None) -> None:
         if tuple(obs_groups[obs_set]) != self.groups:
             raise ValueError(f"{type(self).__name__} needs obs_groups[{obs_set!r}] = {list(self.groups)}")
-        self._latent_width = self._encoding_width(latent_dim) + O.GROUP_SIZES["proprioception"] + O.GROUP_SIZES["targets"]
+        self._latent_width = self.head_width(latent_dim)
         super().__init__(obs, obs_groups, obs_set, output_dim, hidden_dims, activation, obs_normalization,
                          distribution_cfg)
         sizes = [obs[g].shape[-1] for g in self.groups]
         self.latent = Latent(self.obs_normalizer, sizes, *self._encoders(latent_dim))
 
-    def _encoding_width(self, latent_dim: int) -> int:
+    @classmethod
+    def head_width(cls, latent_dim: int) -> int:
+        """Width of the head's input: [encodings, current proprioception, motion targets]."""
+        return cls._encoding_width(latent_dim) + O.GROUP_SIZES["proprioception"] + O.GROUP_SIZES["targets"]
+
+    @staticmethod
+    def _encoding_width(latent_dim: int) -> int:
         raise NotImplementedError
 
     def _encoders(self, latent_dim: int) -> tuple[nn.Module, nn.Module | None]:
@@ -104,8 +113,8 @@ class _EncodedModel(MLPModel):
     def get_latent(self, obs, masks=None, hidden_state=None) -> torch.Tensor:
         return self.latent(torch.cat([obs[g] for g in self.obs_groups], dim=-1))
 
-    def as_jit(self) -> nn.Module:
-        """Deterministic TorchScript-able policy: flat observation (group order) -> action."""
+    def export_module(self) -> ExportedPolicy:
+        """The deterministic policy as a separate module: flat observation (group order) -> action."""
         return ExportedPolicy(self)
 
 
@@ -114,7 +123,8 @@ class TeacherActor(_EncodedModel):
 
     groups = O.TEACHER_GROUPS
 
-    def _encoding_width(self, latent_dim: int) -> int:
+    @staticmethod
+    def _encoding_width(latent_dim: int) -> int:
         return 16 + latent_dim
 
     def _encoders(self, latent_dim: int) -> tuple[nn.Module, nn.Module | None]:
@@ -128,7 +138,8 @@ class Student(_EncodedModel):
 
     groups = O.STUDENT_GROUPS
 
-    def _encoding_width(self, latent_dim: int) -> int:
+    @staticmethod
+    def _encoding_width(latent_dim: int) -> int:
         return latent_dim
 
     def _encoders(self, latent_dim: int) -> tuple[nn.Module, nn.Module | None]:
@@ -136,7 +147,7 @@ class Student(_EncodedModel):
 
 
 class ExportedPolicy(nn.Module):
-    """latent -> head -> deterministic output, on one flat observation tensor (for TorchScript export)."""
+    """latent -> head -> deterministic output, on one flat observation tensor (what a policy file holds)."""
 
     def __init__(self, model: _EncodedModel) -> None:
         super().__init__()
@@ -148,3 +159,27 @@ class ExportedPolicy(nn.Module):
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """x (N, obs_dim) -> actions (N, 23)."""
         return self.out(self.mlp(self.latent(x)))
+
+
+MODELS = {"teacher": TeacherActor, "student": Student}
+
+
+def exported_policy(kind: str, state: dict[str, torch.Tensor], source) -> ExportedPolicy:
+    """An ExportedPolicy of `kind` holding `state` (an ExportedPolicy's state dict, e.g. from an older file).
+
+    The encoder width d_z is read from the head's input width; a state of another shape is an InputError
+    naming `source`.
+    """
+    if kind not in MODELS:
+        raise InputError(f"{source}: unknown policy kind {kind!r} ({' or '.join(MODELS)})")
+    model_class = MODELS[kind]
+    head_width = state["mlp.0.weight"].shape[1] if "mlp.0.weight" in state else 0
+    obs = TensorDict({g: torch.zeros(1, O.group_size(g)) for g in model_class.groups}, batch_size=[1])
+    model = model_class(obs, {"policy": list(model_class.groups)}, "policy", robot.NUM_JOINTS,
+                        latent_dim=max(head_width - model_class.head_width(0), 1))
+    module = model.export_module()
+    try:
+        module.load_state_dict(state, strict=True)
+    except RuntimeError as err:
+        raise InputError(f"{source}: weights do not fit the {kind} architecture of rl/models.py") from err
+    return module.eval()

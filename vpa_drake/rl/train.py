@@ -3,7 +3,7 @@
 The loop adds what a long CPU run needs: a progress bar, TensorBoard scalars, a progress.jsonl line per
 iteration (samples, wall time, survival, tracking errors), and a checkpoint (`latest.pt`, overwritten) every
 few minutes and on SIGINT/SIGTERM holding algorithm, optimizer, env and RNG state, so `--resume` continues
-bit-for-bit. Each checkpoint also exports the policy (TorchScript + JSON) beside it.
+bit-for-bit. Each checkpoint also exports the policy (`<kind>_policy.onnx` + JSON) beside it.
 """
 
 from __future__ import annotations
@@ -113,7 +113,7 @@ def _save(path: Path, kind: str, cfg: TrainConfig, env: TrackingEnv, alg, progre
     meta = metadata(kind, groups, cfg.env.action_scale,
                     {"iteration": progress["iteration"], "samples": progress["samples"],
                      "wall_s": round(progress["wall_s"], 1), "motions": cfg.env.motions})
-    export_policy(policy.as_jit(), meta, path.parent / f"{kind}_policy.pt")
+    export_policy(policy.export_module(), meta, path.parent / f"{kind}_policy.onnx")
 
 
 def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool = True) -> dict:

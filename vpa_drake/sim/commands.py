@@ -20,7 +20,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     v = sub.add_parser("verify", help="run a policy on every action of a suite in Drake and MuJoCo; write a verdict report",
                        description="Run a policy on every action of a suite in Drake (the verifier) and MuJoCo; "
                                    "write DIR/report.json, DIR/report.md and Meshcat recordings.")
-    v.add_argument("--policy", required=True, help="exported policy file (.pt with its .json metadata)")
+    v.add_argument("--policy", required=True, help="exported policy file (.onnx, or an older .pt, with its .json metadata)")
     v.add_argument("--suite", default="eight")
     v.add_argument("--simulators", default="mujoco,drake", help="comma-separated; must include drake")
     v.add_argument("--actions", default=None, help="comma-separated subset of the suite's actions")

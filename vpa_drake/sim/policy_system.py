@@ -88,15 +88,19 @@ class StudentPolicySystem(LeafSystem):
     Input ports: `plant_state` (the robot's state, Drake order), `reference_qpos` (30), `reference_qvel` (29),
     `reference_keypoints` (42): the reference frame the next action aims at (the motion source looks one
     control period ahead). Output port: `desired_state` (23 joint targets, 23 zero velocities).
+
+    `policy_threads`: the policy's intra-op threads (onnxruntime; 1 by default).
     """
 
-    def __init__(self, policy_path: str | Path, plant: MultibodyPlant, model: ModelInstanceIndex):
+    def __init__(self, policy_path: str | Path, plant: MultibodyPlant, model: ModelInstanceIndex, *,
+                 policy_threads: int = 1):
         super().__init__()
         self._path = Path(policy_path)
         # One env at 50 Hz gains nothing from intra-op threads, and they contend with the simulator (and any
         # training run) for cores: measured 0.5x real time with torch's default threads vs 2.3x with one.
+        # torch computes the observations (and runs an older TorchScript policy); onnxruntime runs an ONNX one.
         torch.set_num_threads(1)
-        self._policy = load_policy(self._path)
+        self._policy = load_policy(self._path, threads=policy_threads)
         check_policy_against_plant(self._policy, plant, model, self._path)
         self._action_clip = float(self._policy.meta.get("action_clip", EnvConfig().action_clip))
         names = plant.GetStateNames(model, add_model_instance_prefix=False)
