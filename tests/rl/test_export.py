@@ -1,0 +1,117 @@
+"""ONNX policies: parity with their TorchScript sources on a real MuJoCo rollout, the converter, refusals."""
+
+import json
+
+import onnx
+import pytest
+import torch
+
+from vpa_drake import robot
+from vpa_drake.cli import main
+from vpa_drake.errors import InputError
+from vpa_drake.paths import models_dir
+from vpa_drake.retarget import RobotMotion
+from vpa_drake.rl import obs as O
+from vpa_drake.rl.export import Policy, export_policy, load_policy, metadata
+from vpa_drake.rl.track import rollout_policy
+
+PARITY = 1e-5  # max |ONNX - torch| over every output of every recorded observation
+
+
+class RecordingPolicy(Policy):
+    """Runs `inner` and keeps every observation batch it is given."""
+
+    def __init__(self, inner: Policy) -> None:
+        super().__init__(inner.meta)
+        self.inner = inner
+        self.observations: list[torch.Tensor] = []
+
+    def __call__(self, x: torch.Tensor) -> torch.Tensor:
+        self.observations.append(x.clone())
+        return self.inner(x)
+
+
+def load_torchscript(path) -> Policy:
+    """An older .pt policy; torch 2.13 flags torch.jit.load as deprecated, which is why the files are ONNX now."""
+    with pytest.warns(DeprecationWarning, match="torch.jit.load"):
+        return load_policy(path)
+
+
+def recorded_observations(policy: Policy, seconds: float = 2.0) -> torch.Tensor:
+    """The observations `policy` sees tracking the first `seconds` of pipe_carry in MuJoCo (N, obs)."""
+    clip = RobotMotion.load(models_dir() / "motions/eight/pipe_carry.npz")
+    n = int(seconds * clip.fps)
+    short = RobotMotion(clip.qpos[:n], clip.qvel[:n], clip.keypoints[:n], clip.fps, clip.source)
+    recorder = RecordingPolicy(policy)
+    evaluation, extras = rollout_policy(recorder, short)
+    assert not extras["terminated"], extras["termination"]  # a real rollout, not a fall's first frames
+    return torch.cat(recorder.observations)
+
+
+@pytest.mark.parametrize("kind", ["student", "teacher"])
+def test_committed_onnx_policy_matches_its_torchscript_source_on_a_mujoco_rollout(kind):
+    onnx_policy = load_policy(models_dir() / f"policy/{kind}.onnx")
+    obs = recorded_observations(onnx_policy)
+    assert obs.shape == (99, sum(onnx_policy.meta["input_sizes"]))  # 100 frames: 99 control steps
+    torchscript = load_torchscript(models_dir() / f"policy/{kind}.pt")
+    assert torchscript.meta == onnx_policy.meta
+    expected = torchscript(obs)
+    assert expected.abs().max() > 0.1  # outputs of a trained policy, not all near zero
+    assert (onnx_policy(obs) - expected).abs().max() <= PARITY
+    assert (onnx_policy(obs[-1:]) - expected[-1:]).abs().max() <= PARITY  # one at a time, as Drake runs it
+
+
+def test_export_onnx_command_converts_a_torchscript_policy_with_its_metadata(tmp_path, capsys):
+    source = models_dir() / "policy/student.pt"
+    target = tmp_path / "student.onnx"
+    with pytest.warns(DeprecationWarning, match="torch.jit.load"):
+        assert main(["export-onnx", "--policy", str(source), "-o", str(target)]) == 0
+    meta = json.loads(source.with_suffix(".json").read_text())
+    assert json.loads(target.with_suffix(".json").read_text()) == meta
+    props = {p.key: json.loads(p.value) for p in onnx.load(target).metadata_props}
+    assert props == meta
+    x = torch.randn(16, sum(meta["input_sizes"]), generator=torch.Generator().manual_seed(1))
+    converted, committed = load_policy(target), load_policy(models_dir() / "policy/student.onnx")
+    assert torch.equal(converted(x), committed(x))  # the committed file is this conversion
+
+    assert main(["export-onnx", "--policy", str(target), "-o", str(tmp_path / "again.onnx")]) == 2
+    assert "convert a TorchScript .pt policy" in capsys.readouterr().err
+
+
+def write_linear(path) -> str:
+    groups = O.STUDENT_GROUPS
+    export_policy(torch.nn.Linear(sum(O.group_size(g) for g in groups), robot.NUM_JOINTS),
+                  metadata("student", groups, 0.25, {}), path)
+    return str(path)
+
+
+def test_onnx_metadata_props_must_agree_with_the_json(tmp_path):
+    path = write_linear(tmp_path / "p.onnx")
+    meta = json.loads((tmp_path / "p.json").read_text())
+    meta["action_scale"] = 0.5  # robot.py does not fix it: only the model's own copy can disagree
+    (tmp_path / "p.json").write_text(json.dumps(meta))
+    with pytest.raises(InputError, match=r"p.onnx: metadata_props 'action_scale' disagrees with p.json"):
+        load_policy(path)
+
+
+def test_bad_policy_files_are_refused_in_one_line(tmp_path):
+    path = write_linear(tmp_path / "p.onnx")
+    (tmp_path / "junk.onnx").write_bytes(b"not a model")
+    (tmp_path / "junk.json").write_text((tmp_path / "p.json").read_text())
+    with pytest.raises(InputError, match="junk.onnx: not a readable ONNX model") as err:
+        load_policy(tmp_path / "junk.onnx")
+    assert "\n" not in str(err.value)
+    (tmp_path / "p.txt").write_text("")
+    with pytest.raises(InputError, match="not a policy file"):
+        load_policy(tmp_path / "p.txt")
+    with pytest.raises(InputError, match=r"exported as \.onnx"):
+        write_linear(tmp_path / "q.pt")
+    with pytest.raises(InputError, match="threads"):
+        load_policy(path, threads=0)
+
+
+def test_onnxruntime_session_is_single_threaded_unless_asked(tmp_path):
+    path = write_linear(tmp_path / "p.onnx")
+    options = load_policy(path).session.get_session_options()
+    assert (options.intra_op_num_threads, options.inter_op_num_threads) == (1, 1)
+    assert load_policy(path, threads=2).session.get_session_options().intra_op_num_threads == 2
