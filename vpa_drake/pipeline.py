@@ -20,7 +20,7 @@ from vpa_drake.plots import write_run_plots
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.motion import RobotMotion
 
-DEFAULT_POLICY = "policy/student.pt"  # under models/
+DEFAULT_POLICY = "policy/student.onnx"  # under models/
 
 
 def resolve_policy(policy: str | Path | None) -> Path:
