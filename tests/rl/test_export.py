@@ -108,6 +108,14 @@ def test_bad_policy_files_are_refused_in_one_line(tmp_path):
         write_linear(tmp_path / "q.pt")
     with pytest.raises(InputError, match="threads"):
         load_policy(path, threads=0)
+    model = onnx.load(path)  # a graph with another input name than the one every caller feeds
+    model.graph.input[0].name = "x"
+    for node in model.graph.node:
+        node.input[:] = ["x" if name == "obs" else name for name in node.input]
+    onnx.save(model, tmp_path / "renamed.onnx")
+    (tmp_path / "renamed.json").write_text((tmp_path / "p.json").read_text())
+    with pytest.raises(InputError, match=r"renamed.onnx: the graph is not obs \(N, 900\) -> actions \(N, 23\)"):
+        load_policy(tmp_path / "renamed.onnx")
 
 
 def test_onnxruntime_session_is_single_threaded_unless_asked(tmp_path):
