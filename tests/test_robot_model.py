@@ -87,6 +87,13 @@ def test_joint_names_order_and_limits_agree(mj_model, drake_g1):
         assert mj_model.actuator_forcerange[aid, 1] == pytest.approx(robot.EFFORT_LIMIT[name])
 
 
+def test_velocity_limits_are_the_reference_descriptions(shared_data):
+    urdf = ET.parse(shared_data / "reference/g1/g1_29dof.urdf").getroot()
+    limits = {j.get("name"): float(j.find("limit").get("velocity")) for j in urdf.iter("joint")
+              if j.find("limit") is not None}
+    assert {n: limits[n] for n in robot.JOINT_NAMES} == robot.VELOCITY_LIMIT
+
+
 def test_sole_spheres_and_mass_in_robot_py_are_the_models(mj_model):
     spheres = [g for g in range(mj_model.ngeom) if (mj_model.geom(g).name or "").startswith("left_foot_contact")]
     assert np.allclose(mj_model.geom_pos[spheres], robot.SOLE_SPHERES)

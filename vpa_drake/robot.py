@@ -69,6 +69,13 @@ EFFORT_LIMIT = _by_kind({
     "shoulder_pitch": 25.0, "shoulder_roll": 25.0, "shoulder_yaw": 25.0, "elbow": 25.0,
 })
 
+# Velocity limits (rad/s), from the reference description.
+VELOCITY_LIMIT = _by_kind({
+    "hip_pitch": 32.0, "hip_roll": 32.0, "hip_yaw": 32.0, "knee": 20.0, "ankle_pitch": 37.0, "ankle_roll": 37.0,
+    "waist_yaw": 32.0, "waist_roll": 37.0, "waist_pitch": 37.0,
+    "shoulder_pitch": 37.0, "shoulder_roll": 37.0, "shoulder_yaw": 37.0, "elbow": 37.0,
+})
+
 # The paper's PD gains: Kp 200 hip/knee, 300 torso (waist), 40 ankle/shoulder/elbow (N*m/rad);
 # Kd 5 hip, 10 knee, 6 torso, 2 ankle/shoulder/elbow (N*m*s/rad). tau = Kp (a - q) - Kd qdot.
 KP = _by_kind({

@@ -9,12 +9,17 @@
 #      26-41 mm in Drake, against the gate's 30 mm), touchdown impact above 2 body weights -5, torque above 90 % of
 #      the effort limit -2, arms in the trunk -100 (the over-shoulder carry pressed an arm 2 cm into the torso);
 #      air time -1 (was -3): the references' feet leave the ground about 60 ms before the other foot lands, which a
-#      walking robot should not copy.
+#      walking robot should not copy. Iterations 8,344-8,8xx on this file's eight actions and the peer box clip.
+#   6. the generalist (this file): the motion library's train split (`vpa library build --output out/library`:
+#      shared mocap of the train subjects, DeepMimic clips, the catalogue with 4 seeds, mirrored and at 0.8x/1.2x)
+#      beside the eight actions; the peer box clip left out (its source, OMOMO's subject 3, is held out); starts
+#      drawn toward recent failures (env.sampling); payload, motor strength, latency and observation noise in the
+#      domain randomisation (env.randomization's defaults).
 env:
   motions:
     - "models/motions/eight/*.npz"
     - "models/motions/eight_net/*.npz"
-    - "../shared/data/mocap/omomo/sub3_largebox_003_g1_reference.npz"
+  library: out/library
   # 1024 (was 256 to iteration 7,201): per-op overheads amortise over 4x the rows (bench/bench_rl_env.py).
   num_envs: 1024
   reward_scales:

@@ -106,7 +106,7 @@ def _variants(name: str, motion: RobotMotion) -> dict[str, tuple[str, RobotMotio
 def build_library(output: str | Path, config: LibraryConfig = LibraryConfig(), *, split: Split | None = None,
                   progress: bool = True) -> dict:
     """Build (or resume building) the library in `output`; returns the manifest."""
-    from vpa_drake.library.checks import check_clip
+    from vpa_drake.library.checks import CHECKS_VERSION, check_clip
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
     from vpa_drake.sim.self_collision import SelfCollisionChecker
 
@@ -120,6 +120,13 @@ def build_library(output: str | Path, config: LibraryConfig = LibraryConfig(), *
     checker = SelfCollisionChecker()
     sources = plan_sources(config)
     skipped: dict[str, str] = manifest.setdefault("skipped", {})
+    stale = [e for e in clips.values() if e.get("checks_version") != CHECKS_VERSION]
+    for entry in tqdm(stale, desc="re-check", unit="clip", disable=not progress or not stale):
+        clip = RobotMotion.load(output / "clips" / entry["file"])
+        checks = check_clip(clip, failed_frames=entry.get("failed_frames", 0), self_collision_m=checker.depth(clip.qpos))
+        entry.update(checks=checks.to_dict(), ok=checks.ok, checks_version=CHECKS_VERSION)
+    if stale:
+        write_json_atomic(output / MANIFEST, manifest)
     for source in tqdm(sources, desc="library", unit="source", disable=not progress):
         digest = source.content_hash()
         done = [e for e in clips.values() if e["source"] == source.name]
@@ -144,8 +151,8 @@ def build_library(output: str | Path, config: LibraryConfig = LibraryConfig(), *
                     "source": source.name, "kind": source.kind, "group": source.group, "licence": source.licence,
                     "file": clip_file(clip_name), "source_file": source.file, "split": clip_split,
                     "variant": variant, "real": source.real, "frames": clip.num_frames, "fps": clip.fps,
-                    "duration_s": clip.duration_s, "content_hash": digest, "checks": checks.to_dict(),
-                    "ok": checks.ok,
+                    "duration_s": clip.duration_s, "content_hash": digest, "failed_frames": failed,
+                    "checks": checks.to_dict(), "ok": checks.ok, "checks_version": CHECKS_VERSION,
                 }
         skipped.pop(source.name, None)
         write_json_atomic(output / MANIFEST, manifest)

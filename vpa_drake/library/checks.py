@@ -4,8 +4,8 @@ Bounds and why:
 - joint limits: none exceeded (the IK holds them as hard bounds; a violation means a broken clip);
 - ground: no sole point more than 1 cm below the floor, and no stretch longer than 0.5 s with both feet more than
   3 cm above it (a jump's flight lasts 0.2-0.4 s; longer is a mocap artefact or a motion off the ground);
-- speed: joints under 20 rad/s (the G1's hip and knee motors reach about 20-30 rad/s; brisk human motions stay
-  under 15), the root under 3 m/s (a jog) and its acceleration, averaged over 0.1 s, under 20 m/s^2 (2 g);
+- speed: every joint under its velocity limit (robot.VELOCITY_LIMIT: 20 rad/s at the knees, 32-37 elsewhere), the
+  root under 3 m/s (a jog) and its acceleration, averaged over 0.1 s, under 20 m/s^2 (2 g);
 - self-collision: an arm deeper than 1 cm in the trunk for no more than 0.2 s (the verification gate's depth);
 - the IK solved at least 95 % of the frames.
 """
@@ -21,10 +21,11 @@ from vpa_drake.contact import runs
 from vpa_drake.retarget.feet import sole_heights, stance_drift_mm
 from vpa_drake.retarget.motion import RobotMotion
 
+# Bumped whenever a bound or figure changes: a library build re-checks clips checked by another version.
+CHECKS_VERSION = 2
 MAX_BELOW_GROUND_M = 0.01
 FLOATING_HEIGHT_M = 0.03
 MAX_FLOATING_S = 0.5
-MAX_JOINT_SPEED_RAD_S = 20.0
 MAX_ROOT_SPEED_MPS = 3.0
 MAX_ROOT_ACCEL_MPS2 = 20.0
 ACCEL_WINDOW_S = 0.1
@@ -40,7 +41,7 @@ class ClipChecks:
     joint_limit_violations: int
     lowest_sole_mm: float
     max_floating_s: float
-    max_joint_speed_rad_s: float
+    max_joint_speed_fraction: float
     max_root_speed_mps: float
     max_root_accel_mps2: float
     self_collision_s: float
@@ -67,7 +68,7 @@ def check_clip(motion: RobotMotion, *, failed_frames: int = 0, self_collision_m:
     soles = sole_heights(qpos).min(axis=2)  # (T, 2)
     floating = soles.min(axis=1) > FLOATING_HEIGHT_M
     max_floating = max((b - a for a, b in runs(floating)), default=0) * dt
-    joint_speed = float(np.abs(motion.qvel[:, robot.QVEL_JOINTS]).max())
+    joint_speed = float((np.abs(motion.qvel[:, robot.QVEL_JOINTS]) / robot.as_vector(robot.VELOCITY_LIMIT)).max())
     root_v = motion.qvel[:, robot.QVEL_ROOT_LINEAR]
     window = max(1, int(round(ACCEL_WINDOW_S * motion.fps)))
     accel = np.abs(root_v[window:] - root_v[:-window]) / (window * dt) if len(root_v) > window else np.zeros((1, 3))
@@ -77,7 +78,7 @@ def check_clip(motion: RobotMotion, *, failed_frames: int = 0, self_collision_m:
         joint_limit_violations=violations,
         lowest_sole_mm=float(soles.min() * 1000),
         max_floating_s=float(max_floating),
-        max_joint_speed_rad_s=joint_speed,
+        max_joint_speed_fraction=joint_speed,
         max_root_speed_mps=float(np.linalg.norm(root_v, axis=1).max()),
         max_root_accel_mps2=float(np.linalg.norm(accel, axis=1).max()),
         self_collision_s=float((depth > SELF_COLLISION_DEPTH_M).sum() * dt),
@@ -89,7 +90,7 @@ def check_clip(motion: RobotMotion, *, failed_frames: int = 0, self_collision_m:
         ("joint_limit_violations", figures["joint_limit_violations"] > 0, "joints beyond their limits"),
         ("lowest_sole_mm", figures["lowest_sole_mm"] < -1000 * MAX_BELOW_GROUND_M, "a sole under the floor"),
         ("max_floating_s", figures["max_floating_s"] > MAX_FLOATING_S, "both feet off the ground too long"),
-        ("max_joint_speed_rad_s", joint_speed > MAX_JOINT_SPEED_RAD_S, "a joint faster than the motors"),
+        ("max_joint_speed_fraction", joint_speed > 1.0, "a joint faster than its velocity limit"),
         ("max_root_speed_mps", figures["max_root_speed_mps"] > MAX_ROOT_SPEED_MPS, "the body faster than a jog"),
         ("max_root_accel_mps2", figures["max_root_accel_mps2"] > MAX_ROOT_ACCEL_MPS2, "the body accelerates over 2 g"),
         ("self_collision_s", figures["self_collision_s"] > MAX_SELF_COLLISION_S, "an arm through the body"),

@@ -21,7 +21,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description="Run a policy on every action of a suite in Drake (the verifier) and MuJoCo; "
                                    "write DIR/report.json, DIR/report.md and Meshcat recordings.")
     v.add_argument("--policy", required=True, help="exported policy file (.onnx, or an older .pt, with its .json metadata)")
-    v.add_argument("--suite", default="eight")
+    v.add_argument("--suite", default="eight", choices=("eight", "train", "heldout"),
+                   help="the eight actions, or the motion library's train / held-out clips")
+    v.add_argument("--library", default="out/library", help="motion library folder for --suite train|heldout")
     v.add_argument("--simulators", default="mujoco,drake", help="comma-separated; must include drake")
     v.add_argument("--actions", default=None, help="comma-separated subset of the suite's actions")
     v.add_argument("--scenario", default=None, help="scenario YAML for the Drake runs (default: systems/stand.yaml)")
@@ -64,7 +66,7 @@ def _verify(args: argparse.Namespace) -> int:
         return 0
     from vpa_drake.sim.verify import verify
 
-    report = verify(args.policy, suite=args.suite, simulators=tuple(args.simulators.split(",")),
+    report = verify(args.policy, suite=args.suite, simulators=tuple(args.simulators.split(",")), library=args.library,
                     output_dir=args.output, scenario=scenario, actions=actions, record=not args.no_recording,
                     gate=gate)
     from vpa_drake.pipeline import verdict_line

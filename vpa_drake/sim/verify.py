@@ -28,18 +28,27 @@ from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.sim.scenario import Scenario
 
 SIMULATORS = ("drake", "mujoco")
-SUITES = {"eight": "motions/eight"}  # suite name -> folder of RobotMotion clips under models/
+# Suites: the eight actions (models/motions/eight), or a split of the motion library (its original clips that pass
+# the library's checks; `vpa library build`): "train" (seen in training) and "heldout" (never seen by any stage).
+SUITES = ("eight", "train", "heldout")
+DEFAULT_LIBRARY = Path("out/library")
 
 
-def suite_motions(suite: str) -> dict[str, RobotMotion]:
-    """The suite's reference clips by action name."""
+def suite_motions(suite: str, library: str | Path = DEFAULT_LIBRARY) -> dict[str, RobotMotion]:
+    """The suite's reference clips by name."""
     if suite not in SUITES:
-        raise InputError(f"unknown suite {suite!r}; known: {sorted(SUITES)}")
-    folder = models_dir() / SUITES[suite]
-    paths = sorted(folder.glob("*.npz"))
+        raise InputError(f"unknown suite {suite!r}; known: {list(SUITES)}")
+    if suite == "eight":
+        folder = models_dir() / "motions/eight"
+        paths = {p.stem: p for p in sorted(folder.glob("*.npz"))}
+    else:
+        from vpa_drake.library.build import library_clips, read_manifest
+
+        files = {e["file"]: name for name, e in read_manifest(Path(library))["clips"].items()}
+        paths = {files[p.name]: p for p in library_clips(library, suite, originals=True)}
     if not paths:
-        raise InputError(f"suite {suite!r} has no clips in {folder}")
-    return {p.stem: RobotMotion.load(p) for p in paths}
+        raise InputError(f"suite {suite!r} has no clips")
+    return {name: RobotMotion.load(p) for name, p in paths.items()}
 
 
 def run_drake(policy_path: str | Path, motion: RobotMotion, scenario: Scenario, html_path: Path | None,
@@ -74,10 +83,10 @@ def verdict(drake: dict) -> dict:
 def verify(
     policy_path: str | Path, *, suite: str = "eight", simulators: tuple[str, ...] = SIMULATORS,
     output_dir: str | Path, scenario: Scenario | None = None, actions: list[str] | None = None,
-    record: bool = True, gate: Gate | None = None,
+    record: bool = True, gate: Gate | None = None, library: str | Path = DEFAULT_LIBRARY,
 ) -> dict:
     """Run every action of the suite in the chosen simulators; write report.json/report.md; return the report."""
-    motions = suite_motions(suite)
+    motions = suite_motions(suite, library)
     if actions:
         missing = set(actions) - set(motions)
         if missing:
