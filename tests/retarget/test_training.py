@@ -44,12 +44,12 @@ def test_every_loss_term_has_gradients_on_real_pairs():
         assert float(terms[name].detach()) >= 0 and sum(grads) > 0, name
 
 
-def test_split_is_seeded_by_clip_and_disjoint():
-    names = [f"clip{i}" for i in range(20)]
+def test_split_holds_out_the_committed_groups_and_seeds_the_folds():
+    names = [f"trials/clip{i}" for i in range(20)] + ["mocap/131_01", "mocap/131_02", "mocap/MAC_Walk1", "deepmimic/walk"]
     a, b, c = split_clips(names, 0), split_clips(names, 0), split_clips(names, 1)
-    assert a == b and a.test != c.test
-    assert len(a.test) == 4 and not set(a.test) & set(a.train)
-    assert sorted(n for f in a.folds for n in f) == sorted(a.train) and len(a.folds) == 5
+    assert a == b and a.test == c.test == ("mocap/131_01", "mocap/131_02")  # CMU subject 131: held out, whole
+    assert not set(a.test) & set(a.train) and "mocap/MAC_Walk1" in a.train and "deepmimic/walk" in a.train
+    assert sorted(n for f in a.folds for n in f) == sorted(a.train) and len(a.folds) == 5 and a.folds != c.folds
 
 
 def test_cross_validation_scores_the_raw_network_and_the_limb_stage(tmp_path):

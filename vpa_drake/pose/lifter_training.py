@@ -150,8 +150,13 @@ class TrainLifterConfig:
 
 def load_clips(mocap_dirs: tuple[Path, ...], fps: float, min_frames: int) -> tuple[list[np.ndarray], list[str], list[str]]:
     """Every readable human mocap file under each of `mocap_dirs` with at least `min_frames` frames once
-    resampled to `fps`. Returns (clips, used, skipped)."""
+    resampled to `fps`, but those of the motion library's held-out groups (models/library/split.yaml: no learned
+    stage trains on them). Returns (clips, used, skipped)."""
+    from vpa_drake.library.sources import SHARED
+    from vpa_drake.library.split import HELDOUT, load_split
     from vpa_drake.pose.readers import MOCAP_KINDS, READERS, read_motion
+
+    split = load_split()
 
     suffixes = tuple(ext for ext, (kind, _) in READERS.items() if kind in MOCAP_KINDS)
     missing = [str(d) for d in mocap_dirs if not Path(d).is_dir()]
@@ -160,6 +165,9 @@ def load_clips(mocap_dirs: tuple[Path, ...], fps: float, min_frames: int) -> tup
     clips, used, skipped = [], [], []
     files = [sorted(p for p in Path(d).rglob("*") if p.suffix.lower() in suffixes) for d in mocap_dirs]
     for path in (p for folder in files for p in folder):
+        if path.stem in SHARED and split.of(SHARED[path.stem][0]) == HELDOUT:
+            skipped.append(f"{path}: held out (models/library/split.yaml)")
+            continue
         try:
             clip = read_motion(path).resample(fps).joints
         except InputError as err:

@@ -19,6 +19,7 @@ import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import GroundConfig, PinholeCamera, camera_to_world, solve_root_translation
+from vpa_drake.pose.unseen import stand_unseen_legs
 from vpa_drake.pose.contacts import FootPlantConfig, plant_feet
 from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
 from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, consistent_sides, detect_landmarks, track_from_detections
@@ -219,7 +220,7 @@ def read_video(
     translation = solve_root_translation(relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera)
     joints_cam = one_euro(relative + translation[:, None], source.fps, config.smoothing)
     joints, _ = camera_to_world(joints_cam, config.ground)
-    joints = plant_feet(joints, source.fps, config.feet)
+    joints = plant_feet(stand_unseen_legs(joints, confidence, source.fps), source.fps, config.feet)
     return HumanMotion(joints, source.fps, confidence, f"{path} (video, {method}, fov {fov_deg:g} deg)")
 
 

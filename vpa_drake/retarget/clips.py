@@ -61,3 +61,10 @@ def load_clips(loaders: dict[str, Callable[[], HumanMotion]]) -> tuple[dict[str,
         except InputError as err:
             skipped[name] = str(err)
     return motions, skipped
+
+
+def deepmimic_clips() -> dict[str, Callable[[], HumanMotion]]:
+    """Clip name ("deepmimic/<stem>") -> loader for pybullet's DeepMimic clips that the motion library keeps."""
+    from vpa_drake.library.sources import deepmimic_sources
+
+    return {s.name: s.load for s in deepmimic_sources()}

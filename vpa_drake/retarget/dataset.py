@@ -81,22 +81,36 @@ def build_pairs(humans: dict[str, HumanMotion], robots: dict[str, RobotMotion], 
 
 @dataclass(frozen=True)
 class Split:
-    """A seeded clip-level split: held-out test clips (20 %) and 5 cross-validation folds of the rest."""
+    """A clip-level split: held-out test clips (the library's held-out groups) and 5 cross-validation folds of the rest."""
 
     test: tuple[str, ...]
     train: tuple[str, ...]
     folds: tuple[tuple[str, ...], ...]
 
 
-def split_clips(names, seed: int, test_fraction: float = 0.2, folds: int = 5) -> Split:
-    """Shuffle clip names with `seed`; the first `test_fraction` are held out; the rest form `folds` folds."""
+def clip_group(name: str) -> str:
+    """The library's subject group of a retargeting clip ("mocap/<stem>", "deepmimic/<stem>", generated ones)."""
+    from vpa_drake.library.sources import SHARED
+
+    kind, _, stem = name.partition("/")
+    if kind == "mocap":
+        return SHARED.get(stem, (f"file_{stem}", ""))[0]
+    return "deepmimic" if kind == "deepmimic" else "catalogue"
+
+
+def split_clips(names, seed: int, folds: int = 5) -> Split:
+    """The committed library split (models/library/split.yaml): clips of held-out groups are the test set, never
+    trained on; the rest, shuffled with `seed`, form `folds` cross-validation folds."""
+    from vpa_drake.library.split import HELDOUT, load_split
+
+    split = load_split()
     names = sorted(names)
-    if len(names) < folds + 1:
-        raise InputError(f"need at least {folds + 1} clips for a test split and {folds} folds, got {len(names)}")
-    order = [names[i] for i in np.random.default_rng(seed).permutation(len(names))]
-    n_test = max(1, int(round(test_fraction * len(names))))
-    test, rest = order[:n_test], order[n_test:]
-    return Split(tuple(sorted(test)), tuple(sorted(rest)), tuple(tuple(sorted(rest[k::folds])) for k in range(folds)))
+    test = [n for n in names if split.of(clip_group(n)) == HELDOUT]
+    rest = [n for n in names if n not in test]
+    if not test or len(rest) < folds:
+        raise InputError(f"need held-out clips and at least {folds} training clips, got {len(test)} and {len(rest)}")
+    rest = [rest[i] for i in np.random.default_rng(seed).permutation(len(rest))]
+    return Split(tuple(test), tuple(sorted(rest)), tuple(tuple(sorted(rest[k::folds])) for k in range(folds)))
 
 
 def add_mirrors(humans: dict[str, HumanMotion], robots: dict[str, RobotMotion]) -> None:
@@ -121,7 +135,7 @@ def collect_clips(
 ) -> tuple[dict[str, HumanMotion], dict[str, RobotMotion], dict[str, str]]:
     """Every readable clip (suite actions, their sampled trials, shared mocap) with its IK ground truth from
     `motions/<name>.npz` (solved and cached there where missing). Returns humans, robots, skipped clips."""
-    from vpa_drake.retarget.clips import action_clips, load_clips, mocap_clips, trial_clips
+    from vpa_drake.retarget.clips import action_clips, deepmimic_clips, load_clips, mocap_clips, trial_clips
 
     loaders = {}
     if suite:
@@ -130,6 +144,7 @@ def collect_clips(
             loaders |= trial_clips(suite, trial_subjects, 1, seed)
     if use_mocap:
         loaders |= mocap_clips(mocap)
+        loaders |= deepmimic_clips()
     humans, skipped = load_clips(loaders)
     robots = {}
     for name, human in tqdm(humans.items(), desc="ground truth", unit="clip"):

@@ -22,6 +22,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     curves = kinds.add_parser("curves", help="plot a run's learning curves as PNG")
     curves.add_argument("run_dir", help="a run folder holding progress.jsonl")
     curves.add_argument("--output", required=True, help="PNG path (e.g. docs/training/teacher_curves.png)")
+    curves.add_argument("--heldout", nargs="+", default=None,
+                        help="instead: `vpa verify --suite heldout` output folders of the run's policies over time; "
+                             "plots pass rate and MPJPE against samples")
     curves.set_defaults(func=_curves)
 
     track = subparsers.add_parser("track", help="track a RobotMotion clip with a policy in a simulator")
@@ -61,8 +64,13 @@ def _train(args: argparse.Namespace) -> int:
 def _curves(args: argparse.Namespace) -> int:
     import json
 
-    from vpa_drake.rl.curves import milestones, plot_curves
+    from vpa_drake.rl.curves import milestones, plot_curves, plot_heldout_curve
 
+    if args.heldout:
+        for point in plot_heldout_curve(args.heldout, args.output):
+            print(json.dumps(point))
+        print(f"wrote {args.output}")
+        return 0
     plot_curves(args.run_dir, args.output)
     print(f"wrote {args.output}")
     for m in milestones(args.run_dir):

@@ -69,3 +69,47 @@ def plot_curves(run_dir: str | Path, output: str | Path) -> None:
     with atomic_path(output) as tmp:
         fig.savefig(tmp, dpi=80)
     plt.close(fig)
+
+
+def heldout_points(report_dirs: list[str | Path]) -> list[dict]:
+    """One point per `vpa verify --suite heldout` report: the policy's training samples, the share of clips that
+    pass in Drake, and the mean global / root-relative MPJPE (Drake), sorted by samples."""
+    points = []
+    for folder in report_dirs:
+        path = Path(folder) / "report.json"
+        if not path.is_file():
+            raise InputError(f"{folder}: no report.json (make one with vpa verify --suite heldout)")
+        report = json.loads(path.read_text())
+        s = report["summary"]
+        points.append({"samples": report.get("policy_training", {}).get("samples"), "pass_rate": s["passed"] / s["actions"],
+                       "mpjpe_mm": s["drake_mean_mpjpe_mm"], "mpjpe_root_relative_mm": s["drake_mean_mpjpe_root_relative_mm"],
+                       "policy": report["policy"], "folder": str(folder)})
+    return sorted((p for p in points if p["samples"] is not None), key=lambda p: p["samples"])
+
+
+def plot_heldout_curve(report_dirs: list[str | Path], output: str | Path) -> list[dict]:
+    """Held-out pass rate and MPJPE (Drake) against training samples, one PNG; returns the points."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    points = heldout_points(report_dirs)
+    if not points:
+        raise InputError("no held-out report with the policy's training samples")
+    x = [p["samples"] / 1e6 for p in points]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
+    a.plot(x, [100 * p["pass_rate"] for p in points], "o-")
+    a.set(xlabel="samples (M)", ylabel="held-out clips passing the gate in Drake (%)", ylim=(0, 100))
+    b.plot(x, [p["mpjpe_mm"] for p in points], "o-", label="global")
+    b.plot(x, [p["mpjpe_root_relative_mm"] for p in points], "s-", label="root-relative")
+    b.set(xlabel="samples (M)", ylabel="mean MPJPE over held-out clips (mm)")
+    b.legend()
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+    fig.suptitle("unseen clips (the motion library's held-out split), Drake")
+    fig.tight_layout()
+    with atomic_path(output) as tmp:
+        fig.savefig(tmp, dpi=80)
+    plt.close(fig)
+    return points

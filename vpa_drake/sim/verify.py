@@ -134,6 +134,7 @@ def verify_motions(
         "title": title,
         "policy": str(policy_path),
         "policy_kind": policy.meta.get("kind"),
+        "policy_training": policy.meta.get("training", {}),
         "simulators": list(simulators),
         "scenario": dataclasses.asdict(scenario),
         "gate": dataclasses.asdict(gate),
