@@ -184,7 +184,7 @@ class TrackingEnv:
                 "prev_action": self.prev_action.clone(), "history": self.history.buffer.clone(),
                 "dr": {k: v.clone() for k, v in self.dr.items()}, "generator": self.gen.get_state(),
                 "sampler": self.sampler.state_dict(), "ctrl": torch.from_numpy(self.backend.ctrl.copy()),
-                "obs": self._obs.clone()}
+                "obs": {k: v.clone() for k, v in self._obs.items()}}
 
     def load_state_dict(self, state: dict) -> None:
         """Restore `state_dict()` output (same num_envs)."""
@@ -201,7 +201,7 @@ class TrackingEnv:
         self.gen.set_state(state["generator"])
         self.backend.hold(state["ctrl"].numpy())
         self._target_ref = self.reference(self.dt)
-        self._obs = state["obs"].clone()
+        self._obs = TensorDict({k: v.clone() for k, v in state["obs"].items()}, batch_size=[self.num_envs])
 
     def close(self) -> None:
         """Release the backend's threads."""

@@ -1,9 +1,11 @@
 """Where episodes start: a clip and a time, drawn toward where the policy fails (BeyondMimic's adaptive sampling).
 
 Every clip is cut into bins of `Sampling.bin_s` seconds. A failure (not a time-out) adds one to the bin it happened
-in, and `lookback_weights` to the bins before it (the cause precedes the fall); the counts decay every step. A start
-is drawn from the bins with probability (1 - uniform_share) x failures / total + uniform_share x bin length / total
-time, then uniformly within its bin. Batched torch; one generator (the env's) drives the draws.
+in, and `lookback_weights` to the bins before it (the cause precedes the fall); every env step adds one visit to the
+bin it is in; both decay every step. A bin's weight is its failure rate (failures per visit, so a bin is not drawn
+more for having been drawn more), and a start is drawn from the bins with probability (1 - uniform_share) x rate /
+total + uniform_share x bin length / total time, then uniformly within its bin. Batched torch; one generator (the
+env's) drives the draws.
 """
 
 from __future__ import annotations
@@ -30,27 +32,42 @@ class StartSampler:
         self.bin_length = (span - self.bin_start).clamp(min=0.0, max=cfg.bin_s)
         self.bin_length = torch.where(span > 0, self.bin_length, torch.full_like(self.bin_length, 1e-3))
         self.failures = torch.zeros(len(self.bin_clip))
+        self.visits = torch.zeros(len(self.bin_clip))
 
     def sample(self, k: int, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
         """`k` starts: clip indices (k,) and times (k,) s."""
         uniform = self.bin_length / self.bin_length.sum()
-        if self.cfg.adaptive and self.failures.sum() > 0:
-            weights = (1 - self.cfg.uniform_share) * self.failures / self.failures.sum() + self.cfg.uniform_share * uniform
+        rate = self.failure_rate()
+        if self.cfg.adaptive and rate.sum() > 0:
+            weights = (1 - self.cfg.uniform_share) * rate / rate.sum() + self.cfg.uniform_share * uniform
         else:
             weights = uniform
         bins = torch.multinomial(weights, k, replacement=True, generator=gen)
         time = self.bin_start[bins] + torch.rand(k, generator=gen) * self.bin_length[bins]
         return self.bin_clip[bins], time
 
+    def failure_rate(self) -> torch.Tensor:
+        """Each bin's failures per visit (decayed alike), at most 1."""
+        return (self.failures / self.visits.clamp(min=1.0)).clamp(max=1.0)
+
+    def _bins(self, clip: torch.Tensor, time: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """The bin within its clip (offset) and overall, of envs at (clip, time)."""
+        offset = torch.clamp((time / self.cfg.bin_s).long(), min=0, max=None)
+        offset = torch.minimum(offset, self.bins_per_clip[clip] - 1)
+        return offset, self.first_bin[clip] + offset
+
     def record(self, clip: torch.Tensor, time: torch.Tensor, failed: torch.Tensor) -> None:
-        """One control step: decay the counts, and count the failures of envs at (clip, time)."""
+        """One control step: decay the counts, count a visit of every env's bin and the failures of envs at (clip,
+        time)."""
         if not self.cfg.adaptive:
             return
         self.failures *= self.cfg.decay
+        self.visits *= self.cfg.decay
+        self.visits.index_add_(0, self._bins(clip, time)[1], torch.ones(len(clip)))
         if not failed.any():
             return
         clip, time = clip[failed], time[failed]
-        offset = torch.clamp((time / self.cfg.bin_s).long(), max=self.bins_per_clip[clip] - 1)
+        offset = self._bins(clip, time)[0]
         for back, weight in enumerate(self.cfg.lookback_weights):
             keep = offset - back >= 0
             bins = self.first_bin[clip[keep]] + offset[keep] - back
@@ -58,13 +75,14 @@ class StartSampler:
 
     def by_clip(self) -> torch.Tensor:
         """Each clip's share of the current failure counts (num_clips,): where training looks now."""
-        per_clip = torch.zeros(len(self.bins_per_clip)).index_add_(0, self.bin_clip, self.failures)
+        per_clip = torch.zeros(len(self.bins_per_clip)).index_add_(0, self.bin_clip, self.failure_rate())
         return per_clip / per_clip.sum().clamp(min=1e-9)
 
     def state_dict(self) -> dict:
-        """The failure counts (for an exact resume)."""
-        return {"failures": self.failures.clone()}
+        """The failure and visit counts (for an exact resume)."""
+        return {"failures": self.failures.clone(), "visits": self.visits.clone()}
 
     def load_state_dict(self, state: dict) -> None:
         """Restore `state_dict()` output (same library)."""
         self.failures[:] = state["failures"]
+        self.visits[:] = state["visits"]
