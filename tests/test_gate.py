@@ -20,9 +20,9 @@ CLIP_S = 2.5
 
 
 def standing_clip(seconds: float = CLIP_S) -> RobotMotion:
-    """The first seconds of the flagger's signals: the robot stands and waves (the committed student passes it)."""
-    motion = RobotMotion.load(models_dir() / "motions/eight/flagger_signaling.npz")
-    return RobotMotion.from_qpos(motion.qpos[: int(seconds * motion.fps)], motion.fps, source="flagger, first seconds")
+    """The G1 standing in its default pose (the committed student holds it)."""
+    qpos = np.tile(robot.default_qpos(), (int(seconds * robot.CONTROL_RATE_HZ), 1))
+    return RobotMotion.from_qpos(qpos, robot.CONTROL_RATE_HZ, source="standing")
 
 
 def test_the_standing_clip_passes_every_check():
@@ -40,7 +40,7 @@ def test_a_reference_that_skates_fails_as_foot_skating():
     glide = RobotMotion.from_qpos(qpos, motion.fps, source="gliding")
     evaluation, _ = run_drake(STUDENT, glide, Scenario(record_meshcat=False, friction=0.1), None)
     assert FOOT_SKATING in evaluation["gate_failures"]
-    assert evaluation["stance_slip_mm_max"] > Gate().max_stance_slip_mm
+    assert evaluation["stance_slip_mm_p95"] > Gate().max_stance_slip_mm_p95
     assert not evaluation["fell"]
 
 

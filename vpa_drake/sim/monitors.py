@@ -28,8 +28,9 @@ CONTACT_FIELDS = (
     "left_force_n", "right_force_n", "cop_x", "cop_y", "support_margin_m", "num_foot_contacts",
     *(f"support_{i}_{c}" for i in range(SUPPORT_VERTICES) for c in "xy"),
 )
-# ContactMonitor's second output, `foot_force`: the normal force per foot (N) alone, cheap enough to log at every
-# plant step (touchdown impacts last a few milliseconds).
+# ContactMonitor's second output, `foot_force`: the normal force per foot (N) alone, logged at every plant step and
+# averaged over each control period (a touchdown's force is an impulse of a few milliseconds: sampled more sparsely
+# than the plant steps, the average misses it).
 FOOT_FORCE_FIELDS = ("left_force_n", "right_force_n")
 # BodyMonitor output: centre of mass (m), pelvis orientation (quaternion wxyz), the 14 keypoints (m), and
 # each foot's world velocity (m/s), the joint angles (rad), each foot's position (m) and orientation (wxyz).
@@ -73,15 +74,16 @@ class ContactMonitor(LeafSystem):
         self.DeclareVectorOutputPort("foot_force", len(FOOT_FORCE_FIELDS), self._calc_foot_force)
 
     def _calc_foot_force(self, context: Context, output: BasicVector) -> None:
-        forces = self._forces_and_points(context)[0]
+        forces = self._forces_and_points(context, with_points=False)[0]
         output.SetFromVector([forces[s] for s in SIDES])
 
     def _calc(self, context: Context, output: BasicVector) -> None:
         forces, points, weights = self._forces_and_points(context)
         output.SetFromVector(foot_contact_vector(forces, np.array(points).reshape(-1, 2), np.array(weights)))
 
-    def _forces_and_points(self, context: Context) -> tuple[dict[str, float], list, list]:
-        """Normal force per foot, and the loaded foot contact points (xy, above POINT_LOAD_N) with their forces."""
+    def _forces_and_points(self, context: Context, with_points: bool = True) -> tuple[dict[str, float], list, list]:
+        """Normal force per foot, and (`with_points`) the loaded foot contact points (xy, above POINT_LOAD_N) with
+        their forces."""
         results: ContactResults = self._contact_input.Eval(context)
         forces = {s: 0.0 for s in SIDES}
         points, weights = [], []
@@ -92,7 +94,7 @@ class ContactMonitor(LeafSystem):
                 continue
             fz = sign * info.contact_force()[2]  # force on the foot, world z
             forces[side] += fz
-            if fz > POINT_LOAD_N:
+            if with_points and fz > POINT_LOAD_N:
                 points.append(info.contact_point()[:2])
                 weights.append(fz)
         for i in range(results.num_hydroelastic_contacts()):
@@ -103,7 +105,7 @@ class ContactMonitor(LeafSystem):
                 continue
             fz = sign * info.F_Ac_W().translational()[2]
             forces[side] += fz
-            if fz > POINT_LOAD_N:  # a loaded surface: its vertices share the force
+            if with_points and fz > POINT_LOAD_N:  # a loaded surface: its vertices share the force
                 mesh = surface.poly_mesh_W() if not surface.is_triangle() else surface.tri_mesh_W()
                 vertices = np.array([mesh.vertex(v)[:2] for v in range(mesh.num_vertices())])
                 points.extend(vertices)
@@ -186,8 +188,8 @@ class MonitorLogs:
 
 
 def AddMonitors(builder: DiagramBuilder, g1: G1Handles, *, period: float = robot.CONTROL_PERIOD_S) -> MonitorLogs:
-    """Add contact and body monitors to a G1 diagram and log them every `period` seconds (the foot forces at
-    every plant step, for touchdown impacts)."""
+    """Add contact and body monitors to a G1 diagram and log them every `period` seconds (the foot forces at every
+    plant step, for touchdown impacts)."""
     contact = builder.AddNamedSystem("contact_monitor", ContactMonitor(g1.plant, g1.scene_graph, g1.model))
     builder.Connect(g1.plant.get_contact_results_output_port(), contact.GetInputPort("contact_results"))
     bodies = builder.AddNamedSystem("body_monitor", BodyMonitor(g1.plant, g1.model))
