@@ -11,6 +11,7 @@ the notebooks).
 from __future__ import annotations
 
 import dataclasses
+import html
 import time
 from pathlib import Path
 from typing import Callable
@@ -191,13 +192,26 @@ def _failures(run: dict) -> str:
     return ", ".join(run["gate_failures"]) if run["gate_failures"] else "pass"
 
 
+def _md(text: str) -> str:
+    """A name from a file (or a user) as literal text in markdown: HTML and table syntax escaped."""
+    return html.escape(str(text)).replace("|", "&#124;").replace("`", "&#96;")
+
+
+def _by_source(report: dict) -> dict[str, list[dict]]:
+    """The report's actions grouped by the source kind in their name ("mocap/131_02" -> "mocap")."""
+    out: dict[str, list[dict]] = {}
+    for name, r in report["actions"].items():
+        out.setdefault(name.split("/")[0] if "/" in name else "actions", []).append(r)
+    return out
+
+
 def report_markdown(report: dict) -> str:
     """The report as a page a person reads: verdicts first, then the figures against the gate."""
     s, sims, gate = report["summary"], report["simulators"], report["gate"]
     lines = [
-        f"# Verification report: {report['title']}",
+        f"# Verification report: {_md(report['title'])}",
         "",
-        f"Policy `{report['policy']}` ({report['policy_kind']}); simulators: {', '.join(sims)}; "
+        f"Policy {_md(report['policy'])} ({report['policy_kind']}); simulators: {', '.join(sims)}; "
         f"{report['created']}.",
         "",
         f"**{s['passed']} of {s['actions']} actions pass in Drake**"
@@ -217,7 +231,13 @@ def report_markdown(report: dict) -> str:
                 at = run["fell_at_s"] if run["fell_at_s"] is not None else run["tracking_breakdown_at_s"]
                 failures += f" ({at:.2f} s)"
             cells = [_cell(run, key, digits, scale) for _, key, digits, scale in FIGURE_COLUMNS]
-            lines.append(f"| {name} | {sim} | {failures} | " + " | ".join(cells) + " |")
+            lines.append(f"| {_md(name)} | {sim} | {failures} | " + " | ".join(cells) + " |")
+    sources = _by_source(report)
+    if len(sources) > 1:
+        lines += ["", "## By source", "", "| source | clips | pass in Drake | Drake MPJPE mm (mean) |", "|---|---|---|---|"]
+        for source, runs in sources.items():
+            passed = sum(r["verdict"] == "pass" for r in runs)
+            lines.append(f"| {source} | {len(runs)} | {passed} | {np.mean([r['drake']['mpjpe_mm'] for r in runs]):.1f} |")
     lines += ["", "## The gate (`systems/verify.yaml`)", "",
               "| failure mode | figure | limit |", "|---|---|---|"]
     from vpa_drake.gate import CHECKS
@@ -233,7 +253,7 @@ def report_markdown(report: dict) -> str:
     for name, r in report["actions"].items():
         for sim in sims:
             by_group = r[sim]["mpjpe_by_group_mm"]
-            lines.append(f"| {name} | {sim} | " + " | ".join(_fmt(by_group[g]) for g in groups) + " |")
+            lines.append(f"| {_md(name)} | {sim} | " + " | ".join(_fmt(by_group[g]) for g in groups) + " |")
     lines += ["", "Failure modes: the paper's *loss of balance* (a fall), *unstable recovery* (a fall after the robot "
               "was disturbed and recovered once), *tracking breakdown* (mean keypoint deviation over 0.5 m without a "
               "fall); the gate's *poor tracking*, *foot skating*, *stomping*, *torque saturation*, *self-collision*. "
