@@ -1,9 +1,11 @@
 # DAgger student distilled from the teacher on the same clips: the student acts, the teacher labels.
+# Stage 6 (the generalist): the motion library's train split beside the eight actions, as the teacher's stage 6;
+# the peer box clip left out (its source is held out). Starts from the committed student (distill.student_init).
 env:
   motions:
     - "models/motions/eight/*.npz"
     - "models/motions/eight_net/*.npz"
-    - "../shared/data/mocap/omomo/sub3_largebox_003_g1_reference.npz"
+  library: out/library
   num_envs: 256
 distill:
   teacher_checkpoint: runs/teacher/latest.pt
