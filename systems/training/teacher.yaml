@@ -14,7 +14,9 @@
 #      shared mocap of the train subjects, DeepMimic clips, the catalogue with 4 seeds, mirrored and at 0.8x/1.2x)
 #      beside the eight actions; the peer box clip left out (its source, OMOMO's subject 3, is held out); starts
 #      drawn toward recent failures (env.sampling); payload, motor strength, latency and observation noise in the
-#      domain randomisation (env.randomization's defaults).
+#      domain randomisation (env.randomization's defaults). From iteration 9,030 with the landing-speed term (feet
+#      landing -10): the generalist stopped sliding (stance slip p95 3-9 mm in Drake on the eight) but stomped
+#      (touchdown p99 3.2-3.4 body weights in Drake, where MuJoCo's soft contact read under 1.2).
 env:
   motions:
     - "models/motions/eight/*.npz"
@@ -28,6 +30,7 @@ env:
     feet_air_time: -1.0
     feet_slip: -10.0
     feet_impact: -5.0
+    feet_landing: -10.0
     torque_limit: -2.0
     self_collision: -100.0
 seed: 0

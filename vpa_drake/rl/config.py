@@ -67,6 +67,7 @@ class RewardWeights:
     feet_air_time: float = -0.81
     feet_slip: float = -0.002
     feet_impact: float = -1.0
+    feet_landing: float = -1.0
     action_rate: float = -0.1
     torque: float = -1.0e-5
     torque_limit: float = -1.0
@@ -89,6 +90,8 @@ class RewardScales:
     # A foot's peak normal force above this many body weights in a control step pays the impact penalty (walking
     # loads a foot with 1.1-1.5; the verification gate allows 3 at the 99th percentile).
     impact_threshold_body_weights: float = 2.0
+    # Feet whose ankle is within this of its flat-foot height (m) pay the landing-speed penalty.
+    landing_height_m: float = 0.03
     # Torques above this fraction of an actuator's effort limit pay the torque-limit penalty.
     torque_limit_fraction: float = 0.9
     # Arms deeper than this in the trunk (m) pay the self-collision penalty (the primitive geometry of an arm resting

@@ -24,6 +24,11 @@ from vpa_drake.rl.rewards import RewardInputs, compute_terms, soft_limits, total
 from vpa_drake.rl.terminations import failures
 
 
+_ANKLES = [robot.KEYPOINT_NAMES.index(f"{side}_ankle") for side in ("left", "right")]
+# The ankle keypoint's height when its sole is flat on the ground (the sole spheres' bottoms below the ankle).
+_FLAT_ANKLE_HEIGHT_M = -(robot.SOLE_SPHERES[0][2] - robot.SOLE_SPHERE_RADIUS)
+
+
 class TrackingEnv:
     """N G1s tracking reference clips. `step(actions)` -> (obs, rewards, dones, extras) as rsl_rl expects."""
 
@@ -158,7 +163,8 @@ class TrackingEnv:
             joint_pos=qpos[:, 7:], ref_joint_pos=ref.joint_pos, keypoints=kp, ref_keypoints=ref.keypoints,
             root_lin_vel=qvel[:, 0:3], ref_root_lin_vel=ref.root_lin_vel, root_quat=qpos[:, 3:7],
             ref_root_quat=ref.root_quat, contact=loaded_now(r.foot_force, robot.BODY_WEIGHT_N),
-            ref_contact=ref.stance, foot_vel=r.foot_vel, foot_force_mean=r.foot_force_mean, action=action,
+            ref_contact=ref.stance, foot_vel=r.foot_vel, foot_force_mean=r.foot_force_mean,
+            ankle_height=kp[:, _ANKLES, 2] - _FLAT_ANKLE_HEIGHT_M, action=action,
             prev_action=self.prev_action, torque=r.torque, arm_distance=r.arm_distance, terminated=terminated,
         ), self.cfg.reward_scales, self.limits)
         reward = total_reward(terms, self.cfg.reward_weights, self.dt)

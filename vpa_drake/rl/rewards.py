@@ -73,6 +73,14 @@ def feet_impact(force: torch.Tensor, weight_n: float, threshold_body_weights: fl
     return (force / weight_n - threshold_body_weights).clamp(min=0.0).sum(-1)
 
 
+def feet_landing(foot_vel: torch.Tensor, ankle_height: torch.Tensor, low_m: float) -> torch.Tensor:
+    """Squared downward speed of feet within `low_m` of the ground (ankle above its flat-foot height): a foot that
+    lands hard. MuJoCo's soft contact spreads a stomp's impulse over many milliseconds, so the force it reads
+    stays low; the landing speed is what Drake's stiff contact (and a real foot) turns into an impact."""
+    low = (ankle_height < low_m).float()
+    return (low * (-foot_vel[..., 2]).clamp(min=0.0) ** 2).sum(-1)
+
+
 def action_rate(action: torch.Tensor, prev_action: torch.Tensor) -> torch.Tensor:
     """Squared change of the policy output between control steps."""
     return ((action - prev_action) ** 2).sum(-1)
@@ -119,6 +127,7 @@ class RewardInputs:
     ref_contact: torch.Tensor  # (N, 2) bool: the reference's feet in stance (contact.ROBOT_SOLE)
     foot_vel: torch.Tensor  # (N, 2, 3)
     foot_force_mean: torch.Tensor  # (N, 2) normal force per foot averaged over the control step (N)
+    ankle_height: torch.Tensor  # (N, 2) ankle keypoint height above its flat-foot height (m)
     action: torch.Tensor
     prev_action: torch.Tensor
     torque: torch.Tensor
@@ -146,6 +155,7 @@ def compute_terms(x: RewardInputs, s: RewardScales, limits: tuple[torch.Tensor, 
         "feet_air_time": feet_air_time(x.contact, x.ref_contact),
         "feet_slip": feet_slip(x.contact, x.foot_vel),
         "feet_impact": feet_impact(x.foot_force_mean, robot.BODY_WEIGHT_N, s.impact_threshold_body_weights),
+        "feet_landing": feet_landing(x.foot_vel, x.ankle_height, s.landing_height_m),
         "action_rate": action_rate(x.action, x.prev_action),
         "torque": torque(x.torque),
         "torque_limit": torque_limit(x.torque, _EFFORT_LIMIT, s.torque_limit_fraction),
