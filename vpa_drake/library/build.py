@@ -107,7 +107,7 @@ def build_library(output: str | Path, config: LibraryConfig = LibraryConfig(), *
                   progress: bool = True) -> dict:
     """Build (or resume building) the library in `output`; returns the manifest."""
     from vpa_drake.library.checks import CHECKS_VERSION, check_clip
-    from vpa_drake.retarget.ik import IKConfig, IKRetargeter
+    from vpa_drake.retarget.ik import IK_VERSION, IKConfig, IKRetargeter
     from vpa_drake.sim.self_collision import SelfCollisionChecker
 
     output = Path(output)
@@ -116,7 +116,9 @@ def build_library(output: str | Path, config: LibraryConfig = LibraryConfig(), *
     manifest = read_manifest(output)
     clips: dict = manifest["clips"]
     manifest["config"] = {k: str(v) if isinstance(v, Path) else v for k, v in vars(config).items()}
-    ik = IKRetargeter(IKConfig(fps=config.fps))
+    ik_config = IKConfig(fps=config.fps)
+    ik = IKRetargeter(ik_config)
+    retargeter = f"ik {IK_VERSION} {ik_config}"
     checker = SelfCollisionChecker()
     sources = plan_sources(config)
     skipped: dict[str, str] = manifest.setdefault("skipped", {})
@@ -128,7 +130,7 @@ def build_library(output: str | Path, config: LibraryConfig = LibraryConfig(), *
     if stale:
         write_json_atomic(output / MANIFEST, manifest)
     for source in tqdm(sources, desc="library", unit="source", disable=not progress):
-        digest = source.content_hash()
+        digest = source.content_hash(retargeter)
         done = [e for e in clips.values() if e["source"] == source.name]
         if done and all(e["content_hash"] == digest and (output / "clips" / e["file"]).is_file() for e in done):
             continue

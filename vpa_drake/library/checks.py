@@ -5,7 +5,8 @@ Bounds and why:
 - ground: no sole point more than 1 cm below the floor, and no stretch longer than 0.5 s with both feet more than
   3 cm above it (a jump's flight lasts 0.2-0.4 s; longer is a mocap artefact or a motion off the ground);
 - speed: every joint under its velocity limit (robot.VELOCITY_LIMIT: 20 rad/s at the knees, 32-37 elsewhere), the
-  root under 3 m/s (a jog) and its acceleration, averaged over 0.1 s, under 20 m/s^2 (2 g);
+  root under 3 m/s (a jog) and its acceleration, averaged over 0.1 s, under 30 m/s^2 (3 g: a jump's landing; video
+  poses, noisier, reach 2-3 g walking);
 - self-collision: an arm deeper than 1 cm in the trunk for no more than 0.2 s (the verification gate's depth);
 - the IK solved at least 95 % of the frames.
 """
@@ -22,12 +23,12 @@ from vpa_drake.retarget.feet import sole_heights, stance_drift_mm
 from vpa_drake.retarget.motion import RobotMotion
 
 # Bumped whenever a bound or figure changes: a library build re-checks clips checked by another version.
-CHECKS_VERSION = 2
+CHECKS_VERSION = 3
 MAX_BELOW_GROUND_M = 0.01
 FLOATING_HEIGHT_M = 0.03
 MAX_FLOATING_S = 0.5
 MAX_ROOT_SPEED_MPS = 3.0
-MAX_ROOT_ACCEL_MPS2 = 20.0
+MAX_ROOT_ACCEL_MPS2 = 30.0
 ACCEL_WINDOW_S = 0.1
 SELF_COLLISION_DEPTH_M = 0.01
 MAX_SELF_COLLISION_S = 0.2
@@ -92,7 +93,7 @@ def check_clip(motion: RobotMotion, *, failed_frames: int = 0, self_collision_m:
         ("max_floating_s", figures["max_floating_s"] > MAX_FLOATING_S, "both feet off the ground too long"),
         ("max_joint_speed_fraction", joint_speed > 1.0, "a joint faster than its velocity limit"),
         ("max_root_speed_mps", figures["max_root_speed_mps"] > MAX_ROOT_SPEED_MPS, "the body faster than a jog"),
-        ("max_root_accel_mps2", figures["max_root_accel_mps2"] > MAX_ROOT_ACCEL_MPS2, "the body accelerates over 2 g"),
+        ("max_root_accel_mps2", figures["max_root_accel_mps2"] > MAX_ROOT_ACCEL_MPS2, "the body accelerates over 3 g"),
         ("self_collision_s", figures["self_collision_s"] > MAX_SELF_COLLISION_S, "an arm through the body"),
         ("solved_fraction", figures["solved_fraction"] < MIN_SOLVED_FRACTION, "the IK failed on many frames"),
     )

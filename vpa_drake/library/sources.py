@@ -66,10 +66,10 @@ class Source:
         """Recorded from a person (not generated)."""
         return self.kind != "catalogue"
 
-    def content_hash(self) -> str:
-        """SHA-1 of the source file, or of the generator's name and parameters: a rebuilt library redoes a clip only
-        when its source changed."""
-        digest = hashlib.sha1(self.name.encode())
+    def content_hash(self, retargeter: str = "") -> str:
+        """SHA-1 of the source file (or of the generator's name and parameters) and of `retargeter` (what made the
+        clip: the IK's version and config): a rebuilt library redoes a clip only when either changed."""
+        digest = hashlib.sha1((self.name + retargeter).encode())
         if self.file:
             digest.update(Path(self.file).read_bytes())
         return digest.hexdigest()

@@ -40,6 +40,9 @@ from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id, quat_ve
 from vpa_drake.retarget.targets import LIMBS, TargetConfig, Targets, make_targets
 from vpa_drake.sim.plant import parse_g1, qpos_to_drake_order
 
+# Bumped when the retargeter's output changes for the same config (a library rebuilt by another version redoes its
+# clips).
+IK_VERSION = 2
 # Human body frame -> G1 body whose orientation follows it.
 ORIENTED_BODIES = {"pelvis": "pelvis", "chest": "torso_link"}
 SOLVERS = ("newton", "snopt")
@@ -83,6 +86,7 @@ class IKConfig:
     foot_flat_weight: float = 5.0
     temporal_weight: float = 0.05
     ankle_temporal_weight: float = 1.0
+    first_frame_scale: float = 20.0
     stance_tolerance_m: float = 2.5e-4
     solver: str = "newton"
     step_tolerance: float = 1e-3
@@ -155,6 +159,7 @@ class IKRetargeter:
         ankles = [robot.QPOS_JOINTS.start + i for i, n in enumerate(robot.JOINT_NAMES) if "_ankle_" in n]
         self._temporal_weights = np.full(len(robot.QPOS_NAMES), config.temporal_weight)  # per qpos coordinate
         self._temporal_weights[ankles] = config.ankle_temporal_weight
+        self._frame_weights = self._temporal_weights  # this frame's (solve_frame sets them)
         if config.solver == "snopt":
             self._build_program()
 
@@ -257,7 +262,7 @@ class IKRetargeter:
     def _solve_snopt(self, guess: np.ndarray, start: np.ndarray, lower: np.ndarray, upper: np.ndarray
                      ) -> tuple[np.ndarray, bool]:
         """One SNOPT solve of the program (qpos in and out)."""
-        w, q_guess = self.to_drake(self._temporal_weights), self.to_drake(guess)
+        w, q_guess = self.to_drake(self._frame_weights), self.to_drake(guess)
         # (q - g)' W (q - g) = 1/2 q'(2W)q - 2(Wg)'q + g'Wg
         self._temporal.UpdateCoefficients(2 * np.diag(w), -2 * w * q_guess, q_guess @ (w * q_guess))
         zeros = np.zeros(len(self._slack))
@@ -279,7 +284,7 @@ class IKRetargeter:
         lightly damped step is below step_tolerance with the foot rows held to feasibility_tolerance (m)."""
         c = self.config
         model, m, rows = self._residuals.model, 3 * self._num_tracking, self._rows
-        w = self._temporal_weights
+        w = self._frame_weights
         finite_lo, finite_hi = np.isfinite(lower), np.isfinite(upper)
         tangent = np.eye(len(start), model.nv, -1)  # d qpos / d qvel: identity but for the quaternion block
         tangent[:3, :3] = np.eye(3)
@@ -357,6 +362,7 @@ class IKRetargeter:
         c = self.config
         m = self._num_tracking
         self._targets[:m], self._sqrt_weights[:m] = self.frame_terms(targets, t)
+        self._frame_weights = self._temporal_weights * (c.first_frame_scale if t == 0 else 1.0)
         lower, upper = self._foot_lower.copy(), self._foot_upper.copy()
         for k, xy in pins.items():
             rows = slice(len(lower) - 4 + 2 * k, len(lower) - 2 + 2 * k)
