@@ -190,10 +190,16 @@ class TrackingEnv:
                 "prev_action": self.prev_action.clone(), "history": self.history.buffer.clone(),
                 "dr": {k: v.clone() for k, v in self.dr.items()}, "generator": self.gen.get_state(),
                 "sampler": self.sampler.state_dict(), "ctrl": torch.from_numpy(self.backend.ctrl.copy()),
+                "clip_frames": self.lib.num_frames.clone(),
                 "obs": {k: v.clone() for k, v in self._obs.items()}}
 
+    def same_clips(self, state: dict) -> bool:
+        """Whether `state` (a `state_dict()`) was saved over the same clips (count and lengths) as this env's."""
+        frames = state.get("clip_frames")
+        return frames is not None and torch.equal(frames, self.lib.num_frames)
+
     def load_state_dict(self, state: dict) -> None:
-        """Restore `state_dict()` output (same num_envs)."""
+        """Restore `state_dict()` output (same num_envs and clips)."""
         self._full[:] = state["full"]
         self._sensors[:] = state["sensors"]
         self.clip[:], self.time[:] = state["clip"], state["time"]

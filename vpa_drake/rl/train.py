@@ -130,7 +130,7 @@ def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool
             raise InputError(f"{ckpt_path} is a {ckpt['kind']} checkpoint, not {kind}")
         alg.load(ckpt["alg"], None if kind == "teacher" else {"student": True, "teacher": True, "optimizer": True},
                  strict=True)
-        if json.loads(ckpt["config"])["env"] == json.loads(json.dumps(to_dict(cfg.env))):
+        if json.loads(ckpt["config"])["env"] == json.loads(json.dumps(to_dict(cfg.env))) and env.same_clips(ckpt["env"]):
             env.load_state_dict(ckpt["env"])  # same clips and env: continue bit-for-bit
         torch.set_rng_state(ckpt["torch_rng"])
         progress = {k: ckpt[k] for k in progress}
