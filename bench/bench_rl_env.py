@@ -36,20 +36,21 @@ class PairedPhysics:
 
     def __init__(self, backend: MujocoBackend) -> None:
         self.backend = backend
-        self.call: tuple[np.ndarray, np.ndarray] | None = None
+        self.call: tuple | None = None
         backend.step = self._step
 
-    def _step(self, ctrl: np.ndarray) -> None:
-        self.call = (self.backend.full.copy(), np.array(ctrl, dtype=np.float64))
-        MujocoBackend.step(self.backend, ctrl)
+    def _step(self, ctrl: np.ndarray, latency_substeps: np.ndarray | None = None) -> None:
+        self.call = (self.backend.full.copy(), np.array(ctrl, dtype=np.float64), self.backend._control.copy(),
+                     latency_substeps)
+        MujocoBackend.step(self.backend, ctrl, latency_substeps)
 
     def replay_last(self) -> float:
         """Seconds the last physics call takes alone from its recorded start; the state is restored after."""
         b = self.backend
         after = (b.full.copy(), b.sensors.copy(), b._control.copy(), b.warmstart.copy())
-        b.full[:] = self.call[0]
+        b.full[:], b._control[:] = self.call[0], self.call[2]
         t = time.perf_counter()
-        MujocoBackend.step(b, self.call[1])  # the class's method: not recorded
+        MujocoBackend.step(b, self.call[1], self.call[3])  # the class's method: not recorded
         dt = time.perf_counter() - t
         b.full[:], b.sensors[:], b._control[:], b.warmstart[:] = after
         return dt
