@@ -52,7 +52,8 @@ def write_run_plots(log: RunLog, path: str | os.PathLike, *, title: str, evaluat
     ax.plot(t, 1000 * log.support_margin_m, color="tab:purple", lw=1.0, label="CoP")
     if log.com is not None and log.support_polygon_xy is not None and len(t) >= 3:
         zmp = zmp_xy(t, log.com, smooth_samples=ZMP_SMOOTH_SAMPLES)
-        ax.plot(t, 1000 * polygon_margins(zmp, log.support_polygon_xy), color="tab:orange", lw=0.8, label="ZMP")
+        ax.plot(t, 1000 * polygon_margins(zmp, log.support_polygon_xy), color="tab:orange", lw=0.8,
+                label="ZMP (cart-table model: CoM only, no angular momentum; noisy at 50 Hz)")
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set(xlabel="time (s)", ylabel="margin (mm)",
            title="CoP and ZMP to the edge of the loaded contacts' polygon (+ inside; 0 on an edge or point support)")
