@@ -96,7 +96,8 @@ def test_observation_equals_the_mujoco_envs_for_the_same_state(tmp_path, motion,
     observed, _, _ = policy.observe(policy_context)
     assert set(observed) == set(groups)
     for group in groups:
-        assert np.abs(observed[group] - expected[group][0].numpy()).max() < 1e-6, group
+        # float32 on both sides, summed in different orders: a few units in the last place
+        np.testing.assert_allclose(observed[group], expected[group][0].numpy(), rtol=2e-6, atol=1e-6, err_msg=group)
 
 
 def test_zero_policy_falls_and_is_reported_as_a_fall(tmp_path, motion):
