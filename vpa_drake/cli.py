@@ -3,15 +3,32 @@
 A command module exposes `register(subparsers)`, which adds its parsers and sets `func` (called with the
 parsed args; its return value is the exit code). Heavy imports stay inside the command functions so
 `vpa --help` is instant.
+
+Exit status: 0 pass (or done), 1 a verdict failed (an action fails in Drake, a tracked clip or a stand run
+failed), 2 bad input (options, files, output paths; one line naming the file and field), 3 an internal error
+(one line and the path of a log file holding the traceback), 130 interrupted by Ctrl-C, 143 by SIGTERM. An
+interrupted command leaves nothing half-written.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
+import signal
 import sys
+import tempfile
+import threading
+import time
+import traceback
+from pathlib import Path
 
-from vpa_drake.errors import InputError
+from vpa_drake.errors import InputError, Terminated
+
+EXIT_PASS, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+EXIT_SIGINT, EXIT_SIGTERM = 130, 143
+MAX_MESSAGE_CHARS = 600
+LOG_DIR_ENV = "VPA_LOG_DIR"  # where tracebacks of internal errors go (default: <tmp>/vpa-logs)
 
 # Modules that contribute commands, in the order `vpa --help` lists them.
 COMMAND_MODULES = (
@@ -26,10 +43,19 @@ COMMAND_MODULES = (
 )
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """argparse, with a usage error as one line (the usage itself is in --help)."""
+
+    def error(self, message: str):
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {one_line(message)} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The full `vpa` parser with every registered command."""
-    parser = argparse.ArgumentParser(
-        prog="vpa", description="vpa-drake: teach a Unitree G1 construction actions from video, verify in Drake."
+    parser = OneLineParser(
+        prog="vpa", description="vpa-drake: teach a Unitree G1 construction actions from video, verify in Drake.",
+        epilog="exit status: 0 pass, 1 verdict fail, 2 bad input, 3 internal error (see the log it names), "
+               "130/143 interrupted",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in COMMAND_MODULES:
@@ -37,14 +63,66 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Entry point of the `vpa` console script."""
-    args = build_parser().parse_args(argv)
+def one_line(text: object) -> str:
+    """A message on one line, at most MAX_MESSAGE_CHARS long."""
+    text = " ".join(str(text).split())
+    return text if len(text) <= MAX_MESSAGE_CHARS else text[: MAX_MESSAGE_CHARS - 3] + "..."
+
+
+def verdict_exit(passed: int, total: int) -> int:
+    """0 when every judged action passed, 1 otherwise."""
+    return EXIT_PASS if total > 0 and passed == total else EXIT_FAIL
+
+
+def write_crash_log(command: str, argv: list[str]) -> Path | None:
+    """The current exception's traceback in a log file; its path, or None if no log can be written."""
+    folder = Path(os.environ.get(LOG_DIR_ENV) or Path(tempfile.gettempdir()) / "vpa-logs")
     try:
+        folder.mkdir(parents=True, exist_ok=True)
+        path = folder / f"vpa-{command}-{time.strftime('%Y%m%d-%H%M%S')}-{os.getpid()}.log"
+        path.write_text(f"vpa {' '.join(argv)}\n\n{traceback.format_exc()}")
+        return path
+    except OSError:
+        return None
+
+
+def _raise_terminated(signum, frame) -> None:
+    raise Terminated()
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the `vpa` console script (see the module docstring for the exit status)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    command = "vpa"
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main_thread else None
+    try:
+        args = build_parser().parse_args(argv)
+        command = f"vpa {args.command}"
         return int(args.func(args) or 0)
     except InputError as err:
-        print(f"vpa {args.command}: error: {err}", file=sys.stderr)
-        return 2
+        print(f"{command}: error: {one_line(err)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Terminated:
+        print(f"{command}: terminated; nothing half-written was kept", file=sys.stderr)
+        return EXIT_SIGTERM
+    except KeyboardInterrupt:
+        print(f"{command}: interrupted; nothing half-written was kept", file=sys.stderr)
+        return EXIT_SIGINT
+    except OSError as err:  # the file system refused (disk full, permissions): the environment, not the code
+        log = write_crash_log(command.removeprefix("vpa "), argv)
+        where = f" {err.filename}" if err.filename else ""
+        print(f"{command}: error: {one_line(err.strerror or err)}:{where}" + (f" (details: {log})" if log else ""),
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception as err:  # noqa: BLE001 - the last resort: one line and a log, never a traceback
+        log = write_crash_log(command.removeprefix("vpa "), argv)
+        print(f"{command}: internal error: {one_line(f'{type(err).__name__}: {err}')}"
+              + (f"; details in {log}" if log else ""), file=sys.stderr)
+        return EXIT_INTERNAL
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":
