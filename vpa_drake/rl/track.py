@@ -23,6 +23,8 @@ from vpa_drake.rl.config import EnvConfig, Randomization
 from vpa_drake.rl.env import TrackingEnv
 from vpa_drake.rl.export import Policy, load_policy
 from vpa_drake.rl.mujoco_monitor import MujocoRecorder
+from vpa_drake.run_checks import apply_run_failure, run_failure
+from vpa_drake.validation import unique_names
 
 
 def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None, *,
@@ -75,8 +77,12 @@ def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None, *,
     wall = time.perf_counter() - start
     log = recorder.run_log(wall)
     ended = float(log.times[-1]) if failure is not None else None
-    return evaluate_run(log), {"terminated": failure is not None, "terminated_at_s": ended,
-                               "termination": failure, "log": log}
+    warnings = sum(int(d.warning[i].number) for d in backend.datas for i in range(len(d.warning)))
+    check = run_failure(simulated_s=float(log.times[-1]), clip_s=(motion.num_frames - 1) / motion.fps,
+                        tolerance_s=robot.CONTROL_PERIOD_S / 2, times=log.times, warnings=warnings,
+                        state=(log.keypoints, log.joint_pos, log.pelvis_quat_wxyz))
+    return apply_run_failure(evaluate_run(log), check), {"terminated": failure is not None, "terminated_at_s": ended,
+                                                         "termination": failure, "log": log}
 
 
 def _fallen_for(recorder: MujocoRecorder, seconds: float) -> bool:
@@ -106,9 +112,10 @@ def track(policy_path: str | Path, motion_path: str | Path, output_dir: str | Pa
 
 
 def track_many(policy_path: str | Path, motion_paths: list[str], output_dir: str | Path) -> dict:
-    """`track` each clip into OUTPUT/<clip name>/; write OUTPUT/summary.json (means, completions)."""
+    """`track` each clip into OUTPUT/<clip name>/ (names sanitised and made distinct); write OUTPUT/summary.json
+    (means, completions)."""
     output_dir = Path(output_dir)
-    runs = {Path(m).stem: track(policy_path, m, output_dir / Path(m).stem) for m in motion_paths}
+    runs = {name: track(policy_path, m, output_dir / name) for name, m in zip(unique_names(motion_paths), motion_paths)}
     summary = {
         "policy": str(policy_path),
         "clips": len(runs),

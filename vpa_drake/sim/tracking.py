@@ -22,6 +22,7 @@ from vpa_drake.evaluation import RunLog, evaluate_run
 from vpa_drake.gate import Gate
 from vpa_drake.retarget.feet import reference_stance
 from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.run_checks import apply_run_failure, run_failure
 from vpa_drake.sim.meshcat_io import AddScenarioRecording, save_recording, start_recording
 from vpa_drake.sim.meshcat_overlays import animate_foot_contact, follow_camera
 from vpa_drake.sim.metrics import FALL_PELVIS_HEIGHT_M
@@ -118,13 +119,16 @@ def run_drake_tracking(
     wall_s = time.perf_counter() - start
     weight = plant.CalcTotalMass(plant_context, [model]) * robot.GRAVITY
     log = with_self_collision(_run_log(built, context, motion, wall_s, weight))
+    check = run_failure(simulated_s=context.get_time(), clip_s=(motion.num_frames - 1) / motion.fps,
+                        tolerance_s=robot.CONTROL_PERIOD_S / 2, times=log.times,
+                        state=(log.keypoints, log.joint_pos, log.pelvis_quat_wxyz))
     if built.visualizer is not None and html_path is not None:
         follow_camera(built.meshcat, log.times, log.keypoints[:, robot.KEYPOINT_NAMES.index("pelvis"), :2])
         animate_foot_contact(built.meshcat, log)
         if decorate is not None:
             decorate(built.meshcat)
         save_recording(built.visualizer, built.meshcat, html_path)
-    return evaluate_run(log, gate), log
+    return apply_run_failure(evaluate_run(log, gate), check), log
 
 
 def _run_log(built: TrackingDiagram, context, motion: RobotMotion, wall_s: float, body_weight_n: float) -> RunLog:
