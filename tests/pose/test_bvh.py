@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from vpa_drake.errors import InputError
-from vpa_drake.pose.bvh import parse_bvh
+from vpa_drake.pose.bvh import parse_bvh, read_bvh
 from vpa_drake.pose.motion import HUMAN_JOINTS
-from vpa_drake.pose.readers import read_motion
+from vpa_drake.pose.readers import MocapOptions, read_motion
 
 # Motive-native names, cm, Y-up, facing +z (left = +x): (name, parent, offset).
 TINY_JOINTS = (
@@ -111,8 +111,10 @@ def test_tiny_bvh_kinematics_units_and_axes(tmp_path):
 def test_units_and_up_axis_overrides(tmp_path):
     path = write_tiny_bvh(tmp_path / "tiny.bvh")
     cm = read_motion(path)
-    mm = read_motion(path, units="mm")
+    mm = read_bvh(path, MocapOptions(units="mm"))  # the reader converts; read_motion refuses the 15 cm person
     np.testing.assert_allclose(mm.bone_lengths(), cm.bone_lengths() / 10.0, rtol=1e-5)
+    with pytest.raises(InputError, match="m from ankle to head"):
+        read_motion(path, units="mm")
     lying = read_motion(path, up_axis="z")  # wrong on purpose: the body lies along -y
     assert np.ptp(lying.joints[0, :, 2]) < 0.2 < np.ptp(cm.joints[0, :, 2])
     with pytest.raises(InputError, match="unknown units"):

@@ -19,12 +19,15 @@ def test_pose_bvh_with_preview(tmp_path, capsys):
     assert "wrote" in capsys.readouterr().out
 
 
-def test_pose_overrides(tmp_path):
+def test_pose_overrides(tmp_path, capsys):
     out = tmp_path / "out.npz"
-    assert main(["pose", str(write_tiny_bvh(tmp_path / "tiny.bvh")), "-o", str(out), "--units", "mm",
+    assert main(["pose", str(write_tiny_bvh(tmp_path / "tiny.bvh")), "-o", str(out), "--units", "cm",
                  "--fps", "60", "--skeleton", "motive_native", "--no-progress"]) == 0
     motion = HumanMotion.load(out)
-    assert motion.fps == 60.0 and np.ptp(motion.joints[0, :, 2]) < 0.2  # mm: a 17 cm "person"
+    assert motion.fps == 60.0 and 1.4 < np.ptp(motion.joints[0, :, 2]) < 2.0
+    assert main(["pose", str(tmp_path / "tiny.bvh"), "-o", str(tmp_path / "mm.npz"), "--units", "mm"]) == 2
+    assert "0.152 m from ankle to head" in capsys.readouterr().err  # mm: a 15 cm "person" is refused
+    assert not (tmp_path / "mm.npz").exists()
 
 
 def test_pose_shared_c3d(shared_data, tmp_path):

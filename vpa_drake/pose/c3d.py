@@ -20,6 +20,7 @@ names them.
 from __future__ import annotations
 
 import os
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -28,6 +29,7 @@ import numpy as np
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HUMAN_JOINTS, JOINT_INDEX, HumanMotion
 from vpa_drake.pose.readers import MocapOptions, derive_joints, finish_motion, normalise_name
+from vpa_drake.validation import call_isolated, check_fps
 
 
 @dataclass(frozen=True)
@@ -114,6 +116,9 @@ TRUNK_FALLBACKS: dict[str, tuple[str, float]] = {
     "right_forearm": ("right_arm", -0.6),
     "right_hand": ("right_forearm", -0.5),
 }
+# ezc3d hangs on some damaged parameter sections: a parse taking longer than this (s, plus 1 s per MB) is stopped.
+PARSE_TIMEOUT_S = 10.0
+PARSE_BYTES_PER_S = float(1 << 20)
 REQUIRED_JOINTS = tuple(j for j in HUMAN_JOINTS if j not in TRUNK_FALLBACKS)
 _PELVIS_BACK = (("LPSI", "RPSI"), ("SACR",))
 
@@ -126,18 +131,65 @@ class Markers:
     confidence: dict[str, np.ndarray]
 
 
-def _load_points(path: Path) -> tuple[dict[str, np.ndarray], float, str | None]:
-    """Raw canonical markers (T, 3) with NaN where unseen, the point rate and the declared unit."""
+def check_c3d_header(path: Path) -> int | None:
+    """The frame count the C3D header declares (None beyond 65535 frames, where the parameters hold it), after
+    checking the header against the file: the 0x50 key, a known processor, the parameter and data sections inside
+    the file and the declared frames' bytes present (a cut file is an error, not a shorter clip)."""
+    size = path.stat().st_size
+    with open(path, "rb") as f:
+        head = f.read(512)
+        if len(head) < 512 or head[1] != 0x50 or head[0] < 2 or head[0] * 512 > size:
+            raise InputError(f"{path}: not a C3D file (header block missing or damaged)")
+        f.seek((head[0] - 1) * 512 + 3)
+        processor = f.read(1)[0]
+    if processor not in (84, 85, 86):  # Intel, DEC, MIPS
+        raise InputError(f"{path}: not a C3D file (unknown processor type {processor} in the parameter section)")
+    endian = ">" if processor == 86 else "<"
+    points, analog, first, last = struct.unpack(endian + "4H", head[2:10])
+    raw = head[12:16]
+    scale = struct.unpack("<f", raw[2:4] + raw[0:2])[0] / 4 if processor == 85 else struct.unpack(endian + "f", raw)[0]
+    (data_start,) = struct.unpack(endian + "H", head[16:18])
+    if data_start <= head[0] or (data_start - 1) * 512 > size:
+        raise InputError(f"{path}: C3D data section (block {data_start}) outside the file or before its parameters")
+    if last == 65535 or last < first:
+        return None
+    frames = last - first + 1
+    word = 4 if scale < 0 else 2  # a negative scale factor: float samples
+    needed = (data_start - 1) * 512 + frames * (4 * points * word + analog * word)
+    if needed > size:
+        raise InputError(f"{path}: truncated: the header declares {frames} frames of {points} markers ({needed} bytes) "
+                         f"but the file holds {size} bytes")
+    return frames
+
+
+def _parse_c3d(path: str) -> tuple[list[str], list[str], np.ndarray, str | None, float]:
+    """ezc3d's reading of a C3D file as plain data: labels, descriptions, points (4, M, T), units, point rate.
+    Runs in a child process (`call_isolated`): ezc3d can crash on a damaged parameter section."""
     import ezc3d
 
     try:
-        c3d = ezc3d.c3d(str(path))
+        c3d = ezc3d.c3d(path)
     except Exception as err:  # ezc3d raises plain RuntimeError/IOError for unreadable files
-        raise InputError(f"{path}: cannot read as C3D ({err})") from err
+        raise InputError(f"{path}: cannot read as C3D ({str(err).split('.')[0][:160]})") from None
     point = c3d["parameters"]["POINT"]
-    labels = list(point["LABELS"]["value"])
-    descriptions = list(point.get("DESCRIPTIONS", {}).get("value", []))
-    points = np.asarray(c3d["data"]["points"][:3], dtype=float).transpose(2, 1, 0)  # (T, M, 3)
+    labels = [str(v) for v in point["LABELS"]["value"]]
+    descriptions = [str(v) for v in point.get("DESCRIPTIONS", {}).get("value", [])]
+    units = str(point.get("UNITS", {}).get("value", [""])[0]).strip().lower() or None
+    rates = point["RATE"]["value"]
+    return labels, descriptions, np.asarray(c3d["data"]["points"], dtype=float), units, float(rates[0]) if len(rates) else 0.0
+
+
+def _load_points(path: Path) -> tuple[dict[str, np.ndarray], float, str | None]:
+    """Raw canonical markers (T, 3) with NaN where unseen, the point rate and the declared unit."""
+    declared = check_c3d_header(path)
+    labels, descriptions, raw, units, rate = call_isolated(
+        _parse_c3d, str(path), what=str(path), timeout_s=PARSE_TIMEOUT_S + path.stat().st_size / PARSE_BYTES_PER_S)
+    if raw.ndim != 3 or raw.shape[0] < 3 or raw.shape[1] < len(labels):
+        raise InputError(f"{path}: C3D points ({raw.shape}) do not match its {len(labels)} POINT:LABELS")
+    if declared is not None and raw.shape[2] != declared:
+        raise InputError(f"{path}: truncated or damaged: the header declares {declared} frames, {raw.shape[2]} were read")
+    check_fps(rate, f"{path}: POINT:RATE")
+    points = raw[:3].transpose(2, 1, 0)  # (T, M, 3)
     if points.shape[0] == 0 or points.shape[1] == 0:
         raise InputError(f"{path}: the C3D file holds no marker frames")
     points[np.all(points == 0.0, axis=-1)] = np.nan  # C3D writes invalid samples as zeros
@@ -153,8 +205,6 @@ def _load_points(path: Path) -> tuple[dict[str, np.ndarray], float, str | None]:
         hit = next((by_name[normalise_name(a)] for a in aliases if normalise_name(a) in by_name), None)
         if hit is not None:
             markers[canonical] = points[:, hit]
-    units = str(point.get("UNITS", {}).get("value", [""])[0]).strip().lower() or None
-    rate = float(point["RATE"]["value"][0])
     return markers, rate, units
 
 

@@ -13,6 +13,9 @@ import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.fileio import save_npz_atomic
+from vpa_drake.validation import (
+    check_fps, check_frames, check_human_plausible, check_real_array, check_scalar, check_text, load_npz,
+)
 
 MAX_PERSON_GAP_S = 0.5  # video: shorter stretches without a person are interpolated and belong to the stretch around them
 
@@ -183,23 +186,21 @@ class HumanMotion:
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "HumanMotion":
-        """Read and validate a HumanMotion `.npz` (no pickles)."""
-        try:
-            with np.load(path, allow_pickle=False) as data:
-                missing = {"joints", "joint_names", "fps", "confidence"} - set(data.files)
-                if missing:
-                    raise InputError(f"{path}: not a HumanMotion file, missing arrays {sorted(missing)}")
-                names = tuple(str(n) for n in data["joint_names"])
-                if names != HUMAN_JOINTS:
-                    raise InputError(
-                        f"{path}: joint_names must be the 21 HUMAN_JOINTS in order, got {len(names)}: {names}"
-                    )
-                source = str(data["source"]) if "source" in data.files else str(path)
-                return cls(data["joints"], float(data["fps"]), data["confidence"], source)
-        except (OSError, ValueError) as err:
-            if isinstance(err, InputError):
-                raise
-            raise InputError(f"{path}: cannot read as .npz ({err})") from err
+        """Read and validate a HumanMotion `.npz` (no pickles; errors name the file and the array)."""
+        data = load_npz(path)
+        missing = {"joints", "joint_names", "fps", "confidence"} - set(data)
+        if missing:
+            raise InputError(f"{path}: not a HumanMotion file, missing arrays {sorted(missing)}")
+        names = check_text(data["joint_names"], f"{path}: joint_names")
+        if names != HUMAN_JOINTS:
+            raise InputError(f"{path}: joint_names must be the 21 HUMAN_JOINTS in order, got {len(names)}: {names}")
+        joints = check_real_array(data["joints"], f"{path}: joints")
+        confidence = check_real_array(data["confidence"], f"{path}: confidence")
+        fps = check_scalar(data["fps"], f"{path}: fps")
+        validate_human_arrays(joints, confidence, fps, what=str(path))
+        check_human_plausible(joints, str(path))
+        source = " ".join(check_text(data["source"], f"{path}: source")) if "source" in data else str(path)
+        return cls(joints, fps, confidence, source)
 
 
 def validate_human_arrays(joints: np.ndarray, confidence: np.ndarray, fps: float, *, what: str) -> None:
@@ -210,8 +211,8 @@ def validate_human_arrays(joints: np.ndarray, confidence: np.ndarray, fps: float
         raise InputError(f"{what}: the motion has no frames")
     if confidence.shape != joints.shape[:2]:
         raise InputError(f"{what}: confidence must have shape {joints.shape[:2]}, got {confidence.shape}")
-    if not np.isfinite(fps) or fps <= 0:
-        raise InputError(f"{what}: fps must be positive, got {fps}")
+    check_fps(fps, what)
+    check_frames(joints.shape[0], fps, what)
     bad = ~np.isfinite(joints).all(axis=(1, 2))
     if bad.any():
         raise InputError(

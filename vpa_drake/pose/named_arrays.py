@@ -17,6 +17,7 @@ from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HUMAN_JOINTS, HumanMotion
 from vpa_drake.pose.readers import MocapOptions, finish_motion, map_skeleton
 from vpa_drake.pose.skeletons import SKELETONS
+from vpa_drake.validation import check_real_array, check_scalar, check_text, load_npz
 
 POSITION_KEYS = ("joint_positions", "joints", "positions", "keypoints3d")
 
@@ -24,12 +25,8 @@ POSITION_KEYS = ("joint_positions", "joints", "positions", "keypoints3d")
 def read_npz(path: str | os.PathLike, options: MocapOptions = MocapOptions(), *, progress: bool = False) -> HumanMotion:
     """Read a HumanMotion npz or a named joint-position npz into a `HumanMotion`."""
     path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            arrays = {k: data[k] for k in data.files}
-    except (OSError, ValueError) as err:
-        raise InputError(f"{path}: cannot read as .npz ({err})") from err
-    names = tuple(str(n) for n in arrays.get("joint_names", ()))
+    arrays = load_npz(path)
+    names = check_text(arrays["joint_names"], f"{path}: joint_names") if "joint_names" in arrays else ()
     if "confidence" in arrays and names == HUMAN_JOINTS:
         return HumanMotion.load(path)
     key = next((k for k in POSITION_KEYS if k in arrays), None)
@@ -38,7 +35,7 @@ def read_npz(path: str | os.PathLike, options: MocapOptions = MocapOptions(), *,
             f"{path}: expected joint positions (one of {list(POSITION_KEYS)}) and joint_names; "
             f"found arrays {sorted(arrays)}"
         )
-    positions = np.asarray(arrays[key], dtype=float)
+    positions = check_real_array(arrays[key], f"{path}: {key}")
     if positions.ndim != 3 or positions.shape[2] != 3:
         raise InputError(f"{path}: {key} must have shape (T, N, 3), got {positions.shape}")
     if positions.shape[1] != len(names):
@@ -55,7 +52,7 @@ def read_npz(path: str | os.PathLike, options: MocapOptions = MocapOptions(), *,
             f"(first: frame {int(frames[0])}, joint {names[int(joints[0])]!r})"
         )
     human, skeleton = map_skeleton(positions, names, options.skeleton, what=str(path))
-    fps = options.fps or (float(arrays["fps"]) if "fps" in arrays else SKELETONS[skeleton]["fps"])
+    fps = options.fps or (check_scalar(arrays["fps"], f"{path}: fps") if "fps" in arrays else SKELETONS[skeleton]["fps"])
     return finish_motion(
         human, fps=fps, source=f"{path} [npz, skeleton={skeleton}]", options=options, file_units="m"
     )

@@ -24,6 +24,7 @@ from vpa_drake.pose.skeletons import (
     UNIT_SCALES,
     UP_AXIS_ROTATIONS,
 )
+from vpa_drake.validation import MAX_CLIP_S, check_fps, check_human_plausible, check_number
 
 
 @dataclass(frozen=True)
@@ -57,8 +58,10 @@ class MocapOptions:
             raise InputError(f"unknown up axis {self.up_axis!r}; choose one of {sorted(UP_AXIS_ROTATIONS)}")
         if self.skeleton is not None and self.skeleton not in SKELETONS:
             raise InputError(f"unknown skeleton {self.skeleton!r}; choose one of {sorted(SKELETONS)}")
-        if self.fps is not None and not (np.isfinite(self.fps) and self.fps > 0):
-            raise InputError(f"fps must be positive, got {self.fps}")
+        if self.fps is not None:
+            check_fps(self.fps, "option")
+        check_number(self.ground_percentile, "ground_percentile", 0.0, 100.0)
+        check_number(self.max_gap_s, "max_gap_s", 0.0, MAX_CLIP_S)
 
 
 VIDEO_SUFFIXES = (".mp4", ".mov", ".avi", ".mkv", ".webm", ".m4v")
@@ -102,13 +105,19 @@ def read_motion(path: str | os.PathLike, *, kind: str | None = None, **options) 
     module_name, func_name = KIND_READERS[kind].split(":")
     reader = getattr(importlib.import_module(module_name), func_name)
     if kind not in MOCAP_KINDS:
-        return reader(path, **options)
-    progress = bool(options.pop("progress", False))
-    allowed = {f.name for f in fields(MocapOptions)}
-    unknown = sorted(set(options) - allowed)
-    if unknown:
-        raise InputError(f"{path}: option(s) {unknown} do not apply to {kind} input (allowed: {sorted(allowed)})")
-    return reader(path, MocapOptions(**options), progress=progress)
+        motion = reader(path, **options)
+    else:
+        progress = bool(options.pop("progress", False))
+        allowed = {f.name for f in fields(MocapOptions)}
+        unknown = sorted(set(options) - allowed)
+        if unknown:
+            raise InputError(f"{path}: option(s) {unknown} do not apply to {kind} input (allowed: {sorted(allowed)})")
+        if not path.is_file():
+            raise InputError(f"{path}: not a file ({kind} input is one file)")
+        motion = reader(path, MocapOptions(**options), progress=progress)
+    units = re.search(r"units=\w+", motion.source)
+    check_human_plausible(motion.joints, f"{path} (read with {units.group()})" if units else str(path))
+    return motion
 
 
 def normalise_name(name: str) -> str:

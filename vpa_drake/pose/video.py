@@ -27,6 +27,7 @@ from vpa_drake.pose.lifting import load_lifter
 from vpa_drake.pose.methods import METHODS, hip_relative_joints, needs_lifter
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, MAX_PERSON_GAP_S, HumanMotion
 from vpa_drake.pose.readers import IMAGE_SUFFIXES, VIDEO_SUFFIXES
+from vpa_drake.validation import check_fps, check_frame_size, check_frames, check_image_size, check_input_file
 
 # Joints that place the body in the camera (root translation): the near-rigid torso and the legs; the
 # elbows and wrists are left out, their 3D is the least sure and would make the depth breathe.
@@ -89,19 +90,26 @@ def open_source(path: str | os.PathLike, image_fps: float = 30.0) -> FrameSource
     if not path.exists():
         raise InputError(f"{path}: no such file or folder")
     if images:
+        check_frames(len(images), image_fps, str(path))
+        check_image_size(images[0])
         first = cv2.imread(str(images[0]))
         if first is None:
             raise InputError(f"{images[0]}: cannot read the image (corrupt or unsupported)")
         return FrameSource(path, images, image_fps, (first.shape[1], first.shape[0]))
+    check_input_file(path, "video")
     capture = cv2.VideoCapture(str(path))
     try:
+        if capture.isOpened():
+            check_frame_size(capture.get(cv2.CAP_PROP_FRAME_WIDTH), capture.get(cv2.CAP_PROP_FRAME_HEIGHT), str(path))
         ok, frame = capture.read() if capture.isOpened() else (False, None)
         if not ok or frame is None:
             raise InputError(f"{path}: cannot read any frame from the video (empty, corrupt or unsupported codec)")
-        fps = capture.get(cv2.CAP_PROP_FPS)
+        fps, count = capture.get(cv2.CAP_PROP_FPS), capture.get(cv2.CAP_PROP_FRAME_COUNT)
     finally:
         capture.release()
-    fps = float(fps) if np.isfinite(fps) and fps > 0 else image_fps
+    fps = check_fps(float(fps), str(path)) if np.isfinite(fps) and fps > 0 else image_fps
+    if np.isfinite(count) and count > 0:
+        check_frames(int(count), fps, str(path))
     return FrameSource(path, (), fps, (frame.shape[1], frame.shape[0]))
 
 
@@ -122,6 +130,7 @@ def iter_frames(source: FrameSource, max_frames: int | None = None, max_side: in
         for count, image_path in enumerate(source.images):
             if count >= limit:
                 return
+            check_image_size(image_path)
             frame = cv2.imread(str(image_path))
             if frame is None:
                 raise InputError(f"{image_path}: cannot read the image (corrupt or unsupported)")

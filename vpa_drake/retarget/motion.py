@@ -6,6 +6,7 @@ Saved as `.npz` with `qpos` (T,30), `qvel` (T,29), `keypoints` (T,14,3), `keypoi
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from dataclasses import dataclass
 
@@ -14,6 +15,9 @@ import numpy as np
 from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.fileio import save_npz_atomic
+from vpa_drake.validation import (
+    check_fps, check_frames, check_real_array, check_robot_plausible, check_scalar, check_text, load_npz,
+)
 
 
 @dataclass(frozen=True)
@@ -79,8 +83,8 @@ class RobotMotion:
         for name in ("qvel", "keypoints"):
             if not np.isfinite(getattr(self, name)).all():
                 raise InputError(f"{what}: {name} holds NaN or inf")
-        if not np.isfinite(self.fps) or self.fps <= 0:
-            raise InputError(f"{what}: fps must be positive, got {self.fps}")
+        check_fps(self.fps, what)
+        check_frames(t, self.fps, what)
 
     def save(self, path: str | os.PathLike) -> None:
         """Write the `.npz` atomically."""
@@ -98,21 +102,19 @@ class RobotMotion:
     @classmethod
     def load(cls, path: str | os.PathLike) -> "RobotMotion":
         """Read and validate a RobotMotion `.npz` (no pickles); joint and keypoint names must match robot.py."""
-        try:
-            with np.load(path, allow_pickle=False) as data:
-                missing = {"qpos", "qvel", "keypoints", "keypoint_names", "joint_names", "fps"} - set(data.files)
-                if missing:
-                    raise InputError(f"{path}: not a RobotMotion file, missing arrays {sorted(missing)}")
-                if tuple(str(n) for n in data["joint_names"]) != robot.JOINT_NAMES:
-                    raise InputError(f"{path}: joint_names differ from robot.JOINT_NAMES (another robot or order)")
-                if tuple(str(n) for n in data["keypoint_names"]) != robot.KEYPOINT_NAMES:
-                    raise InputError(f"{path}: keypoint_names differ from robot.KEYPOINT_NAMES")
-                source = str(data["source"]) if "source" in data.files else str(path)
-                return cls(data["qpos"], data["qvel"], data["keypoints"], float(data["fps"]), source)
-        except InputError:
-            raise
-        except (OSError, ValueError) as err:
-            raise InputError(f"{path}: cannot read as .npz ({err})") from err
+        data = load_npz(path)
+        missing = {"qpos", "qvel", "keypoints", "keypoint_names", "joint_names", "fps"} - set(data)
+        if missing:
+            raise InputError(f"{path}: not a RobotMotion file, missing arrays {sorted(missing)}")
+        if check_text(data["joint_names"], f"{path}: joint_names") != robot.JOINT_NAMES:
+            raise InputError(f"{path}: joint_names differ from robot.JOINT_NAMES (another robot or order)")
+        if check_text(data["keypoint_names"], f"{path}: keypoint_names") != robot.KEYPOINT_NAMES:
+            raise InputError(f"{path}: keypoint_names differ from robot.KEYPOINT_NAMES")
+        arrays = {k: check_real_array(data[k], f"{path}: {k}") for k in ("qpos", "qvel", "keypoints")}
+        motion = cls(**arrays, fps=check_scalar(data["fps"], f"{path}: fps"), source=str(path))
+        check_robot_plausible(motion.qpos, str(path))
+        source = " ".join(check_text(data["source"], f"{path}: source")) if "source" in data else str(path)
+        return dataclasses.replace(motion, source=source)
 
 
 def _check_qpos(qpos: np.ndarray, what: str) -> None:

@@ -16,18 +16,20 @@ from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.paths import models_dir
 from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.validation import check_real_array, check_robot_plausible, check_scalar, check_text, load_npz
 
 PEER_LIFT_M = 0.0008  # the peer clip's soles sit 0.8 mm below the floor
 
 
 def motion_from_g1_reference(path: str | Path, lift_m: float = PEER_LIFT_M) -> RobotMotion:
     """A peer's 29-DoF G1 reference `.npz` as a 23-DoF RobotMotion (wrist joints dropped by name)."""
-    with np.load(path, allow_pickle=False) as data:
-        missing = {"joint_pos", "joint_names", "fps"} - set(data.files)
-        if missing:
-            raise InputError(f"{path}: not a G1 reference file, missing arrays {sorted(missing)}")
-        names = [str(n) for n in data["joint_names"]]
-        joint_pos, fps = np.asarray(data["joint_pos"], dtype=np.float64), float(np.asarray(data["fps"]).ravel()[0])
+    data = load_npz(path)
+    missing = {"joint_pos", "joint_names", "fps"} - set(data)
+    if missing:
+        raise InputError(f"{path}: not a G1 reference file, missing arrays {sorted(missing)}")
+    names = list(check_text(data["joint_names"], f"{path}: joint_names"))
+    joint_pos = check_real_array(data["joint_pos"], f"{path}: joint_pos")
+    fps = check_scalar(np.asarray(data["fps"]).ravel()[:1], f"{path}: fps")
     absent = [n for n in robot.JOINT_NAMES if n not in names]
     if absent:
         raise InputError(f"{path}: joint_names lack {absent}")
@@ -36,17 +38,15 @@ def motion_from_g1_reference(path: str | Path, lift_m: float = PEER_LIFT_M) -> R
     columns = [7 + names.index(n) for n in robot.JOINT_NAMES]
     qpos = np.concatenate([joint_pos[:, :7], joint_pos[:, columns]], axis=1)
     qpos[:, 2] += lift_m
-    return RobotMotion.from_qpos(qpos, fps, source=str(path))
+    motion = RobotMotion.from_qpos(qpos, fps, source=str(path))
+    check_robot_plausible(motion.qpos, str(path))
+    return motion
 
 
 def load_clip(path: str | Path) -> RobotMotion:
     """A RobotMotion file, or a peer G1 reference file (told apart by its arrays)."""
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            is_peer = "joint_pos" in data.files and "qpos" not in data.files
-    except (OSError, ValueError) as err:
-        raise InputError(f"{path}: cannot read as .npz ({err})") from err
-    return motion_from_g1_reference(path) if is_peer else RobotMotion.load(path)
+    names = set(load_npz(path))
+    return motion_from_g1_reference(path) if "joint_pos" in names and "qpos" not in names else RobotMotion.load(path)
 
 
 def resolve_clip_paths(patterns: list[str]) -> list[Path]:
