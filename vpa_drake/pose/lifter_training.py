@@ -47,6 +47,7 @@ from vpa_drake.pose.lifting import (
 from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX
 from vpa_drake.pose.proportions import BoneProportions, conform, scale_bones
 from vpa_drake.pose.synthetic_poses import Donors, make_donors, synthetic_windows
+from vpa_drake.validation import load_torch
 
 
 # Pose augmentation: (pivot joint, joints that turn about it), parents before children.
@@ -540,7 +541,7 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
     if resume:
         if not state_path.is_file():
             raise InputError(f"--resume: no lifter training state at {state_path}")
-        state = torch.load(state_path, map_location="cpu", weights_only=True)
+        state = load_torch(state_path, "lifter training state")
         if state["steps"] != config.steps:
             raise InputError(f"--resume: {state_path} was a {state['steps']}-step run, not {config.steps}")
         for part, obj in (("model", model), ("optimizer", optimizer), ("schedule", schedule)):

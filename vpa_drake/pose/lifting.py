@@ -143,10 +143,17 @@ def read_checkpoint(path: str | os.PathLike | None = None) -> dict:
     """A lifter checkpoint's contents (plain types and tensors only; default: the committed weights)."""
     from vpa_drake.paths import models_dir
 
+    from vpa_drake.validation import load_torch
+
     path = Path(path) if path is not None else models_dir() / DEFAULT_WEIGHTS
     if not path.is_file():
         raise InputError(f"{path}: lifter weights not found (train them with `vpa train-lifter`)")
-    return torch.load(path, map_location="cpu", weights_only=True)
+    checkpoint = load_torch(path, "lifter checkpoint")
+    try:
+        lifter_from_checkpoint(checkpoint)
+    except (KeyError, TypeError, ValueError, RuntimeError, AttributeError) as err:
+        raise InputError(f"{path}: not a lifter checkpoint (from `vpa train-lifter`): {' '.join(str(err).split())[:160]}") from None
+    return checkpoint
 
 
 def lifter_from_checkpoint(checkpoint: dict) -> Lifter:
@@ -157,6 +164,8 @@ def lifter_from_checkpoint(checkpoint: dict) -> Lifter:
     for state in checkpoint["state_dicts"]:
         members.append(TemporalLifter(config))
         members[-1].load_state_dict(state)
+    if not members:
+        raise ValueError("it holds no networks")
     return (members[0] if len(members) == 1 else LifterEnsemble(members)).eval()
 
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import pickle
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -36,6 +35,7 @@ from vpa_drake.retarget.losses import LossWeights
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.limb_stage import LIMB_STAGE, LimbStage, LimbStageConfig
 from vpa_drake.retarget.torch_fk import G1ForwardKinematics
+from vpa_drake.validation import load_torch
 
 DEFAULT_WEIGHTS = "retarget/retarget_net.pt"  # relative to vpa_drake.paths.models_dir()
 
@@ -184,12 +184,12 @@ def load_net(path: str | os.PathLike | None = None) -> tuple[RetargetNet, dict]:
     path = Path(path) if path is not None else models_dir() / DEFAULT_WEIGHTS
     if not path.is_file():
         raise InputError(f"{path}: no retargeting network checkpoint (train one with `vpa train-retargeter`)")
+    payload = load_torch(path, "retargeting network checkpoint")
     try:
-        payload = torch.load(path, map_location="cpu", weights_only=True)
         net = RetargetNet(NetConfig.from_dict(payload["config"]))
         net.load_state_dict(payload["state_dict"])
-    except (KeyError, RuntimeError, TypeError, ValueError, pickle.UnpicklingError, EOFError) as err:
-        raise InputError(f"{path}: not a retargeting network checkpoint ({err})") from err
+    except (KeyError, RuntimeError, TypeError, ValueError, AttributeError) as err:
+        raise InputError(f"{path}: not a retargeting network checkpoint ({' '.join(str(err).split())[:160]})") from None
     return net.eval(), payload
 
 

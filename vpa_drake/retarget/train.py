@@ -17,6 +17,7 @@ from tqdm import tqdm
 from vpa_drake.retarget.dataset import PairSet, with_mirrors
 from vpa_drake.retarget.losses import bae, latent_consistency, reconstruction, total, triplet
 from vpa_drake.retarget.network import NetConfig, RetargetNet, save_checkpoint, with_limb_stage
+from vpa_drake.validation import load_torch
 
 
 @dataclass(frozen=True)
@@ -110,7 +111,7 @@ def train(
     start, history = 0, []
     ckpt = run_dir / "checkpoint.pt"
     if resume and ckpt.is_file():
-        state = torch.load(ckpt, map_location="cpu", weights_only=True)
+        state = load_torch(ckpt, "retargeter training checkpoint")
         net.load_state_dict(state["state_dict"])
         opt.load_state_dict(state["optimizer"])
         sched.load_state_dict(state["scheduler"])

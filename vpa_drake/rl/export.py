@@ -25,6 +25,7 @@ from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.fileio import atomic_path, write_json_atomic
 from vpa_drake.rl import obs as O
+from vpa_drake.validation import MAX_ACTION_SCALE, check_input_file, check_number, load_json, short_error
 
 FORMAT = "vpa-drake-policy/1"
 INPUT_NAME, OUTPUT_NAME = "obs", "actions"  # the ONNX graph's input and output
@@ -115,11 +116,22 @@ class TorchScriptPolicy(Policy):
             return self.module(x)
 
 
+MAX_POLICY_BYTES = 1 << 30
+
+
 def _check(meta: dict, path: Path) -> None:
-    """Raise InputError naming the first mismatch between policy metadata and robot.py."""
-    expected = metadata(meta.get("kind", ""), tuple(meta.get("input_groups", ())), meta.get("action_scale", 0.0), {})
+    """Raise InputError naming the first mismatch between policy metadata and robot.py (types checked first)."""
+    if not isinstance(meta, dict):
+        raise InputError(f"{path}: policy metadata must be a JSON object, got {type(meta).__name__}")
     if meta.get("format") != FORMAT:
         raise InputError(f"{path}: not a {FORMAT} policy (format {meta.get('format')!r})")
+    if not isinstance(meta.get("kind"), str):
+        raise InputError(f"{path}: metadata 'kind' must be text, got {meta.get('kind')!r}")
+    groups = meta.get("input_groups")
+    if not isinstance(groups, list) or not groups or any(g not in O.ALL_GROUPS for g in groups):
+        raise InputError(f"{path}: metadata 'input_groups' must be a list of {list(O.ALL_GROUPS)}, got {groups!r}")
+    check_number(meta.get("action_scale"), f"{path}: metadata 'action_scale'", 0.0, MAX_ACTION_SCALE, lo_open=True)
+    expected = metadata(meta["kind"], tuple(groups), meta["action_scale"], {})
     if meta.get("joint_names") != expected["joint_names"]:
         raise InputError(f"{path}: joint order differs from robot.JOINT_NAMES: {meta.get('joint_names')}")
     for key in ("robot", "kp", "kd", "default_pose", "control_period_s", "input_sizes", "observation_layout"):
@@ -161,12 +173,28 @@ def _load_torchscript(path: Path, meta: dict, threads: int) -> TorchScriptPolicy
     return TorchScriptPolicy(module, meta)
 
 
+def _check_network(policy: Policy, path: Path) -> None:
+    """The network takes the metadata's observation and gives 23 finite outputs (a teacher's network with a
+    student's metadata does not)."""
+    size = sum(policy.meta["input_sizes"])
+    try:
+        out = policy(torch.zeros(1, size))
+    except Exception as err:  # noqa: BLE001 - TorchScript and onnxruntime raise their own error types
+        raise InputError(f"{path}: the network does not take the metadata's {size} observation values "
+                         f"({short_error(err, last_line=True)})") from None
+    if not isinstance(out, torch.Tensor) or tuple(out.shape) != (1, robot.NUM_JOINTS):
+        shape = tuple(out.shape) if isinstance(out, torch.Tensor) else type(out).__name__
+        raise InputError(f"{path}: the network gives {shape} per observation, not {robot.NUM_JOINTS} joint outputs")
+    if not torch.isfinite(out).all():
+        raise InputError(f"{path}: the network gives NaN or inf outputs on a zero observation")
+
+
 _LOADERS = {".onnx": _load_onnx, ".pt": _load_torchscript}
 
 
 def load_policy(path: str | Path, *, threads: int = 1) -> Policy:
     """Load a policy file (.onnx, or an older TorchScript .pt) and its metadata; refuse one made for another
-    joint order, gains or layout.
+    joint order, gains or layout, and one whose network does not fit its metadata.
 
     `threads`: onnxruntime's intra-op threads; 1 by default, since the policy runs one observation at a time
     beside a simulator.
@@ -179,12 +207,12 @@ def load_policy(path: str | Path, *, threads: int = 1) -> Policy:
     meta_path = path.with_suffix(".json")
     if not path.is_file() or not meta_path.is_file():
         raise InputError(f"policy file or its metadata missing: {path}, {meta_path}")
-    try:
-        meta = json.loads(meta_path.read_text())
-    except json.JSONDecodeError as err:
-        raise InputError(f"{meta_path}: invalid JSON ({err})") from err
+    meta = load_json(meta_path, "policy metadata")
     _check(meta, path)
-    return _LOADERS[path.suffix](path, meta, threads)
+    check_input_file(path, "policy", MAX_POLICY_BYTES)
+    policy = _LOADERS[path.suffix](path, meta, threads)
+    _check_network(policy, path)
+    return policy
 
 
 def convert_policy(source: str | Path, target: str | Path) -> None:

@@ -26,6 +26,7 @@ from vpa_drake.rl.config import TrainConfig, to_dict
 from vpa_drake.rl.env import TrackingEnv
 from vpa_drake.rl.export import export_policy, metadata
 from vpa_drake.rl.models import Student, TeacherActor
+from vpa_drake.validation import load_torch
 
 CRITIC_GROUPS = ["privileged", "proprioception", "targets"]
 
@@ -80,10 +81,7 @@ class _Stop:
 
 def load_checkpoint(path: str | Path) -> dict:
     """A training checkpoint (plain tensors and types only)."""
-    try:
-        return torch.load(path, weights_only=True, map_location="cpu")
-    except (OSError, RuntimeError) as err:
-        raise InputError(f"cannot read checkpoint {path}: {err}") from err
+    return load_torch(path, "training checkpoint")
 
 
 def build(cfg: TrainConfig, kind: str) -> tuple[TrackingEnv, PPO | Distillation]:
