@@ -11,10 +11,9 @@ import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
 from vpa_drake.errors import InputError
 from vpa_drake.sim.scenario import MujocoPhysics
+from vpa_drake.validation import check_config_value, load_yaml
 
 
 @dataclass
@@ -197,12 +196,13 @@ class TrainConfig:
 
 
 def from_dict(cls: type, data: dict, where: str) -> typing.Any:
-    """Build dataclass `cls` from a dict, recursing into nested dataclasses; unknown keys are errors."""
+    """Build dataclass `cls` from a dict, recursing into nested dataclasses; unknown keys, wrong scalar types,
+    NaN/inf and numbers outside `validation.CONFIG_BOUNDS` are InputErrors naming the key."""
     if not isinstance(data, dict):
         raise InputError(f"{where}: expected a mapping, got {type(data).__name__}")
     hints = typing.get_type_hints(cls)
     names = {f.name for f in dataclasses.fields(cls)}
-    unknown = sorted(set(data) - names)
+    unknown = sorted(set(map(str, data)) - names)
     if unknown:
         raise InputError(f"{where}: unknown keys {unknown} (known: {sorted(names)})")
     kwargs = {}
@@ -210,11 +210,12 @@ def from_dict(cls: type, data: dict, where: str) -> typing.Any:
         hint = hints[key]
         if dataclasses.is_dataclass(hint):
             kwargs[key] = from_dict(hint, value, f"{where}.{key}")
-        elif typing.get_origin(hint) is tuple:
-            kwargs[key] = tuple(float(v) for v in value)
         else:
-            kwargs[key] = value
-    return cls(**kwargs)
+            kwargs[key] = check_config_value(value, hint, f"{where}.{key}")
+    try:
+        return cls(**kwargs)
+    except (TypeError, ValueError) as err:
+        raise InputError(f"{where}: {' '.join(str(err).split())}") from None
 
 
 def load_config(path: str | Path) -> TrainConfig:
@@ -222,8 +223,8 @@ def load_config(path: str | Path) -> TrainConfig:
     path = Path(path)
     if not path.is_file():
         raise InputError(f"training config not found: {path}")
-    data = yaml.safe_load(path.read_text()) or {}
-    return from_dict(TrainConfig, data, str(path))
+    data = load_yaml(path, "training config")
+    return from_dict(TrainConfig, {} if data is None else data, str(path))
 
 
 def to_dict(config: typing.Any) -> dict:

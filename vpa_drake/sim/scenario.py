@@ -13,6 +13,7 @@ from pydrake.common.yaml import yaml_load_typed
 
 from vpa_drake.errors import InputError
 from vpa_drake.paths import systems_dir
+from vpa_drake.validation import MAX_CLIP_S, MAX_SEED, check_number, read_yaml_text
 
 
 @dataclass
@@ -21,6 +22,15 @@ class MujocoPhysics:
 
     # Physics time step (s). Substeps per control step are derived: control period / time_step.
     time_step: float = 0.005
+
+    def __post_init__(self) -> None:
+        from vpa_drake import robot
+
+        check_number(self.time_step, "mujoco.time_step", 0.0, robot.CONTROL_PERIOD_S, lo_open=True)
+        ratio = robot.CONTROL_PERIOD_S / self.time_step
+        if abs(ratio - round(ratio)) > 1e-9:
+            raise InputError(f"mujoco.time_step: {self.time_step} s does not divide the control period "
+                             f"{robot.CONTROL_PERIOD_S} s")
 
 
 @dataclass
@@ -72,11 +82,37 @@ class Scenario:
         contact_models = ("point", "hydroelastic_feet")
         if self.contact_model not in contact_models:
             raise InputError(f"scenario: contact_model must be one of {contact_models}, got {self.contact_model!r}")
-        if self.hand_payload_kg < 0 or self.push.force_n < 0 or self.push.duration_s < 0:
-            raise InputError("scenario: hand_payload_kg, push.force_n and push.duration_s must not be negative")
-        for name in ("time_step", "duration_s", "friction", "recording_fps"):
-            if getattr(self, name) <= 0:
-                raise InputError(f"scenario: {name} must be positive, got {getattr(self, name)}")
+        for name, (lo, hi, lo_open) in SCENARIO_BOUNDS.items():
+            part, _, field_name = name.rpartition(".")
+            owner = getattr(self, part) if part else self
+            check_number(getattr(owner, field_name), f"scenario: {name}", lo, hi, lo_open=lo_open,
+                         integer=name == "random_seed")
+        for name in ("record_meshcat",):
+            if not isinstance(getattr(self, name), bool):
+                raise InputError(f"scenario: {name} must be true or false, got {getattr(self, name)!r}")
+        if not isinstance(self.mujoco, MujocoPhysics):
+            raise InputError("scenario: mujoco must be a mapping of MuJoCo settings")
+        MujocoPhysics(self.mujoco.time_step)  # its own checks, also after dataclasses.replace
+
+
+# Every number of a scenario: (low, high, low excluded). Finite always; the bounds keep every count and rate a
+# file sets from hanging a run (a 1e9 fps recording) or from giving nonsense a verdict (a 1e9 m drop).
+SCENARIO_BOUNDS: dict[str, tuple[float, float, bool]] = {
+    "time_step": (0.0, 0.1, True),
+    "friction": (0.0, 10.0, True),
+    "foot_hydroelastic_modulus": (0.0, 1e12, True),
+    "hand_payload_kg": (0.0, 50.0, False),
+    "push.start_s": (0.0, MAX_CLIP_S, False),
+    "push.duration_s": (0.0, MAX_CLIP_S, False),
+    "push.force_n": (0.0, 1e5, False),
+    "push.direction_deg": (-360.0, 360.0, False),
+    "kp_scale": (0.0, 10.0, True),
+    "kd_scale": (0.0, 10.0, True),
+    "duration_s": (0.0, MAX_CLIP_S, True),
+    "drop_height_m": (0.0, 1.0, False),
+    "random_seed": (0, MAX_SEED, False),
+    "recording_fps": (0.0, 240.0, True),
+}
 
 
 def load_scenario(path: "str | Path | None" = None, **overrides) -> Scenario:
@@ -84,8 +120,11 @@ def load_scenario(path: "str | Path | None" = None, **overrides) -> Scenario:
     path = Path(path) if path is not None else systems_dir() / "stand.yaml"
     if not path.is_file():
         raise InputError(f"scenario file not found: {path}")
+    text = read_yaml_text(path, "scenario")  # aliases, tags, nesting and size refused before Drake parses it
     try:
-        scenario = yaml_load_typed(schema=Scenario, filename=str(path), defaults=Scenario())
+        scenario = yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
+        return dataclasses.replace(scenario, **{k: v for k, v in overrides.items() if v is not None})
+    except InputError as err:
+        raise InputError(f"{path}: {err}") from None
     except (RuntimeError, ValueError, TypeError, AssertionError) as err:
-        raise InputError(f"{path}: invalid scenario: {err}") from err
-    return dataclasses.replace(scenario, **{k: v for k, v in overrides.items() if v is not None})
+        raise InputError(f"{path}: invalid scenario: {' '.join(str(err).split())}") from None
