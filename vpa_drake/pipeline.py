@@ -20,6 +20,7 @@ from vpa_drake.paths import models_dir
 from vpa_drake.plots import write_run_plots
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.validation import check_simulated_clip, safe_name
 
 DEFAULT_POLICY = "policy/student.onnx"  # under models/
 
@@ -140,7 +141,8 @@ def run_pipeline(
     console.rule(f"vpa run {input_path.name}")
     console.print("[bold]1/3 pose[/bold]: human motion from the input")
     human = read_motion(input_path, kind=kind, **options)
-    name = input_path.stem
+    check_simulated_clip(human.duration_s, human.num_frames, str(input_path))
+    name = safe_name(input_path.stem)
     human.save(output_dir / f"{name}_human_motion.npz")
     console.print(f"[green]pose[/green] {human.num_frames} frames at {human.fps:.1f} fps ({human.duration_s:.1f} s)")
     humans = person_stretches(name, human, console)
@@ -169,5 +171,5 @@ def run_demo(
                            simulators=simulators, console=console, gate=gate)
     console.print(verdict_line(report))
     s = report["summary"]
-    console.print(f"[bold]{s['passed']}/{s['actions']} actions pass in Drake[/bold]; report: {output_dir}/report.md")
+    console.print(f"[bold]{s['passed']}/{s['actions']} actions pass in Drake[/bold]")
     return report

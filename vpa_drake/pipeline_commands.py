@@ -4,14 +4,17 @@ from __future__ import annotations
 
 import argparse
 
+from vpa_drake.validation import FOV_DEG, SEED
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the `run` and `demo` commands."""
     run = sub.add_parser("run", help="video/BVH/C3D/npz -> human motion -> G1 -> policy verified in Drake -> report",
-                         description="The whole pipeline on one input; writes motions, report, Meshcat and plots.")
+                         description="The whole pipeline on one input; writes motions, report, Meshcat and plots. "
+                                     "Exit status 0 when every action passes in Drake, 1 when one fails, 2 bad input.")
     run.add_argument("input", help="video (.mp4 ...), image or image folder, .bvh, .c3d or .npz")
     run.add_argument("--kind", default=None, help="input type (bvh, c3d, npz, video) when the extension misleads")
-    run.add_argument("--fov-deg", type=float, default=None, help="camera field of view across the long side (video)")
+    run.add_argument("--fov-deg", type=FOV_DEG, default=None, help="camera field of view across the long side (video)")
     run.add_argument("--retargeter", choices=("network", "ik"), default="network",  # pipeline.RETARGETERS (a test keeps them equal)
                      help="human -> G1: the learned network with its limb stage (default) or the Drake IK ground truth")
     _common(run)
@@ -19,7 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     demo = sub.add_parser("demo", help="the eight construction actions end to end, on a fresh machine (no data needed)",
                           description="Generate the eight evaluated construction actions, retarget them with the "
                                       "network and verify the committed student policy on each in Drake.")
-    demo.add_argument("--seed", type=int, default=0, help="seed of the generated human motions")
+    demo.add_argument("--seed", type=SEED, default=0, help="seed of the generated human motions")
     _common(demo)
     demo.set_defaults(func=_demo)
 
@@ -28,24 +31,53 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--policy", default=None, help="exported policy (default: the committed student)")
     p.add_argument("--simulators", default="drake", help="comma-separated: drake (default) or mujoco,drake")
     p.add_argument("--gate", default=None, help="verification gate YAML (default: systems/verify.yaml)")
-    p.add_argument("--output", required=True, help="output folder")
+    p.add_argument("--output", required=True, help="output folder (replaced as a whole when the run completes)")
+
+
+def _checked(args: argparse.Namespace, inputs: tuple) -> tuple:
+    """(policy path, simulators, gate) after every check that needs no work: the policy loads and fits this robot,
+    the simulators are known, the gate loads, the output folder can take the result."""
+    from vpa_drake.gate import load_gate
+    from vpa_drake.pipeline import resolve_policy
+    from vpa_drake.rl.export import load_policy
+    from vpa_drake.sim.verify import SIMULATORS
+    from vpa_drake.validation import check_output_dir, parse_simulators
+
+    simulators = parse_simulators(args.simulators, SIMULATORS, required="drake")
+    policy = resolve_policy(args.policy)
+    load_policy(policy)
+    gate = load_gate(args.gate)
+    check_output_dir(args.output, inputs=(*inputs, policy, policy.with_suffix(".json"), args.gate))
+    return policy, simulators, gate
 
 
 def _run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from vpa_drake.cli import verdict_exit
+    from vpa_drake.errors import InputError
+    from vpa_drake.fileio import staged_dir
     from vpa_drake.pipeline import run_pipeline
+    from vpa_drake.pose.readers import motion_kind
 
-    from vpa_drake.gate import load_gate
-
-    run_pipeline(args.input, args.output, policy=args.policy, simulators=tuple(args.simulators.split(",")),
-                 kind=args.kind, fov_deg=args.fov_deg, retargeter=args.retargeter, gate=load_gate(args.gate))
-    return 0
+    if not Path(args.input).exists():
+        raise InputError(f"input not found: {args.input}")
+    motion_kind(args.input, args.kind)
+    policy, simulators, gate = _checked(args, (args.input,))
+    with staged_dir(args.output) as out:
+        report = run_pipeline(args.input, out, policy=policy, simulators=simulators, kind=args.kind,
+                              fov_deg=args.fov_deg, retargeter=args.retargeter, gate=gate)
+    print(f"report: {args.output}/report.md")
+    return verdict_exit(report["summary"]["passed"], report["summary"]["actions"])
 
 
 def _demo(args: argparse.Namespace) -> int:
+    from vpa_drake.cli import verdict_exit
+    from vpa_drake.fileio import staged_dir
     from vpa_drake.pipeline import run_demo
 
-    from vpa_drake.gate import load_gate
-
-    run_demo(args.output, policy=args.policy, simulators=tuple(args.simulators.split(",")), seed=args.seed,
-             gate=load_gate(args.gate))
-    return 0
+    policy, simulators, gate = _checked(args, ())
+    with staged_dir(args.output) as out:
+        report = run_demo(out, policy=policy, simulators=simulators, seed=args.seed, gate=gate)
+    print(f"report: {args.output}/report.md")
+    return verdict_exit(report["summary"]["passed"], report["summary"]["actions"])

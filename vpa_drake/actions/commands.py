@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from vpa_drake.validation import SEED
+
 DEFAULT_DATA_DIR = "../shared/data"
 
 
@@ -16,7 +18,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     lst.set_defaults(func=_list)
     make = sub.add_parser("make", help="generate one action as a HumanMotion .npz")
     make.add_argument("name", help="catalogue action name (see `vpa actions list`)")
-    make.add_argument("--seed", type=int, default=0, help="drives subject height, pace, duration, load side")
+    make.add_argument("--seed", type=SEED, default=0, help="drives subject height, pace, duration, load side")
     make.add_argument("-o", "--output", required=True, help="output HumanMotion .npz")
     make.add_argument("--preview", help="also write a stick-figure preview (.png strip or .mp4)")
     src = make.add_mutually_exclusive_group()
@@ -56,12 +58,11 @@ def _make(args: argparse.Namespace) -> int:
 
     from vpa_drake.actions import checks
     from vpa_drake.actions.generate import make_action
-    from vpa_drake.errors import InputError
+    from vpa_drake.validation import check_output_file
 
-    if not args.output.endswith(".npz"):
-        raise InputError(f"output {args.output}: must end in .npz")
-    if args.preview and not args.preview.lower().endswith((".png", ".mp4")):
-        raise InputError(f"preview {args.preview}: must end in .png or .mp4")
+    check_output_file(args.output, suffixes=(".npz",))
+    if args.preview:
+        check_output_file(args.preview, inputs=(args.output,), suffixes=(".png", ".mp4"), what="preview")
     real = True if args.real else False if args.parametric else None
     motion = make_action(args.name, args.seed, real=real, data_dir=Path(args.data_dir))
     motion.save(args.output)

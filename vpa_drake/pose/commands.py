@@ -7,6 +7,7 @@ import argparse
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.validation import FOV_DEG, FPS, check_output_file
 
 # CLI flag (argparse dest) -> reader option, per input family. Flags of the other family are rejected.
 MOCAP_FLAGS = {"units": "units", "up_axis": "up_axis", "skeleton": "skeleton", "fps": "fps"}
@@ -31,9 +32,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     mocap.add_argument("--units", help="source length unit: m, cm, mm, inch, cmu (default: from file or guessed)")
     mocap.add_argument("--up-axis", dest="up_axis", help="source up axis: x, y, z, -x, -y, -z (default: detected)")
     mocap.add_argument("--skeleton", help="source skeleton table in vpa_drake/pose/skeletons.py (default: detected)")
-    mocap.add_argument("--fps", type=float, help="frame rate (default: from file, else the skeleton's default)")
+    mocap.add_argument("--fps", type=FPS, help="frame rate (default: from file, else the skeleton's default)")
     video = p.add_argument_group("video options")
-    video.add_argument("--fov-deg", dest="fov_deg", type=float, help="camera horizontal field of view (default 60)")
+    video.add_argument("--fov-deg", dest="fov_deg", type=FOV_DEG, help="camera horizontal field of view (default 60)")
     video.add_argument("--method", help="3D method: blend (default: our lifter averaged with MediaPipe's 3D), lifted (our lifter alone) or mediapipe (baseline)")
     video.add_argument("--lifter", help="lifter checkpoint for blend and lifted, e.g. one fine-tuned by `vpa train-lifter --init "
                        "--own` (default: the committed models/pose/lifter.pt)")
@@ -47,6 +48,10 @@ def run_pose(args: argparse.Namespace) -> int:
     """Read, write the npz (atomically), then the optional preview."""
     from vpa_drake.pose.readers import MOCAP_KINDS, motion_kind, read_motion
 
+    inputs = (*args.input, args.calibration, args.lifter)
+    check_output_file(args.output, inputs=inputs, suffixes=(".npz",))
+    if args.preview:
+        check_output_file(args.preview, inputs=(*inputs, args.output), suffixes=(".png", ".mp4"), what="preview")
     if args.calibration or len(args.input) > 1:
         motion = _read_views(args)
         kind = "video"

@@ -7,6 +7,8 @@ import argparse
 import math
 from pathlib import Path
 
+from vpa_drake.validation import COUNT, FOV_DEG, SEED, THREADS, number
+
 SHARED_DATA = "../shared/data"
 
 
@@ -39,7 +41,7 @@ def add_noise_arguments(parser: argparse.ArgumentParser, suffix: str = "") -> No
     from vpa_drake.pose.lifter_training import KeypointNoiseConfig
 
     default = KeypointNoiseConfig()
-    parser.add_argument("--noise-correlation", dest="noise_correlation", type=float, default=default.temporal_correlation,
+    parser.add_argument("--noise-correlation", dest="noise_correlation", type=number(0.0, 1.0), default=default.temporal_correlation,
                         metavar="RHO", help="AR(1) coefficient of the 2D noise between frames at the lifter's 30 fps, 0: "
                         f"independent (default {default.temporal_correlation}; 0.63, measured on MediaPipe, was no better on "
                         f"the real-image references: BENCHMARKS.md){suffix}")
@@ -63,21 +65,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    f"{SHARED_DATA}/mocap and pybullet's DeepMimic clips, pybullet_data/data/motions, where present)")
     t.add_argument("-o", "--output", default="models/pose/lifter.pt", help="checkpoint path")
     t.add_argument("--log-dir", default="runs/lifter", help="TensorBoard log folder")
-    t.add_argument("--steps", type=int, default=3000, help="optimizer steps")
-    t.add_argument("--learning-rate", dest="learning_rate", type=float, default=TrainLifterConfig.learning_rate,
+    t.add_argument("--steps", type=COUNT, default=3000, help="optimizer steps")
+    t.add_argument("--learning-rate", dest="learning_rate", type=number(0.0, 1.0, lo_open=True), default=TrainLifterConfig.learning_rate,
                    help="peak of the one-cycle schedule (default %(default)s; lower, e.g. 1e-4, to fine-tune)")
     t.add_argument("--init", default=None, metavar="CHECKPOINT", help="start from this lifter (one network or an ensemble, "
                    "e.g. the committed models/pose/lifter.pt) instead of random weights: to fine-tune")
     t.add_argument("--own", nargs="+", default=(), metavar="DIR", help="folders of your own recordings (any mocap format, e.g. "
                    "`vpa pose --calibration` outputs) that get --own-fraction of every batch; their tails are scored apart")
-    t.add_argument("--own-fraction", dest="own_fraction", type=float, default=PoseMixConfig.own_fraction,
+    t.add_argument("--own-fraction", dest="own_fraction", type=number(0.0, 1.0), default=PoseMixConfig.own_fraction,
                    help="share of every batch drawn from --own (default %(default)s)")
     t.add_argument("--visibility-input", dest="visibility_input", action="store_true", help="the network also takes each "
                    "joint's visibility (synthetic in training, BlazePose's in use): evidence of which limb is behind the body; "
                    "with --init, the start's weights get zero-weight visibility inputs")
-    t.add_argument("--batch-size", type=int, default=256)
-    t.add_argument("--seed", type=int, default=0, help="one seed for sampling, init and dropout")
-    t.add_argument("--threads", type=int, default=1, help="torch CPU threads (the machine is shared)")
+    t.add_argument("--batch-size", type=number(1, 65536, integer=True), default=256)
+    t.add_argument("--seed", type=SEED, default=0, help="one seed for sampling, init and dropout")
+    t.add_argument("--threads", type=THREADS, default=1, help="torch CPU threads (the machine is shared)")
     t.add_argument("--hold-out", dest="hold_out", nargs="+", default=(), metavar="PATTERN", help="file-name patterns "
                    "(e.g. 'humanoid3d_*') of whole mocap clips never trained on and scored apart, to judge a data source blind")
     t.add_argument("--conform-proportions", dest="conform", action="store_true", help="conform every clip to MediaPipe's "
@@ -119,7 +121,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    f"monocular estimate of --reference-view against the multi-view triangulation, e.g. {SHARED_DATA}/video/pose2sim_single_person")
     e.add_argument("--reference-view", dest="reference_view", default="cam01", help="the Pose2Sim view scored monocularly")
     e.add_argument("--lifter", help="lifter checkpoint (default: the committed models/pose/lifter.pt)")
-    e.add_argument("--fov-deg", dest="fov_deg", type=float, default=60.0, help="camera field of view for the videos")
+    e.add_argument("--fov-deg", dest="fov_deg", type=FOV_DEG, default=60.0, help="camera field of view for the videos")
     e.add_argument("-o", "--output", default="eval_pose.json", help="JSON report (written atomically); the H36M "
                    "frames' skeletons go to the same name with .png")
     e.set_defaults(func=run_eval_pose)
@@ -129,7 +131,10 @@ def run_train_lifter(args: argparse.Namespace) -> int:
     """Train and report the held-out error."""
     from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter
     from vpa_drake.pose.lifting import LifterConfig
+    from vpa_drake.validation import check_output_file, check_writable_dir
 
+    check_output_file(args.output, inputs=(args.init,), suffixes=(".pt",))
+    check_writable_dir(args.log_dir, "--log-dir folder")
     config = TrainLifterConfig(
         mocap_dirs=mocap_dirs(args.mocap),
         out=Path(args.output),
@@ -162,7 +167,9 @@ def run_train_lifter(args: argparse.Namespace) -> int:
 def run_combine_lifters(args: argparse.Namespace) -> int:
     """Combine and print each member's and the ensemble's held-out MPJPE."""
     from vpa_drake.pose.lifter_training import combine_lifters
+    from vpa_drake.validation import check_output_file
 
+    check_output_file(args.output, inputs=args.lifters, suffixes=(".pt",))
     scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap), **training_data_options(args))
     for name, per_set in scores.items():
         print(f"{name}: " + ", ".join(f"held-out {k} {v:.1f} mm" for k, v in per_set.items()))
@@ -177,7 +184,9 @@ def run_eval_pose(args: argparse.Namespace) -> int:
 
     from vpa_drake.fileio import write_json_atomic
     from vpa_drake.pose.evaluation import EvalConfig, evaluate, write_h36m_figure
+    from vpa_drake.validation import check_output_file
 
+    check_output_file(args.output, suffixes=(".json",))
     config = EvalConfig(
         h36m_dir=Path(args.h36m),
         video_dir=Path(args.videos) if args.videos else None,

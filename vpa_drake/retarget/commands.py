@@ -5,6 +5,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from vpa_drake.validation import MAX_FPS, NONNEGATIVE_COUNT, SEED, COUNT, number
+
+RETARGET_FPS = number(1.0, MAX_FPS, zero=True)  # 0 = as is
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the retargeting commands."""
@@ -12,7 +16,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("input", type=Path, help="HumanMotion .npz (or any file `vpa pose` reads: BVH, C3D, npz)")
     p.add_argument("-o", "--output", type=Path, required=True, help="RobotMotion .npz to write")
     p.add_argument("--method", choices=("ik", "net"), default="ik")
-    p.add_argument("--fps", type=float, default=50.0, help="output rate (the human motion is resampled); 0 = as is")
+    p.add_argument("--fps", type=RETARGET_FPS, default=50.0, help="output rate (the human motion is resampled); 0 = as is")
     p.add_argument("--weights", type=Path, default=None, help="network checkpoint (default: models/retarget/)")
     p.add_argument("--limb-stage", action="store_true",
                    help="net: align the legs and arms to the human bone directions after the network (slower)")
@@ -26,20 +30,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--mocap", type=Path, default=None, help="mocap folder (default ../shared/data/mocap if present)")
     p.add_argument("--suite", default="eight", help="action suite of vpa_drake.actions ('' = none)")
     p.add_argument("--no-mocap", action="store_true", help="only the action suite")
-    p.add_argument("--seed", type=int, default=0, help="seed of the action suite")
-    p.add_argument("--trial-subjects", type=int, default=0, help="also this many sampled bodies per action")
-    p.add_argument("--fps", type=float, default=50.0)
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the action suite")
+    p.add_argument("--trial-subjects", type=NONNEGATIVE_COUNT, default=0, help="also this many sampled bodies per action")
+    p.add_argument("--fps", type=RETARGET_FPS, default=50.0)
     p.add_argument("--skip-existing", action="store_true", help="keep clips whose output file exists")
     p.set_defaults(func=_retarget_all)
 
     p = subparsers.add_parser("train-retargeter", help="train the paper's retargeting network on IK pairs")
     _add_data_args(p)
-    p.add_argument("--steps", type=int, default=4000)
+    p.add_argument("--steps", type=COUNT, default=4000)
     p.add_argument("--run", type=Path, default=Path("runs/retarget"), help="TensorBoard logs and checkpoints")
     p.add_argument("--output", type=Path, default=None, help="weights (default models/retarget/retarget_net.pt)")
     p.add_argument("--resume", action="store_true", help="continue from the run's checkpoint")
-    p.add_argument("--cv-steps", type=int, default=0, help="5-fold cross-validation with this many steps per fold")
-    p.add_argument("--ablation-steps", type=int, default=0, help="train the L1/L2/L3-removed variants this long")
+    p.add_argument("--cv-steps", type=NONNEGATIVE_COUNT, default=0, help="5-fold cross-validation with this many steps per fold")
+    p.add_argument("--ablation-steps", type=NONNEGATIVE_COUNT, default=0, help="train the L1/L2/L3-removed variants this long")
     p.set_defaults(func=_train)
 
     p = subparsers.add_parser("eval-retarget", help="network vs IK on the held-out clips: MPJPE, ablation, speed")
@@ -55,17 +59,17 @@ def _add_data_args(p: argparse.ArgumentParser) -> None:
                    help="IK ground-truth cache (RobotMotion per clip, from retarget-all; missing ones are solved)")
     p.add_argument("--mocap", type=Path, default=None, help="mocap folder (default ../shared/data/mocap if present)")
     p.add_argument("--suite", default="eight", help="action suite ('' = none)")
-    p.add_argument("--trial-subjects", type=int, default=3, help="sampled bodies per action as extra clips")
-    p.add_argument("--seed", type=int, default=0, help="seeds the clip split, the suite and training")
+    p.add_argument("--trial-subjects", type=NONNEGATIVE_COUNT, default=3, help="sampled bodies per action as extra clips")
+    p.add_argument("--seed", type=SEED, default=0, help="seeds the clip split, the suite and training")
 
 
 def _read_human(path: Path):
     from vpa_drake.errors import InputError
     from vpa_drake.pose.motion import HumanMotion
     from vpa_drake.pose.readers import read_motion
+    from vpa_drake.validation import check_input_file
 
-    if not path.exists():
-        raise InputError(f"{path}: no such file")
+    check_input_file(path, "motion file")
     if path.suffix.lower() == ".npz":
         try:
             return HumanMotion.load(path)
@@ -75,11 +79,23 @@ def _read_human(path: Path):
     return read_motion(path)
 
 
+_SUFFIXES = {"-o": (".npz",), "--report": (".json",), "--preview": (".html",)}
+
+
 def _retarget(args: argparse.Namespace) -> int:
     import json
 
+    from vpa_drake.errors import InputError
     from vpa_drake.fileio import write_json_atomic
+    from vpa_drake.validation import check_output_file
 
+    outputs = {"-o": args.output, "--report": args.report, "--preview": args.preview}
+    for flag, path in outputs.items():
+        if path is not None:
+            check_output_file(path, inputs=(args.input, args.weights), suffixes=_SUFFIXES[flag], what=flag)
+    given = [Path(p).resolve() for p in outputs.values() if p is not None]
+    if len(set(given)) < len(given):
+        raise InputError(f"{', '.join(f for f, p in outputs.items() if p is not None)}: name the same file twice")
     human = _read_human(args.input)
     fps = args.fps or None
     if args.method == "ik":
@@ -114,7 +130,9 @@ def _retarget_all(args: argparse.Namespace) -> int:
     from vpa_drake.fileio import write_json_atomic
     from vpa_drake.retarget.clips import action_clips, load_clips, mocap_clips, trial_clips
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
+    from vpa_drake.validation import check_writable_dir
 
+    check_writable_dir(args.output)
     loaders = action_clips(args.suite, args.seed) if args.suite else {}
     if args.suite and args.trial_subjects:
         loaders |= trial_clips(args.suite, args.trial_subjects, 1, args.seed)
@@ -153,6 +171,11 @@ def _train(args: argparse.Namespace) -> int:
     from vpa_drake.retarget.network import DEFAULT_WEIGHTS, save_checkpoint
     from vpa_drake.retarget.train import TrainConfig, ablations, cross_validate, train
 
+    from vpa_drake.validation import check_output_file, check_writable_dir
+
+    output = args.output or models_dir() / DEFAULT_WEIGHTS
+    check_output_file(output, suffixes=(".pt",))
+    check_writable_dir(args.run, "--run folder")
     torch.set_num_threads(1)
     humans, robots, skipped = collect_clips(args.motions, mocap=args.mocap, suite=args.suite,
                                             trial_subjects=args.trial_subjects, seed=args.seed)
@@ -168,7 +191,6 @@ def _train(args: argparse.Namespace) -> int:
                                                      dataclasses.replace(config, steps=args.cv_steps), args.run / "cv")
     net, history = train(train_pairs, None, config, args.run / "full", resume=args.resume)
     extra = {"split_test": list(split.test), "split_train": list(split.train), "seed": args.seed, "steps": args.steps}
-    output = args.output or models_dir() / DEFAULT_WEIGHTS
     save_checkpoint(output, net, extra)
     if args.ablation_steps:
         for name, variant in ablations(dataclasses.replace(config, steps=args.ablation_steps)).items():
@@ -193,6 +215,9 @@ def _eval(args: argparse.Namespace) -> int:
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
     from vpa_drake.retarget.network import NetRetargeter, load_net
 
+    from vpa_drake.validation import check_output_file
+
+    check_output_file(args.output, inputs=(args.weights,), suffixes=(".json",))
     torch.set_num_threads(1)  # the machine is shared; throughput is per core
     net, payload = load_net(args.weights)
     test = list(payload.get("split_test", []))

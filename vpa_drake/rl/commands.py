@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import argparse
 
+from vpa_drake.validation import NONNEGATIVE_COUNT
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `train`, `track` and `export-onnx` commands."""
@@ -15,7 +17,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         p = kinds.add_parser(kind, help=text)
         p.add_argument("--config", required=True, help="training YAML (see vpa_drake/rl/config.py)")
         p.add_argument("--resume", action="store_true", help="continue from RUN_DIR/latest.pt")
-        p.add_argument("--max-iterations", type=int, help="override the config's total iterations")
+        p.add_argument("--max-iterations", type=NONNEGATIVE_COUNT, help="override the config's total iterations")
         p.add_argument("--run-dir", help="override the config's run_dir")
         p.add_argument("--no-progress", action="store_true", help="no progress bar")
         p.set_defaults(func=_train)
@@ -27,12 +29,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "plots pass rate and MPJPE against samples")
     curves.set_defaults(func=_curves)
 
-    track = subparsers.add_parser("track", help="track a RobotMotion clip with a policy in a simulator")
+    track = subparsers.add_parser("track", help="track a RobotMotion clip with a policy in a simulator",
+                                  description="Exit status 0 when every clip is tracked to its end, 1 when one is not, "
+                                              "2 bad input.")
     track.add_argument("--policy", required=True, help="policy file (.onnx, or an older .pt, with its .json metadata)")
     track.add_argument("--motion", required=True, nargs="+",
                        help="RobotMotion .npz (or peer G1 reference .npz); several: one folder each + summary.json")
     track.add_argument("--simulator", choices=["mujoco"], default="mujoco")
-    track.add_argument("--output", required=True, help="output folder for metrics.json")
+    track.add_argument("--output", required=True, help="output folder for metrics.json (replaced as a whole when done)")
     track.set_defaults(func=_track)
 
     convert = subparsers.add_parser("export-onnx", help="convert a TorchScript policy (.pt + .json) to ONNX",
@@ -48,13 +52,15 @@ def _train(args: argparse.Namespace) -> int:
 
     from vpa_drake.rl.config import load_config
     from vpa_drake.rl.train import train
+    from vpa_drake.validation import check_writable_dir
 
     cfg = load_config(args.config)
-    torch.set_num_threads(cfg.torch_threads)
     if args.max_iterations is not None:
         cfg.max_iterations = args.max_iterations
     if args.run_dir:
         cfg.run_dir = args.run_dir
+    check_writable_dir(cfg.run_dir, "run folder")
+    torch.set_num_threads(cfg.torch_threads)
     progress = train(cfg, args.kind, resume=args.resume, show_progress=not args.no_progress)
     print(f"{args.kind}: iteration {progress['iteration']}, {progress['samples']} samples, "
           f"{progress['wall_s']:.0f} s; checkpoint {cfg.run_dir}/latest.pt")
@@ -66,6 +72,9 @@ def _curves(args: argparse.Namespace) -> int:
 
     from vpa_drake.rl.curves import milestones, plot_curves, plot_heldout_curve
 
+    from vpa_drake.validation import check_output_file
+
+    check_output_file(args.output, suffixes=(".png",))
     if args.heldout:
         for point in plot_heldout_curve(args.heldout, args.output):
             print(json.dumps(point))
@@ -83,22 +92,38 @@ def _track(args: argparse.Namespace) -> int:
 
     import torch
 
+    from vpa_drake.cli import verdict_exit
+    from vpa_drake.fileio import staged_dir
+    from vpa_drake.rl.clips import load_clip
+    from vpa_drake.rl.export import load_policy
     from vpa_drake.rl.track import track, track_many
+    from vpa_drake.validation import check_input_file, check_output_dir, check_simulated_clip
 
     torch.set_num_threads(1)
+    load_policy(check_input_file(args.policy, "policy"))
+    for path in args.motion:  # every clip before any run
+        clip = load_clip(check_input_file(path, "motion"))
+        check_simulated_clip(clip.duration_s, clip.num_frames, path)
+    check_output_dir(args.output, inputs=(args.policy, *args.motion))
+    with staged_dir(args.output) as out:
+        if len(args.motion) > 1:
+            summary = track_many(args.policy, args.motion, out)
+        else:
+            metrics = track(args.policy, args.motion[0], out)
     if len(args.motion) > 1:
-        print(json.dumps(track_many(args.policy, args.motion, args.output), indent=1))
-        return 0
-    metrics = track(args.policy, args.motion[0], args.output)
-    print(json.dumps({k: metrics[k] for k in ("mpjpe_mm", "mpjpe_root_relative_mm", "success", "fell_at_s")}))
-    return 0
+        print(json.dumps(summary, indent=1))
+        return verdict_exit(summary["completed"], summary["clips"])
+    print(json.dumps({k: metrics[k] for k in ("mpjpe_mm", "mpjpe_root_relative_mm", "success", "fell_at_s", "run_check")}))
+    return verdict_exit(int(metrics["success"]), 1)
 
 
 def _export_onnx(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from vpa_drake.rl.export import convert_policy
+    from vpa_drake.validation import check_output_file
 
+    check_output_file(args.output, inputs=(args.policy,), suffixes=(".onnx",))
     convert_policy(args.policy, args.output)
     print(f"wrote {args.output} and {Path(args.output).with_suffix('.json')}")
     return 0
