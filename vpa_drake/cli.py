@@ -86,6 +86,17 @@ def write_crash_log(command: str, argv: list[str]) -> Path | None:
         return None
 
 
+def _interrupt_behind(err: BaseException) -> KeyboardInterrupt | None:
+    """The Ctrl-C or SIGTERM that caused `err` (a library may turn it into its own error), if any."""
+    seen = set()
+    while err is not None and id(err) not in seen:
+        if isinstance(err, KeyboardInterrupt):
+            return err
+        seen.add(id(err))
+        err = err.__cause__ or err.__context__
+    return None
+
+
 def _raise_terminated(signum, frame) -> None:
     raise Terminated()
 
@@ -97,7 +108,10 @@ def main(argv: list[str] | None = None) -> int:
     in_main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main_thread else None
     try:
-        args = build_parser().parse_args(argv)
+        try:
+            args = build_parser().parse_args(argv)
+        except SystemExit as done:  # --help, or a usage error already printed as one line
+            return done.code if isinstance(done.code, int) else EXIT_BAD_INPUT
         command = f"vpa {args.command}"
         return int(args.func(args) or 0)
     except InputError as err:
@@ -116,6 +130,11 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return EXIT_BAD_INPUT
     except Exception as err:  # noqa: BLE001 - the last resort: one line and a log, never a traceback
+        interrupt = _interrupt_behind(err)
+        if interrupt is not None:  # e.g. an extension module's import stopped by Ctrl-C: "initialization failed"
+            print(f"{command}: {'terminated' if isinstance(interrupt, Terminated) else 'interrupted'}; nothing "
+                  "half-written was kept", file=sys.stderr)
+            return EXIT_SIGTERM if isinstance(interrupt, Terminated) else EXIT_SIGINT
         log = write_crash_log(command.removeprefix("vpa "), argv)
         print(f"{command}: internal error: {one_line(f'{type(err).__name__}: {err}')}"
               + (f"; details in {log}" if log else ""), file=sys.stderr)
