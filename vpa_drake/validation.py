@@ -110,7 +110,7 @@ SEED = number(0, MAX_SEED, integer=True)
 COUNT = number(1, 10**9, integer=True)
 NONNEGATIVE_COUNT = number(0, 10**9, integer=True)
 FPS = number(MIN_FPS, MAX_FPS)
-FOV_DEG = number(1.0, 179.0)
+FOV_DEG = number(1.0, 178.0, lo_open=True)
 THREADS = number(1, 256, integer=True)
 
 
@@ -312,7 +312,7 @@ def load_npz(path: str | os.PathLike) -> dict[str, np.ndarray]:
         raise
     except (zipfile.BadZipFile, zlib.error, EOFError, OSError, ValueError, KeyError, NotImplementedError,
             RuntimeError, OverflowError, UnicodeDecodeError) as err:
-        raise InputError(f"{path}: cannot read as .npz ({_short(err)})") from None
+        raise InputError(f"{path}: cannot read as .npz ({short_error(err)})") from None
     return arrays
 
 
@@ -328,12 +328,15 @@ def _npy_header(member, what: str) -> tuple[tuple[int, ...], np.dtype]:
     return tuple(int(n) for n in shape), dtype
 
 
-def _short(err: BaseException) -> str:
-    """An exception as one short line, without a library's advice on loading files unsafely."""
-    text = " ".join(str(err).split()) or type(err).__name__
-    for advice in ("weights_only", "allow_pickle", "unsafe", "trust the source"):
-        if advice in text:
-            text = text.split(".")[0] if advice not in text.split(".")[0] else type(err).__name__
+def short_error(err: BaseException, *, last_line: bool = False) -> str:
+    """An exception as one short line (its last line: the cause, under an interpreter's traceback), without a
+    library's advice on loading files unsafely."""
+    lines = [line for line in str(err).splitlines() if line.strip()]
+    text = " ".join(" ".join(lines[-1:] if last_line else lines).split()) or type(err).__name__
+    if any(word in text for word in ("weights_only", "allow_pickle", "unsafe", "trust the source", "Traceback")):
+        first = text.split(".")[0]
+        text = first if first != text and not any(w in first for w in ("weights_only", "allow_pickle", "unsafe",
+                                                                        "Traceback")) else type(err).__name__
     return text[:200]
 
 
@@ -351,7 +354,7 @@ def load_torch(path: str | os.PathLike, what: str) -> Any:
                          "which are never loaded") from None
     except (RuntimeError, OSError, EOFError, ValueError, KeyError, TypeError, AttributeError, IndexError,
             zipfile.BadZipFile, UnicodeDecodeError, MemoryError, OverflowError) as err:
-        raise InputError(f"{path}: not a readable {what} ({_short(err)})") from None
+        raise InputError(f"{path}: not a readable {what} ({short_error(err)})") from None
 
 
 def load_json(path: str | os.PathLike, what: str) -> Any:
@@ -366,7 +369,11 @@ def load_json(path: str | os.PathLike, what: str) -> Any:
     except InputError:
         raise
     except (json.JSONDecodeError, UnicodeDecodeError, RecursionError, OSError) as err:
-        raise InputError(f"{path}: not a valid JSON {what} ({_short(err)})") from None
+        raise InputError(f"{path}: not a valid JSON {what} ({short_error(err)})") from None
+
+
+# The only tags a config may carry: YAML's own scalars and collections (`!!python/...` constructs objects).
+YAML_PLAIN_TAGS = frozenset(f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "seq", "map"))
 
 
 def check_yaml_text(text: str, path: Path) -> None:
@@ -380,7 +387,7 @@ def check_yaml_text(text: str, path: Path) -> None:
             if isinstance(event, yaml.AliasEvent):
                 raise InputError(f"{path}: YAML aliases (*{event.anchor}) are not allowed in a config")
             tag = getattr(event, "tag", None)
-            if tag and not isinstance(event, yaml.DocumentStartEvent) and not tag.startswith("tag:yaml.org,2002:"):
+            if tag and not isinstance(event, yaml.DocumentStartEvent) and tag not in YAML_PLAIN_TAGS:
                 raise InputError(f"{path}: YAML tag {tag!r} is not allowed in a config")
             if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
                 depth += 1
@@ -389,7 +396,7 @@ def check_yaml_text(text: str, path: Path) -> None:
             elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
                 depth -= 1
     except yaml.YAMLError as err:
-        raise InputError(f"{path}: invalid YAML ({_short(err)})") from None
+        raise InputError(f"{path}: invalid YAML ({short_error(err)})") from None
 
 
 def read_yaml_text(path: str | os.PathLike, what: str) -> str:
@@ -398,7 +405,7 @@ def read_yaml_text(path: str | os.PathLike, what: str) -> str:
     try:
         text = path.read_text(encoding="utf-8")
     except (UnicodeDecodeError, OSError) as err:
-        raise InputError(f"{path}: not a readable {what} ({_short(err)})") from None
+        raise InputError(f"{path}: not a readable {what} ({short_error(err)})") from None
     check_yaml_text(text, path)
     return text
 
@@ -411,7 +418,7 @@ def load_yaml(path: str | os.PathLike, what: str) -> Any:
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as err:
-        raise InputError(f"{path}: invalid YAML ({_short(err)})") from None
+        raise InputError(f"{path}: invalid YAML ({short_error(err)})") from None
 
 
 def check_image_size(path: str | os.PathLike) -> tuple[int, int]:
@@ -424,7 +431,7 @@ def check_image_size(path: str | os.PathLike) -> tuple[int, int]:
         with Image.open(path) as image:
             width, height = image.size
     except (OSError, ValueError, SyntaxError, Image.DecompressionBombError) as err:
-        raise InputError(f"{path}: cannot read the image ({_short(err)})") from None
+        raise InputError(f"{path}: cannot read the image ({short_error(err)})") from None
     check_frame_size(width, height, str(path))
     return width, height
 
@@ -471,7 +478,7 @@ def _child(send, function: Callable, args: tuple) -> None:
     except InputError as err:
         result = (False, str(err))
     except BaseException as err:  # noqa: BLE001 - the parent reports it as an error on the file
-        result = (False, f"{args[0] if args else 'input'}: cannot parse ({_short(err)})")
+        result = (False, f"{args[0] if args else 'input'}: cannot parse ({short_error(err)})")
     try:
         send.send(result)
     finally:

@@ -9,6 +9,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import yaml
 from pydrake.common.yaml import yaml_load_typed
 
 from vpa_drake.errors import InputError
@@ -126,5 +127,5 @@ def load_scenario(path: "str | Path | None" = None, **overrides) -> Scenario:
         return dataclasses.replace(scenario, **{k: v for k, v in overrides.items() if v is not None})
     except InputError as err:
         raise InputError(f"{path}: {err}") from None
-    except (RuntimeError, ValueError, TypeError, AssertionError) as err:
+    except (RuntimeError, ValueError, TypeError, AssertionError, yaml.YAMLError) as err:
         raise InputError(f"{path}: invalid scenario: {' '.join(str(err).split())}") from None
