@@ -85,17 +85,12 @@ _SUFFIXES = {"-o": (".npz",), "--report": (".json",), "--preview": (".html",)}
 def _retarget(args: argparse.Namespace) -> int:
     import json
 
-    from vpa_drake.errors import InputError
     from vpa_drake.fileio import write_json_atomic
     from vpa_drake.validation import check_output_file
 
-    outputs = {"-o": args.output, "--report": args.report, "--preview": args.preview}
-    for flag, path in outputs.items():
-        if path is not None:
+    for flag, path in {"-o": args.output, "--report": args.report, "--preview": args.preview}.items():
+        if path is not None:  # their suffixes differ, so no two can be one file
             check_output_file(path, inputs=(args.input, args.weights), suffixes=_SUFFIXES[flag], what=flag)
-    given = [Path(p).resolve() for p in outputs.values() if p is not None]
-    if len(set(given)) < len(given):
-        raise InputError(f"{', '.join(f for f, p in outputs.items() if p is not None)}: name the same file twice")
     human = _read_human(args.input)
     fps = args.fps or None
     if args.method == "ik":
@@ -209,7 +204,7 @@ def _eval(args: argparse.Namespace) -> int:
 
     from vpa_drake.errors import InputError
     from vpa_drake.fileio import write_json_atomic
-    from vpa_drake.retarget.dataset import collect_clips
+    from vpa_drake.retarget.dataset import clip_loaders, collect_clips
     from vpa_drake.retarget.evaluate import evaluate_clip, summarise
     from vpa_drake.robot import KEYPOINT_GROUPS as GROUPS
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
@@ -223,11 +218,14 @@ def _eval(args: argparse.Namespace) -> int:
     test = list(payload.get("split_test", []))
     if not test:
         raise InputError("the checkpoint records no held-out clips (split_test); train it with vpa train-retargeter")
-    humans, _, _ = collect_clips(args.motions, mocap=args.mocap, suite=args.suite,
-                                 trial_subjects=args.trial_subjects, seed=args.seed)
-    missing = sorted(set(test) - set(humans))
-    if missing:
+    clips = dict(mocap=args.mocap, suite=args.suite, trial_subjects=args.trial_subjects, seed=args.seed)
+    missing = sorted(set(test) - set(clip_loaders(**clips)))
+    if missing:  # before anything is read or solved
         raise InputError(f"held-out clips not available here: {missing}")
+    humans, _, skipped = collect_clips(args.motions, **clips)
+    unreadable = sorted(set(test) - set(humans))
+    if unreadable:
+        raise InputError("held-out clips not readable here: " + "; ".join(skipped[n] for n in unreadable))
     retargeter, ik = NetRetargeter(net), IKRetargeter(IKConfig(fps=None))
     results = {name: evaluate_clip(retargeter, ik, humans[name], 50.0) for name in test}
     variants = {p.stem: NetRetargeter(load_net(p)[0]) for p in sorted((args.run / "ablation").glob("*.pt"))}

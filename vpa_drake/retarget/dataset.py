@@ -129,13 +129,9 @@ def with_mirrors(names) -> tuple[str, ...]:
     return (*names, *(n + MIRROR_SUFFIX for n in names))
 
 
-def collect_clips(
-    motions: Path, *, mocap: Path | None = None, suite: str = "eight", trial_subjects: int = 3, seed: int = 0,
-    fps: float = robot.CONTROL_RATE_HZ, use_mocap: bool = True,
-) -> tuple[dict[str, HumanMotion], dict[str, RobotMotion], dict[str, str]]:
-    """Every readable clip (suite actions, their sampled trials, shared mocap) with its IK ground truth from
-    `motions/<name>.npz` (solved and cached there where missing). Returns humans, robots, skipped clips."""
-    from vpa_drake.retarget.clips import action_clips, deepmimic_clips, load_clips, mocap_clips, trial_clips
+def clip_loaders(*, mocap: Path | None, suite: str, trial_subjects: int, seed: int, use_mocap: bool = True) -> dict:
+    """Clip name -> loader of every clip `collect_clips` reads (nothing is read yet)."""
+    from vpa_drake.retarget.clips import action_clips, deepmimic_clips, mocap_clips, trial_clips
 
     loaders = {}
     if suite:
@@ -145,6 +141,18 @@ def collect_clips(
     if use_mocap:
         loaders |= mocap_clips(mocap)
         loaders |= deepmimic_clips()
+    return loaders
+
+
+def collect_clips(
+    motions: Path, *, mocap: Path | None = None, suite: str = "eight", trial_subjects: int = 3, seed: int = 0,
+    fps: float = robot.CONTROL_RATE_HZ, use_mocap: bool = True,
+) -> tuple[dict[str, HumanMotion], dict[str, RobotMotion], dict[str, str]]:
+    """Every readable clip (suite actions, their sampled trials, shared mocap) with its IK ground truth from
+    `motions/<name>.npz` (solved and cached there where missing). Returns humans, robots, skipped clips."""
+    from vpa_drake.retarget.clips import load_clips
+
+    loaders = clip_loaders(mocap=mocap, suite=suite, trial_subjects=trial_subjects, seed=seed, use_mocap=use_mocap)
     humans, skipped = load_clips(loaders)
     robots = {}
     for name, human in tqdm(humans.items(), desc="ground truth", unit="clip"):
