@@ -215,6 +215,7 @@ def read_video(
         raise InputError(f"unknown pose method {method!r}; choose one of {METHODS}")
     if not 1.0 < fov_deg < 179.0:
         raise InputError(f"fov_deg must be within (1, 179) degrees, got {fov_deg}")
+    lifter = load_lifter(lifter_path) if needs_lifter((method,)) else None  # a bad checkpoint fails before any work
     source, track = person_track(path, config, max_frames, progress)
     if not track.found.any():
         raise InputError(f"{path}: no person detected in any of the {len(track.found)} frame(s)")
@@ -223,7 +224,6 @@ def read_video(
     confidence = track.visibility * track.found[:, None]
     camera = PinholeCamera.from_fov(*source.size, fov_deg)
     world, _ = fill_gaps(track.world, track.found, max_gap)
-    lifter = load_lifter(lifter_path) if needs_lifter((method,)) else None
     relative = hip_relative_joints((method,), pixels, world, confidence, camera, lifter, source.fps)[method]
     observed = [JOINT_INDEX[n] for n in ROOT_JOINTS]
     translation = solve_root_translation(relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera)
