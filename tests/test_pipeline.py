@@ -29,7 +29,7 @@ def assert_complete_run(out: Path, name: str) -> dict:
 def test_run_on_a_generated_human_motion_without_shared_data(zero_policy, tmp_path):
     source = tmp_path / "pipe_carry.npz"
     make_action("pipe_carry", seed=1, real=False).save(source)
-    assert main(["run", str(source), "--policy", zero_policy, "--output", str(tmp_path / "out")]) == 0
+    assert main(["run", str(source), "--policy", zero_policy, "--output", str(tmp_path / "out")]) == 1  # verdict fail
     report = assert_complete_run(tmp_path / "out", "pipe_carry")
     assert report["actions"]["pipe_carry"]["verdict"] == "fail"  # a zero policy cannot carry a pipe
 
@@ -39,8 +39,10 @@ def test_run_on_a_generated_human_motion_without_shared_data(zero_policy, tmp_pa
                                       "video/sports2d_walk_jump.mp4", "video/pose2sim_single_person/videos/cam01.mp4"])
 def test_run_on_shared_mocap_and_videos(zero_policy, shared_data, tmp_path, relative):
     path = shared_data / relative
-    assert main(["run", str(path), "--policy", zero_policy, "--output", str(tmp_path)]) == 0
-    names = json.loads((tmp_path / "report.json").read_text())["actions"]
+    rc = main(["run", str(path), "--policy", zero_policy, "--output", str(tmp_path)])
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert rc == (0 if report["summary"]["passed"] == report["summary"]["actions"] else 1)
+    names = report["actions"]
     assert all(n == path.stem or n.startswith(f"{path.stem}_part") for n in names)  # stretches with a person
     for name in names:
         assert_complete_run(tmp_path, name)
@@ -62,7 +64,7 @@ def test_run_with_a_missing_policy_is_a_clear_error(tmp_path, capsys):
 
 
 def test_demo_runs_the_eight_actions(zero_policy, tmp_path):
-    assert main(["demo", "--policy", zero_policy, "--output", str(tmp_path)]) == 0
+    assert main(["demo", "--policy", zero_policy, "--output", str(tmp_path)]) == 1  # no action passes
     report = json.loads((tmp_path / "report.json").read_text())
     assert len(report["actions"]) == 8 and report["summary"]["passed"] == 0
 
@@ -92,9 +94,9 @@ def test_run_verifies_only_the_stretches_that_show_a_person(zero_policy, tmp_pat
     human = make_action("pipe_carry", seed=1, real=False)
     source = tmp_path / "gap.npz"
     _with_unseen_frames(human, slice(int(1.5 * human.fps), int(3.0 * human.fps))).save(source)
-    assert main(["run", str(source), "--policy", zero_policy, "--output", str(tmp_path / "out")]) == 0
+    assert main(["run", str(source), "--policy", zero_policy, "--output", str(tmp_path / "out")]) == 1
     report = json.loads((tmp_path / "out" / "report.json").read_text())
-    assert sorted(report["actions"]) == ["gap_part1", "gap_part2"]
+    assert sorted(report["actions"]) == ["gap_part1", "gap_part2"] and report["summary"]["passed"] < 2
     assert_complete_run(tmp_path / "out", "gap_part1")
 
 
@@ -106,7 +108,8 @@ def test_run_with_the_ik_retargeter_verifies_the_ik_reference(zero_policy, tmp_p
     human = make_action("pipe_carry", seed=2, real=False)
     human.save(source)
     out = tmp_path / "out"
-    assert main(["run", str(source), "--policy", zero_policy, "--output", str(out), "--retargeter", "ik"]) == 0
+    rc = main(["run", str(source), "--policy", zero_policy, "--output", str(out), "--retargeter", "ik"])
+    assert rc == (0 if json.loads((out / "report.json").read_text())["summary"]["passed"] == 1 else 1)
     assert_complete_run(out, "carry")
     robot = RobotMotion.load(out / "carry_robot_motion.npz")
     expected, _ = retarget_ik(HumanMotion.load(source), IKConfig(fps=50.0))
