@@ -16,6 +16,7 @@ import stat
 import subprocess
 import sys
 import time
+import typing
 from pathlib import Path
 
 import numpy as np
@@ -579,14 +580,12 @@ def test_run_checks():
 
 
 def test_robot_motion_at_1e_9_fps_is_refused_not_tracked_forever(good, tmp_path):
-    robot = RobotMotion.load(good["robot"])
     path = tmp_path / "slow.npz"
     with np.load(good["robot"]) as data:
         np.savez(path, **{k: data[k] for k in data.files} | {"fps": np.array(1e-9)})
     result = vpa_subprocess("track", "--policy", good["policy"], "--motion", path, "--output", tmp_path / "t",
                             cwd=tmp_path, timeout=60)
     assert_bad_input(result.returncode, result.stderr, "fps")
-    assert robot.num_frames > 1
 
 
 # ---------------------------------------------------------------- nothing lost, nothing mixed, interrupts
@@ -761,7 +760,8 @@ def test_image_reader_property(good, tmp_path, mutation):
 
 
 YAML_VALUES = st.one_of(st.none(), st.booleans(), st.integers(-2**70, 2**70), st.floats(allow_nan=True),
-                        st.text(max_size=8), st.lists(st.integers(), max_size=3), st.dictionaries(st.text(max_size=3), st.integers(), max_size=2))
+                        st.text(max_size=8), st.lists(st.integers(), max_size=3),
+                        st.dictionaries(st.text(max_size=3), st.integers(), max_size=2))
 
 
 def _training_keys() -> list[tuple[str, ...]]:
@@ -771,24 +771,16 @@ def _training_keys() -> list[tuple[str, ...]]:
 
     def walk(cls, prefix):
         for f in dataclasses.fields(cls):
-            hint = typing_hints(cls)[f.name]
+            hint = typing.get_type_hints(cls)[f.name]
             yield from walk(hint, (*prefix, f.name)) if dataclasses.is_dataclass(hint) else [(*prefix, f.name)]
 
     return list(walk(TrainConfig, ()))
-
-
-def typing_hints(cls):
-    import typing
-
-    return typing.get_type_hints(cls)
 
 
 @PROPERTY
 @given(key=st.sampled_from(_training_keys()), value=YAML_VALUES)
 def test_training_config_property(tmp_path, key, value):
     """Any value for any key: a TrainConfig whose field has the declared type, or an InputError naming the key."""
-    import typing
-
     from vpa_drake.rl.config import load_config
 
     data: dict = {}
@@ -804,7 +796,7 @@ def test_training_config_property(tmp_path, key, value):
         assert key[-1] in str(err) or "c.yaml" in str(err)
         return
     got = _owner(config, key)
-    hint = typing_hints(type(got))[key[-1]]
+    hint = typing.get_type_hints(type(got))[key[-1]]
     got = getattr(got, key[-1])
     expected = {float: float, int: int, bool: bool, str: str}.get(typing.get_origin(hint) or hint, typing.get_origin(hint))
     assert isinstance(got, expected) and not (expected is int and isinstance(got, bool))
