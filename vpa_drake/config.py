@@ -17,6 +17,7 @@ from pathlib import Path
 import yaml
 
 from vpa_drake.errors import InputError
+from vpa_drake.validation import check_yaml_text
 
 # A config file larger than this is refused unread (bytes): every recipe is a few kB.
 MAX_CONFIG_BYTES = 1_000_000
@@ -40,7 +41,9 @@ def read_yaml(path: str | Path) -> typing.Any:
     if path.stat().st_size > MAX_CONFIG_BYTES:
         raise InputError(f"{path}: {path.stat().st_size} bytes is too large for a config file")
     try:
-        return yaml.load(path.read_text(), Loader=_NoAliasLoader)  # noqa: S506 - a SafeLoader subclass
+        text = path.read_text()
+        check_yaml_text(text, path)  # tags (!!python/...) and deep nesting refused before anything is built
+        return yaml.load(text, Loader=_NoAliasLoader)  # noqa: S506 - a SafeLoader subclass
     except (yaml.YAMLError, UnicodeDecodeError) as err:
         raise InputError(f"{path}: not valid YAML: {str(err).splitlines()[0]}") from None
 

@@ -152,41 +152,24 @@ CONFIG_BOUNDS: dict[str, tuple[float, float, bool]] = {
     "init_noise_std": (0.0, 100.0, True), "friction": (0.0, 10.0, True), "link_mass_scale": (0.0, 10.0, True),
     "kp_scale": (0.0, 10.0, True), "kd_scale": (0.0, 10.0, True),
 }
-MAX_CONFIG_LIST = 10_000
+def check_config_bounds(config: Any, where: str) -> None:
+    """Every number of a typed config (a dataclass, nested ones included) whose key is in CONFIG_BOUNDS within its
+    bounds; a two-number tuple is a (low, high) range with low <= high. Types are the loader's (vpa_drake.config)."""
+    import dataclasses
 
-
-def check_config_value(value: Any, hint: Any, where: str) -> Any:
-    """A YAML value as the dataclass field type `hint` (bool, int, float, str, list[...], tuple[...]): the type
-    exact (no bool for a number, no string for a rate), numbers finite and within CONFIG_BOUNDS for their key."""
-    import typing
-
-    key = where.rsplit(".", 1)[-1].split("[")[0]
-    origin, args = typing.get_origin(hint), typing.get_args(hint)
-    if origin in (list, tuple):
-        if not isinstance(value, (list, tuple)) or len(value) > MAX_CONFIG_LIST:
-            raise InputError(f"{where}: must be a list (at most {MAX_CONFIG_LIST} values), got {type(value).__name__}")
-        if origin is list or (len(args) == 2 and args[1] is Ellipsis):
-            item_hints = [args[0] if args else None] * len(value)
-        elif len(args) != len(value):
-            raise InputError(f"{where}: must have {len(args)} values, got {len(value)}")
-        else:
-            item_hints = list(args)
-        items = [check_config_value(v, h, f"{where}[{i}]") for i, (v, h) in enumerate(zip(value, item_hints))]
-        if origin is tuple and len(items) == 2 and all(isinstance(v, float) for v in items) and items[0] > items[1]:
-            raise InputError(f"{where}: a (low, high) range needs low <= high, got {items}")
-        return tuple(items) if origin is tuple else items
-    if hint is bool:
-        if not isinstance(value, bool):
-            raise InputError(f"{where}: must be true or false, got {value!r}")
-        return value
-    if hint is str:
-        if not isinstance(value, str):
-            raise InputError(f"{where}: must be text, got {type(value).__name__} {value!r}")
-        return value
-    if hint in (int, float):
-        lo, hi, lo_open = CONFIG_BOUNDS.get(key, (None, None, False))
-        return check_number(value, where, lo, hi, integer=hint is int, lo_open=lo_open)
-    return value
+    for field in dataclasses.fields(config):
+        value, name = getattr(config, field.name), f"{where}.{field.name}"
+        if dataclasses.is_dataclass(value):
+            check_config_bounds(value, name)
+            continue
+        values = value if isinstance(value, tuple) else (value,)
+        if field.name in CONFIG_BOUNDS and all(isinstance(v, (int, float)) for v in values):
+            lo, hi, lo_open = CONFIG_BOUNDS[field.name]
+            for i, v in enumerate(values):
+                check_number(v, f"{name}[{i}]" if isinstance(value, tuple) else name, lo, hi, lo_open=lo_open,
+                             integer=isinstance(v, int) and not isinstance(v, bool))
+        if isinstance(value, tuple) and len(value) == 2 and all(isinstance(v, float) for v in value) and value[0] > value[1]:
+            raise InputError(f"{name}: a (low, high) range needs low <= high, got {list(value)}")
 
 
 # ---------------------------------------------------------------- arrays and plausibility
@@ -408,17 +391,6 @@ def read_yaml_text(path: str | os.PathLike, what: str) -> str:
         raise InputError(f"{path}: not a readable {what} ({short_error(err)})") from None
     check_yaml_text(text, path)
     return text
-
-
-def load_yaml(path: str | os.PathLike, what: str) -> Any:
-    """A YAML file read by the safe loader after `check_yaml_text`."""
-    import yaml
-
-    text = read_yaml_text(path, what)
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        raise InputError(f"{path}: invalid YAML ({short_error(err)})") from None
 
 
 def check_image_size(path: str | os.PathLike) -> tuple[int, int]:

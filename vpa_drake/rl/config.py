@@ -11,9 +11,10 @@ import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from vpa_drake.config import from_data, read_yaml
 from vpa_drake.errors import InputError
 from vpa_drake.sim.scenario import MujocoPhysics
-from vpa_drake.validation import check_config_value, load_yaml
+from vpa_drake.validation import check_config_bounds
 
 
 @dataclass
@@ -196,26 +197,11 @@ class TrainConfig:
 
 
 def from_dict(cls: type, data: dict, where: str) -> typing.Any:
-    """Build dataclass `cls` from a dict, recursing into nested dataclasses; unknown keys, wrong scalar types,
-    NaN/inf and numbers outside `validation.CONFIG_BOUNDS` are InputErrors naming the key."""
-    if not isinstance(data, dict):
-        raise InputError(f"{where}: expected a mapping, got {type(data).__name__}")
-    hints = typing.get_type_hints(cls)
-    names = {f.name for f in dataclasses.fields(cls)}
-    unknown = sorted(set(map(str, data)) - names)
-    if unknown:
-        raise InputError(f"{where}: unknown keys {unknown} (known: {sorted(names)})")
-    kwargs = {}
-    for key, value in data.items():
-        hint = hints[key]
-        if dataclasses.is_dataclass(hint):
-            kwargs[key] = from_dict(hint, value, f"{where}.{key}")
-        else:
-            kwargs[key] = check_config_value(value, hint, f"{where}.{key}")
-    try:
-        return cls(**kwargs)
-    except (TypeError, ValueError) as err:
-        raise InputError(f"{where}: {' '.join(str(err).split())}") from None
+    """Build dataclass `cls` from a dict (vpa_drake.config: every key and type checked, numbers finite), then
+    its counts and rates within `validation.CONFIG_BOUNDS`; a problem is an InputError naming the key."""
+    config = from_data(cls, data, where)
+    check_config_bounds(config, where)
+    return config
 
 
 def load_config(path: str | Path) -> TrainConfig:
@@ -223,8 +209,7 @@ def load_config(path: str | Path) -> TrainConfig:
     path = Path(path)
     if not path.is_file():
         raise InputError(f"training config not found: {path}")
-    data = load_yaml(path, "training config")
-    return from_dict(TrainConfig, {} if data is None else data, str(path))
+    return from_dict(TrainConfig, read_yaml(path), str(path))
 
 
 def to_dict(config: typing.Any) -> dict:
