@@ -12,6 +12,7 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
+from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.paths import systems_dir
 from vpa_drake.validation import MAX_CLIP_S, MAX_SEED, check_number, read_yaml_text
@@ -25,8 +26,6 @@ class MujocoPhysics:
     time_step: float = 0.005
 
     def __post_init__(self) -> None:
-        from vpa_drake import robot
-
         check_number(self.time_step, "mujoco.time_step", 0.0, robot.CONTROL_PERIOD_S, lo_open=True)
         ratio = robot.CONTROL_PERIOD_S / self.time_step
         if abs(ratio - round(ratio)) > 1e-9:
