@@ -62,7 +62,7 @@ def good(tmp_path_factory) -> dict[str, Path]:
     (d / "scenario.yaml").write_text(C.SCENARIO_YAML)
     files = {p.stem: p for p in d.iterdir()}
     files["bvh"] = write_tiny_bvh(d / "tiny.bvh")
-    files["policy"] = Path(write_policy(d / "zero.pt", module=ZeroPolicy()))
+    files["policy"] = Path(write_policy(d / "zero.onnx", module=ZeroPolicy()))
     return files
 
 
@@ -295,38 +295,39 @@ def test_broken_images_and_videos_are_one_line(good, tmp_path, capsys, variant):
 
 
 def test_bad_policy_files_are_refused_before_any_run(good, tmp_path, capsys):
+    """Not a model, a teacher's network with a student's metadata, metadata of the wrong type or making actions NaN."""
     from vpa_drake.rl import obs as O
 
-    policy = tmp_path / "p.pt"
     meta = C.policy_meta(good["policy"])
-
-    def case(pt: bytes | None = None, json_text: str | None = None) -> Path:
-        policy.write_bytes(good["policy"].read_bytes() if pt is None else pt)
-        policy.with_suffix(".json").write_text(json.dumps(meta) if json_text is None else json_text)
-        return policy
-
-    teacher_input = sum(O.group_size(g) for g in O.TEACHER_GROUPS)
-    teacher_net = tmp_path / "teacher_net.pt"
-    torch.jit.script(torch.nn.Linear(teacher_input, 23)).save(str(teacher_net))
+    teacher_net = tmp_path / "teacher_net.pt"  # an older TorchScript file: its network takes the teacher's inputs
+    torch.jit.script(torch.nn.Linear(sum(O.group_size(g) for g in O.TEACHER_GROUPS), 23)).save(str(teacher_net))
+    onnx_bytes = good["policy"].read_bytes()
     cases = {
-        "not TorchScript": dict(pt=b"PK\x03\x04 not an archive" * 10),
-        "teacher network, student JSON": dict(pt=teacher_net.read_bytes()),
-        "action_scale text": dict(json_text=json.dumps(meta | {"action_scale": "big"})),
-        "action_scale NaN": dict(json_text=json.dumps(meta | {"action_scale": float("nan")})),
-        "action_scale 1e30": dict(json_text=json.dumps(meta | {"action_scale": 1e30})),
-        "input_groups number": dict(json_text=json.dumps(meta | {"input_groups": 5})),
-        "unknown group": dict(json_text=json.dumps(meta | {"input_groups": ["telepathy"]})),
-        "kind number": dict(json_text=json.dumps(meta | {"kind": 7})),
-        "not an object": dict(json_text="[1, 2, 3]"),
-        "cut JSON": dict(json_text=json.dumps(meta)[:100]),
+        "not a model": ("p.onnx", b"\x08\x01 not a model" * 10, meta),
+        "teacher network, student JSON": ("p.pt", teacher_net.read_bytes(), meta),
+        "JSON disagrees with the model": ("p.onnx", onnx_bytes, meta | {"action_scale": 0.5}),
+        "action_scale text": ("p.onnx", onnx_bytes, meta | {"action_scale": "big"}),
+        "action_scale NaN": ("p.onnx", onnx_bytes, meta | {"action_scale": float("nan")}),
+        "action_scale 1e30": ("p.onnx", onnx_bytes, meta | {"action_scale": 1e30}),
+        "input_groups number": ("p.onnx", onnx_bytes, meta | {"input_groups": 5}),
+        "unknown group": ("p.onnx", onnx_bytes, meta | {"input_groups": ["telepathy"]}),
+        "kind number": ("p.onnx", onnx_bytes, meta | {"kind": 7}),
+        "not an object": ("p.onnx", onnx_bytes, [1, 2, 3]),
+        "cut JSON": ("p.onnx", onnx_bytes, None),
     }
-    for name, files in cases.items():
-        case(**files)
+    for name, (file_name, model, metadata) in cases.items():
+        policy = tmp_path / file_name
+        policy.write_bytes(model)
+        text = json.dumps(meta)[:100] if metadata is None else json.dumps(metadata)
+        policy.with_suffix(".json").write_text(text)
         bad(capsys, "track", "--policy", policy, "--motion", good["robot"], "--output", tmp_path / "t", mentions=("p.",))
-    case(pt=teacher_net.read_bytes())
-    bad(capsys, "verify", "--policy", policy, "--output", tmp_path / "v", mentions=("observation values",))
-    bad(capsys, "run", good["bvh"], "--policy", policy, "--output", tmp_path / "r", mentions=("observation values",))
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.json", "p.pt", "teacher_net.pt"]
+        if name == "teacher network, student JSON":
+            bad(capsys, "verify", "--policy", policy, "--output", tmp_path / "v", mentions=("observation values",))
+            bad(capsys, "run", good["bvh"], "--policy", policy, "--output", tmp_path / "r",
+                mentions=("observation values",))
+        for leftover in (policy, policy.with_suffix(".json")):
+            leftover.unlink()
+    assert [p.name for p in tmp_path.iterdir()] == ["teacher_net.pt"]
 
 
 def test_wrong_checkpoints_are_refused(good, tmp_path, capsys):
@@ -370,26 +371,26 @@ BILLION_LAUGHS = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
 
 
 @pytest.mark.parametrize("text, mentions", [
-    ("env:\n  num_envs: many\n", "env.num_envs: must be an integer"),
-    ("ppo:\n  learning_rate: fast\n", "ppo.learning_rate: must be a number"),
-    ("ppo:\n  learning_rate: .nan\n", "must be finite"),
-    ("env:\n  num_envs: 0\n", "env.num_envs: must be within [1, 65536]"),
-    ("env:\n  num_envs: true\n", "env.num_envs"),
-    ("seed: -1\n", "seed"),
-    ("checkpoint_every_s: 0\n", "checkpoint_every_s"),
-    ("env:\n  randomization:\n    friction: [2.0, 1.0]\n", "low <= high"),
-    ("env:\n  motions: models/x.npz\n", "env.motions: must be a list"),
-    ("env:\n  physics:\n    time_step: -0.005\n", "mujoco.time_step"),
-    ("env: [unclosed\n", "invalid YAML"),
-    ("env:\n" + "  " * 1 + "x: " + "[" * 200 + "]" * 200 + "\n", "nested deeper"),
-    ("run_dir: !!python/name:os.system\n", "tag"),
-    ("- 1\n- 2\n", "expected a mapping"),
-    ("\x00\xff binary", "training"),
+    ("env:\n  num_envs: many\n", ("env.num_envs", "integer")),
+    ("ppo:\n  learning_rate: fast\n", ("ppo.learning_rate", "number")),
+    ("ppo:\n  learning_rate: .nan\n", ("ppo.learning_rate", "finite")),
+    ("env:\n  num_envs: 0\n", ("env.num_envs: must be within [1, 65536]",)),
+    ("env:\n  num_envs: true\n", ("env.num_envs",)),
+    ("seed: -1\n", ("seed",)),
+    ("checkpoint_every_s: 0\n", ("checkpoint_every_s",)),
+    ("env:\n  randomization:\n    friction: [2.0, 1.0]\n", ("low <= high",)),
+    ("env:\n  motions: models/x.npz\n", ("env.motions", "list")),
+    ("env:\n  physics:\n    time_step: -0.005\n", ("mujoco.time_step",)),
+    ("env: [unclosed\n", ("YAML",)),
+    ("env:\n  x: " + "[" * 200 + "]" * 200 + "\n", ("nested deeper",)),
+    ("run_dir: !!python/name:os.system\n", ("tag",)),
+    ("- 1\n- 2\n", ("expected a mapping",)),
+    ("\x00\xff binary", ("train.yaml",)),
 ])
 def test_training_yaml_is_typed(tmp_path, capsys, text, mentions):
     path = tmp_path / "train.yaml"
     path.write_bytes(text.encode("latin1"))
-    bad(capsys, "train", "teacher", "--config", path, mentions=(mentions,))
+    bad(capsys, "train", "teacher", "--config", path, mentions=mentions)
     assert not (tmp_path / "runs").exists()
 
 
@@ -549,7 +550,8 @@ class Glitch(torch.nn.Module):
 
 
 def test_a_simulator_warning_is_never_a_pass(good, tmp_path, capsys, monkeypatch):
-    """The student tracks the clip, but one NaN action near the end made MuJoCo warn: once "success": true."""
+    """The student tracks the clip, but one NaN action near the end made MuJoCo warn: once "success": true.
+    (The glitch needs a stateful network: TorchScript, which older policies still are.)"""
     monkeypatch.chdir(tmp_path)
     student = models_dir() / "policy" / "student.pt"
     frames = RobotMotion.load(good["robot"]).num_frames
@@ -559,7 +561,8 @@ def test_a_simulator_warning_is_never_a_pass(good, tmp_path, capsys, monkeypatch
     rc, stdout, _ = vpa(capsys, "track", "--policy", glitchy, "--motion", good["robot"], "--output", tmp_path / "out")
     metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
     assert rc == 1 and metrics["success"] is False and metrics["run_check"] == run_checks.SIMULATOR_WARNING
-    rc, stdout, _ = vpa(capsys, "track", "--policy", student, "--motion", good["robot"], "--output", tmp_path / "ok")
+    default = models_dir() / "policy" / "student.onnx"
+    rc, stdout, _ = vpa(capsys, "track", "--policy", default, "--motion", good["robot"], "--output", tmp_path / "ok")
     assert rc == 0 and json.loads(stdout)["success"] is True and json.loads(stdout)["run_check"] is None
 
 
@@ -739,14 +742,14 @@ def test_c3d_reader_property(good, tmp_path, monkeypatch, mutation):
 
 @settings(max_examples=15, deadline=None, database=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
-@given(mutation=MUTATIONS, part=st.sampled_from(["pt", "json"]))
+@given(mutation=MUTATIONS, part=st.sampled_from(["onnx", "json"]))
 def test_policy_loader_property(good, tmp_path, mutation, part):
     from vpa_drake.rl.export import load_policy
 
-    for suffix in ("pt", "json"):
+    for suffix in ("onnx", "json"):
         data = good["policy"].with_suffix(f".{suffix}").read_bytes()
         (tmp_path / f"p.{suffix}").write_bytes(_mutate(data, *mutation) if suffix == part else data)
-    _accepts_or_refuses(load_policy, tmp_path / "p.pt")
+    _accepts_or_refuses(load_policy, tmp_path / "p.onnx")
 
 
 @PROPERTY
