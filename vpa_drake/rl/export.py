@@ -148,7 +148,10 @@ def _load_onnx(path: Path, meta: dict, threads: int) -> OnnxPolicy:
         session = ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
     except _ORT_LOAD_ERRORS as err:
         raise InputError(f"{path}: not a readable ONNX model ({str(err).splitlines()[0]})") from err
-    props = session.get_modelmeta().custom_metadata_map
+    try:
+        props = session.get_modelmeta().custom_metadata_map
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: its metadata_props are not text (a damaged model)") from None
     for key in sorted(set(props) | set(meta)):
         try:
             same = key in props and key in meta and json.loads(props[key]) == meta[key]
