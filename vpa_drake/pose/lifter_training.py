@@ -381,7 +381,7 @@ def initial_model(config: TrainLifterConfig) -> tuple[Lifter, TrainLifterConfig]
     the visibility input if `config.lifter` asks for it and it has none."""
     if config.init is None:
         return TemporalLifter(config.lifter), config
-    model = lifter_from_checkpoint(read_checkpoint(config.init))
+    model = lifter_from_checkpoint(read_checkpoint(config.init), str(config.init))
     if config.lifter.visibility_input and not model.config.visibility_input:
         grown = [with_visibility_input(m) for m in _networks(model)]
         model = grown[0] if len(grown) == 1 else LifterEnsemble(grown)
@@ -491,7 +491,7 @@ def combine_lifters(
     ensemble on the same held-out batches (`validation_batches` of `seed`; clips conformed to `proportions` and `mid_hips`,
     `held_out_clips` held out and 2D errors drawn by `noise`, as the members were trained). Returns those scores (mm)."""
     checkpoints = [read_checkpoint(p) for p in paths]
-    members = [lifter_from_checkpoint(c) for c in checkpoints]
+    members = [lifter_from_checkpoint(c, str(p)) for c, p in zip(checkpoints, paths)]
     if any(isinstance(m, LifterEnsemble) for m in members) or len(members) < 2:
         raise InputError("combine at least two single lifters (not ensembles)")
     ensemble = LifterEnsemble(members)

@@ -23,6 +23,7 @@ from torch import nn
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
 from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX, MIRROR_JOINTS, mirror_name
+from vpa_drake.validation import load_torch
 
 LIFTER_INPUT_JOINTS: tuple[str, ...] = (
     "left_arm", "left_forearm", "left_hand", "right_arm", "right_forearm", "right_hand",
@@ -136,36 +137,38 @@ def save_lifter(model: Lifter, path: str | os.PathLike, meta: dict) -> None:
 def load_lifter(path: str | os.PathLike | None = None) -> Lifter:
     """The trained lifter (default: the committed `models/pose/lifter.pt`), in eval mode: one network, or
     the ensemble of several when the checkpoint holds several."""
-    return lifter_from_checkpoint(read_checkpoint(path))
+    return lifter_from_checkpoint(read_checkpoint(path), "lifter checkpoint" if path is None else str(path))
 
 
 def read_checkpoint(path: str | os.PathLike | None = None) -> dict:
-    """A lifter checkpoint's contents (plain types and tensors only; default: the committed weights)."""
+    """A lifter checkpoint's contents (plain types and tensors only; default: the committed weights), with the
+    keys a lifter needs (a retargeting network's or other checkpoint is refused)."""
     from vpa_drake.paths import models_dir
-
-    from vpa_drake.validation import load_torch
 
     path = Path(path) if path is not None else models_dir() / DEFAULT_WEIGHTS
     if not path.is_file():
         raise InputError(f"{path}: lifter weights not found (train them with `vpa train-lifter`)")
     checkpoint = load_torch(path, "lifter checkpoint")
-    try:
-        lifter_from_checkpoint(checkpoint)
-    except (KeyError, TypeError, ValueError, RuntimeError, AttributeError) as err:
-        raise InputError(f"{path}: not a lifter checkpoint (from `vpa train-lifter`): {' '.join(str(err).split())[:160]}") from None
+    if not isinstance(checkpoint, dict) or not {"config", "state_dicts"} <= set(checkpoint):
+        raise InputError(f"{path}: not a lifter checkpoint (from `vpa train-lifter`): no config and state_dicts")
     return checkpoint
 
 
-def lifter_from_checkpoint(checkpoint: dict) -> Lifter:
-    """The network(s) a checkpoint holds, in eval mode."""
-    config = checkpoint["config"]
-    config = LifterConfig(**{**config, "filter_widths": tuple(config["filter_widths"])})
-    members = []
-    for state in checkpoint["state_dicts"]:
-        members.append(TemporalLifter(config))
-        members[-1].load_state_dict(state)
+def lifter_from_checkpoint(checkpoint: dict, what: str = "lifter checkpoint") -> Lifter:
+    """The network(s) a checkpoint holds, in eval mode; a checkpoint whose config or weights do not fit is an
+    InputError naming `what` (its file)."""
+    try:
+        config = checkpoint["config"]
+        config = LifterConfig(**{**config, "filter_widths": tuple(config["filter_widths"])})
+        members = []
+        for state in checkpoint["state_dicts"]:
+            members.append(TemporalLifter(config))
+            members[-1].load_state_dict(state)
+    except (KeyError, TypeError, ValueError, RuntimeError, AttributeError) as err:
+        raise InputError(f"{what}: not a lifter checkpoint (from `vpa train-lifter`): "
+                         f"{' '.join(str(err).split())[:160]}") from None
     if not members:
-        raise ValueError("it holds no networks")
+        raise InputError(f"{what}: the lifter checkpoint holds no networks")
     return (members[0] if len(members) == 1 else LifterEnsemble(members)).eval()
 
 
