@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from vpa_drake.validation import MAX_FPS, NONNEGATIVE_COUNT, SEED, COUNT, number
+from vpa_drake.validation import COUNT, MAX_FPS, NONNEGATIVE_COUNT, SEED, number
 
 RETARGET_FPS = number(1.0, MAX_FPS, zero=True)  # 0 = as is
 
@@ -165,7 +165,6 @@ def _train(args: argparse.Namespace) -> int:
     from vpa_drake.retarget.dataset import add_mirrors, build_pairs, collect_clips, split_clips, with_mirrors
     from vpa_drake.retarget.network import DEFAULT_WEIGHTS, save_checkpoint
     from vpa_drake.retarget.train import TrainConfig, ablations, cross_validate, train
-
     from vpa_drake.validation import check_output_file, check_writable_dir
 
     output = args.output or models_dir() / DEFAULT_WEIGHTS
@@ -209,7 +208,6 @@ def _eval(args: argparse.Namespace) -> int:
     from vpa_drake.robot import KEYPOINT_GROUPS as GROUPS
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
     from vpa_drake.retarget.network import NetRetargeter, load_net
-
     from vpa_drake.validation import check_output_file
 
     check_output_file(args.output, inputs=(args.weights,), suffixes=(".json",))
