@@ -11,10 +11,10 @@ import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
+from vpa_drake.config import from_data, read_yaml
 from vpa_drake.errors import InputError
 from vpa_drake.sim.scenario import MujocoPhysics
+from vpa_drake.validation import check_config_bounds
 
 
 @dataclass
@@ -197,24 +197,11 @@ class TrainConfig:
 
 
 def from_dict(cls: type, data: dict, where: str) -> typing.Any:
-    """Build dataclass `cls` from a dict, recursing into nested dataclasses; unknown keys are errors."""
-    if not isinstance(data, dict):
-        raise InputError(f"{where}: expected a mapping, got {type(data).__name__}")
-    hints = typing.get_type_hints(cls)
-    names = {f.name for f in dataclasses.fields(cls)}
-    unknown = sorted(set(data) - names)
-    if unknown:
-        raise InputError(f"{where}: unknown keys {unknown} (known: {sorted(names)})")
-    kwargs = {}
-    for key, value in data.items():
-        hint = hints[key]
-        if dataclasses.is_dataclass(hint):
-            kwargs[key] = from_dict(hint, value, f"{where}.{key}")
-        elif typing.get_origin(hint) is tuple:
-            kwargs[key] = tuple(float(v) for v in value)
-        else:
-            kwargs[key] = value
-    return cls(**kwargs)
+    """Build dataclass `cls` from a dict (vpa_drake.config: every key and type checked, numbers finite), then
+    its counts and rates within `validation.CONFIG_BOUNDS`; a problem is an InputError naming the key."""
+    config = from_data(cls, data, where)
+    check_config_bounds(config, where)
+    return config
 
 
 def load_config(path: str | Path) -> TrainConfig:
@@ -222,8 +209,7 @@ def load_config(path: str | Path) -> TrainConfig:
     path = Path(path)
     if not path.is_file():
         raise InputError(f"training config not found: {path}")
-    data = yaml.safe_load(path.read_text()) or {}
-    return from_dict(TrainConfig, data, str(path))
+    return from_dict(TrainConfig, read_yaml(path), str(path))
 
 
 def to_dict(config: typing.Any) -> dict:
