@@ -308,7 +308,7 @@ def test_train_and_combine_commands_take_the_training_data_options(tmp_path, cap
     combine = ["combine-lifters", str(tmp_path / "l0.pt"), str(tmp_path / "l1.pt"), "--mocap", str(tmp_path), "-o", str(tmp_path / "e.pt")]
     assert main(combine + noise) == 0 and "ensemble: held-out mocap" in capsys.readouterr().out
     assert main(combine + ["--noise-correlation", "1.5", "-o", str(tmp_path / "bad.pt")]) == 2
-    assert "temporal_correlation must be in [0, 1), got 1.5" in capsys.readouterr().err and not (tmp_path / "bad.pt").exists()
+    assert "--noise-correlation: must be within [0, 1], got 1.5" in capsys.readouterr().err and not (tmp_path / "bad.pt").exists()
 
 
 def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, capsys) -> None:
@@ -360,7 +360,7 @@ def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, 
         training_poses(replace(tuned, mix=no_mocap, lifter=LifterConfig(channels=16)), np.random.default_rng(0))
     too_much = ["--own-fraction", "1.5", "-o", str(tmp_path / "x.pt"), "--log-dir", str(tmp_path / "logx"), "--no-progress"]
     assert main(args[:-5] + too_much) == 2
-    assert "own_fraction must be in [0, 1), got 1.5" in capsys.readouterr().err
+    assert "--own-fraction: must be within [0, 1], got 1.5" in capsys.readouterr().err
     assert not (tmp_path / "x.pt").exists()
 
 
