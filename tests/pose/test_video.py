@@ -14,7 +14,7 @@ from vpa_drake.pose.camera import FOOT_JOINTS, PinholeCamera, camera_to_world, s
 from vpa_drake.pose.filtering import fill_gaps, one_euro
 from vpa_drake.pose.landmarks import LandmarkTrack
 from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
-from vpa_drake.pose.video import read_video, write_overlay_preview
+from vpa_drake.pose.video import MAX_SUNKEN_FOOT_M, hide_sunken_frames, read_video, write_overlay_preview
 
 FRAMES = 60  # CI time: the first two seconds of each video
 
@@ -205,3 +205,18 @@ def test_left_right_mislabels_of_one_half_are_undone() -> None:
     np.testing.assert_allclose(fixed.world[:5], track.world[:5])
     whole = replace(track, pixels=track.pixels[:, legs])  # mislabelled from the first frame on: one view cannot tell
     np.testing.assert_array_equal(consistent_sides(whole).pixels, whole.pixels)
+
+
+def test_frames_an_estimate_sinks_under_the_ground_are_not_a_person() -> None:
+    from vpa_drake.pose.motion import HUMAN_JOINTS, HumanMotion
+
+    rng = np.random.default_rng(0)
+    joints = rng.uniform(0.0, 1.5, size=(90, len(HUMAN_JOINTS), 3))
+    joints[40:60, :, 2] -= 2.0  # a root depth jump after a gap: the whole body 2 m under the floor
+    confidence = np.ones((90, len(HUMAN_JOINTS)))
+    kept, seen = hide_sunken_frames(joints, confidence)
+    assert (seen[40:60] == 0).all() and (seen[:40] == 1).all() and (seen[60:] == 1).all()
+    assert kept[:, :, 2].min() >= -MAX_SUNKEN_FOOT_M and np.array_equal(kept[40], joints[60])
+    assert HumanMotion(kept, 30.0, seen, "t").person_spans() == [(0, 40), (60, 90)]
+    with pytest.raises(InputError, match="under the ground in every frame"):
+        hide_sunken_frames(joints - 3.0, confidence)

@@ -18,7 +18,7 @@ from typing import Iterator
 import numpy as np
 
 from vpa_drake.errors import InputError
-from vpa_drake.pose.camera import GroundConfig, PinholeCamera, camera_to_world, solve_root_translation
+from vpa_drake.pose.camera import FOOT_JOINTS, GroundConfig, PinholeCamera, camera_to_world, solve_root_translation
 from vpa_drake.pose.unseen import stand_unseen_legs
 from vpa_drake.pose.contacts import FootPlantConfig, plant_feet
 from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
@@ -230,7 +230,31 @@ def read_video(
     joints_cam = one_euro(relative + translation[:, None], source.fps, config.smoothing)
     joints, _ = camera_to_world(joints_cam, config.ground)
     joints = plant_feet(stand_unseen_legs(joints, confidence, source.fps), source.fps, config.feet)
+    joints, confidence = hide_sunken_frames(joints, confidence)
     return HumanMotion(joints, source.fps, confidence, f"{path} (video, {method}, fov {fov_deg:g} deg)")
+
+
+# A frame whose lowest foot the estimate puts this far under the ground plane (m) is an estimate gone wrong
+# (after a tracking gap the root depth can jump by metres, and the tilted ground turns depth into height), not
+# a pose anyone performed: such frames count as not showing the person.
+MAX_SUNKEN_FOOT_M = 0.3
+
+
+def hide_sunken_frames(joints: np.ndarray, confidence: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Joints (T, J, 3) and confidence (T, J) with the frames whose feet sink below the ground
+    (`MAX_SUNKEN_FOOT_M`) marked unseen (confidence 0) and holding the next kept frame's pose (the last one's at the end), as the gaps
+    around a person do (`HumanMotion.person_spans` then leaves them out). Unchanged if none sink; all of them
+    sinking is an InputError."""
+    feet_z = joints[:, [JOINT_INDEX[n] for n in FOOT_JOINTS], 2].min(axis=1)
+    sunken = feet_z < -MAX_SUNKEN_FOOT_M
+    if not sunken.any():
+        return joints, confidence
+    kept = np.flatnonzero(~sunken)
+    if len(kept) == 0:
+        raise InputError(f"the pose estimate puts the feet over {MAX_SUNKEN_FOOT_M} m under the ground in every frame")
+    nearest = kept[np.clip(np.searchsorted(kept, np.arange(len(joints))), 0, len(kept) - 1)]
+    source = np.where(sunken, nearest, np.arange(len(joints)))
+    return joints[source], np.where(sunken[:, None], 0.0, confidence)
 
 
 # Drawing colours (BGR) by side; bones are coloured by their child joint's side.
