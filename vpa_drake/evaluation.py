@@ -12,10 +12,10 @@ import numpy as np
 from vpa_drake import robot
 from vpa_drake.contact import loaded
 from vpa_drake.errors import InputError
+from vpa_drake.falls import fall_index
 from vpa_drake.feasibility import feasibility_figures, sample_dt
 from vpa_drake.fileio import save_npz_atomic
 from vpa_drake.gate import Gate, gate_checks, gate_failures, load_gate
-from vpa_drake.sim.metrics import fall_index
 
 # Success requires the mean keypoint deviation to stay below this (m) throughout (the paper's criterion).
 MAX_MEAN_KEYPOINT_DEVIATION_M = 0.5
@@ -78,7 +78,8 @@ class RunLog:
     over the control period, as a force plate low-passed at the control rate reads it); torque (T, 23)
     applied actuator torques; self_collision_m (T,) deepest arm-into-body penetration; reference_stance (T, 2)
     the reference's feet in stance (`contact.ROBOT_SOLE`); body_weight_n the weight the feet carry (robot and
-    payload).
+    payload); reference_pelvis_quat_wxyz (T, 4) the reference's pelvis orientation (None: upright), which with
+    the reference's pelvis keypoint height judges a fall (`falls`).
     """
 
     times: np.ndarray
@@ -102,6 +103,7 @@ class RunLog:
     self_collision_m: np.ndarray | None = None
     reference_stance: np.ndarray | None = None
     body_weight_n: float | None = None
+    reference_pelvis_quat_wxyz: np.ndarray | None = None
 
     def qpos(self) -> np.ndarray | None:
         """(T, 30) configurations (robot.QPOS_NAMES order) from the logged pelvis pose and joints; None without
@@ -163,7 +165,9 @@ def evaluate_run(log: RunLog, gate: Gate | None = None) -> dict:
     `gate_failures` lists every failure mode; `failure_mode` is the first (the paper's, else the gate's).
     """
     gate = gate or load_gate()
-    fell = fall_index(log.pelvis_z, log.pelvis_quat_wxyz)
+    pelvis = robot.KEYPOINT_NAMES.index("pelvis")
+    fell = fall_index(log.pelvis_z, log.pelvis_quat_wxyz, log.reference_keypoints[:, pelvis, 2],
+                      log.reference_pelvis_quat_wxyz)
     deviation = mean_keypoint_deviation(log.keypoints, log.reference_keypoints)
     broke = np.flatnonzero(deviation > MAX_MEAN_KEYPOINT_DEVIATION_M)
     breakdown = int(broke[0]) if len(broke) else None

@@ -10,7 +10,7 @@ import numpy as np
 from vpa_drake import robot
 from vpa_drake.contact import POINT_LOAD_N, SIDES, centre_of_pressure, support_margin
 from vpa_drake.evaluation import RunLog
-from vpa_drake.sim.metrics import FALL_PELVIS_HEIGHT_M
+from vpa_drake.falls import fallen
 from vpa_drake.sim.monitors import padded_polygon
 
 
@@ -39,17 +39,22 @@ class MujocoRecorder:
         self._root_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "pelvis")  # its subtree is the robot
         self._robot_bodies = np.arange(1, self.model.nbody)  # every body but the world
         self._pelvis_index = robot.KEYPOINT_NAMES.index("pelvis")
+        self._fell_at: int | None = None  # first fallen sample, as far as samples_since_fall has looked
+        self._checked = 0
         self._samples = {k: [] for k in ("times", "keypoints", "reference", "quat", "force", "margin", "foot_v",
                                          "com", "cop", "polygon", "joints", "reference_joints", "foot_pos",
-                                         "foot_quat", "mean_force", "torque", "reference_stance")}
+                                         "foot_quat", "mean_force", "torque", "reference_stance",
+                                         "reference_quat")}
 
     def record(self, data: mujoco.MjData, reference_keypoints: np.ndarray, reference_joint_pos=None,
-               foot_force_mean: np.ndarray | None = None, reference_stance: np.ndarray | None = None) -> None:
+               foot_force_mean: np.ndarray | None = None, reference_stance: np.ndarray | None = None,
+               reference_root_quat: np.ndarray | None = None) -> None:
         """Sample the current state (after mj_step; contacts and xpos are those of the last step).
 
         The data's ctrl must be what was applied: contact forces come from the constraint solve.
         `foot_force_mean` (2,): the normal force per foot averaged over the physics steps since the last sample
         (the env's touch sensors); default this sample's. `reference_stance` (2,): the reference's feet in stance.
+        `reference_root_quat` (4,) wxyz: the reference's pelvis orientation (a fall is judged against it).
         """
         forces, points, weights = np.zeros(2), [], []
         wrench = np.zeros(6)
@@ -89,16 +94,21 @@ class MujocoRecorder:
         s["mean_force"].append(forces.copy() if foot_force_mean is None else np.asarray(foot_force_mean, float))
         s["torque"].append(data.actuator_force.copy())
         s["reference_stance"].append(None if reference_stance is None else np.asarray(reference_stance, bool))
+        s["reference_quat"].append(None if reference_root_quat is None else np.asarray(reference_root_quat, float))
 
     def samples_since_fall(self) -> int | None:
-        """Samples recorded since the pelvis first dropped below the fall height, or None if it has not."""
-        low = np.flatnonzero(np.array([k[self._pelvis_index, 2] for k in self._samples["keypoints"]])
-                             < FALL_PELVIS_HEIGHT_M)
-        return None if len(low) == 0 else len(self._samples["keypoints"]) - int(low[0])
+        """Samples recorded since the robot first counted as fallen (`falls.fallen`), or None if it has not."""
+        s, p = self._samples, self._pelvis_index
+        while self._fell_at is None and self._checked < len(s["times"]):
+            i = self._checked
+            if fallen(s["keypoints"][i][p, 2], s["quat"][i], s["reference"][i][p, 2], s["reference_quat"][i]):
+                self._fell_at = i
+            self._checked += 1
+        return None if self._fell_at is None else len(s["times"]) - self._fell_at
 
     def run_log(self, wall_time_s: float) -> RunLog:
         """The samples so far as a RunLog."""
-        optional = {k: self._samples[k] for k in ("reference_joints", "reference_stance")}
+        optional = {k: self._samples[k] for k in ("reference_joints", "reference_stance", "reference_quat")}
         optional = {k: None if any(x is None for x in v) else np.array(v) for k, v in optional.items()}
         s = {k: np.array(v) for k, v in self._samples.items() if k not in optional}
         return RunLog(
@@ -117,6 +127,7 @@ class MujocoRecorder:
             joint_pos=s["joints"],
             reference_joint_pos=optional["reference_joints"],
             reference_stance=optional["reference_stance"],
+            reference_pelvis_quat_wxyz=optional["reference_quat"],
             foot_pos=s["foot_pos"],
             foot_quat_wxyz=s["foot_quat"],
             foot_force_mean_n=s["mean_force"],

@@ -12,7 +12,7 @@ from vpa_drake import robot
 from vpa_drake.balance import stand_targets
 from vpa_drake.fileio import write_json_atomic
 from vpa_drake.rl.mujoco_model import control_substeps, load_model
-from vpa_drake.sim.metrics import stand_metrics
+from vpa_drake.falls import stand_metrics
 from vpa_drake.sim.scenario import Scenario
 
 

@@ -53,7 +53,8 @@ def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None, *,
         mujoco.mj_forward(backend.models[0], data)
         reference = env.reference()
         recorder.record(data, reference.keypoints[0].numpy(), reference.joint_pos[0].numpy(),
-                        foot_force_mean=backend.foot_force_mean[0], reference_stance=reference.stance[0].numpy())
+                        foot_force_mean=backend.foot_force_mean[0], reference_stance=reference.stance[0].numpy(),
+                        reference_root_quat=reference.root_quat[0].numpy())
 
     record()
     start = time.perf_counter()
@@ -86,7 +87,7 @@ def rollout_policy(policy: Policy, motion, env_cfg: EnvConfig | None = None, *,
 
 
 def _fallen_for(recorder: MujocoRecorder, seconds: float) -> bool:
-    """The recorded pelvis has been below the fall height for `seconds`."""
+    """The recorded robot has counted as fallen (`falls.fallen`) for `seconds`."""
     samples = recorder.samples_since_fall()
     return samples is not None and samples * robot.CONTROL_PERIOD_S >= seconds
 

@@ -14,7 +14,7 @@ from vpa_drake import robot
 from vpa_drake.fileio import write_json_atomic
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.sim.balance_system import StandBalanceSystem
-from vpa_drake.sim.metrics import stand_metrics
+from vpa_drake.falls import stand_metrics
 from vpa_drake.sim.plant import G1Handles
 from vpa_drake.sim.scenario import Scenario
 from vpa_drake.sim.tracking import run_drake_tracking

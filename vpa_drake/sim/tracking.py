@@ -19,13 +19,13 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus, Leaf
 
 from vpa_drake import robot
 from vpa_drake.evaluation import RunLog, evaluate_run
+from vpa_drake.falls import fallen
 from vpa_drake.gate import Gate
 from vpa_drake.retarget.feet import reference_stance
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.run_checks import apply_run_failure, run_failure
 from vpa_drake.sim.meshcat_io import AddScenarioRecording, save_recording, start_recording
 from vpa_drake.sim.meshcat_overlays import animate_foot_contact, follow_camera
-from vpa_drake.sim.metrics import FALL_PELVIS_HEIGHT_M
 from vpa_drake.sim.monitors import (
     BODY_FIELDS, CONTACT_FIELDS, SUPPORT_VERTICES, AddMonitors, MonitorLogs, field_slice,
 )
@@ -102,10 +102,16 @@ def run_drake_tracking(
     pelvis = plant.GetBodyByName("pelvis", model)
     fallen_since: list[float] = []
 
+    pelvis_keypoint = robot.KEYPOINT_NAMES.index("pelvis")
+
     def stop_after_fall(root_context) -> EventStatus:
-        z = plant.EvalBodyPoseInWorld(plant.GetMyContextFromRoot(root_context), pelvis).translation()[2]
-        if z < FALL_PELVIS_HEIGHT_M and not fallen_since:
-            fallen_since.append(root_context.get_time())
+        t = root_context.get_time()
+        pose = plant.EvalBodyPoseInWorld(plant.GetMyContextFromRoot(root_context), pelvis)
+        reference_qpos, _, reference_keypoints = sample_frame(motion, t)
+        down = fallen(pose.translation()[2], pose.rotation().ToQuaternion().wxyz(),
+                      reference_keypoints[pelvis_keypoint, 2], reference_qpos[robot.QPOS_ROOT_QUAT])
+        if down and not fallen_since:
+            fallen_since.append(t)
         if fallen_since and root_context.get_time() > fallen_since[0] + AFTER_FALL_S:
             return EventStatus.ReachedTermination(built.diagram, "fell")
         return EventStatus.Succeeded()
@@ -167,6 +173,7 @@ def _run_log(built: TrackingDiagram, context, motion: RobotMotion, wall_s: float
         torque=torque,
         reference_stance=reference_stance(motion.qpos, motion.fps)[nearest],
         body_weight_n=body_weight_n,
+        reference_pelvis_quat_wxyz=np.stack([frame[0][robot.QPOS_ROOT_QUAT] for frame in reference]),
     )
 
 
