@@ -100,20 +100,23 @@ def run_drake_tracking(
     plant_context = plant.GetMyMutableContextFromRoot(context)
     set_robot_state(plant, plant_context, model, motion.qpos[0], motion.qvel[0])
     pelvis = plant.GetBodyByName("pelvis", model)
-    fallen_since: list[float] = []
-
     pelvis_keypoint = robot.KEYPOINT_NAMES.index("pelvis")
+    fallen_since: list[float] = []
+    checked = [-np.inf]  # when the fall rule was last applied
 
     def stop_after_fall(root_context) -> EventStatus:
         t = root_context.get_time()
+        if fallen_since and t > fallen_since[0] + AFTER_FALL_S:
+            return EventStatus.ReachedTermination(built.diagram, "fell")
+        if fallen_since or t < checked[0] + robot.CONTROL_PERIOD_S:  # judged at the control rate, as logged
+            return EventStatus.Succeeded()
+        checked[0] = t
         pose = plant.EvalBodyPoseInWorld(plant.GetMyContextFromRoot(root_context), pelvis)
         reference_qpos, _, reference_keypoints = sample_frame(motion, t)
         down = fallen(pose.translation()[2], pose.rotation().ToQuaternion().wxyz(),
                       reference_keypoints[pelvis_keypoint, 2], reference_qpos[robot.QPOS_ROOT_QUAT])
-        if down and not fallen_since:
+        if down:
             fallen_since.append(t)
-        if fallen_since and root_context.get_time() > fallen_since[0] + AFTER_FALL_S:
-            return EventStatus.ReachedTermination(built.diagram, "fell")
         return EventStatus.Succeeded()
 
     simulator.set_monitor(stop_after_fall)
