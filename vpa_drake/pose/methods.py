@@ -31,6 +31,11 @@ def needs_lifter(methods: tuple[str, ...]) -> bool:
     return bool(set(methods) - {"mediapipe"})
 
 
+def needs_world(methods: tuple[str, ...]) -> bool:
+    """Whether any of `methods` uses the detector's metric 3D world landmarks (all but "lifted")."""
+    return bool(set(methods) - {"lifted"})
+
+
 def procrustes_align(prediction: np.ndarray, target: np.ndarray) -> np.ndarray:
     """The similarity transform of `prediction` (J, 3) that best fits `target` (J, 3), applied."""
     mu_p, mu_t = prediction.mean(0), target.mean(0)

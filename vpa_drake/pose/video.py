@@ -22,9 +22,10 @@ from vpa_drake.pose.camera import FOOT_JOINTS, GroundConfig, PinholeCamera, came
 from vpa_drake.pose.unseen import stand_unseen_legs
 from vpa_drake.pose.contacts import FootPlantConfig, plant_feet
 from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
-from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, consistent_sides, detect_landmarks, track_from_detections
+from vpa_drake.pose.detector import BlazePose, KeypointDetector
+from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, consistent_sides
 from vpa_drake.pose.lifting import load_lifter
-from vpa_drake.pose.methods import METHODS, hip_relative_joints, needs_lifter
+from vpa_drake.pose.methods import METHODS, hip_relative_joints, needs_lifter, needs_world
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, MAX_PERSON_GAP_S, HumanMotion
 from vpa_drake.pose.readers import IMAGE_SUFFIXES, VIDEO_SUFFIXES
 from vpa_drake.validation import check_fps, check_frame_size, check_frames, check_image_size, check_input_file
@@ -156,7 +157,7 @@ _TRACKS: dict[tuple, tuple[int | None, FrameSource, LandmarkTrack]] = {}
 def landmark_track(
     path: str | os.PathLike, config: VideoPoseConfig, max_frames: int | None = None, progress: bool = True
 ) -> tuple[FrameSource, LandmarkTrack]:
-    """BlazePose landmarks of every frame (up to `max_frames`), remembered for the latest input."""
+    """The detector's landmarks of every frame (up to `max_frames`), remembered for the latest input."""
     from tqdm import tqdm
 
     path = Path(path)
@@ -168,20 +169,19 @@ def landmark_track(
         if cached_max == max_frames or len(track.found) == max_frames:
             return source, track
     source = open_source(path, config.image_fps)
-    frames = iter_frames(source, max_frames, config.inference_max_side)
-    detections = list(
-        tqdm(
-            detect_landmarks(frames, static_images=not source.is_video, config=config.blazepose),
-            desc=f"pose {path.name}",
-            unit="frame",
-            disable=not progress,
-        )
-    )
-    if not detections:
+    frames = tqdm(iter_frames(source, max_frames, config.inference_max_side), desc=f"pose {path.name}", unit="frame",
+                  disable=not progress)
+    track = make_detector(config).track(frames, source.size, static_images=not source.is_video)
+    if len(track.found) == 0:
         raise InputError(f"{path}: no frames to read")
     _TRACKS.clear()
-    _TRACKS[key] = (max_frames, source, track_from_detections(detections, source.size))
+    _TRACKS[key] = (max_frames, source, track)
     return _TRACKS[key][1:]
+
+
+def make_detector(config: VideoPoseConfig) -> KeypointDetector:
+    """The keypoint detector the video pipeline runs (`detector.KeypointDetector`): the one place to swap it."""
+    return BlazePose(config.blazepose)
 
 
 def person_track(
@@ -219,6 +219,9 @@ def read_video(
     source, track = person_track(path, config, max_frames, progress)
     if not track.found.any():
         raise InputError(f"{path}: no person detected in any of the {len(track.found)} frame(s)")
+    if needs_world((method,)) and np.isnan(track.world[track.found]).all():
+        raise InputError(f"{path}: pose method {method!r} needs 3D world landmarks, which the detector gives none of; "
+                         "use method 'lifted'")
     max_gap = int(round(config.max_gap_s * source.fps))
     pixels, _ = fill_gaps(track.pixels, track.found, max_gap)
     confidence = track.visibility * track.found[:, None]
