@@ -122,12 +122,6 @@ def kinematic_stance(height_m: np.ndarray, speed_mps: np.ndarray, fps: float, ru
     return merge_short_phases(flags, int(round(rule.min_phase_s * fps)))
 
 
-def yaw_of_quat(quat_wxyz: np.ndarray) -> np.ndarray:
-    """Heading (rad) of the body x axis projected on the ground. (..., 4) -> (...)."""
-    w, x, y, z = np.moveaxis(np.asarray(quat_wxyz, float), -1, 0)
-    return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-
-
 def lowest_point_motion(sphere_centres: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Height (T, 2) of each foot's lowest sole point above z = 0, and that point's horizontal displacement since
     the previous sample (T, 2, 2; zero at the first): the same sphere's move, so a foot rolling from one sphere to

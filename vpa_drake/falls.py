@@ -15,21 +15,17 @@ from __future__ import annotations
 import numpy as np
 
 from vpa_drake import robot
+from vpa_drake.rotations import quat_to_matrix
 
 FALL_DROP_M = 0.25
 FALL_TILT_RAD = 1.0
 UPRIGHT_WXYZ = np.array([1.0, 0.0, 0.0, 0.0])
 
 
-def body_z(quat_wxyz: np.ndarray) -> np.ndarray:
-    """The body z axis in the world of each orientation. (..., 4) -> (..., 3)."""
-    w, x, y, z = np.moveaxis(np.asarray(quat_wxyz, float), -1, 0)
-    return np.stack([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)], axis=-1)
-
-
 def tilt_between(quat_wxyz: np.ndarray, reference_wxyz: np.ndarray) -> np.ndarray:
     """Angle (rad) between the body z axes of two orientations (roll/pitch difference, heading ignored)."""
-    cos = (body_z(quat_wxyz) * body_z(reference_wxyz)).sum(-1)
+    up, reference_up = (quat_to_matrix(np.asarray(q, float))[..., :, 2] for q in (quat_wxyz, reference_wxyz))
+    cos = (up * reference_up).sum(-1)
     return np.arccos(np.clip(cos, -1.0, 1.0))
 
 

@@ -12,8 +12,9 @@ import numpy as np
 
 from vpa_drake import robot
 from vpa_drake.contact import (
-    loaded, lowest_point_motion, polygon_has_area, polygon_margins, stance_phases, yaw_of_quat,
+    loaded, lowest_point_motion, polygon_has_area, polygon_margins, stance_phases,
 )
+from vpa_drake.rotations import quat_to_matrix, yaw_of_quat
 
 # A touchdown's impact is the largest normal force on the foot within this long after it became loaded (s), the
 # force averaged over each control period (`RunLog.foot_force_mean_n`): the instantaneous peak of a stiff contact
@@ -36,12 +37,7 @@ def sample_dt(times: np.ndarray) -> np.ndarray:
 def sole_sphere_centres(foot_pos: np.ndarray, foot_quat_wxyz: np.ndarray) -> np.ndarray:
     """World centres (T, 2, S, 3) of each foot's sole spheres (robot.SOLE_SPHERES in the foot frame) from foot
     poses (T, 2, 3) and (T, 2, 4)."""
-    w, x, y, z = np.moveaxis(np.asarray(foot_quat_wxyz, float), -1, 0)
-    rotation = np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-    ], -2)  # (T, 2, 3, 3)
+    rotation = quat_to_matrix(np.asarray(foot_quat_wxyz, float))  # (T, 2, 3, 3)
     offsets = np.asarray(robot.SOLE_SPHERES, float)  # (S, 3)
     return np.asarray(foot_pos, float)[:, :, None] + np.einsum("tkij,sj->tksi", rotation, offsets)
 

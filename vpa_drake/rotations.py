@@ -1,4 +1,4 @@
-"""Rotation conversions shared by the pose readers and the retargeter (numpy only, batched)."""
+"""Rotation conversions shared by the pose readers, the retargeter and the run figures (numpy only, batched)."""
 
 from __future__ import annotations
 
@@ -13,3 +13,9 @@ def quat_to_matrix(quat: np.ndarray) -> np.ndarray:
         np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
         np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
     ], -2)  # fmt: skip
+
+
+def yaw_of_quat(quat_wxyz: np.ndarray) -> np.ndarray:
+    """Heading (rad) of the body x axis projected on the ground. (..., 4) -> (...)."""
+    w, x, y, z = np.moveaxis(np.asarray(quat_wxyz, float), -1, 0)
+    return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))

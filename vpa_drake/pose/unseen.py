@@ -13,10 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from vpa_drake.contact import runs
+from vpa_drake.contact import SIDES, runs
 from vpa_drake.pose.motion import JOINT_INDEX
 
-SIDES = ("left", "right")
 LEG_JOINTS = tuple(f"{s}_{j}" for s in SIDES for j in ("leg", "foot", "toe_base"))
 # A leg joint counts as seen above this visibility.
 LEG_VISIBILITY = 0.5
