@@ -156,6 +156,7 @@ class StudentPolicySystem(LeafSystem):
         groups, history = observation_groups(qpos, qvel, prev_action, ref, history, self._policy.input_groups)
         return groups, history, ref
 
+    @torch.inference_mode()  # no autograd bookkeeping: a quarter of the observation's cost at one env
     def _update(self, context: Context, state: DiscreteValues) -> EventStatus:
         groups, history, ref = self.observe(context)
         x = torch.as_tensor(np.concatenate([groups[g] for g in self._policy.input_groups]), dtype=torch.float32)
