@@ -21,7 +21,8 @@ from tqdm import tqdm
 
 from vpa_drake import robot
 from vpa_drake.errors import InputError
-from vpa_drake.evaluation import evaluate_run
+from vpa_drake.evaluation import MAX_MEAN_KEYPOINT_DEVIATION_M, evaluate_run
+from vpa_drake.falls import FALL_DROP_M, FALL_TILT_RAD
 from vpa_drake.fileio import write_json_atomic, write_text_atomic
 from vpa_drake.gate import Gate, load_gate
 from vpa_drake.paths import models_dir
@@ -244,8 +245,9 @@ def report_markdown(report: dict) -> str:
 
     for mode, figure, field in CHECKS:
         lines.append(f"| {mode} | `{figure}` | ≤ {gate[field]:g} |")
-    lines += ["", "Besides: no fall (pelvis below 0.5 m or tilted over 1 rad) and no tracking breakdown (mean keypoint "
-              "deviation over 0.5 m). Self-collision counts an arm deeper than "
+    lines += ["", f"Besides: no fall (the pelvis {100 * FALL_DROP_M:.0f} cm below the reference's or its up axis "
+              f"{FALL_TILT_RAD:g} rad from the reference's) and no tracking breakdown (mean keypoint "
+              f"deviation over {MAX_MEAN_KEYPOINT_DEVIATION_M:g} m). Self-collision counts an arm deeper than "
               f"{1000 * gate['self_collision_depth_m']:.0f} mm in the trunk, head or legs.", ""]
     groups = list(robot.KEYPOINT_GROUPS)
     lines += ["## MPJPE per joint group (mm), the paper's Table 4 columns", "",
