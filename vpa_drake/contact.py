@@ -251,3 +251,16 @@ def centre_of_pressure(points: np.ndarray, forces: np.ndarray) -> tuple[np.ndarr
     if len(points) == 0:
         return np.full(2, np.nan), np.zeros((0, 2))
     return (forces[:, None] * points).sum(axis=0) / forces.sum(), convex_hull(points)
+
+
+# The support polygon is logged as up to this many hull vertices (NaN padding); four spheres per foot give <= 8.
+SUPPORT_VERTICES = 16
+
+
+def padded_polygon(hull: np.ndarray) -> np.ndarray:
+    """(SUPPORT_VERTICES, 2) hull vertices, NaN-padded; a larger hull keeps every k-th vertex (still convex)."""
+    if len(hull) > SUPPORT_VERTICES:
+        hull = hull[np.linspace(0, len(hull), SUPPORT_VERTICES, endpoint=False).astype(int)]
+    out = np.full((SUPPORT_VERTICES, 2), np.nan)
+    out[: len(hull)] = hull
+    return out

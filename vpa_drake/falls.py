@@ -19,6 +19,8 @@ from vpa_drake.rotations import quat_to_matrix
 
 FALL_DROP_M = 0.25
 FALL_TILT_RAD = 1.0
+# After a fall a run goes on this much longer (s), so its recording shows the fall, then stops (both simulators).
+AFTER_FALL_S = 0.5
 UPRIGHT_WXYZ = np.array([1.0, 0.0, 0.0, 0.0])
 
 

@@ -8,10 +8,9 @@ import mujoco
 import numpy as np
 
 from vpa_drake import robot
-from vpa_drake.contact import POINT_LOAD_N, SIDES, centre_of_pressure, support_margin
+from vpa_drake.contact import POINT_LOAD_N, SIDES, centre_of_pressure, padded_polygon, support_margin
 from vpa_drake.evaluation import RunLog
 from vpa_drake.falls import fallen
-from vpa_drake.sim.monitors import padded_polygon
 
 
 def _foot_geoms(model: mujoco.MjModel) -> dict[int, int]:

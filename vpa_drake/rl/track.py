@@ -16,7 +16,7 @@ import torch
 
 from vpa_drake import robot
 from vpa_drake.evaluation import evaluate_run
-from vpa_drake.sim.tracking import AFTER_FALL_S
+from vpa_drake.falls import AFTER_FALL_S
 from vpa_drake.fileio import write_json_atomic
 from vpa_drake.rl.clips import load_clip
 from vpa_drake.rl.config import EnvConfig, Randomization

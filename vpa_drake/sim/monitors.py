@@ -16,11 +16,11 @@ from pydrake.systems.framework import BasicVector, Context, DiagramBuilder, Leaf
 from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
 from vpa_drake import robot
-from vpa_drake.contact import POINT_LOAD_N, SIDES, centre_of_pressure, support_margin
+from vpa_drake.contact import (
+    POINT_LOAD_N, SIDES, SUPPORT_VERTICES, centre_of_pressure, padded_polygon, support_margin,
+)
 from vpa_drake.sim.plant import G1Handles, qpos_to_drake_order
 
-# The support polygon is logged as up to this many hull vertices (NaN padding); four spheres per foot give <= 8.
-SUPPORT_VERTICES = 16
 # ContactMonitor output: normal force per foot (N), centre of pressure (m, world), its signed distance to
 # the support polygon's edge (m, positive inside), the number of foot contact points, and the support
 # polygon (convex hull of the contact points, counter-clockwise, world xy, NaN-padded).
@@ -131,15 +131,6 @@ def foot_contact_vector(forces: dict[str, float], points: np.ndarray, weights: n
     cop, hull = centre_of_pressure(points, weights)
     return np.concatenate([[forces["left"], forces["right"], cop[0], cop[1], support_margin(cop, hull),
                             float(len(points))], padded_polygon(hull).ravel()])
-
-
-def padded_polygon(hull: np.ndarray) -> np.ndarray:
-    """(SUPPORT_VERTICES, 2) hull vertices, NaN-padded; a larger hull keeps every k-th vertex (still convex)."""
-    if len(hull) > SUPPORT_VERTICES:
-        hull = hull[np.linspace(0, len(hull), SUPPORT_VERTICES, endpoint=False).astype(int)]
-    out = np.full((SUPPORT_VERTICES, 2), np.nan)
-    out[: len(hull)] = hull
-    return out
 
 
 class BodyMonitor(LeafSystem):

@@ -18,8 +18,9 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus, LeafSystem
 
 from vpa_drake import robot
+from vpa_drake.contact import SUPPORT_VERTICES
 from vpa_drake.evaluation import RunLog, evaluate_run
-from vpa_drake.falls import fallen
+from vpa_drake.falls import AFTER_FALL_S, fallen
 from vpa_drake.gate import Gate
 from vpa_drake.retarget.feet import reference_stance
 from vpa_drake.retarget.motion import RobotMotion
@@ -27,16 +28,13 @@ from vpa_drake.run_checks import apply_run_failure, run_failure
 from vpa_drake.sim.meshcat_io import AddScenarioRecording, save_recording, start_recording
 from vpa_drake.sim.meshcat_overlays import animate_foot_contact, follow_camera
 from vpa_drake.sim.monitors import (
-    BODY_FIELDS, CONTACT_FIELDS, SUPPORT_VERTICES, AddMonitors, MonitorLogs, field_slice,
+    BODY_FIELDS, CONTACT_FIELDS, AddMonitors, MonitorLogs, field_slice,
 )
 from vpa_drake.sim.motion_source import AddRobotMotionSource, RobotMotionSource, sample_frame
 from vpa_drake.sim.plant import AddG1, G1Handles, set_robot_state
 from vpa_drake.sim.push import AddPush
 from vpa_drake.sim.scenario import Scenario
 from vpa_drake.sim.self_collision import with_self_collision
-
-# After a fall the simulation runs this much longer (s) so the recording shows it, then stops.
-AFTER_FALL_S = 0.5
 
 
 def AddController(builder: DiagramBuilder, g1: G1Handles, source: RobotMotionSource, controller: LeafSystem):
