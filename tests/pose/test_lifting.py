@@ -14,7 +14,6 @@ from vpa_drake.pose.lifter_training import (
     KeypointNoiseConfig,
     TrainingPoses,
     VirtualCameraConfig,
-    keypoint_noise,
     mpjpe_loss,
     sample_batch,
 )
@@ -144,32 +143,6 @@ def test_loss_decreases_on_a_tiny_batch() -> None:
     assert losses[-1] < 0.5 * losses[0]
 
 
-def test_keypoint_noise_is_correlated_over_frames_and_held_on_single_images() -> None:
-    rng = np.random.default_rng(0)
-    white = rng.normal(size=(4000, 27, 3, 2))
-    np.testing.assert_array_equal(keypoint_noise(white, 0.0, None), white)
-    noise = keypoint_noise(white, 0.6, None)
-    assert abs(noise.std() - 1.0) < 0.02
-    for lag in (1, 2, 4):
-        assert abs(np.corrcoef(noise[:, 20 - lag].ravel(), noise[:, 20].ravel())[0, 1] - 0.6**lag) < 0.03
-    held = np.arange(4000) < 100
-    still = keypoint_noise(white, 0.6, held)
-    assert np.ptp(still[held], axis=1).max() == 0.0 and np.ptp(still[~held], axis=1).min() > 0.0
-    np.testing.assert_array_equal(still[~held], noise[~held])
-    with pytest.raises(InputError, match="temporal_correlation"):
-        KeypointNoiseConfig(temporal_correlation=1.0)
-
-
-def test_single_image_samples_hold_their_noise_when_asked() -> None:
-    poses = TrainingPoses([synthetic_clip()], np.ones(1))
-    cams = VirtualCameraConfig(static_fraction=1.0)
-    for hold in (False, True):
-        noise = KeypointNoiseConfig(hold_static=hold, temporal_correlation=0.5)
-        inputs, _ = sample_batch(poses, 8, 27, cams, noise, np.random.default_rng(1))
-        spread = np.ptp(inputs, axis=1).max()
-        assert (spread < 1e-6) if hold else (spread > 1e-3)
-
-
 def test_enforced_bone_lengths_are_constant_and_symmetric() -> None:
     rng = np.random.default_rng(1)
     clip = synthetic_clip(30)
@@ -187,6 +160,25 @@ def test_committed_weights_load() -> None:
     model = load_lifter()
     assert model.config.receptive_field == 27
     assert not model.training
+
+
+def test_checkpoints_written_with_the_visibility_option_load_only_without_it(tmp_path) -> None:
+    """Lifters trained while `--visibility-input` existed say `visibility_input: False` (the same network): they load;
+    one that takes visibility is refused by name."""
+    from vpa_drake.pose.lifting import save_lifter
+
+    torch.manual_seed(0)
+    model = TemporalLifter(LifterConfig(channels=16)).eval()
+    save_lifter(model, tmp_path / "plain.pt", {})
+    checkpoint = torch.load(tmp_path / "plain.pt", weights_only=True)
+    for flag in (False, True):
+        torch.save({**checkpoint, "config": {**checkpoint["config"], "visibility_input": flag}}, tmp_path / f"{flag}.pt")
+    loaded = load_lifter(tmp_path / "False.pt")
+    assert loaded.config == model.config
+    for name, value in model.state_dict().items():
+        torch.testing.assert_close(loaded.state_dict()[name], value)
+    with pytest.raises(InputError, match="True.pt: the lifter takes joint visibility as input"):
+        load_lifter(tmp_path / "True.pt")
 
 
 def test_training_checkpoints_and_resumes(tmp_path) -> None:
@@ -270,45 +262,24 @@ def test_whole_clips_held_out_by_name(tmp_path) -> None:
         training_poses(replace(config, held_out_clips=("*.npz",)), np.random.default_rng(0))
 
 
-def test_training_clips_can_take_the_mid_hips_definition(tmp_path) -> None:
-    from dataclasses import replace
-
-    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, training_poses
-
-    clip = synthetic_clip(60)
-    clip[:, JOINT_INDEX["hips"], 2] += 0.1  # a CMU-style root, above the hip joints
-    HumanMotion(clip, 30.0, np.ones((60, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
-    config = TrainLifterConfig(mocap_dirs=(tmp_path,), lifter=LifterConfig(channels=16),
-                               mix=PoseMixConfig(synthetic_fraction=0.35, action_fraction=0.2, action_subjects=1))
-
-    def offsets(joints: np.ndarray) -> np.ndarray:
-        mid = 0.5 * (joints[..., JOINT_INDEX["left_up_leg"], :] + joints[..., JOINT_INDEX["right_up_leg"], :])
-        return np.linalg.norm(joints[..., JOINT_INDEX["hips"], :] - mid, axis=-1)
-
-    raw, raw_held, _, _ = training_poses(config, np.random.default_rng(0))
-    assert offsets(raw.clips[0]).min() > 0.1 and offsets(raw_held["mocap"][0]).min() > 0.1
-    poses, held, _, _ = training_poses(replace(config, mid_hips=True), np.random.default_rng(0))
-    assert len(poses.clips) > 1  # the mocap clip and the generated action trials
-    for joints in [*poses.clips, *held["mocap"], poses.donors.torsos]:
-        assert offsets(joints).max() < 1e-6
-
-
-def test_train_and_combine_commands_take_the_training_data_options(tmp_path, capsys) -> None:
+def test_train_and_combine_commands_hold_clips_out(tmp_path, capsys) -> None:
+    """`vpa train-lifter --hold-out` and `vpa combine-lifters --hold-out` from the command line; a pattern that matches
+    no clip is a one-line error with nothing written."""
     from vpa_drake.cli import main
     from vpa_drake.pose.lifting import read_checkpoint
 
-    HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
-    noise = ["--noise-correlation", "0.6", "--hold-static-noise", "--mid-hips"]
+    for name, frames in (("walk.npz", 90), ("jog_fast.npz", 60)):
+        HumanMotion(synthetic_clip(frames), 30.0, np.ones((frames, len(HUMAN_JOINTS)))).save(tmp_path / name)
+    hold = ["--hold-out", "jog*"]
     for seed in (0, 1):
         args = ["train-lifter", "--mocap", str(tmp_path), "--steps", "2", "--batch-size", "8", "--seed", str(seed),
                 "-o", str(tmp_path / f"l{seed}.pt"), "--log-dir", str(tmp_path / f"log{seed}"), "--no-progress"]  # fmt: skip
-        assert main(args + noise) == 0
-    config = read_checkpoint(tmp_path / "l0.pt")["meta"]["config"]
-    assert "'temporal_correlation': 0.6" in config["noise"] and "'hold_static': True" in config["noise"] and config["mid_hips"] == "True"
+        assert main(args + hold) == 0 and "held-out clips" in capsys.readouterr().out
+    assert read_checkpoint(tmp_path / "l0.pt")["meta"]["config"]["held_out_clips"] == "('jog*',)"
     combine = ["combine-lifters", str(tmp_path / "l0.pt"), str(tmp_path / "l1.pt"), "--mocap", str(tmp_path), "-o", str(tmp_path / "e.pt")]
-    assert main(combine + noise) == 0 and "ensemble: held-out mocap" in capsys.readouterr().out
-    assert main(combine + ["--noise-correlation", "1.5", "-o", str(tmp_path / "bad.pt")]) == 2
-    assert "--noise-correlation: must be within [0, 1], got 1.5" in capsys.readouterr().err and not (tmp_path / "bad.pt").exists()
+    assert main(combine + hold) == 0 and "ensemble: held-out mocap" in capsys.readouterr().out
+    assert main(combine + ["--hold-out", "run*", "-o", str(tmp_path / "bad.pt")]) == 2
+    assert "'run*' matches none of the 2 mocap clips" in capsys.readouterr().err and not (tmp_path / "bad.pt").exists()
 
 
 def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, capsys) -> None:
@@ -378,52 +349,3 @@ def test_missing_mocap_folders_are_named(tmp_path, capsys) -> None:
     assert f"not found: {tmp_path / 'mine'}" in capsys.readouterr().err and not (tmp_path / "x.pt").exists()
     with pytest.raises(InputError, match="no mocap folder: no readable mocap clips"):
         load_clips((), 30.0, 27)
-
-
-def _camera_view(world: np.ndarray) -> np.ndarray:
-    """Z-up world joints (..., 21, 3) of a person facing -y, seen from 3 m in front: camera frame (x right, y down)."""
-    return np.stack([world[..., 0], 1.0 - world[..., 2], world[..., 1] + 3.0], axis=-1)
-
-
-def test_synthetic_visibility_hides_what_the_body_covers() -> None:
-    from vpa_drake.pose.lifter_training import occluded, synthetic_visibility
-
-    standing = np.array([STANDING[n] for n in HUMAN_JOINTS], dtype=float)
-    behind, in_front, crossed = standing.copy(), standing.copy(), standing.copy()
-    behind[JOINT_INDEX["left_hand"]] = (0.0, 0.25, 1.1)  # behind the back, inside the torso's outline
-    in_front[JOINT_INDEX["left_hand"]] = (0.0, -0.25, 1.1)  # on the belly
-    crossed[JOINT_INDEX["right_leg"]] = (0.08, 0.15, 0.5)  # the right knee behind the left thigh
-    hidden = {name: [n for n, h in zip(LIFTER_INPUT_JOINTS, occluded(_camera_view(p))) if h]
-              for name, p in (("standing", standing), ("behind", behind), ("in_front", in_front), ("crossed", crossed))}  # fmt: skip
-    assert hidden == {"standing": [], "behind": ["left_hand"], "in_front": [], "crossed": ["right_leg"]}
-    # Seen from behind, the shoulders and hips are still seen (as BlazePose rates them); the belly hand and the toes
-    # (beyond the heels) are hidden.
-    from_behind = np.stack([-in_front[:, 0], 1.0 - in_front[:, 2], 3.0 - in_front[:, 1]], axis=-1)
-    assert [n for n, h in zip(LIFTER_INPUT_JOINTS, occluded(from_behind)) if h] == ["left_hand", "left_toe_base", "right_toe_base"]
-    windows = np.stack([_camera_view(np.stack([behind] * 27))] * 64)
-    values = synthetic_visibility(windows, KeypointNoiseConfig(visibility_flip=0.0), np.zeros(64, bool), np.random.default_rng(0))
-    hand = LIFTER_INPUT_JOINTS.index("left_hand")
-    assert values[..., hand].max() <= 0.3 and np.delete(values, hand, axis=-1).min() >= 0.8
-
-
-def test_visibility_input_starts_as_the_given_lifter_and_mirrors() -> None:
-    from vpa_drake.pose.lifter_training import with_visibility_input
-
-    torch.manual_seed(3)
-    base = TemporalLifter(LifterConfig(channels=32)).eval()
-    grown = with_visibility_input(base).eval()
-    assert grown.config.visibility_input and grown.config.input_channels == 3
-    camera = PinholeCamera.from_fov(640, 480, 60.0)
-    camera_frame = _camera_view(synthetic_clip(9))
-    visibility = np.random.default_rng(0).uniform(0, 1, (9, len(HUMAN_JOINTS)))
-    pixels = camera.project(camera_frame)
-    np.testing.assert_allclose(lift_sequence(grown, pixels, camera, visibility=visibility), lift_sequence(base, pixels, camera), atol=1e-5)
-    with pytest.raises(ValueError, match="visibility too"):
-        lift_sequence(grown, pixels, camera)
-    # Once the visibility weights are not zero: the flip keeps each joint's visibility with the joint.
-    torch.nn.init.normal_(grown.expand[0].weight)
-    mirrored = camera_frame[:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0])
-    direct = lift_sequence(grown, pixels, camera, visibility=visibility)
-    of_mirror = lift_sequence(grown, camera.project(mirrored), camera, visibility=visibility[:, list(MIRROR_JOINTS)])
-    np.testing.assert_allclose(of_mirror, direct[:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0]), atol=1e-4)
-    assert np.abs(lift_sequence(grown, pixels, camera, visibility=1.0 - visibility) - direct).max() > 1e-3

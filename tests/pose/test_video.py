@@ -85,20 +85,6 @@ def test_pose_takes_another_lifter(shared_data: Path, tmp_path: Path, capsys) ->
     np.testing.assert_array_equal(HumanMotion.load(tmp_path / "default.npz").joints, HumanMotion.load(tmp_path / "given.npz").joints)
     assert vpa(args + [str(tmp_path / "bad.npz"), "--lifter", str(tmp_path / "none.pt")]) == 2
     assert "none.pt: lifter weights not found" in capsys.readouterr().err and not (tmp_path / "bad.npz").exists()
-    # A lifter that takes the joints' visibility too gets BlazePose's.
-    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter
-    from vpa_drake.pose.lifting import LifterConfig
-
-    from .test_lifting import synthetic_clip
-
-    (tmp_path / "mocap").mkdir()
-    HumanMotion(synthetic_clip(90), 30.0, np.ones((90, 21))).save(tmp_path / "mocap" / "walk.npz")
-    train_lifter(TrainLifterConfig(
-        mocap_dirs=(tmp_path / "mocap",), out=tmp_path / "vis.pt", log_dir=tmp_path / "log", steps=2, batch_size=8,
-        lifter=LifterConfig(channels=16, visibility_input=True), mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0),
-    ), progress=False)  # fmt: skip
-    assert vpa(args + [str(tmp_path / "vis.npz"), "--lifter", str(tmp_path / "vis.pt")]) == 0
-    assert np.isfinite(HumanMotion.load(tmp_path / "vis.npz").joints).all()
 
 
 def test_image_without_a_person_is_an_error_and_writes_nothing(tmp_path: Path) -> None:

@@ -23,33 +23,6 @@ def mocap_dirs(given: list[str] | None) -> tuple[Path, ...]:
     return tuple(d for d in defaults if d is not None and d.is_dir())
 
 
-def training_data_options(args: argparse.Namespace) -> dict:
-    """`--conform-proportions`, `--mid-hips`, `--hold-out` and the 2D noise options as `TrainLifterConfig` / `combine_lifters` keywords."""
-    from vpa_drake.pose.lifter_training import KeypointNoiseConfig
-    from vpa_drake.pose.proportions import MEDIAPIPE_PROPORTIONS
-
-    return {
-        "proportions": MEDIAPIPE_PROPORTIONS if args.conform else None,
-        "mid_hips": args.mid_hips,
-        "held_out_clips": tuple(args.hold_out),
-        "noise": KeypointNoiseConfig(temporal_correlation=args.noise_correlation, hold_static=args.hold_static),
-    }
-
-
-def add_noise_arguments(parser: argparse.ArgumentParser, suffix: str = "") -> None:
-    """The 2D noise options of `vpa train-lifter`, defaults from `KeypointNoiseConfig` (`suffix` ends each help text)."""
-    from vpa_drake.pose.lifter_training import KeypointNoiseConfig
-
-    default = KeypointNoiseConfig()
-    parser.add_argument("--noise-correlation", dest="noise_correlation", type=number(0.0, 1.0), default=default.temporal_correlation,
-                        metavar="RHO", help="AR(1) coefficient of the 2D noise between frames at the lifter's 30 fps, 0: "
-                        f"independent (default {default.temporal_correlation}; 0.63, measured on MediaPipe, was no better on "
-                        f"the real-image references: BENCHMARKS.md){suffix}")
-    parser.add_argument("--hold-static-noise", dest="hold_static", action=argparse.BooleanOptionalAction, default=default.hold_static,
-                        help="single-image samples keep one noise draw on every frame of their window (one detection), "
-                        f"instead of a new draw per frame (default {'on' if default.hold_static else 'off'}){suffix}")
-
-
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `train-lifter`, `combine-lifters` and `eval-pose` commands."""
     from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig
@@ -74,19 +47,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "`vpa pose --calibration` outputs) that get --own-fraction of every batch; their tails are scored apart")
     t.add_argument("--own-fraction", dest="own_fraction", type=number(0.0, 1.0), default=PoseMixConfig.own_fraction,
                    help="share of every batch drawn from --own (default %(default)s)")
-    t.add_argument("--visibility-input", dest="visibility_input", action="store_true", help="the network also takes each "
-                   "joint's visibility (synthetic in training, BlazePose's in use): evidence of which limb is behind the body; "
-                   "with --init, the start's weights get zero-weight visibility inputs")
     t.add_argument("--batch-size", type=number(1, 65536, integer=True), default=256)
     t.add_argument("--seed", type=SEED, default=0, help="one seed for sampling, init and dropout")
     t.add_argument("--threads", type=THREADS, default=1, help="torch CPU threads (the machine is shared)")
     t.add_argument("--hold-out", dest="hold_out", nargs="+", default=(), metavar="PATTERN", help="file-name patterns "
                    "(e.g. 'humanoid3d_*') of whole mocap clips never trained on and scored apart, to judge a data source blind")
-    t.add_argument("--conform-proportions", dest="conform", action="store_true", help="conform every clip to MediaPipe's "
-                   "landmark bone proportions first (an experiment: worse than the default on the real-image references, BENCHMARKS.md)")
-    t.add_argument("--mid-hips", dest="mid_hips", action="store_true", help="put every clip's hips at its hip joints' "
-                   "midpoint first, the definition `vpa pose` gives the lifter's output (CMU-style BVH roots sit ~10 cm above it)")
-    add_noise_arguments(t)
     t.add_argument("--resume", action="store_true", help="continue the run whose state is in --log-dir/latest.pt")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     t.set_defaults(func=run_train_lifter)
@@ -101,10 +66,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     c.add_argument("lifters", nargs="+", help="lifter checkpoints (at least two)")
     c.add_argument("--mocap", nargs="+", default=None, help="the training mocap folders, for the held-out tails "
                    "(default: as train-lifter's)")
-    c.add_argument("--conform-proportions", dest="conform", action="store_true", help="the members were trained with it")
-    c.add_argument("--mid-hips", dest="mid_hips", action="store_true", help="the members were trained with it")
     c.add_argument("--hold-out", dest="hold_out", nargs="+", default=(), metavar="PATTERN", help="the members' --hold-out")
-    add_noise_arguments(c, suffix="; the members' value, for the held-out batches")
     c.add_argument("-o", "--output", default="models/pose/lifter.pt", help="ensemble checkpoint path")
     c.set_defaults(func=run_combine_lifters)
 
@@ -130,7 +92,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run_train_lifter(args: argparse.Namespace) -> int:
     """Train and report the held-out error."""
     from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter
-    from vpa_drake.pose.lifting import LifterConfig
     from vpa_drake.validation import check_output_file, check_writable_dir
 
     check_output_file(args.output, inputs=(args.init,), suffixes=(".pt",))
@@ -145,10 +106,9 @@ def run_train_lifter(args: argparse.Namespace) -> int:
         seed=args.seed,
         threads=args.threads,
         mix=PoseMixConfig(own_fraction=args.own_fraction),
-        lifter=LifterConfig(visibility_input=args.visibility_input),
         own_dirs=tuple(Path(d) for d in args.own),
         init=Path(args.init) if args.init else None,
-        **training_data_options(args),
+        held_out_clips=tuple(args.hold_out),
     )
     summary = train_lifter(config, progress=args.progress, resume=args.resume)
     whole = f", held-out clips {summary['held_out_clips_mpjpe_mm']} mm" if args.hold_out else ""
@@ -170,7 +130,8 @@ def run_combine_lifters(args: argparse.Namespace) -> int:
     from vpa_drake.validation import check_output_file
 
     check_output_file(args.output, inputs=args.lifters, suffixes=(".pt",))
-    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap), **training_data_options(args))
+    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap),
+                             held_out_clips=tuple(args.hold_out))
     for name, per_set in scores.items():
         print(f"{name}: " + ", ".join(f"held-out {k} {v:.1f} mm" for k, v in per_set.items()))
     print(f"wrote {args.output}")

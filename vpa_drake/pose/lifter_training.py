@@ -3,13 +3,9 @@
 The poses: windows of the real mocap clips (resampled to the lifter's `fps`), of the action catalogue's generated
 trials (`vpa_drake.actions`: squats, bends, lifts, carries), and procedurally composed poses
 (`synthetic_poses`: sitting, kneeling, squatting, reaching, arms raised) on mocap torsos and bone lengths.
-Optionally every clip is first conformed to one set of bone proportions (`proportions`, e.g. MediaPipe's landmarks'),
-whatever its source's joint convention, or has its hips put at its hip joints' midpoint (`mid_hips`, the definition
-`lift_sequence` gives the output) (both tried; not the committed recipe: BENCHMARKS.md).
 Every window is optionally mirrored, scaled, frozen into one repeated frame (single images), viewed by a
 random pinhole camera around the person and projected to 2D with MediaPipe-like errors (per-sample noise
-level, larger at wrists and ankles, optionally correlated from frame to frame and held on single images,
-occasional gross outliers, landmark definitions offset from the mocap joint centres), normalized like video
+level, larger at wrists and ankles, occasional gross outliers, landmark definitions offset from the mocap joint centres), normalized like video
 keypoints; the target is the centre frame's 21 joints in that camera's frame relative to the hips. One seed
 drives the sampling, the initialization and dropout.
 Held out: the last part of every mocap clip and, by file name (`held_out_clips`), whole clips, so that what a
@@ -39,13 +35,11 @@ from vpa_drake.pose.lifting import (
     LifterEnsemble,
     TemporalLifter,
     lifter_from_checkpoint,
-    mid_hips,
     normalize_keypoints,
     read_checkpoint,
     save_lifter,
 )
 from vpa_drake.pose.motion import HUMAN_BONES, HUMAN_JOINTS, JOINT_INDEX
-from vpa_drake.pose.proportions import BoneProportions, conform, scale_bones
 from vpa_drake.pose.synthetic_poses import Donors, make_donors, synthetic_windows
 from vpa_drake.validation import load_torch
 
@@ -88,13 +82,6 @@ class KeypointNoiseConfig:
     outlier_probability: float = 0.04  # per joint and sample: a gross error held over the window
     outlier_std: float = 0.3
     definition_offset_m: float = 0.02  # per joint and sample: the landmark is not the mocap joint centre
-    temporal_correlation: float = 0.0  # AR(1) coefficient of the noise from one frame to the next (0: independent)
-    hold_static: bool = False  # a single image's repeated frame is one detection: its noise held over the window
-    visibility_flip: float = 0.05  # per joint and frame: the synthetic visibility says the opposite (detector errors)
-
-    def __post_init__(self) -> None:
-        if not 0.0 <= self.temporal_correlation < 1.0:
-            raise InputError(f"keypoint noise temporal_correlation must be in [0, 1), got {self.temporal_correlation}")
 
 
 @dataclass(frozen=True)
@@ -143,8 +130,6 @@ class TrainLifterConfig:
     cameras: VirtualCameraConfig = field(default_factory=VirtualCameraConfig)
     noise: KeypointNoiseConfig = field(default_factory=KeypointNoiseConfig)
     mix: PoseMixConfig = field(default_factory=PoseMixConfig)
-    proportions: BoneProportions | None = None  # every clip conformed to these first (None: as captured)
-    mid_hips: bool = False  # every clip's hips put at its hip joints' midpoint first (`lifting.mid_hips`)
     own_dirs: tuple[Path, ...] = ()  # folders of the user's own recordings, `mix.own_fraction` of every batch
     init: Path | None = None  # start from this lifter checkpoint (its shape replaces `lifter`), e.g. to fine-tune
 
@@ -221,6 +206,15 @@ def turn_limbs(windows: np.ndarray, cams: VirtualCameraConfig, rng: np.random.Ge
     return out
 
 
+def scale_bones(windows: np.ndarray, factors: np.ndarray) -> np.ndarray:
+    """Windows (B, T, 21, 3) with bone b of sample i lengthened by factors[i, b], from the hips out."""
+    out = windows.copy()
+    for b, (parent, child) in enumerate(HUMAN_BONES):
+        p, c = JOINT_INDEX[parent], JOINT_INDEX[child]
+        out[:, :, c] = out[:, :, p] + factors[:, b, None, None] * (windows[:, :, c] - windows[:, :, p])
+    return out
+
+
 def action_clips(subjects: int, seed: int) -> list[np.ndarray]:
     """Generated trials of every catalogue action (parametric: the same on every machine), joints (T, 21, 3)."""
     from vpa_drake.actions import catalogue, trials
@@ -230,51 +224,6 @@ def action_clips(subjects: int, seed: int) -> list[np.ndarray]:
 
 
 DISTAL = np.array([n.endswith(("_hand", "_foot", "_toe_base")) for n in LIFTER_INPUT_JOINTS])
-
-# The body for synthetic visibility: the torso as the quadrilateral of shoulder and hip joints, limbs and head as
-# capsules (from joint, to joint, radius in metres).
-TORSO_QUAD = tuple(JOINT_INDEX[n] for n in ("left_arm", "right_arm", "right_up_leg", "left_up_leg"))
-# BlazePose rates the shoulders and hips visible from any side (measured on the non-test videos): so does the model.
-ALWAYS_SEEN = np.array([j in TORSO_QUAD for j in INPUT_INDEX])
-CAPSULES: tuple[tuple[int, int, float], ...] = tuple(
-    (JOINT_INDEX[a], JOINT_INDEX[b], r)
-    for side in ("left", "right")
-    for a, b, r in ((f"{side}_arm", f"{side}_forearm", 0.05), (f"{side}_forearm", f"{side}_hand", 0.04),
-                    (f"{side}_up_leg", f"{side}_leg", 0.08), (f"{side}_leg", f"{side}_foot", 0.06))
-) + ((JOINT_INDEX["neck"], JOINT_INDEX["head"], 0.1),)  # fmt: skip
-
-
-def occluded(camera: np.ndarray) -> np.ndarray:
-    """(..., 14) True where an input joint of the camera-frame joints (..., 21, 3) is hidden: its image point is
-    inside the torso's quadrilateral and farther than the torso's centre, or within a limb's or the head's
-    capsule (not one ending at the joint) and farther than the capsule's axis there; never for `ALWAYS_SEEN`."""
-    z = camera[..., 2]
-    uv = camera[..., :2] / z[..., None]
-    point, depth = uv[..., INPUT_INDEX, :], z[..., INPUT_INDEX]
-    corners = uv[..., TORSO_QUAD, :]
-    edges = np.roll(corners, -1, axis=-2) - corners
-    to_point = point[..., None, :, :] - corners[..., :, None, :]  # (..., 4, 14, 2)
-    side = edges[..., :, None, 0] * to_point[..., 1] - edges[..., :, None, 1] * to_point[..., 0]
-    hidden = ((side > 0).all(-2) | (side < 0).all(-2)) & (depth > z[..., TORSO_QUAD].mean(-1, keepdims=True))
-    for a, b, radius in CAPSULES:
-        axis = uv[..., b, :] - uv[..., a, :]
-        t = np.clip(np.einsum("...jk,...k->...j", point - uv[..., a, None, :], axis) / np.maximum((axis**2).sum(-1), 1e-12)[..., None], 0, 1)
-        nearest = uv[..., a, None, :] + t[..., None] * axis[..., None, :]
-        axis_depth = z[..., a, None] + t * (z[..., b] - z[..., a])[..., None]
-        covered = (np.linalg.norm(point - nearest, axis=-1) < radius / axis_depth) & (depth > axis_depth)
-        covered[..., [i for i, j in enumerate(INPUT_INDEX) if j in (a, b)]] = False
-        hidden |= covered
-    return hidden & ~ALWAYS_SEEN
-
-
-def synthetic_visibility(camera: np.ndarray, noise: KeypointNoiseConfig, held: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """Visibility like BlazePose's (B, T, 14) for camera-frame windows (B, T, 21, 3): near 1 where a joint is in
-    view, near 0 where `occluded`, the opposite for a `visibility_flip` share; one draw per window for `held` (B,)."""
-    hidden = occluded(camera) ^ ((rng.random(camera.shape[:2] + (len(INPUT_INDEX),)) < noise.visibility_flip) & ~ALWAYS_SEEN)
-    value = np.where(hidden, rng.uniform(0.0, 0.3, hidden.shape), rng.uniform(0.8, 1.0, hidden.shape))
-    value[held] = value[held, camera.shape[1] // 2 : camera.shape[1] // 2 + 1]
-    return value
-
 
 def pose_windows(poses: TrainingPoses, batch: int, window: int, rng: np.random.Generator) -> np.ndarray:
     """World windows (batch, window, 21, 3): random clip windows, and composed poses for a fraction."""
@@ -289,24 +238,11 @@ def pose_windows(poses: TrainingPoses, batch: int, window: int, rng: np.random.G
     return windows
 
 
-def keypoint_noise(white: np.ndarray, correlation: float, held: np.ndarray | None) -> np.ndarray:
-    """Unit-variance noise (B, T, ...) from white noise: AR(1) over the frames with `correlation` (0: the white
-    noise itself), and for the samples in `held` (B,) (None: none) the first frame's noise on every frame."""
-    noise = white.copy()
-    if correlation > 0:
-        for t in range(1, white.shape[1]):
-            noise[:, t] = correlation * noise[:, t - 1] + np.sqrt(1.0 - correlation**2) * white[:, t]
-    if held is not None:
-        noise[held] = noise[held, :1]
-    return noise
-
-
 def view_windows(
-    windows: np.ndarray, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator, visibility: bool = False
+    windows: np.ndarray, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator
 ) -> tuple[np.ndarray, np.ndarray]:
     """Augment world windows (B, T, 21, 3), view them by random cameras: inputs (B, T, 14, 2) with 2D
-    errors (and `synthetic_visibility` as a third channel), targets (B, 21, 3) = the centre frame in the camera
-    frame relative to the hips."""
+    errors, targets (B, 21, 3) = the centre frame in the camera frame relative to the hips."""
     batch, window = windows.shape[:2]
     half = window // 2
     windows = windows.copy()
@@ -331,22 +267,19 @@ def view_windows(
     seen = camera[:, :, INPUT_INDEX] + rng.normal(0.0, noise.definition_offset_m, (batch, 1, len(INPUT_INDEX), 3))
     inputs = normalize_keypoints(seen[..., :2] / seen[..., 2:3])
     std = noise.std * rng.uniform(*noise.level, (batch, 1, 1, 1)) * np.where(DISTAL, noise.distal_factor, 1.0)[:, None]
-    inputs += keypoint_noise(rng.normal(0.0, 1.0, inputs.shape), noise.temporal_correlation, static if noise.hold_static else None) * std
+    inputs += rng.normal(0.0, 1.0, inputs.shape) * std
     outliers = rng.random((batch, 1, len(INPUT_INDEX), 1)) < noise.outlier_probability
     inputs += outliers * rng.normal(0.0, noise.outlier_std, (batch, 1, len(INPUT_INDEX), 2))
-    if visibility:
-        inputs = np.concatenate([inputs, synthetic_visibility(camera, noise, static, rng)[..., None]], axis=-1)
     centre = camera[:, half]
     targets = centre - centre[:, JOINT_INDEX["hips"] : JOINT_INDEX["hips"] + 1]
     return inputs.astype(np.float32), targets.astype(np.float32)
 
 
 def sample_batch(
-    poses: TrainingPoses, batch: int, window: int, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator,
-    visibility: bool = False,
+    poses: TrainingPoses, batch: int, window: int, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Inputs (B, window, 14, 2, or 3 with `visibility`) and targets (B, 21, 3): random poses seen by random cameras."""
-    return view_windows(pose_windows(poses, batch, window, rng), cams, noise, rng, visibility)
+    """Inputs (B, window, 14, 2) and targets (B, 21, 3): random poses seen by random cameras."""
+    return view_windows(pose_windows(poses, batch, window, rng), cams, noise, rng)
 
 
 def mpjpe_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
@@ -364,35 +297,12 @@ def training_loss(model: Lifter, inputs: torch.Tensor, targets: torch.Tensor) ->
     return torch.stack([mpjpe_loss(m(inputs), targets) for m in _networks(model)]).mean()
 
 
-def with_visibility_input(model: TemporalLifter) -> TemporalLifter:
-    """The same network taking each joint's visibility too: the new input channels start at zero weight, so its
-    estimates start as the given network's."""
-    grown = TemporalLifter(replace(model.config, visibility_input=True))
-    state = model.state_dict()
-    weight = state["expand.0.weight"]  # (channels, 14 * 2, width): per joint x, y
-    wide = weight.new_zeros(weight.shape[0], len(LIFTER_INPUT_JOINTS), 3, weight.shape[2])
-    wide[:, :, :2] = weight.reshape(weight.shape[0], len(LIFTER_INPUT_JOINTS), 2, weight.shape[2])
-    grown.load_state_dict({**state, "expand.0.weight": wide.reshape(weight.shape[0], -1, weight.shape[2])})
-    return grown
-
-
 def initial_model(config: TrainLifterConfig) -> tuple[Lifter, TrainLifterConfig]:
-    """A fresh `TemporalLifter`, or the lifter of `config.init` (with `config.lifter` set to its shape), given
-    the visibility input if `config.lifter` asks for it and it has none."""
+    """A fresh `TemporalLifter`, or the lifter of `config.init` (with `config.lifter` set to its shape)."""
     if config.init is None:
         return TemporalLifter(config.lifter), config
     model = lifter_from_checkpoint(read_checkpoint(config.init), str(config.init))
-    if config.lifter.visibility_input and not model.config.visibility_input:
-        grown = [with_visibility_input(m) for m in _networks(model)]
-        model = grown[0] if len(grown) == 1 else LifterEnsemble(grown)
     return model, replace(config, lifter=model.config)
-
-
-def _conformed(clips: list[np.ndarray], config: TrainLifterConfig) -> list[np.ndarray]:
-    """The clips with their hips at the hip joints' midpoint (if `config.mid_hips`), then conformed to
-    `config.proportions` (if any)."""
-    clips = [mid_hips(c) for c in clips] if config.mid_hips else clips
-    return clips if config.proportions is None else [conform(c, config.proportions) for c in clips]
 
 
 def split_held_out_clips(
@@ -426,17 +336,15 @@ def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple
     recordings' tails, if long enough), used, skipped."""
     window = config.lifter.receptive_field
     clips, used, skipped = load_clips(config.mocap_dirs, config.lifter.fps, window)
-    clips = _conformed(clips, config)  # before the split: donors and held-out tails share it
     clips, whole, used = split_held_out_clips(clips, used, config.held_out_clips)
     train, held = split_tails(clips, config.validation_fraction, window)  # every clip has >= window frames (load_clips)
     own_train, own_held = [], []
     if config.own_dirs:
         own, own_used, own_skipped = load_clips(config.own_dirs, config.lifter.fps, window)
-        own_train, own_held = split_tails(_conformed(own, config), config.validation_fraction, window)
+        own_train, own_held = split_tails(own, config.validation_fraction, window)
         used, skipped = used + [f"{u} (own)" for u in own_used], skipped + own_skipped
     mix = config.mix
     actions = [c for c in action_clips(mix.action_subjects, config.seed) if len(c) >= window] if mix.action_fraction > 0 else []
-    actions = _conformed(actions, config)
     action_share = mix.action_fraction / (1.0 - mix.synthetic_fraction) if actions else 0.0
     own_share = mix.own_fraction / (1.0 - mix.synthetic_fraction) if own_train else 0.0
     if action_share + own_share >= 1.0:
@@ -466,13 +374,13 @@ def validation_batches(
     window = config.lifter.receptive_field
     rng = np.random.default_rng(config.seed + 1)
     tails = _uniform(held["mocap"])
-    batches = {"mocap": sample_batch(tails, 1024, window, config.cameras, config.noise, rng, config.lifter.visibility_input)}
+    batches = {"mocap": sample_batch(tails, 1024, window, config.cameras, config.noise, rng)}
     if poses.donors is not None:
         composed = TrainingPoses(tails.clips, tails.weights, poses.donors, 1.0, poses.moving_fraction)
-        batches["synthetic"] = sample_batch(composed, 1024, window, config.cameras, config.noise, rng, config.lifter.visibility_input)
+        batches["synthetic"] = sample_batch(composed, 1024, window, config.cameras, config.noise, rng)
     for name in ("clips", "own"):  # drawn last: without them the batches are those of earlier runs
         if name in held:
-            batches[name] = sample_batch(_uniform(held[name]), 1024, window, config.cameras, config.noise, rng, config.lifter.visibility_input)
+            batches[name] = sample_batch(_uniform(held[name]), 1024, window, config.cameras, config.noise, rng)
     return batches
 
 
@@ -484,19 +392,17 @@ def held_out_mm(model: Lifter, batches: dict[str, tuple[np.ndarray, np.ndarray]]
 
 
 def combine_lifters(
-    paths: list[Path], out: Path, mocap_dirs: tuple[Path, ...], seed: int = 0, proportions: BoneProportions | None = None,
-    held_out_clips: tuple[str, ...] = (), noise: KeypointNoiseConfig = KeypointNoiseConfig(), mid_hips: bool = False,
+    paths: list[Path], out: Path, mocap_dirs: tuple[Path, ...], seed: int = 0, held_out_clips: tuple[str, ...] = ()
 ) -> dict:
     """Average independently trained lifters into one ensemble checkpoint; score every member and the
-    ensemble on the same held-out batches (`validation_batches` of `seed`; clips conformed to `proportions` and `mid_hips`,
-    `held_out_clips` held out and 2D errors drawn by `noise`, as the members were trained). Returns those scores (mm)."""
+    ensemble on the same held-out batches (`validation_batches` of `seed`, `held_out_clips` held out as the members
+    were trained). Returns those scores (mm)."""
     checkpoints = [read_checkpoint(p) for p in paths]
     members = [lifter_from_checkpoint(c, str(p)) for c, p in zip(checkpoints, paths)]
     if any(isinstance(m, LifterEnsemble) for m in members) or len(members) < 2:
         raise InputError("combine at least two single lifters (not ensembles)")
     ensemble = LifterEnsemble(members)
-    config = TrainLifterConfig(mocap_dirs=mocap_dirs, seed=seed, lifter=ensemble.config, proportions=proportions,
-                               held_out_clips=held_out_clips, noise=noise, mid_hips=mid_hips)
+    config = TrainLifterConfig(mocap_dirs=mocap_dirs, seed=seed, lifter=ensemble.config, held_out_clips=held_out_clips)
     poses, held, _, _ = training_poses(config, np.random.default_rng(seed))
     batches = validation_batches(config, poses, held)
     scores = {str(p): held_out_mm(m, batches) for p, m in zip(paths, members)}
@@ -516,7 +422,7 @@ class BatchStream(torch.utils.data.IterableDataset):
         rng = np.random.default_rng(self.seed)
         c = self.config
         while True:
-            inputs, targets = sample_batch(self.poses, c.batch_size, c.lifter.receptive_field, c.cameras, c.noise, rng, c.lifter.visibility_input)
+            inputs, targets = sample_batch(self.poses, c.batch_size, c.lifter.receptive_field, c.cameras, c.noise, rng)
             yield torch.from_numpy(inputs), torch.from_numpy(targets)
 
 

@@ -2,8 +2,7 @@
 
 Input: the 14 limb joints in `LIFTER_INPUT_JOINTS` as normalized image coordinates over a window of
 `receptive_field` frames, each frame centred on its mid-hip point and divided by its RMS radius (so the
-camera's focal length, the distance and the image size drop out), and optionally (`visibility_input`) each
-joint's visibility: BlazePose's estimate that it is not hidden behind the body, evidence of depth order.
+camera's focal length, the distance and the image size drop out).
 Output: all 21 HUMAN_JOINTS of each window's centre frame, camera frame (x right, y down, z forward), metres,
 relative to the hips, which `lift_sequence` puts at the midpoint of the two hip joints (`mid_hips`). The torso
 joints (spine, thorax, neck, clavicles) and the head are not taken from MediaPipe: the network places them as
@@ -52,12 +51,6 @@ class LifterConfig:
     filter_widths: tuple[int, ...] = (3, 3, 3)
     dropout: float = 0.25
     fps: float = 30.0
-    visibility_input: bool = False  # each input joint's visibility as a third channel beside x and y
-
-    @property
-    def input_channels(self) -> int:
-        """Numbers per input joint and frame: x, y (and visibility)."""
-        return 3 if self.visibility_input else 2
 
     @property
     def receptive_field(self) -> int:
@@ -74,7 +67,7 @@ class TemporalLifter(nn.Module):
         self.config = config
         c, widths = config.channels, config.filter_widths
         self.expand = nn.Sequential(
-            nn.Conv1d(config.input_channels * len(LIFTER_INPUT_JOINTS), c, widths[0], stride=widths[0], bias=False),
+            nn.Conv1d(2 * len(LIFTER_INPUT_JOINTS), c, widths[0], stride=widths[0], bias=False),
             nn.BatchNorm1d(c), nn.ReLU(), nn.Dropout(config.dropout),
         )  # fmt: skip
         self.blocks = nn.ModuleList(
@@ -87,8 +80,8 @@ class TemporalLifter(nn.Module):
         self.shrink = nn.Conv1d(c, 3 * len(HUMAN_JOINTS), 1)
 
     def forward(self, keypoints: torch.Tensor) -> torch.Tensor:
-        """(B, receptive_field, 14, `input_channels`) normalized keypoints (and visibility) -> (B, 21, 3): each
-        window's centre frame, hip-relative metres."""
+        """(B, receptive_field, 14, 2) normalized keypoints -> (B, 21, 3): each window's centre frame, hip-relative
+        metres."""
         batch, frames = keypoints.shape[:2]
         if frames != self.config.receptive_field:
             raise ValueError(f"the lifter takes windows of {self.config.receptive_field} frames, got {frames}")
@@ -158,7 +151,10 @@ def lifter_from_checkpoint(checkpoint: dict, what: str = "lifter checkpoint") ->
     """The network(s) a checkpoint holds, in eval mode; a checkpoint whose config or weights do not fit is an
     InputError naming `what` (its file)."""
     try:
-        config = checkpoint["config"]
+        config = dict(checkpoint["config"])
+        if config.pop("visibility_input", False):  # lifters trained while the option existed say False: the same network
+            raise InputError(f"{what}: the lifter takes joint visibility as input, an option no longer supported "
+                             "(docs/history/rejected-variants.md)")
         config = LifterConfig(**{**config, "filter_widths": tuple(config["filter_widths"])})
         members = []
         for state in checkpoint["state_dicts"]:
@@ -184,35 +180,21 @@ def temporal_windows(frames: np.ndarray, step: float, width: int) -> np.ndarray:
     return (1 - frac) * frames[low] + frac * frames[high]
 
 
-def lifter_inputs(pixels: np.ndarray, camera: PinholeCamera, visibility: np.ndarray | None) -> np.ndarray:
-    """Per frame, the network's input (T, 14, 2 or 3) from pixels (T, 21, 2) and, for a `visibility_input`
-    lifter, BlazePose's visibility (T, 21); a frame with no person (all 0) counts as fully visible (no evidence)."""
-    keypoints = normalize_keypoints(camera.normalize(pixels[:, INPUT_INDEX]))
-    if visibility is None:
-        return keypoints
-    seen = np.where(visibility.max(axis=1, keepdims=True) > 0, visibility, 1.0)[:, INPUT_INDEX]
-    return np.concatenate([keypoints, seen[..., None]], axis=-1)
-
-
 def lift_sequence(
-    model: Lifter, pixels: np.ndarray, camera: PinholeCamera, fps: float | None = None, flip: bool = True,
-    visibility: np.ndarray | None = None,
+    model: Lifter, pixels: np.ndarray, camera: PinholeCamera, fps: float | None = None, flip: bool = True
 ) -> np.ndarray:
     """Lift a gap-free 2D track (T, 21, 2) in pixels to hip-relative camera-frame joints (T, 21, 3), the hips at
     the midpoint of the two hip joints (`mid_hips`).
 
     Each frame's window is sampled at the lifter's frame rate (`LifterConfig.fps`) from a track at `fps`
     (None: the same rate), interpolated, the ends clamped, so any T >= 1 works (one image too).
-    `visibility` (T, 21): BlazePose's, needed by a `visibility_input` lifter (ignored by others).
     `flip`: also lift the mirror image (x -> -x, left <-> right) and average it, mirrored back, with the
     direct estimate (test-time flip augmentation, as in VideoPose3D).
     """
-    if model.config.visibility_input and visibility is None:
-        raise ValueError("this lifter takes the joints' visibility too")
     step = 1.0 if fps is None else fps / model.config.fps
-    keypoints = lifter_inputs(pixels, camera, visibility if model.config.visibility_input else None)
+    keypoints = normalize_keypoints(camera.normalize(pixels[:, INPUT_INDEX]))
     windows = temporal_windows(keypoints, step, model.config.receptive_field).astype(np.float32)
-    mirror = np.array([-1.0] + [1.0] * (model.config.input_channels - 1), np.float32)  # x -> -x
+    mirror = np.array([-1.0, 1.0], np.float32)  # x -> -x
     views = [windows, windows[:, :, list(MIRROR_INPUT)] * mirror] if flip else [windows]
     with torch.no_grad():
         out = [

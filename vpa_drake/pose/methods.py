@@ -75,7 +75,7 @@ def hip_relative_joints(
     if needs_lifter(methods):
         if lifter is None:
             raise ValueError("the lifted and blend methods need a lifter")
-        lifted = lift_sequence(lifter, pixels, camera, fps, visibility=visibility)
+        lifted = lift_sequence(lifter, pixels, camera, fps)
         weights = visibility.mean(axis=1)
         if "lifted" in methods:
             out["lifted"] = enforce_bone_lengths(lifted, weights)
