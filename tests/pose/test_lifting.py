@@ -10,13 +10,9 @@ import torch
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import PinholeCamera
-from vpa_drake.pose.lifter_training import (
-    KeypointNoiseConfig,
-    TrainingPoses,
-    VirtualCameraConfig,
-    mpjpe_loss,
-    sample_batch,
-)
+from vpa_drake.pose.lifter_clips import TrainingPoses
+from vpa_drake.pose.lifter_training import mpjpe_loss
+from vpa_drake.pose.lifter_views import KeypointNoiseConfig, VirtualCameraConfig, sample_batch
 from vpa_drake.pose.lifting import (
     LIFTER_INPUT_JOINTS,
     MIRROR_JOINTS,
@@ -184,7 +180,8 @@ def test_checkpoints_written_with_the_visibility_option_load_only_without_it(tmp
 def test_training_checkpoints_and_resumes(tmp_path) -> None:
     from dataclasses import replace
 
-    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter
+    from vpa_drake.pose.lifter_clips import PoseMixConfig
+    from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
 
     from tests.pose.test_deepmimic import frame_row, write_motion
 
@@ -215,7 +212,9 @@ def test_training_checkpoints_and_resumes(tmp_path) -> None:
 
 
 def test_combined_lifters_average_their_members(tmp_path) -> None:
-    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, combine_lifters, train_lifter
+    from vpa_drake.pose.lifter_clips import PoseMixConfig
+    from vpa_drake.pose.lifter_ensembles import combine_lifters
+    from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
     from vpa_drake.pose.lifting import LifterEnsemble
 
     HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
@@ -243,7 +242,8 @@ def test_combined_lifters_average_their_members(tmp_path) -> None:
 def test_whole_clips_held_out_by_name(tmp_path) -> None:
     from dataclasses import replace
 
-    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter, training_poses
+    from vpa_drake.pose.lifter_clips import PoseMixConfig, training_poses
+    from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
 
     for name, frames in (("walk.npz", 90), ("jog_fast.npz", 60)):
         HumanMotion(synthetic_clip(frames), 30.0, np.ones((frames, len(HUMAN_JOINTS)))).save(tmp_path / name)
@@ -286,7 +286,9 @@ def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, 
     from dataclasses import replace
 
     from vpa_drake.cli import main
-    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, combine_lifters, train_lifter, training_poses
+    from vpa_drake.pose.lifter_clips import PoseMixConfig, training_poses
+    from vpa_drake.pose.lifter_ensembles import combine_lifters
+    from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
     from vpa_drake.pose.lifting import LifterEnsemble
 
     mocap, own = tmp_path / "mocap", tmp_path / "own"
@@ -338,7 +340,7 @@ def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, 
 def test_missing_mocap_folders_are_named(tmp_path, capsys) -> None:
     """A mistyped --mocap or --own folder is an error naming it (not a run on less data than asked for)."""
     from vpa_drake.cli import main
-    from vpa_drake.pose.lifter_training import load_clips
+    from vpa_drake.pose.lifter_clips import load_clips
 
     HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
     with pytest.raises(InputError, match="mocap folder\\(s\\) not found: .*mocapp"):

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from tests.pose.test_lifting import synthetic_clip
-from vpa_drake.pose.lifter_training import KeypointNoiseConfig, TrainingPoses, VirtualCameraConfig, sample_batch
+from vpa_drake.pose.lifter_clips import TrainingPoses
+from vpa_drake.pose.lifter_views import KeypointNoiseConfig, VirtualCameraConfig, sample_batch
 from vpa_drake.pose.motion import HUMAN_JOINTS, JOINT_INDEX
 from vpa_drake.pose.synthetic_poses import BODY_POSES, LIMB_LENGTHS, SIDES, compose, make_donors, synthetic_windows
 

@@ -25,7 +25,8 @@ def mocap_dirs(given: list[str] | None) -> tuple[Path, ...]:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `train-lifter`, `combine-lifters` and `eval-pose` commands."""
-    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig
+    from vpa_drake.pose.lifter_clips import PoseMixConfig
+    from vpa_drake.pose.lifter_training import TrainLifterConfig
 
     t = subparsers.add_parser(
         "train-lifter",
@@ -91,7 +92,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run_train_lifter(args: argparse.Namespace) -> int:
     """Train and report the held-out error."""
-    from vpa_drake.pose.lifter_training import PoseMixConfig, TrainLifterConfig, train_lifter
+    from vpa_drake.pose.lifter_clips import PoseMixConfig
+    from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
     from vpa_drake.validation import check_output_file, check_writable_dir
 
     check_output_file(args.output, inputs=(args.init,), suffixes=(".pt",))
@@ -126,7 +128,7 @@ def run_train_lifter(args: argparse.Namespace) -> int:
 
 def run_combine_lifters(args: argparse.Namespace) -> int:
     """Combine and print each member's and the ensemble's held-out MPJPE."""
-    from vpa_drake.pose.lifter_training import combine_lifters
+    from vpa_drake.pose.lifter_ensembles import combine_lifters
     from vpa_drake.validation import check_output_file
 
     check_output_file(args.output, inputs=args.lifters, suffixes=(".pt",))

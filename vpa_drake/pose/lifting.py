@@ -118,13 +118,17 @@ class LifterEnsemble(nn.Module):
 Lifter = TemporalLifter | LifterEnsemble
 
 
+def networks(model: Lifter) -> list[TemporalLifter]:
+    """The networks of a lifter: an ensemble's members, or the one network."""
+    return list(model.members) if isinstance(model, LifterEnsemble) else [model]
+
+
 def save_lifter(model: Lifter, path: str | os.PathLike, meta: dict) -> None:
     """Checkpoint: the network config, the weights of each member and notes (plain types only)."""
     from vpa_drake.fileio import atomic_path
 
-    members = list(model.members) if isinstance(model, LifterEnsemble) else [model]
     with atomic_path(path) as tmp:
-        torch.save({"config": asdict(model.config), "state_dicts": [m.state_dict() for m in members], "meta": meta}, tmp)
+        torch.save({"config": asdict(model.config), "state_dicts": [m.state_dict() for m in networks(model)], "meta": meta}, tmp)
 
 
 def load_lifter(path: str | os.PathLike | None = None) -> Lifter:
