@@ -15,6 +15,7 @@ import numpy as np
 from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.paths import models_dir
+from vpa_drake.rl.config import EnvConfig
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.validation import check_real_array, check_robot_plausible, check_scalar, check_text, load_npz
 
@@ -62,13 +63,32 @@ def resolve_clip_paths(patterns: list[str]) -> list[Path]:
     return paths
 
 
-def load_clips(patterns: list[str], library: str | Path = "") -> list[RobotMotion]:
-    """Every clip matched by `patterns`, and the train split of the motion library in `library` ("" = none)."""
+def _clip_paths(patterns: list[str], library: str | Path) -> list[Path]:
     paths = resolve_clip_paths(patterns) if patterns else []
     if library:
         from vpa_drake.library.build import library_clips
 
         paths += library_clips(library, "train")
+    return paths
+
+
+def load_clips(patterns: list[str], library: str | Path = "") -> list[RobotMotion]:
+    """Every clip matched by `patterns`, and the train split of the motion library in `library` ("" = none)."""
+    paths = _clip_paths(patterns, library)
     if not paths:
         raise InputError("no motion clips: give env.motions patterns or an env.library")
     return [load_clip(p) for p in paths]
+
+
+def load_training_clips(cfg: EnvConfig) -> tuple[list[RobotMotion], list[int]]:
+    """The env's clips and each one's share group: the clips of each `cfg.shares` pattern (group 0, 1, ... in
+    order), then those of `cfg.motions` and `cfg.library` not already loaded (group -1: the rest)."""
+    grouped: dict[Path, int] = {}
+    for group, pattern in enumerate(cfg.shares):
+        for path in resolve_clip_paths([pattern]):
+            grouped.setdefault(path.resolve(), group)
+    rest = [p for p in _clip_paths(cfg.motions, cfg.library) if p.resolve() not in grouped]
+    paths = list(grouped) + rest
+    if not paths:
+        raise InputError("no motion clips: give env.motions patterns or an env.library")
+    return [load_clip(p) for p in paths], list(grouped.values()) + [-1] * len(rest)

@@ -119,6 +119,11 @@ class EnvConfig:
     # A motion library folder (`vpa library build`) whose train split (clips that pass its checks) joins `motions`;
     # "" = none. Its held-out split is never loaded for training.
     library: str = ""
+    # Clip groups with a set share of the episode starts: glob pattern (as in `motions`, loaded beside them) -> the
+    # share of starts drawn from its clips (by length and failures within the group, as `sampling` says). The other
+    # clips (`motions`, `library`) share what is left. {} = every clip by its length. `vpa learn` gives the clip it
+    # learns one share and the eight actions another, so the replay of what the policy knew is not drowned.
+    shares: dict[str, float] = field(default_factory=dict)
     num_envs: int = 256
     # Time-out: an episode ends after this long even if the clip goes on (s).
     episode_length_s: float = 10.0
@@ -133,6 +138,13 @@ class EnvConfig:
     reward_weights: RewardWeights = field(default_factory=RewardWeights)
     reward_scales: RewardScales = field(default_factory=RewardScales)
     terminations: Terminations = field(default_factory=Terminations)
+
+    def __post_init__(self) -> None:
+        for pattern, share in self.shares.items():
+            if isinstance(share, bool) or not isinstance(share, (int, float)) or not 0 < share <= 1:
+                raise InputError(f"env.shares[{pattern!r}]: a share is a number in (0, 1], got {share!r}")
+        if sum(self.shares.values()) > 1 + 1e-9:
+            raise InputError(f"env.shares: the shares add up to {sum(self.shares.values()):g}, more than 1")
 
 
 @dataclass

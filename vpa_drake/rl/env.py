@@ -33,7 +33,10 @@ class TrackingEnv:
     """N G1s tracking reference clips. `step(actions)` -> (obs, rewards, dones, extras) as rsl_rl expects."""
 
     def __init__(self, cfg: EnvConfig, motions: list[RobotMotion], seed: int = 0,
-                 backend: MujocoBackend | None = None, groups: tuple[str, ...] = O.ALL_GROUPS) -> None:
+                 backend: MujocoBackend | None = None, groups: tuple[str, ...] = O.ALL_GROUPS,
+                 clip_groups: list[int] | None = None) -> None:
+        """`clip_groups`: each motion's index into `cfg.shares` (-1: the rest; default: all), as
+        `clips.load_training_clips` gives them."""
         self.cfg = cfg
         self.num_envs = cfg.num_envs
         self.num_actions = robot.NUM_JOINTS
@@ -65,7 +68,7 @@ class TrackingEnv:
                    "strength": torch.ones(n, self.num_actions), "payload_kg": torch.zeros(n),
                    "latency_substeps": torch.zeros(n)}
         self._noise = O.proprio_noise_scale() * cfg.randomization.obs_noise * float(cfg.randomization.enabled)
-        self.sampler = StartSampler(self.lib, cfg.sampling)
+        self.sampler = StartSampler(self.lib, cfg.sampling, clip_groups, tuple(cfg.shares.values()))
         self._reset(torch.arange(n))
         self._obs = self._observe(torch.arange(n))
 

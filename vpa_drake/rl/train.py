@@ -21,7 +21,7 @@ from tqdm import tqdm
 from vpa_drake.errors import InputError
 from vpa_drake.fileio import atomic_path
 from vpa_drake.rl import obs as O
-from vpa_drake.rl.clips import load_clips
+from vpa_drake.rl.clips import load_training_clips
 from vpa_drake.rl.config import TrainConfig, to_dict
 from vpa_drake.rl.env import TrackingEnv
 from vpa_drake.rl.export import export_policy, metadata
@@ -90,7 +90,8 @@ def build(cfg: TrainConfig, kind: str) -> tuple[TrackingEnv, PPO | Distillation]
     torch.manual_seed(cfg.seed)
     rcfg = rsl_config(cfg, kind)
     groups = dict.fromkeys(g for model_groups in rcfg["obs_groups"].values() for g in model_groups)
-    env = TrackingEnv(cfg.env, load_clips(cfg.env.motions, cfg.env.library), seed=cfg.seed, groups=tuple(groups))
+    motions, clip_groups = load_training_clips(cfg.env)
+    env = TrackingEnv(cfg.env, motions, seed=cfg.seed, groups=tuple(groups), clip_groups=clip_groups)
     alg_class = PPO if kind == "teacher" else Distillation
     alg = alg_class.construct_algorithm(env.get_observations(), env, rcfg, "cpu")
     if kind == "student":
