@@ -87,3 +87,14 @@ def test_config_rejects_unknown_keys(tmp_path):
     path.write_text("env:\n  num_envz: 3\n")
     with pytest.raises(InputError, match="num_envz"):
         load_config(path)
+
+
+def test_a_checkpoint_from_before_a_config_key_existed_still_restores_its_env():
+    from vpa_drake.rl.config import to_dict
+    from vpa_drake.rl.train import _same_env
+
+    saved = json.loads(json.dumps(to_dict(EnvConfig(num_envs=4))))
+    del saved["shares"]  # written before env.shares existed: its default applies
+    assert _same_env(saved, EnvConfig(num_envs=4))
+    assert not _same_env(saved, EnvConfig(num_envs=8))
+    assert not _same_env({**saved, "retired_key": 1}, EnvConfig(num_envs=4))

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import signal
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import torch
@@ -22,7 +23,7 @@ from vpa_drake.errors import InputError
 from vpa_drake.fileio import atomic_path
 from vpa_drake.rl import obs as O
 from vpa_drake.rl.clips import load_training_clips
-from vpa_drake.rl.config import TrainConfig, to_dict
+from vpa_drake.rl.config import EnvConfig, TrainConfig, from_dict, to_dict
 from vpa_drake.rl.env import TrackingEnv
 from vpa_drake.rl.export import export_policy, metadata
 from vpa_drake.rl.models import Student, TeacherActor
@@ -70,13 +71,18 @@ def rsl_config(cfg: TrainConfig, kind: str) -> dict:
 
 
 class _Stop:
-    """Set by SIGINT/SIGTERM so the loop checkpoints and exits cleanly."""
+    """Set by SIGINT/SIGTERM (to the signal's number) so the loop checkpoints and exits cleanly."""
 
     def __init__(self) -> None:
-        self.requested = False
+        self.signum: int | None = None
 
     def __call__(self, signum, frame) -> None:
-        self.requested = True
+        self.signum = signum
+
+    @property
+    def requested(self) -> bool:
+        """A signal asked the loop to stop."""
+        return self.signum is not None
 
 
 def load_checkpoint(path: str | Path) -> dict:
@@ -115,8 +121,13 @@ def _save(path: Path, kind: str, cfg: TrainConfig, env: TrackingEnv, alg, progre
     export_policy(policy.export_module(), meta, path.parent / f"{kind}_policy.onnx")
 
 
-def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool = True) -> dict:
-    """Train until cfg.max_iterations (total, across resumes); return the final progress record."""
+def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool = True,
+          stop_after_s: float | None = None, on_iteration: Callable[[dict], None] | None = None) -> dict:
+    """Train until cfg.max_iterations (total, across resumes), or for `stop_after_s` seconds of wall time, or until
+    SIGINT/SIGTERM; checkpoint; return the progress record (iteration, samples, wall_s) and `interrupted` (the number
+    of the signal that stopped it, or None). `stop_after_s` counts from the call, building the env included;
+    `on_iteration(record)` sees each iteration's progress.jsonl record (e.g. for a caller's progress bar)."""
+    started = time.monotonic()
     run_dir = Path(cfg.run_dir)
     ckpt_path = run_dir / "latest.pt"
     env, alg = build(cfg, kind)
@@ -129,7 +140,7 @@ def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool
             raise InputError(f"{ckpt_path} is a {ckpt['kind']} checkpoint, not {kind}")
         alg.load(ckpt["alg"], None if kind == "teacher" else {"student": True, "teacher": True, "optimizer": True},
                  strict=True)
-        if json.loads(ckpt["config"])["env"] == json.loads(json.dumps(to_dict(cfg.env))) and env.same_clips(ckpt["env"]):
+        if _same_env(json.loads(ckpt["config"])["env"], cfg.env) and env.same_clips(ckpt["env"]):
             env.load_state_dict(ckpt["env"])  # same clips and env: continue bit-for-bit
         torch.set_rng_state(ckpt["torch_rng"])
         progress = {k: ckpt[k] for k in progress}
@@ -148,7 +159,8 @@ def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool
                desc=f"train {kind}", unit="it", dynamic_ncols=True)
     try:
         alg.train_mode()
-        while progress["iteration"] < cfg.max_iterations and not stop.requested:
+        while progress["iteration"] < cfg.max_iterations and not stop.requested and (
+                stop_after_s is None or time.monotonic() - started < stop_after_s):
             t0 = time.monotonic()
             finished_len, finished_ret, failed, logs = [], [], 0, {}
             with torch.inference_mode():
@@ -187,6 +199,8 @@ def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool
             writer.add_scalar("samples", progress["samples"], it)
             with open(run_dir / "progress.jsonl", "a") as f:
                 f.write(json.dumps(record) + "\n")
+            if on_iteration is not None:
+                on_iteration(record)
             bar.update(1)
             bar.set_postfix(samples=f"{progress['samples'] / 1e6:.2f}M", sps=f"{record['samples_per_s']:.0f}",
                             kp_mm=f"{1000 * logs['/metrics/keypoint_error_m']:.0f}",
@@ -201,7 +215,17 @@ def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool
         env.close()
         for s, handler in old.items():
             signal.signal(s, handler)
-    return progress
+    return {**progress, "interrupted": stop.signum}
+
+
+def _same_env(saved: dict, env: EnvConfig) -> bool:
+    """A checkpoint's env config (keys added since it was written take their defaults) equals `env`."""
+    try:
+        saved = to_dict(from_dict(EnvConfig, saved, "checkpoint env"))
+    except (InputError, TypeError):
+        return False  # written with keys this version no longer has
+    as_json = lambda d: json.loads(json.dumps(d))  # noqa: E731 - tuples and lists alike
+    return as_json(saved) == as_json(to_dict(env))
 
 
 def _trim_log(path: Path, iteration: int) -> None:
