@@ -33,7 +33,7 @@ def resolve_policy(policy: str | Path | None) -> Path:
     return path
 
 
-def _skeleton_decorator(humans: dict[str, HumanMotion]):
+def skeleton_decorator(humans: dict[str, HumanMotion]):
     """A `decorate(name, meshcat)` hook drawing each action's human (robot-scaled, beside it) in its recording."""
     from vpa_drake.retarget.targets import make_targets
     from vpa_drake.sim.skeleton import SKELETON_OFFSET_M, animate_skeleton
@@ -84,7 +84,7 @@ def verify_humans(
             robots[name].save(output_dir / f"{name}_robot_motion.npz")
     console.print(f"[green]retargeted[/green] {len(robots)} motion(s) to the G1 at 50 fps ({RETARGETERS[retargeter]})")
     report = verify_motions(policy, robots, title=title, simulators=simulators, output_dir=output_dir,
-                            decorate=_skeleton_decorator(humans), gate=gate)
+                            decorate=skeleton_decorator(humans), gate=gate)
     for name in robots:
         write_run_plots(RunLog.load(output_dir / f"{name}_drake_log.npz"), output_dir / f"{name}_plots.png",
                         title=f"{name} in Drake: {report['actions'][name]['verdict']}",
