@@ -37,6 +37,7 @@ COMMAND_MODULES = (
     "vpa_drake.pose.eval_commands",
     "vpa_drake.rl.commands",
     "vpa_drake.pipeline_commands",
+    "vpa_drake.learn_commands",
     "vpa_drake.actions.commands",
     "vpa_drake.retarget.commands",
     "vpa_drake.library.commands",

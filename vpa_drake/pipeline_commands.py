@@ -1,9 +1,12 @@
-"""`vpa run` (one video or mocap file, end to end) and `vpa demo` (the eight construction actions)."""
+"""`vpa run` (one video or mocap file, end to end; `--learn` goes on into `vpa learn`) and `vpa demo` (the eight
+construction actions)."""
 
 from __future__ import annotations
 
 import argparse
 
+from vpa_drake.errors import InputError
+from vpa_drake.learn_commands import add_learn_arguments, run_learn
 from vpa_drake.validation import FOV_DEG, SEED
 
 
@@ -18,6 +21,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("--retargeter", choices=("network", "ik"), default="network",  # pipeline.RETARGETERS (a test keeps them equal)
                      help="human -> G1: the learned network with its limb stage (default) or the Drake IK ground truth")
     _common(run)
+    run.add_argument("--learn", action="store_true", help="if the policy fails the clip, learn it (`vpa learn`)")
+    add_learn_arguments(run)
     run.set_defaults(func=_run)
     demo = sub.add_parser("demo", help="the eight construction actions end to end, on a fresh machine (no data needed)",
                           description="Generate the eight evaluated construction actions, retarget them with the "
@@ -55,11 +60,16 @@ def _run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from vpa_drake.cli import verdict_exit
-    from vpa_drake.errors import InputError
     from vpa_drake.fileio import staged_dir
     from vpa_drake.pipeline import run_pipeline
     from vpa_drake.pose.readers import motion_kind
 
+    if args.learn:
+        return run_learn(args)
+    given = [o for o, v in (("--budget-min", args.budget_min), ("--resume", args.resume), ("--library", args.library),
+                            ("--no-library", args.no_library), ("--learn-config", args.learn_config)) if v]
+    if given:
+        raise InputError(f"{', '.join(given)} only go with --learn")
     if not Path(args.input).exists():
         raise InputError(f"input not found: {args.input}")
     motion_kind(args.input, args.kind)

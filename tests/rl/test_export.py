@@ -123,3 +123,17 @@ def test_onnxruntime_session_is_single_threaded_unless_asked(tmp_path):
     options = load_policy(path).session.get_session_options()
     assert (options.intra_op_num_threads, options.inter_op_num_threads) == (1, 1)
     assert load_policy(path, threads=2).session.get_session_options().intra_op_num_threads == 2
+
+
+def test_a_relabelled_policy_keeps_its_graph_and_metadata_but_its_training_record(tmp_path):
+    from vpa_drake.rl.export import relabel_policy
+
+    source = load_policy(models_dir() / "policy/student.onnx")
+    meta = relabel_policy(models_dir() / "policy/student.onnx", tmp_path / "adapted.onnx", {"made_by": "a test"})
+    copy = load_policy(tmp_path / "adapted.onnx")  # metadata_props and the JSON agree, or this refuses it
+    assert copy.meta == meta and meta["training"] == {"made_by": "a test"}
+    assert {k: v for k, v in meta.items() if k != "training"} == {k: v for k, v in source.meta.items() if k != "training"}
+    x = torch.randn(4, sum(meta["input_sizes"]), generator=torch.Generator().manual_seed(0))
+    assert torch.equal(copy(x), source(x))
+    with pytest.raises(InputError, match=".onnx"):
+        relabel_policy(models_dir() / "policy/student.onnx", tmp_path / "adapted.pt", {})

@@ -65,11 +65,28 @@ def export_policy(module: torch.nn.Module, meta: dict, path: str | Path) -> None
     program = torch.onnx.export(module.cpu().eval(), (example,), dynamo=True, verbose=False,
                                 input_names=[INPUT_NAME], output_names=[OUTPUT_NAME],
                                 dynamic_shapes=({0: torch.export.Dim("batch")},))
-    model = program.model_proto
+    _write(program.model_proto, meta, path)
+
+
+def _write(model: onnx.ModelProto, meta: dict, path: Path) -> None:
+    """`model` with `meta` as its metadata_props at `path`, and `meta` in `path.json`, each atomically."""
+    del model.metadata_props[:]
     onnx.helper.set_model_props(model, {key: json.dumps(value) for key, value in meta.items()})
     with atomic_path(path) as tmp:
         tmp.write_bytes(model.SerializeToString())
     write_json_atomic(path.with_suffix(".json"), meta)
+
+
+def relabel_policy(source: str | Path, target: str | Path, training: dict) -> dict:
+    """Copy the policy `source` to `target` (.onnx, and its .json) with `training` as its metadata's training
+    record (what made it: e.g. `vpa learn`'s base policy, clip and gate); every other key unchanged. Returns the
+    new metadata."""
+    source, target = Path(source), Path(target)
+    if target.suffix != ".onnx":
+        raise InputError(f"{target}: a policy is written as .onnx")
+    meta = {**load_policy(source).meta, "training": training}
+    _write(onnx.load(str(source)), meta, target)
+    return meta
 
 
 class Policy:

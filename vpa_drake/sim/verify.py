@@ -122,10 +122,13 @@ def verify_motions(
         entry = {"clip_duration_s": motion.duration_s}
         html = output_dir / f"{name}_drake.html" if record else None
         hook = None if decorate is None else (lambda meshcat, name=name: decorate(name, meshcat))
+        started = time.perf_counter()
         entry["drake"], log = run_drake(policy_path, motion, scenario, html, hook, gate)
         log.save(output_dir / f"{name}_drake_log.npz")
         if html is not None:
             entry["drake"]["meshcat_html"] = html.name
+        # Wall time of the whole Drake verification: diagram, simulation, log and recording (the RTF is the simulation's).
+        entry["drake_verification_s"] = time.perf_counter() - started
         if "mujoco" in simulators:
             entry["mujoco"], mj_log = run_mujoco(policy_path, motion, gate)
             mj_log.save(output_dir / f"{name}_mujoco_log.npz")
