@@ -27,7 +27,6 @@ import glob
 import hashlib
 import io
 import json
-import os
 import shutil
 import signal
 import time
@@ -40,7 +39,7 @@ from tqdm import tqdm
 
 from vpa_drake.config import from_data, load_typed
 from vpa_drake.errors import InputError
-from vpa_drake.fileio import atomic_path, write_json_atomic
+from vpa_drake.fileio import REPLACED, STAGING, atomic_path, staged_dir, write_json_atomic, write_text_atomic
 from vpa_drake.gate import Gate, load_gate
 from vpa_drake.paths import systems_dir
 
@@ -408,19 +407,6 @@ def _copy_atomic(source: Path, target: Path) -> None:
         shutil.copyfile(source, tmp)
 
 
-def _replace_tree(source: Path, target: Path) -> None:
-    """`target` becomes a copy of the folder `source` (copied beside it first, then swapped in)."""
-    tmp = target.with_name(f".{target.name}.tmp")
-    shutil.rmtree(tmp, ignore_errors=True)
-    shutil.copytree(source, tmp)
-    shutil.rmtree(target, ignore_errors=True)
-    os.replace(tmp, target)
-
-
-# What a learn writes into its output folder (a folder holding anything else is not used).
-OUTPUTS = ("before", "learn", "after", "policy", "report.json", "report.md", "progress.png")
-
-
 def learn(
     input_path: str | Path, output_dir: str | Path, *, budget_min: float | None = None,
     policy: str | Path | None = None, config: LearnConfig | None = None, resume: bool = False,
@@ -452,7 +438,8 @@ def learn(
     if state is None:
         if resume:
             raise InputError(f"--resume: no learn to resume in {output}")
-        if output.is_dir() and any(p.name not in ("before", "learn") for p in output.iterdir()):
+        if output.is_dir() and any(p.name not in ("before", "learn") and STAGING not in p.name and REPLACED not in p.name
+                                   for p in output.iterdir()):
             raise InputError(f"{output} holds files of something other than a learn; choose another --output")
     else:
         _check_same_learn(state, output, clip_hash, options, policy, resume)
@@ -510,8 +497,9 @@ def _start(input_path: Path, output: Path, clip_hash: str, options: dict, policy
     elif library and not (Path(library) / "manifest.json").is_file():
         raise InputError(f"--library {library}: no motion library there (build one with `vpa library build`)")
     before, work = output / "before", output / "learn"
-    report = run_pipeline(input_path, before, policy=policy, kind=options["kind"], fov_deg=options["fov_deg"],
-                          retargeter=options["retargeter"], console=console, gate=gate)
+    with staged_dir(before) as stage:
+        report = run_pipeline(input_path, stage, policy=policy, kind=options["kind"], fov_deg=options["fov_deg"],
+                              retargeter=options["retargeter"], console=console, gate=gate)
     state = LearnState(input=str(input_path), clip_sha256=clip_hash, options=options, base_policy=str(policy),
                        base_sha256=content_hash(policy), clips=list(report["actions"]), library=str(library),
                        before={n: clip_figures(a) for n, a in report["actions"].items()}, regression_before={},
@@ -524,8 +512,9 @@ def _start(input_path: Path, output: Path, clip_hash: str, options: dict, policy
         write_json_atomic(work / "state.json", dataclasses.asdict(state))
         return state
     regression = {p.stem: RobotMotion.load(p) for p in resolve_clip_paths(list(cfg.regression))}
-    base_regression = verify_motions(policy, regression, title="regression set, base policy", simulators=("drake",),
-                                     output_dir=before / "regression", record=False, gate=gate)
+    with staged_dir(before / "regression") as stage:
+        base_regression = verify_motions(policy, regression, title="regression set, base policy",
+                                         simulators=("drake",), output_dir=stage, record=False, gate=gate)
     state.regression_verify_s = full_run_estimate(base_regression)
     state.regression_needed = min(cfg.regression_min_passes, base_regression["summary"]["passed"])
     state.regression_before = regression_figures(base_regression, state.regression_needed)
@@ -544,21 +533,21 @@ def _finish(output: Path, state: LearnState, gate: Gate, console: Console) -> di
     from vpa_drake.learn_report import learn_report, plot_progress, report_markdown
     from vpa_drake.plots import write_run_plots
     from vpa_drake.rl.export import relabel_policy
-    from vpa_drake.fileio import write_text_atomic
 
     last = state.history[-1] if state.history else None
     if last is not None:
-        after = output / "after"
-        _replace_tree(output / last["verification"], after)
-        for name in state.clips:
-            evaluation = json.loads((after / "report.json").read_text())["actions"][name]
-            write_run_plots(RunLog.load(after / f"{name}_drake_log.npz"), after / f"{name}_plots.png",
-                            title=f"{name} in Drake after vpa learn: {evaluation['verdict']}",
-                            evaluation=evaluation["drake"])
-        checkpoints = output / POLICY.parent / CHECKPOINTS
-        _copy_atomic(output / "learn" / "teacher" / "latest.pt", checkpoints / "teacher_latest.pt")
-        _copy_atomic((output / last["policy"]).parent / "latest.pt", checkpoints / "student_latest.pt")
-        relabel_policy(output / last["policy"], output / POLICY, training=learn_metadata(state, last, gate))
+        with staged_dir(output / "after") as after:
+            shutil.copytree(output / last["verification"], after, dirs_exist_ok=True)
+            for name in state.clips:
+                evaluation = json.loads((after / "report.json").read_text())["actions"][name]
+                write_run_plots(RunLog.load(after / f"{name}_drake_log.npz"), after / f"{name}_plots.png",
+                                title=f"{name} in Drake after vpa learn: {evaluation['verdict']}",
+                                evaluation=evaluation["drake"])
+        with staged_dir(output / POLICY.parent) as stage:  # the policy and its checkpoints appear at once
+            (stage / CHECKPOINTS).mkdir()
+            shutil.copyfile(output / "learn" / "teacher" / "latest.pt", stage / CHECKPOINTS / "teacher_latest.pt")
+            shutil.copyfile((output / last["policy"]).parent / "latest.pt", stage / CHECKPOINTS / "student_latest.pt")
+            relabel_policy(output / last["policy"], stage / POLICY.name, training=learn_metadata(state, last, gate))
     report = learn_report(state, gate, policy=None if last is None else str(POLICY))
     plot_progress(report, output / "progress.png")
     write_text_atomic(output / "report.md", report_markdown(report))
