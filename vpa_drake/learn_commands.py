@@ -83,8 +83,12 @@ def run_learn(args: argparse.Namespace) -> int:
                        resume=args.resume, library="" if args.no_library else args.library, kind=args.kind,
                        fov_deg=args.fov_deg, retargeter=args.retargeter, gate=gate)
     except Interrupted as stop:
-        print(f"vpa learn: {stop}: stopped with its state saved in {output}/learn; "
-              f"`vpa learn {args.input} --output {output} --resume` continues", file=sys.stderr)
+        if (output / "learn" / "state.json").is_file():
+            print(f"vpa learn: {stop}: stopped with its state saved in {output}/learn; "
+                  f"`vpa learn {args.input} --output {output} --resume` continues", file=sys.stderr)
+        else:
+            print(f"vpa learn: {stop}: stopped before the base policy's verification was done; nothing half-written "
+                  "was kept (run it again)", file=sys.stderr)
         return 128 + stop.signum
     print(f"report: {output}/report.md" + (f"; adapted student: {output}/{report['policy']}"
                                             if report["policy"] else ""))
