@@ -81,9 +81,9 @@ def test_a_second_run_goes_on_with_a_round_within_its_budget(learned):
     assert report["result"] == "budget" and report["rounds"] >= 1 and report["samples"] > 0
     assert [e["round"] for e in report["history"]] == list(range(1, report["rounds"] + 1))
     state = json.loads((out / "learn" / "state.json").read_text())
-    # Training stops so that the last verification fits; only the first phase's overhead (env build, export) is
-    # not known in advance.
-    assert report["spent_s"] <= learned["budget_s"] + state["phase_overhead_s"] + 5.0
+    # Training stops so that the last verification fits; only the first round's phase overheads (env build, export)
+    # are not known in advance.
+    assert report["spent_s"] <= learned["budget_s"] + 2 * state["phase_overhead_s"] + 5.0
 
 
 def test_the_report_holds_both_verdicts_the_regression_set_and_the_recordings(learned):

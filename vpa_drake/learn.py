@@ -210,11 +210,11 @@ class Learner:
         self._tick()
         write_json_atomic(self.work / "state.json", dataclasses.asdict(self.state))
 
-    def _left_for_training(self) -> float:
-        """Budget left once the final verification and one phase overhead are set aside (s)."""
+    def _left_for_training(self, phases: int) -> float:
+        """Budget left once the final verification and the overhead of `phases` phases are set aside (s)."""
         self._tick()
         s = self.state
-        return s.budget_s - s.spent_s - s.clip_verify_s - s.regression_verify_s - s.phase_overhead_s
+        return s.budget_s - s.spent_s - s.clip_verify_s - s.regression_verify_s - phases * s.phase_overhead_s
 
     # ----- the rounds -----
     def run(self) -> None:
@@ -243,12 +243,13 @@ class Learner:
         s, cfg = self.state, self.cfg
         full = cfg.teacher_s + cfg.student_s
         while True:
-            if s.phase == "teacher":
-                if self._left_for_training() < cfg.min_round_fraction * full:
+            if s.phase == "teacher":  # a round's teacher phase is followed by its student's: two overheads
+                left = self._left_for_training(phases=2)
+                if left < cfg.min_round_fraction * full:
                     return "budget"
-                self._train("teacher", min(cfg.teacher_s, self._left_for_training() * cfg.teacher_s / full))
+                self._train("teacher", min(cfg.teacher_s, left * cfg.teacher_s / full))
             if s.phase == "student":
-                self._train("student", max(0.0, min(cfg.student_s, self._left_for_training())))
+                self._train("student", max(0.0, min(cfg.student_s, self._left_for_training(phases=1))))
             if self._verify_round()["passed"]:
                 return "passed"
 
