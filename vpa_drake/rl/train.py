@@ -125,7 +125,8 @@ def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool
           stop_after_s: float | None = None, on_iteration: Callable[[dict], None] | None = None) -> dict:
     """Train until cfg.max_iterations (total, across resumes), or for `stop_after_s` seconds of wall time, or until
     SIGINT/SIGTERM; checkpoint; return the progress record (iteration, samples, wall_s) and `interrupted` (the number
-    of the signal that stopped it, or None). `stop_after_s` counts from the call, building the env included;
+    of the signal that stopped it, or None). `stop_after_s` counts from the call, building the env included, and
+    lets one iteration run however short it is (a timed call always trains);
     `on_iteration(record)` sees each iteration's progress.jsonl record (e.g. for a caller's progress bar)."""
     started = time.monotonic()
     run_dir = Path(cfg.run_dir)
@@ -159,8 +160,9 @@ def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool
                desc=f"train {kind}", unit="it", dynamic_ncols=True)
     try:
         alg.train_mode()
+        first = progress["iteration"]
         while progress["iteration"] < cfg.max_iterations and not stop.requested and (
-                stop_after_s is None or time.monotonic() - started < stop_after_s):
+                stop_after_s is None or progress["iteration"] == first or time.monotonic() - started < stop_after_s):
             t0 = time.monotonic()
             finished_len, finished_ret, failed, logs = [], [], 0, {}
             with torch.inference_mode():
