@@ -1,6 +1,6 @@
-"""`vpa learn` on a short generated clip with tiny budgets (real retargeting network, MuJoCo training, Drake): a budget
+"""`vpa learn` on short generated clips with tiny budgets (real retargeting network, MuJoCo training, Drake): a budget
 too small for a round, then a second run that goes on with a round, its checkpoints, the adapted policy's metadata,
-the before/after report, and one-line errors for bad input.
+the before/after report, one-line errors for bad input; and a clip the base policy passes, which stops at step 1.
 
 The tests assert what the command does (its stops, files, metadata and budget), not that seconds of training learn.
 """
@@ -152,3 +152,17 @@ def test_bad_input_gets_one_line_errors_before_any_work(tmp_path, capsys):
         err = capsys.readouterr().err
         assert named in err and err.count("\n") == 1, (argv, err)
     assert not out.exists()  # nothing was written
+
+
+def test_a_clip_the_base_passes_stops_at_step_one_without_training(tmp_path):
+    clip, out = short_clip(tmp_path, "wood_panel_carry", 2.0), tmp_path / "out"
+    gate = tmp_path / "gate.yaml"  # the default gate but stomping: the base stomps once in these 2 s (p99 3.08 body weights)
+    gate.write_text("max_touchdown_peak_body_weights_p99: 100.0\n")
+    assert main(["run", str(clip), "--learn", "--output", str(out), "--gate", str(gate), "--no-library",
+                 "--learn-config", str(tiny_config(tmp_path))]) == 0  # `vpa run --learn` chains
+    report = json.loads((out / "report.json").read_text())
+    assert report["result"] == "base passes" and report["rounds"] == 0 and report["samples"] == 0
+    assert report["clips"]["wood_panel_carry_short"]["before"]["verdict"] == "pass"
+    assert report["policy"] is None and not (out / "policy").exists() and not (out / "learn" / "teacher").exists()
+    assert report["regression"]["before"] is None  # no regression run: nothing changed
+    assert (out / "before" / "wood_panel_carry_short_drake.html").is_file()

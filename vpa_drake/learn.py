@@ -42,8 +42,11 @@ from vpa_drake.errors import InputError
 from vpa_drake.fileio import REPLACED, STAGING, atomic_path, staged_dir, write_json_atomic, write_text_atomic
 from vpa_drake.gate import Gate, load_gate
 from vpa_drake.paths import systems_dir
+from vpa_drake.validation import check_number
 
 STATE_FORMAT = "vpa-drake-learn/1"
+# The longest budget a learn takes (min): a day.
+MAX_BUDGET_MIN = 24 * 60.0
 # Checkpoints beside a policy file that `vpa learn` can fine-tune: <policy dir>/checkpoints/<kind>_latest.pt.
 CHECKPOINTS = "checkpoints"
 # The adapted student in the output folder.
@@ -417,9 +420,9 @@ def learn(
     """Learn the motion in `input_path` (video, image folder, BVH, C3D, npz) into `output_dir`; return the report.
 
     `budget_min` (default: the config's) bounds the adaptation; `library`: a motion library folder whose train split
-    joins the replay (None: the one the base's teacher trained on, where it is here; "": none). Raises `Interrupted` when SIGINT/SIGTERM stopped
-    it, everything saved (`resume=True` continues). A second run on the same clip goes on from the adapted policy with
-    a new budget, or, when it passed already, returns its report.
+    joins the replay (None: the one the base's teacher trained on, where it is here; "": none). Raises `Interrupted`
+    when SIGINT/SIGTERM stopped it, everything saved (`resume=True` continues). A second run on the same clip goes on
+    from the adapted policy with a new budget, or, when it passed already, returns its report.
     """
     from vpa_drake.pipeline import resolve_policy
 
@@ -430,8 +433,8 @@ def learn(
     policy = resolve_policy(policy)
     if not input_path.exists():
         raise InputError(f"input not found: {input_path}")
-    if budget_min is not None and not budget_min > 0:
-        raise InputError(f"--budget-min must be positive, got {budget_min}")
+    if budget_min is not None:
+        check_number(budget_min, "--budget-min", 0.0, MAX_BUDGET_MIN, lo_open=True)
     budget_s = 60.0 * (budget_min if budget_min is not None else cfg.budget_min)
     options = {"retargeter": retargeter, "kind": kind, "fov_deg": fov_deg}
     clip_hash = content_hash(input_path)

@@ -10,10 +10,10 @@ from __future__ import annotations
 import argparse
 import sys
 
+from vpa_drake.learn import MAX_BUDGET_MIN
 from vpa_drake.validation import FOV_DEG, number
 
-# --budget-min: more than nothing, at most a day.
-BUDGET_MIN = number(0.0, 24 * 60.0, lo_open=True)
+BUDGET_MIN = number(0.0, MAX_BUDGET_MIN, lo_open=True)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
