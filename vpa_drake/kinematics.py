@@ -1,4 +1,4 @@
-"""Forward kinematics of the G1's 14 keypoints and root velocities from qpos (MuJoCo, fast, batched)."""
+"""Forward kinematics of a robot's 14 keypoints and root velocities from qpos (MuJoCo, fast, batched)."""
 
 from __future__ import annotations
 
@@ -7,20 +7,21 @@ from functools import lru_cache
 import mujoco
 import numpy as np
 
-from vpa_drake import robot
 from vpa_drake.paths import models_dir
+from vpa_drake.robots import G1, RobotSpec
 
 
-@lru_cache(maxsize=1)
-def _kinematics_model() -> tuple[mujoco.MjModel, np.ndarray]:
-    model = mujoco.MjModel.from_xml_path(str(models_dir() / robot.MODEL_FILE))
-    ids = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in robot.KEYPOINT_BODIES.values()])
+@lru_cache(maxsize=None)
+def _kinematics_model(spec: RobotSpec) -> tuple[mujoco.MjModel, np.ndarray]:
+    model = mujoco.MjModel.from_xml_path(str(models_dir() / spec.model_file))
+    ids = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in spec.keypoint_bodies.values()])
     return model, ids
 
 
-def keypoints_from_qpos(qpos: np.ndarray) -> np.ndarray:
-    """World positions of robot.KEYPOINT_NAMES. qpos: (T, 30) in robot.QPOS_NAMES order -> (T, 14, 3)."""
-    model, ids = _kinematics_model()
+def keypoints_from_qpos(qpos: np.ndarray, spec: RobotSpec = G1) -> np.ndarray:
+    """World positions of the 14 keypoints (spec.keypoint_bodies order). qpos: (T, 7 + joints) in spec.qpos_names
+    order -> (T, 14, 3)."""
+    model, ids = _kinematics_model(spec)
     data = mujoco.MjData(model)
     qpos = np.atleast_2d(qpos)
     out = np.empty((len(qpos), len(ids), 3))
@@ -31,12 +32,12 @@ def keypoints_from_qpos(qpos: np.ndarray) -> np.ndarray:
     return out
 
 
-def qvel_from_qpos(qpos: np.ndarray, fps: float) -> np.ndarray:
-    """Finite-difference velocities in MuJoCo's convention. qpos (T, 30) -> qvel (T, 29).
+def qvel_from_qpos(qpos: np.ndarray, fps: float, spec: RobotSpec = G1) -> np.ndarray:
+    """Finite-difference velocities in MuJoCo's convention. qpos (T, 7 + joints) -> qvel (T, 6 + joints).
 
     qvel = root linear velocity (world frame), root angular velocity (body frame), joint velocities.
     """
-    model, _ = _kinematics_model()
+    model, _ = _kinematics_model(spec)
     qpos = np.atleast_2d(qpos)
     qvel = np.zeros((len(qpos), model.nv))
     for t in range(len(qpos) - 1):

@@ -1,4 +1,4 @@
-"""The G1 in MuJoCo: the same model file, gains and limits as Drake; physics step from config."""
+"""A robot (the G1 by default) in MuJoCo: the same model file, gains and limits as Drake; physics step from config."""
 
 from __future__ import annotations
 
@@ -7,38 +7,38 @@ from typing import Callable
 import mujoco
 import numpy as np
 
-from vpa_drake import robot
 from vpa_drake.paths import models_dir
+from vpa_drake.robots import G1, RobotSpec
 from vpa_drake.sim.scenario import MujocoPhysics
 
 
-def control_substeps(physics: MujocoPhysics) -> int:
+def control_substeps(physics: MujocoPhysics, spec: RobotSpec = G1) -> int:
     """Physics steps per control step (control period / time step, which must divide evenly)."""
-    ratio = robot.CONTROL_PERIOD_S / physics.time_step
+    ratio = spec.control_period_s / physics.time_step
     substeps = int(round(ratio))
     if substeps < 1 or abs(ratio - substeps) > 1e-9:
-        raise ValueError(f"time_step {physics.time_step} s does not divide the control period {robot.CONTROL_PERIOD_S} s")
+        raise ValueError(f"time_step {physics.time_step} s does not divide the control period {spec.control_period_s} s")
     return substeps
 
 
 def load_model(
     physics: MujocoPhysics, *, friction: float = 1.0, kp_scale: float = 1.0, kd_scale: float = 1.0,
-    edit: Callable[[mujoco.MjSpec], None] | None = None,
+    edit: Callable[[mujoco.MjSpec], None] | None = None, spec: RobotSpec = G1,
 ) -> mujoco.MjModel:
-    """Load models/g1/scene.xml with the configured time step, friction and PD gain scales.
+    """Load the robot's scene (models/<robot>/scene.xml) with the configured time step, friction and PD gain scales.
 
     `edit`, if given, changes the model spec before compiling (e.g. adds sensors for the RL env).
     """
-    spec = mujoco.MjSpec.from_file(str(models_dir() / robot.SCENE_FILE))
+    mj_spec = mujoco.MjSpec.from_file(str(models_dir() / spec.scene_file))
     if edit is not None:
-        edit(spec)
-    model = spec.compile()
+        edit(mj_spec)
+    model = mj_spec.compile()
     model.opt.timestep = physics.time_step
-    control_substeps(physics)
+    control_substeps(physics, spec)
     model.geom_friction[:, 0] = friction  # MuJoCo takes the max of a pair: equal values mean `friction`
-    check_joint_order(model)
-    for i, name in enumerate(robot.JOINT_NAMES):
-        kp, kd = robot.KP[name] * kp_scale, robot.KD[name] * kd_scale
+    check_joint_order(model, spec)
+    for i, name in enumerate(spec.joint_names):
+        kp, kd = spec.kp[name] * kp_scale, spec.kd[name] * kd_scale
         model.actuator_gainprm[i, 0] = kp
         model.actuator_biasprm[i, 1:3] = (-kp, -kd)
     return model
@@ -53,11 +53,11 @@ def joint_names(model: mujoco.MjModel) -> tuple[str, ...]:
     )
 
 
-def check_joint_order(model: mujoco.MjModel) -> None:
-    """Fail loudly if the model's joint or actuator order is not robot.JOINT_NAMES."""
+def check_joint_order(model: mujoco.MjModel, spec: RobotSpec = G1) -> None:
+    """Fail loudly if the model's joint or actuator order is not the spec's joint_names."""
     actuated = tuple(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in model.actuator_trnid[:, 0])
-    if joint_names(model) != robot.JOINT_NAMES or actuated != robot.JOINT_NAMES:
-        raise RuntimeError("MuJoCo model joint/actuator order differs from robot.JOINT_NAMES")
+    if joint_names(model) != spec.joint_names or actuated != spec.joint_names:
+        raise RuntimeError(f"MuJoCo model joint/actuator order differs from the {spec.name} spec's joint_names")
 
 
 def body_ids(model: mujoco.MjModel, names: tuple[str, ...] | list[str]) -> np.ndarray:

@@ -1,4 +1,5 @@
-"""Add the G1 to a Drake diagram: discrete SAP MultibodyPlant, ground, contact model, PD actuation."""
+"""Add a robot (a RobotSpec; the G1 by default) to a Drake diagram: discrete SAP MultibodyPlant, ground, contact
+model, PD actuation."""
 
 from __future__ import annotations
 
@@ -30,12 +31,13 @@ from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.tree import ModelInstanceIndex, PdControllerGains, SpatialInertia
 from pydrake.systems.framework import DiagramBuilder
 
-from vpa_drake import robot
 from vpa_drake.paths import models_dir
+from vpa_drake.robots import G1, RobotSpec
+from vpa_drake.robots.spec import QVEL_ROOT_ANGULAR_BODY, QVEL_ROOT_LINEAR
 from vpa_drake.sim.scenario import Scenario
 
 # Drake warnings that do not apply here: the MJCF parser's note that contype/conaffinity are not implemented
-# (AddG1 filters self-collision itself), and the note that a half-space ground gives no deformable contact
+# (AddRobot filters self-collision itself), and the note that a half-space ground gives no deformable contact
 # data (the model has no deformable bodies).
 _IGNORED_WARNINGS = (
     "collision filter groups are not yet implemented",
@@ -54,21 +56,24 @@ logging.getLogger("drake").addFilter(_DropWarnings())
 
 
 @dataclass(frozen=True)
-class G1Handles:
-    """What AddG1 returns: the plant, its scene graph and the robot's model instance."""
+class RobotHandles:
+    """What AddRobot returns: the plant, its scene graph, the robot's model instance and its spec."""
 
     plant: MultibodyPlant
     scene_graph: SceneGraph
     model: ModelInstanceIndex
+    spec: RobotSpec = G1
 
 
-def AddG1(builder: DiagramBuilder, scenario: Scenario) -> G1Handles:
-    """Add a finalized discrete (SAP) plant with the G1 on a ground half-space.
+G1Handles = RobotHandles  # the name the G1-only modules (sim/tracking.py, sim/monitors.py, ...) use
+
+
+def AddRobot(builder: DiagramBuilder, scenario: Scenario, spec: RobotSpec = G1) -> RobotHandles:
+    """Add a finalized discrete (SAP) plant with the robot `spec` on a ground half-space.
 
     Contact is `scenario.contact_model`: "point" (four spheres per foot) or "hydroelastic_feet" (a compliant
-    box per foot on a rigid ground, point contact for the rest). Actuators get the PD gains of
-    `vpa_drake.robot` (scaled by the scenario) and its effort limits; desired state goes in through
-    `plant.get_desired_state_input_port(model)`.
+    box per foot on a rigid ground, point contact for the rest). Actuators get the spec's PD gains (scaled by
+    the scenario) and its effort limits; desired state goes in through `plant.get_desired_state_input_port(model)`.
     """
     hydro = scenario.contact_model == "hydroelastic_feet"
     config = MultibodyPlantConfig(
@@ -77,23 +82,28 @@ def AddG1(builder: DiagramBuilder, scenario: Scenario) -> G1Handles:
         contact_model="hydroelastic_with_fallback" if hydro else "point",
     )
     plant, scene_graph = AddMultibodyPlant(config, builder)
-    model = parse_g1(plant)
+    model = parse_robot(plant, spec)
     _add_ground(plant, scenario.friction, hydro)
     if hydro:
-        _use_hydroelastic_feet(plant, scene_graph, scenario)
+        _use_hydroelastic_feet(plant, scene_graph, scenario, spec)
     _set_friction(plant, scene_graph, model, scenario.friction)
     _filter_self_collisions(plant, scene_graph, model)
     if scenario.hand_payload_kg > 0:
-        _add_hand_payload(plant, model, scenario.hand_payload_kg)
+        _add_hand_payload(plant, model, scenario.hand_payload_kg, spec)
     plant.Finalize()
-    set_pd_gains(plant, model, kp_scale=scenario.kp_scale, kd_scale=scenario.kd_scale)
-    check_joint_order(plant, model)
-    return G1Handles(plant, scene_graph, model)
+    set_pd_gains(plant, model, kp_scale=scenario.kp_scale, kd_scale=scenario.kd_scale, spec=spec)
+    check_joint_order(plant, model, spec)
+    return RobotHandles(plant, scene_graph, model, spec)
 
 
-def parse_g1(plant: MultibodyPlant) -> ModelInstanceIndex:
-    """Parse models/g1/g1_23dof.xml into the plant."""
-    (model,) = Parser(plant).AddModels(str(models_dir() / robot.MODEL_FILE))
+def AddG1(builder: DiagramBuilder, scenario: Scenario) -> RobotHandles:
+    """The G1's `AddRobot` (the call of the modules written for the G1 alone)."""
+    return AddRobot(builder, scenario, G1)
+
+
+def parse_robot(plant: MultibodyPlant, spec: RobotSpec = G1) -> ModelInstanceIndex:
+    """Parse the robot's model file (models/<robot>/) into the plant."""
+    (model,) = Parser(plant).AddModels(str(models_dir() / spec.model_file))
     return model
 
 
@@ -120,11 +130,12 @@ def _robot_collision_ids(plant: MultibodyPlant, scene_graph: SceneGraph, model: 
     return ids
 
 
-def _use_hydroelastic_feet(plant: MultibodyPlant, scene_graph: SceneGraph, scenario: Scenario) -> None:
-    """Replace each foot's contact spheres by one compliant hydroelastic sole box."""
+def _use_hydroelastic_feet(plant: MultibodyPlant, scene_graph: SceneGraph, scenario: Scenario, spec: RobotSpec
+                           ) -> None:
+    """Replace each foot's contact spheres by one compliant hydroelastic sole box (the spec's foot_sole_*)."""
     inspector = scene_graph.model_inspector()
     source = plant.get_source_id()
-    for side, body_name in robot.FOOT_BODIES.items():
+    for side, body_name in spec.foot_bodies.items():
         body = plant.GetBodyByName(body_name)
         for gid in inspector.GetGeometries(plant.GetBodyFrameIdOrThrow(body.index()), Role.kProximity):
             if "foot_contact" in inspector.GetName(gid):
@@ -134,26 +145,17 @@ def _use_hydroelastic_feet(plant: MultibodyPlant, scene_graph: SceneGraph, scena
             resolution_hint=0.01, hydroelastic_modulus=scenario.foot_hydroelastic_modulus, properties=props
         )
         props.AddProperty("material", "hunt_crossley_dissipation", 1.0)
-        sole = RigidTransform([FOOT_SOLE_CENTER[0], 0.0, FOOT_SOLE_CENTER[2]])
-        plant.RegisterCollisionGeometry(body, sole, Box(*FOOT_SOLE_SIZE), f"{side}_foot_sole", props)
+        sole = RigidTransform([spec.foot_sole_center[0], 0.0, spec.foot_sole_center[2]])
+        plant.RegisterCollisionGeometry(body, sole, Box(*spec.foot_sole_size), f"{side}_foot_sole", props)
 
 
-# The hydroelastic sole box under each ankle roll link: spans the contact spheres, bottom at the sole (z = -0.035).
-FOOT_SOLE_SIZE = (0.19, 0.07, 0.02)
-FOOT_SOLE_CENTER = (0.035, 0.0, -0.025)
-
-
-# Where a carried payload sits in each wrist frame (m): the palm, ahead of the wrist.
-PALM_OFFSET = (0.08, 0.0, 0.0)
-
-
-def _add_hand_payload(plant: MultibodyPlant, model: ModelInstanceIndex, mass_kg: float) -> None:
-    """Weld a point mass of mass_kg / 2 to each palm (before Finalize)."""
+def _add_hand_payload(plant: MultibodyPlant, model: ModelInstanceIndex, mass_kg: float, spec: RobotSpec) -> None:
+    """Weld a point mass of mass_kg / 2 to each palm (the spec's palm_offset in the wrist body; before Finalize)."""
     for side in ("left", "right"):
-        wrist = plant.GetBodyByName(robot.KEYPOINT_BODIES[f"{side}_wrist"], model)
+        wrist = plant.GetBodyByName(spec.keypoint_bodies[f"{side}_wrist"], model)
         inertia = SpatialInertia.SolidSphereWithMass(mass_kg / 2, 0.03)
         payload = plant.AddRigidBody(f"{side}_payload", model, inertia)
-        plant.WeldFrames(wrist.body_frame(), payload.body_frame(), RigidTransform(PALM_OFFSET))
+        plant.WeldFrames(wrist.body_frame(), payload.body_frame(), RigidTransform(spec.palm_offset))
 
 
 def _set_friction(plant: MultibodyPlant, scene_graph: SceneGraph, model: ModelInstanceIndex, mu: float) -> None:
@@ -172,13 +174,14 @@ def _filter_self_collisions(plant: MultibodyPlant, scene_graph: SceneGraph, mode
     scene_graph.collision_filter_manager().Apply(CollisionFilterDeclaration().ExcludeWithin(robot_geometry))
 
 
-def set_pd_gains(plant: MultibodyPlant, model: ModelInstanceIndex, *, kp_scale: float = 1.0, kd_scale: float = 1.0):
-    """Put robot.py's PD gains and effort limits on every actuator of a finalized plant."""
-    for name in robot.JOINT_NAMES:
+def set_pd_gains(plant: MultibodyPlant, model: ModelInstanceIndex, *, kp_scale: float = 1.0, kd_scale: float = 1.0,
+                 spec: RobotSpec = G1):
+    """Put the spec's PD gains and effort limits on every actuator of a finalized plant."""
+    for name in spec.joint_names:
         actuator = plant.GetJointActuatorByName(name.removesuffix("_joint"), model)
-        actuator.set_controller_gains(PdControllerGains(p=robot.KP[name] * kp_scale, d=robot.KD[name] * kd_scale))
-        if not np.isclose(actuator.effort_limit(), robot.EFFORT_LIMIT[name]):
-            raise RuntimeError(f"{name}: effort limit in the model {actuator.effort_limit()} != robot.py")
+        actuator.set_controller_gains(PdControllerGains(p=spec.kp[name] * kp_scale, d=spec.kd[name] * kd_scale))
+        if not np.isclose(actuator.effort_limit(), spec.effort_limit[name]):
+            raise RuntimeError(f"{name}: effort limit in the model {actuator.effort_limit()} != the {spec.name} spec")
 
 
 def actuated_joint_names(plant: MultibodyPlant, model: ModelInstanceIndex) -> tuple[str, ...]:
@@ -186,13 +189,13 @@ def actuated_joint_names(plant: MultibodyPlant, model: ModelInstanceIndex) -> tu
     return tuple(plant.get_joint_actuator(i).joint().name() for i in plant.GetJointActuatorIndices(model))
 
 
-def qpos_to_drake_order(plant: MultibodyPlant, model: ModelInstanceIndex) -> np.ndarray:
-    """Index array `perm` with drake_q = qpos[perm] (qpos in robot.QPOS_NAMES order), matched by name.
+def qpos_to_drake_order(plant: MultibodyPlant, model: ModelInstanceIndex, spec: RobotSpec = G1) -> np.ndarray:
+    """Index array `perm` with drake_q = qpos[perm] (qpos in spec.qpos_names order), matched by name.
 
     Drake names the base coordinates `pelvis_qw ... pelvis_z` (quaternion first) and joints `<joint>_q`.
     """
-    ours = {name: i for i, name in enumerate(robot.QPOS_NAMES)}
-    base = plant.GetBodyByName("pelvis", model).name() + "_"
+    ours = {name: i for i, name in enumerate(spec.qpos_names)}
+    base = plant.GetBodyByName(spec.root_body, model).name() + "_"
     perm = []
     for name in plant.GetPositionNames(model, add_model_instance_prefix=False):
         key = "root_" + name.removeprefix(base) if name.startswith(base) else name.removesuffix("_q")
@@ -201,25 +204,26 @@ def qpos_to_drake_order(plant: MultibodyPlant, model: ModelInstanceIndex) -> np.
 
 
 def set_robot_state(
-    plant: MultibodyPlant, context, model: ModelInstanceIndex, qpos: np.ndarray, qvel: np.ndarray | None = None
+    plant: MultibodyPlant, context, model: ModelInstanceIndex, qpos: np.ndarray, qvel: np.ndarray | None = None,
+    spec: RobotSpec = G1,
 ) -> None:
-    """Set the robot's state from project-convention qpos (30) and qvel (29, MuJoCo's convention).
+    """Set the robot's state from project-convention qpos (7 + joints) and qvel (6 + joints, MuJoCo's convention).
 
     qvel holds the root linear velocity in the world, the root angular velocity in the body frame, then the
     joint velocities; Drake's floating base takes angular then linear velocity, both in the world.
     """
-    plant.SetPositions(context, model, qpos[qpos_to_drake_order(plant, model)])
+    plant.SetPositions(context, model, qpos[qpos_to_drake_order(plant, model, spec)])
     if qvel is None:
         return
-    pelvis = plant.GetBodyByName("pelvis", model)
-    plant.SetVelocities(context, model, np.concatenate([np.zeros(6), qvel[robot.QVEL_JOINTS]]))
+    pelvis = plant.GetBodyByName(spec.root_body, model)
+    plant.SetVelocities(context, model, np.concatenate([np.zeros(6), qvel[spec.qvel_joints]]))
     rotation = plant.EvalBodyPoseInWorld(context, pelvis).rotation()
-    angular_world = rotation.multiply(qvel[robot.QVEL_ROOT_ANGULAR_BODY])
-    plant.SetFreeBodySpatialVelocity(context, pelvis, SpatialVelocity(w=angular_world, v=qvel[robot.QVEL_ROOT_LINEAR]))
+    angular_world = rotation.multiply(qvel[QVEL_ROOT_ANGULAR_BODY])
+    plant.SetFreeBodySpatialVelocity(context, pelvis, SpatialVelocity(w=angular_world, v=qvel[QVEL_ROOT_LINEAR]))
 
 
-def check_joint_order(plant: MultibodyPlant, model: ModelInstanceIndex) -> None:
-    """Fail loudly if the plant's actuator order is not robot.JOINT_NAMES."""
+def check_joint_order(plant: MultibodyPlant, model: ModelInstanceIndex, spec: RobotSpec = G1) -> None:
+    """Fail loudly if the plant's actuator order is not the spec's joint_names."""
     names = actuated_joint_names(plant, model)
-    if names != robot.JOINT_NAMES:
-        raise RuntimeError(f"plant actuator order {names} differs from robot.JOINT_NAMES")
+    if names != spec.joint_names:
+        raise RuntimeError(f"plant actuator order {names} differs from the {spec.name} spec's joint_names")

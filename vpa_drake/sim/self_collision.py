@@ -18,7 +18,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from vpa_drake import robot
 from vpa_drake.evaluation import RunLog
-from vpa_drake.sim.plant import parse_g1, qpos_to_drake_order
+from vpa_drake.sim.plant import parse_robot, qpos_to_drake_order
 
 
 class SelfCollisionChecker:
@@ -27,7 +27,7 @@ class SelfCollisionChecker:
     def __init__(self) -> None:
         builder = DiagramBuilder()
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
-        model = parse_g1(plant)
+        model = parse_robot(plant)
         plant.Finalize()
         arms, body = (GeometrySet(_geometries(plant, scene_graph, model, names))
                       for names in (robot.SELF_COLLISION_ARMS, robot.SELF_COLLISION_BODY))
