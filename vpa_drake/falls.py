@@ -55,10 +55,12 @@ def fall_index(pelvis_z: np.ndarray, quat_wxyz: np.ndarray, reference_z: np.ndar
 
 
 def stand_metrics(
-    times: np.ndarray, pelvis_z: np.ndarray, quat_wxyz: np.ndarray, *, wall_s: float, simulator: str
+    times: np.ndarray, pelvis_z: np.ndarray, quat_wxyz: np.ndarray, *, wall_s: float, simulator: str,
+    standing_height_m: float = robot.DEFAULT_BASE_HEIGHT,
 ) -> dict:
-    """metrics.json of a stand run, judged against the default pose upright. times, pelvis_z: (T,); quat_wxyz: (T, 4)."""
-    fall = fall_index(pelvis_z, quat_wxyz, robot.DEFAULT_BASE_HEIGHT)
+    """metrics.json of a stand run, judged against the default pose upright (its pelvis at `standing_height_m`, the
+    robot's default base height: the G1's unless given). times, pelvis_z: (T,); quat_wxyz: (T, 4)."""
+    fall = fall_index(pelvis_z, quat_wxyz, standing_height_m)
     return {
         "simulator": simulator,
         "fell": fall is not None,

@@ -2,7 +2,7 @@
   <!-- Written by tools/make_g1_model.py from the Unitree H1 19-DoF description (Apache-2.0, holosoma-retargeting 0.1.0); primitive geometry. Do not edit by hand. -->
   <compiler angle="radian" autolimits="true" />
   <worldbody>
-    <body name="pelvis" pos="0 0 0.98105">
+    <body name="pelvis" pos="0 0 1.03423">
       <inertial pos="-0.0002 4e-05 -0.04522" mass="5.39" fullinertia="0.044582 0.0082464 0.049021 8.7034e-05 -1.9893e-05 4.021e-06" />
       <freejoint name="floating_base" />
       <geom type="box" pos="0 0 -0.06" size="0.08 0.13 0.07" contype="0" conaffinity="0" group="1" density="0" rgba="0.75 0.75 0.78 1" />
@@ -130,24 +130,24 @@
     </body>
   </worldbody>
   <actuator>
-    <position name="left_hip_yaw" joint="left_hip_yaw_joint" kp="200" kv="5" forcelimited="true" forcerange="-200 200" />
-    <position name="left_hip_roll" joint="left_hip_roll_joint" kp="200" kv="5" forcelimited="true" forcerange="-200 200" />
-    <position name="left_hip_pitch" joint="left_hip_pitch_joint" kp="200" kv="5" forcelimited="true" forcerange="-200 200" />
-    <position name="left_knee" joint="left_knee_joint" kp="300" kv="6" forcelimited="true" forcerange="-300 300" />
+    <position name="left_hip_yaw" joint="left_hip_yaw_joint" kp="150" kv="2" forcelimited="true" forcerange="-200 200" />
+    <position name="left_hip_roll" joint="left_hip_roll_joint" kp="150" kv="2" forcelimited="true" forcerange="-200 200" />
+    <position name="left_hip_pitch" joint="left_hip_pitch_joint" kp="150" kv="2" forcelimited="true" forcerange="-200 200" />
+    <position name="left_knee" joint="left_knee_joint" kp="200" kv="4" forcelimited="true" forcerange="-300 300" />
     <position name="left_ankle" joint="left_ankle_joint" kp="40" kv="2" forcelimited="true" forcerange="-40 40" />
-    <position name="right_hip_yaw" joint="right_hip_yaw_joint" kp="200" kv="5" forcelimited="true" forcerange="-200 200" />
-    <position name="right_hip_roll" joint="right_hip_roll_joint" kp="200" kv="5" forcelimited="true" forcerange="-200 200" />
-    <position name="right_hip_pitch" joint="right_hip_pitch_joint" kp="200" kv="5" forcelimited="true" forcerange="-200 200" />
-    <position name="right_knee" joint="right_knee_joint" kp="300" kv="6" forcelimited="true" forcerange="-300 300" />
+    <position name="right_hip_yaw" joint="right_hip_yaw_joint" kp="150" kv="2" forcelimited="true" forcerange="-200 200" />
+    <position name="right_hip_roll" joint="right_hip_roll_joint" kp="150" kv="2" forcelimited="true" forcerange="-200 200" />
+    <position name="right_hip_pitch" joint="right_hip_pitch_joint" kp="150" kv="2" forcelimited="true" forcerange="-200 200" />
+    <position name="right_knee" joint="right_knee_joint" kp="200" kv="4" forcelimited="true" forcerange="-300 300" />
     <position name="right_ankle" joint="right_ankle_joint" kp="40" kv="2" forcelimited="true" forcerange="-40 40" />
     <position name="torso" joint="torso_joint" kp="300" kv="6" forcelimited="true" forcerange="-200 200" />
-    <position name="left_shoulder_pitch" joint="left_shoulder_pitch_joint" kp="100" kv="2" forcelimited="true" forcerange="-40 40" />
-    <position name="left_shoulder_roll" joint="left_shoulder_roll_joint" kp="100" kv="2" forcelimited="true" forcerange="-40 40" />
-    <position name="left_shoulder_yaw" joint="left_shoulder_yaw_joint" kp="100" kv="2" forcelimited="true" forcerange="-18 18" />
+    <position name="left_shoulder_pitch" joint="left_shoulder_pitch_joint" kp="150" kv="2" forcelimited="true" forcerange="-40 40" />
+    <position name="left_shoulder_roll" joint="left_shoulder_roll_joint" kp="150" kv="2" forcelimited="true" forcerange="-40 40" />
+    <position name="left_shoulder_yaw" joint="left_shoulder_yaw_joint" kp="150" kv="2" forcelimited="true" forcerange="-18 18" />
     <position name="left_elbow" joint="left_elbow_joint" kp="100" kv="2" forcelimited="true" forcerange="-18 18" />
-    <position name="right_shoulder_pitch" joint="right_shoulder_pitch_joint" kp="100" kv="2" forcelimited="true" forcerange="-40 40" />
-    <position name="right_shoulder_roll" joint="right_shoulder_roll_joint" kp="100" kv="2" forcelimited="true" forcerange="-40 40" />
-    <position name="right_shoulder_yaw" joint="right_shoulder_yaw_joint" kp="100" kv="2" forcelimited="true" forcerange="-18 18" />
+    <position name="right_shoulder_pitch" joint="right_shoulder_pitch_joint" kp="150" kv="2" forcelimited="true" forcerange="-40 40" />
+    <position name="right_shoulder_roll" joint="right_shoulder_roll_joint" kp="150" kv="2" forcelimited="true" forcerange="-40 40" />
+    <position name="right_shoulder_yaw" joint="right_shoulder_yaw_joint" kp="150" kv="2" forcelimited="true" forcerange="-18 18" />
     <position name="right_elbow" joint="right_elbow_joint" kp="100" kv="2" forcelimited="true" forcerange="-18 18" />
   </actuator>
 </mujoco>

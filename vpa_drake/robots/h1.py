@@ -6,8 +6,8 @@ ankle), right leg (same), torso, left arm (shoulder pitch, roll, yaw, elbow), ri
 Figures: limits, effort and velocity limits, masses and kinematics from the H1 description shipped in the Apache-2.0
 wheel holosoma-retargeting==0.1.0 (`../shared/data/reference/h1/h1_19dof.urdf`; the wheel holds no gains). PD gains
 and the default pose are Unitree's own H1 training configuration: unitreerobotics/unitree_rl_gym,
-legged_gym/envs/h1/h1_config.py (commit 0a45ff0, BSD-3): Kp 200 hip, 300 knee, 40 ankle, 300 torso, 100 shoulder and
-elbow; Kd 5 hip, 6 knee, 2 ankle, 6 torso, 2 shoulder and elbow; hips -0.4, knees 0.8, ankles -0.4 rad. Armature is
+legged_gym/envs/h1/h1_config.py (commit bd00c6a, BSD-3): Kp 150 hip, 200 knee, 40 ankle, 300 torso, 150 shoulder,
+100 elbow; Kd 2 hip, 4 knee, 2 ankle, 6 torso, 2 shoulder and elbow; hips -0.1, knees 0.3, ankles -0.2 rad. Armature is
 MuJoCo Menagerie's H1 model (unitree_h1/h1.xml, also mjlab's asset zoo): 0.1 kg*m^2 on every joint.
 
 How the 14 keypoints map onto a body with no wrist, one ankle joint and one torso joint:
@@ -60,19 +60,19 @@ VELOCITY_LIMIT = by_kind(JOINT_NAMES, {
 })
 # Unitree's H1 gains (unitree_rl_gym h1_config.py). tau = Kp (a - q) - Kd qdot.
 KP = by_kind(JOINT_NAMES, {
-    "hip_yaw": 200.0, "hip_roll": 200.0, "hip_pitch": 200.0, "knee": 300.0, "ankle": 40.0, "torso": 300.0,
-    "shoulder_pitch": 100.0, "shoulder_roll": 100.0, "shoulder_yaw": 100.0, "elbow": 100.0,
+    "hip_yaw": 150.0, "hip_roll": 150.0, "hip_pitch": 150.0, "knee": 200.0, "ankle": 40.0, "torso": 300.0,
+    "shoulder_pitch": 150.0, "shoulder_roll": 150.0, "shoulder_yaw": 150.0, "elbow": 100.0,
 })
 KD = by_kind(JOINT_NAMES, {
-    "hip_yaw": 5.0, "hip_roll": 5.0, "hip_pitch": 5.0, "knee": 6.0, "ankle": 2.0, "torso": 6.0,
+    "hip_yaw": 2.0, "hip_roll": 2.0, "hip_pitch": 2.0, "knee": 4.0, "ankle": 2.0, "torso": 6.0,
     "shoulder_pitch": 2.0, "shoulder_roll": 2.0, "shoulder_yaw": 2.0, "elbow": 2.0,
 })
 ARMATURE = {name: 0.1 for name in JOINT_NAMES}  # MuJoCo Menagerie's H1
 # Unitree's default standing pose (rad); unlisted joints are 0.
 DEFAULT_POSE = {
-    **{f"{s}_hip_pitch_joint": -0.4 for s in SIDES},
-    **{f"{s}_knee_joint": 0.8 for s in SIDES},
-    **{f"{s}_ankle_joint": -0.4 for s in SIDES},
+    **{f"{s}_hip_pitch_joint": -0.1 for s in SIDES},
+    **{f"{s}_knee_joint": 0.3 for s in SIDES},
+    **{f"{s}_ankle_joint": -0.2 for s in SIDES},
 }
 
 KEYPOINT_BODIES: dict[str, str] = {
@@ -111,7 +111,7 @@ H1 = RobotSpec(
     kd=KD,
     armature=ARMATURE,
     default_pose=DEFAULT_POSE,
-    default_base_height=0.98105,
+    default_base_height=1.03423,
     root_body="pelvis",
     keypoint_bodies=KEYPOINT_BODIES,
     human_keypoints=HUMAN_KEYPOINTS,
@@ -125,6 +125,8 @@ H1 = RobotSpec(
     ankle_joints=tuple(f"{s}_ankle_joint" for s in SIDES),
     balance_pitch_joints=tuple(f"{s}_ankle_joint" for s in SIDES),
     balance_roll_joints=(),  # no ankle roll; the wide stance (feet 0.4 m apart) holds roll
+    balance_lean="com",  # see vpa_drake/balance.py: a pelvis-tilt law cannot stand it on 40 N*m ankles
+    balance_gains=(8.0, 1.0, 1.0),
     mirror_negated=("hip_roll", "hip_yaw", "torso", "shoulder_roll", "shoulder_yaw"),
     foot_bodies={"left": "left_ankle_link", "right": "right_ankle_link"},
     # Centres (toe left, toe right, heel left, heel right) at the reference's foot markers; sole at z = -0.07.

@@ -51,6 +51,7 @@ QVEL_ROOT_LINEAR = slice(0, 3)  # root linear velocity, world frame
 QVEL_ROOT_ANGULAR_BODY = slice(3, 6)  # root angular velocity, body frame
 SIDES = ("left", "right")
 GRAVITY = 9.81  # m/s^2, as both simulators are set up
+BALANCE_LEANS = ("pelvis", "com")
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,8 +81,11 @@ class RobotSpec:
             two distal keypoints (the network's limb stage moves them).
         leg_joints: Joints the IK leaves unsmoothed in time (they carry the feet's ground constraints).
         ankle_joints: Joints with the IK's ankle temporal weight.
-        balance_pitch_joints: Joints the stand controller turns with the pelvis pitch (the ankles' pitch).
-        balance_roll_joints: Joints it turns with the pelvis roll (the ankles' roll; () where there is none).
+        balance_pitch_joints: Joints the stand controller turns with the body's pitch lean (the ankles' pitch).
+        balance_roll_joints: Joints it turns with the roll lean (the ankles' roll; () where there is none).
+        balance_lean: What the stand controller balances (one of BALANCE_LEANS): "pelvis" (its tilt) or "com"
+            (the centre of mass's lean over the feet); see vpa_drake/balance.py.
+        balance_gains: The stand controller's gains on the lean, its rate and its integral (balance.BalanceGains).
         mirror_negated: Joint kinds (name without side and "_joint") whose angle changes sign in a left-right mirror
             (rotations about x or z).
         foot_bodies: Side -> foot body (carries the contact spheres).
@@ -119,6 +123,8 @@ class RobotSpec:
     ankle_joints: tuple[str, ...]
     balance_pitch_joints: tuple[str, ...]
     balance_roll_joints: tuple[str, ...]
+    balance_lean: str
+    balance_gains: tuple[float, float, float]
     mirror_negated: tuple[str, ...]
     foot_bodies: Mapping[str, str]
     sole_spheres: tuple[tuple[float, float, float], ...]
@@ -145,6 +151,8 @@ class RobotSpec:
         for what, names in named.items():
             if not names <= joints:
                 raise ValueError(f"{self.name}: {what} names joints not in joint_names: {sorted(names - joints)}")
+        if self.balance_lean not in BALANCE_LEANS:
+            raise ValueError(f"{self.name}: balance_lean must be one of {BALANCE_LEANS}, got {self.balance_lean!r}")
         for what, keys in (("keypoint_bodies", KEYPOINT_NAMES), ("human_keypoints", KEYPOINT_NAMES),
                            ("limb_bodies", tuple(LIMB_BONES)), ("oriented_bodies", ORIENTED_FRAMES),
                            ("foot_bodies", SIDES)):

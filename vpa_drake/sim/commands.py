@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from vpa_drake.robots import ROBOTS
 from vpa_drake.validation import MAX_CLIP_S, number
 
 
@@ -13,6 +14,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("stand", help="hold the default pose after a small drop (Drake or MuJoCo); write metrics.json",
                        description=__doc__)
     p.add_argument("--simulator", choices=("drake", "mujoco"), default="drake")
+    p.add_argument("--robot", choices=sorted(ROBOTS), default="g1", help="which robot stands (default: the G1)")
     p.add_argument("--scenario", default=None, help="scenario YAML (default: systems/stand.yaml)")
     p.add_argument("--duration", type=number(0.0, MAX_CLIP_S, lo_open=True), default=None,
                    help="simulated seconds (overrides the scenario)")
@@ -41,6 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _stand(args: argparse.Namespace) -> int:
     from vpa_drake.fileio import staged_dir
+    from vpa_drake.robots import get_robot
     from vpa_drake.sim.scenario import load_scenario
     from vpa_drake.validation import check_output_dir
 
@@ -51,10 +54,11 @@ def _stand(args: argparse.Namespace) -> int:
         from vpa_drake.sim.stand import run_stand_drake as run
     else:
         from vpa_drake.rl.stand_mujoco import run_stand_mujoco as run
+    spec = get_robot(args.robot)
     with staged_dir(scenario.output_dir) as out:
-        metrics = run(scenario, out)
+        metrics = run(scenario, out, spec)
     print(json.dumps(metrics, indent=2))
-    print(f"{'FELL' if metrics['fell'] else 'stood'} for {metrics['duration_s']:.1f} s in {args.simulator}; "
+    print(f"the {spec.name} {'FELL' if metrics['fell'] else 'stood'} for {metrics['duration_s']:.1f} s in {args.simulator}; "
           f"wrote {scenario.output_dir}/metrics.json")
     return 1 if metrics["fell"] else 0
 
