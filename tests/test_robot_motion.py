@@ -51,3 +51,15 @@ def test_wrong_joint_names_are_refused(tmp_path):
     np.savez(tmp_path / "bad.npz", **arrays)
     with pytest.raises(InputError, match="joint_names"):
         RobotMotion.load(tmp_path / "bad.npz")
+
+
+def test_a_motion_of_another_robot_is_refused_naming_it(tmp_path):
+    from vpa_drake.robots import H1
+
+    qpos = np.tile(H1.default_qpos(), (3, 1))
+    RobotMotion.from_qpos(qpos, 50.0, robot=H1).save(tmp_path / "h1.npz")
+    assert RobotMotion.load(tmp_path / "h1.npz", H1).robot is H1
+    with pytest.raises(InputError, match="a motion of the h1_19dof, not the g1_23dof"):
+        RobotMotion.load(tmp_path / "h1.npz")
+    with pytest.raises(InputError, match="shape"):
+        RobotMotion.from_qpos(qpos, 50.0)  # H1 configurations are not G1 ones

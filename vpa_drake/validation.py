@@ -234,20 +234,23 @@ def body_height(joints: np.ndarray) -> float:
     return float(np.sum(np.median(segments, axis=0)))
 
 
-def check_robot_plausible(qpos: np.ndarray, what: str) -> None:
-    """A G1 reference (T, 30): pelvis at a plausible height and place, joint angles near the G1's limits."""
-    from vpa_drake import robot
+def check_robot_plausible(qpos: np.ndarray, what: str, robot=None) -> None:
+    """A reference of `robot` (a vpa_drake.robots spec; the G1 by default), (T, 7 + J): pelvis at a plausible height
+    and place, joint angles near the robot's limits."""
+    from vpa_drake.robots import G1
+    from vpa_drake.robots.spec import QPOS_ROOT_POS
 
-    root = qpos[:, robot.QPOS_ROOT_POS]
+    robot = robot or G1
+    root = qpos[:, QPOS_ROOT_POS]
     if np.abs(root[:, :2]).max() > MAX_HORIZONTAL_M or root[:, 2].min() < MIN_PELVIS_Z_M or root[:, 2].max() > MAX_PELVIS_Z_M:
         raise InputError(f"{what}: the pelvis leaves the plausible space (|x|, |y| <= {MAX_HORIZONTAL_M:g} m, "
                          f"{MIN_PELVIS_Z_M:g} <= z <= {MAX_PELVIS_Z_M:g} m)")
-    joints = qpos[:, robot.QPOS_JOINTS]
-    outside = np.maximum(robot.POSITION_LOWER - joints, joints - robot.POSITION_UPPER)
+    joints = qpos[:, robot.qpos_joints]
+    outside = np.maximum(robot.position_lower - joints, joints - robot.position_upper)
     if outside.max() > JOINT_LIMIT_SLACK_RAD:
         frame, joint = np.unravel_index(int(np.argmax(outside)), outside.shape)
-        raise InputError(f"{what}: {robot.JOINT_NAMES[joint]} is {outside[frame, joint]:.3g} rad outside the G1's limits "
-                         f"at frame {frame}")
+        raise InputError(f"{what}: {robot.joint_names[joint]} is {outside[frame, joint]:.3g} rad outside the "
+                         f"{robot.name}'s limits at frame {frame}")
 
 
 # ---------------------------------------------------------------- input files

@@ -11,6 +11,7 @@ from vpa_drake.retarget.evaluate import joint_limit_violations
 from vpa_drake.retarget.feet import sole_heights
 from vpa_drake.retarget.ik import IKConfig, IKRetargeter
 from vpa_drake.retarget.targets import make_targets
+from vpa_drake.robots import H1
 
 
 @pytest.fixture(scope="module")
@@ -75,3 +76,15 @@ def test_a_body_without_legs_is_a_clear_error(walk):
 
 def test_limits_table_is_the_robot_table():
     assert joint_limit_violations(robot.default_qpos()[None]) == 0
+
+
+def test_h1_ik_respects_its_limits_and_the_ground_and_follows_its_targets(walk):
+    short = HumanMotion(walk.joints[:12], walk.fps, walk.confidence[:12], "short walk")
+    motion, report = IKRetargeter(IKConfig(fps=None), H1).retarget(short)
+    assert motion.robot is H1 and motion.qpos.shape == (12, 26)
+    assert report.failed_frames == ()
+    assert joint_limit_violations(motion.qpos, spec=H1) == 0
+    assert sole_heights(motion.qpos, H1).min() > -0.01
+    err = np.linalg.norm(motion.keypoints - make_targets(short, spec=H1).keypoints, axis=-1)
+    assert err.mean() < 0.04  # fewer joints than the G1 (no wrist, ankle roll or waist roll / pitch)
+    assert report.feet.slide_mm_per_frame_max < 1.0

@@ -24,8 +24,9 @@ from vpa_drake.retarget.network import (
     _tilt_matrix_torch,
     with_limb_stage,
 )
-from vpa_drake.retarget.limb_stage import LIMB_CHAINS, LIMB_STAGE, LimbStageConfig
-from vpa_drake.retarget.torch_fk import G1ForwardKinematics
+from vpa_drake.retarget.limb_stage import LIMB_STAGE, LimbStageConfig, limb_chains
+from vpa_drake.retarget.torch_fk import RobotForwardKinematics
+from vpa_drake.robots import G1, H1
 
 LO = robot.POSITION_LOWER
 HI = robot.POSITION_UPPER
@@ -36,13 +37,14 @@ def small_net() -> RetargetNet:
     return RetargetNet(NetConfig(hidden=16, layers=2, latent_dim=8))
 
 
-def test_torch_fk_matches_mujoco():
-    joints = np.random.default_rng(0).uniform(LO, HI, (8, robot.NUM_JOINTS))
-    qpos = np.zeros((8, 30))
+@pytest.mark.parametrize("spec", [G1, H1], ids=["g1", "h1"])
+def test_torch_fk_matches_mujoco(spec):
+    joints = np.random.default_rng(0).uniform(spec.position_lower, spec.position_upper, (8, spec.num_joints))
+    qpos = np.zeros((8, 7 + spec.num_joints))
     qpos[:, 3] = 1.0
     qpos[:, 7:] = joints
-    ours = G1ForwardKinematics()(torch.tensor(joints, dtype=torch.float32)).numpy()
-    assert np.abs(ours - keypoints_from_qpos(qpos)).max() < 1e-5
+    ours = RobotForwardKinematics(spec)(torch.tensor(joints, dtype=torch.float32)).numpy()
+    assert np.abs(ours - keypoints_from_qpos(qpos, spec)).max() < 1e-5
 
 
 def test_joint_limits_hold_for_any_latent():
@@ -105,7 +107,7 @@ def _bone_residual_mm(bones: np.ndarray, keypoints: np.ndarray, limbs: tuple[str
     rest, kp, bone = robot_rest().keypoints, robot.KEYPOINT_NAMES.index, HUMAN_BONES.index
     errors = []
     for limb in limbs:
-        for _, chain in LIMB_CHAINS[limb]:
+        for _, chain in limb_chains()[limb]:
             point = keypoints[:, kp(chain[0][0])]
             for a, b, human in chain:
                 point = point + bones[:, bone(human)] * np.linalg.norm(rest[b] - rest[a])
@@ -126,7 +128,7 @@ def test_limb_stage_aligns_the_limbs_within_joint_limits(walk):
     assert _bone_residual_mm(bones, kp, limbs) < 0.3 * _bone_residual_mm(bones, kp_raw, limbs)
     assert (j >= LO - 1e-9).all() and (j <= HI + 1e-9).all()
     moved = np.abs(j - j_raw).max(axis=0) > 1e-6
-    chain_joints = {robot.JOINT_INDEX[n] for limb in limbs for joints, _ in LIMB_CHAINS[limb] for n in joints}
+    chain_joints = {robot.JOINT_INDEX[n] for limb in limbs for joints, _ in limb_chains()[limb] for n in joints}
     assert moved.any() and {int(i) for i in np.flatnonzero(moved)} <= chain_joints  # waist, ankles, wrists: the net's
 
 
@@ -163,3 +165,25 @@ def test_limb_stage_keypoints_are_the_full_forward_kinematics_of_its_joints(walk
         full = net.fk(joints, _tilt_matrix_torch(tilt))
     assert (joints - raw_joints).abs().max() > 1e-3  # the stage moved the limbs of this untrained network
     assert (keypoints - full).norm(dim=-1).max() < 1e-5
+
+
+def test_the_g1_limb_chains_are_the_stages_chains():
+    chains = limb_chains(G1)
+    assert chains["leg"][0] == (("left_hip_pitch_joint", "left_hip_roll_joint", "left_hip_yaw_joint", "left_knee_joint"),
+                                (("left_hip", "left_knee", ("left_up_leg", "left_leg")),
+                                 ("left_knee", "left_ankle", ("left_leg", "left_foot"))))
+    assert chains["arm"][1][1][1] == ("right_elbow", "right_wrist", ("right_forearm", "right_hand"))
+
+
+def test_an_h1_network_has_the_h1_head_and_its_checkpoint_says_so(tmp_path):
+    torch.manual_seed(0)
+    net = RetargetNet(NetConfig(hidden=16, layers=2, latent_dim=8, limb_stage=LIMB_STAGE), H1)
+    with torch.no_grad():
+        joints, _, keypoints = net.infer(torch.randn(4, 20, 3))
+    assert joints.shape == (4, 19) and keypoints.shape == (4, 14, 3)
+    assert (joints.numpy() >= H1.position_lower - 1e-6).all() and (joints.numpy() <= H1.position_upper + 1e-6).all()
+    save_checkpoint(tmp_path / "h1.pt", net)
+    loaded, payload = load_net(tmp_path / "h1.pt")
+    assert loaded.spec is H1 and payload["robot"] == "h1_19dof"
+    with pytest.raises(InputError, match="network for the h1_19dof, not the g1_23dof"):
+        load_net(tmp_path / "h1.pt", robot=G1)

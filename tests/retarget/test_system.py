@@ -11,7 +11,7 @@ from vpa_drake import robot
 from vpa_drake.retarget.features import canonical_human
 from vpa_drake.retarget.network import NetConfig, NetRetargeter, RetargetNet
 from vpa_drake.sim.meshcat_io import AddMeshcatRecording, make_meshcat, save_recording, start_recording
-from vpa_drake.sim.retargeter_system import AddG1Puppet, AddJointsToPuppet, RetargeterSystem
+from vpa_drake.sim.retargeter_system import AddRobotPuppet, AddJointsToPuppet, RetargeterSystem
 
 
 def test_human_motion_plays_through_the_retargeter_into_meshcat(walk, tmp_path):
@@ -27,7 +27,7 @@ def test_human_motion_plays_through_the_retargeter_into_meshcat(walk, tmp_path):
     builder.Connect(system.joint_targets_port(), log.get_input_port())
     keypoint_log = builder.AddSystem(VectorLogSink(42, publish_period=robot.CONTROL_PERIOD_S))
     builder.Connect(system.keypoints_port(), keypoint_log.get_input_port())
-    puppet = AddG1Puppet(builder)
+    puppet = AddRobotPuppet(builder)
     AddJointsToPuppet(builder, puppet, system.joint_targets_port())
     meshcat = make_meshcat()
     visualizer = AddMeshcatRecording(builder, puppet.scene_graph, meshcat, fps=robot.CONTROL_RATE_HZ)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from vpa_drake.robots import ROBOTS
 from vpa_drake.validation import COUNT, MAX_FPS, NONNEGATIVE_COUNT, SEED, number
 
 RETARGET_FPS = number(1.0, MAX_FPS, zero=True)  # 0 = as is
@@ -12,12 +13,14 @@ RETARGET_FPS = number(1.0, MAX_FPS, zero=True)  # 0 = as is
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the retargeting commands."""
-    p = subparsers.add_parser("retarget", help="HumanMotion .npz -> G1 RobotMotion .npz (IK or the network)")
+    p = subparsers.add_parser("retarget", help="HumanMotion .npz -> robot RobotMotion .npz (IK or the network)")
     p.add_argument("input", type=Path, help="HumanMotion .npz (or any file `vpa pose` reads: BVH, C3D, npz)")
     p.add_argument("-o", "--output", type=Path, required=True, help="RobotMotion .npz to write")
+    _add_robot_arg(p)
     p.add_argument("--method", choices=("ik", "net"), default="ik")
     p.add_argument("--fps", type=RETARGET_FPS, default=50.0, help="output rate (the human motion is resampled); 0 = as is")
-    p.add_argument("--weights", type=Path, default=None, help="network checkpoint (default: models/retarget/)")
+    p.add_argument("--weights", type=Path, default=None,
+                   help="network checkpoint (default: the robot's committed one under models/retarget/)")
     p.add_argument("--limb-stage", action="store_true",
                    help="net: align the legs and arms to the human bone directions after the network (slower)")
     p.add_argument("--preview", type=Path, default=None, help="write a Meshcat HTML of robot beside human")
@@ -27,6 +30,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("retarget-all", help="IK-retarget every available clip into RobotMotion files")
     p.add_argument("-o", "--output", type=Path, required=True, help="folder; files go to <suite>/<action>.npz, "
                    "mocap/<stem>.npz")
+    _add_robot_arg(p)
     p.add_argument("--mocap", type=Path, default=None, help="mocap folder (default ../shared/data/mocap if present)")
     p.add_argument("--suite", default="eight", help="action suite of vpa_drake.actions ('' = none)")
     p.add_argument("--no-mocap", action="store_true", help="only the action suite")
@@ -39,8 +43,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("train-retargeter", help="train the paper's retargeting network on IK pairs")
     _add_data_args(p)
     p.add_argument("--steps", type=COUNT, default=4000)
-    p.add_argument("--run", type=Path, default=Path("runs/retarget"), help="TensorBoard logs and checkpoints")
-    p.add_argument("--output", type=Path, default=None, help="weights (default models/retarget/retarget_net.pt)")
+    p.add_argument("--run", type=Path, default=None,
+                   help="TensorBoard logs and checkpoints (default runs/retarget, runs/retarget_<robot> for another)")
+    p.add_argument("--output", type=Path, default=None,
+                   help="weights (default: the robot's, models/retarget/retarget_net.pt for the G1)")
     p.add_argument("--resume", action="store_true", help="continue from the run's checkpoint")
     p.add_argument("--cv-steps", type=NONNEGATIVE_COUNT, default=0, help="5-fold cross-validation with this many steps per fold")
     p.add_argument("--ablation-steps", type=NONNEGATIVE_COUNT, default=0, help="train the L1/L2/L3-removed variants this long")
@@ -48,15 +54,30 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     p = subparsers.add_parser("eval-retarget", help="network vs IK on the held-out clips: MPJPE, ablation, speed")
     _add_data_args(p)
-    p.add_argument("--weights", type=Path, default=None, help="network checkpoint (default models/retarget/)")
-    p.add_argument("--run", type=Path, default=Path("runs/retarget"), help="run folder with the ablation variants")
-    p.add_argument("-o", "--output", type=Path, default=Path("out/eval_retarget.json"))
+    p.add_argument("--weights", type=Path, default=None, help="network checkpoint (default: the robot's committed one)")
+    p.add_argument("--run", type=Path, default=None, help="run folder with the ablation variants (default as "
+                   "train-retargeter's)")
+    p.add_argument("-o", "--output", type=Path, default=None,
+                   help="report (default out/eval_retarget.json, out/eval_retarget_<robot>.json for another)")
     p.set_defaults(func=_eval)
 
 
+def _add_robot_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--robot", choices=sorted(ROBOTS), default="g1", help="the robot to retarget to (default: the G1)")
+
+
+def _robot_path(args: argparse.Namespace, given: Path | None, g1_default: str, suffix: str = "") -> Path:
+    """An output path: the given one, else `g1_default` for the G1 and `<g1_default>_<robot><suffix>` for another."""
+    if given is not None:
+        return given
+    return Path(g1_default + suffix) if args.robot == "g1" else Path(f"{g1_default}_{args.robot}{suffix}")
+
+
 def _add_data_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--motions", type=Path, default=Path("out/robot_motions"),
-                   help="IK ground-truth cache (RobotMotion per clip, from retarget-all; missing ones are solved)")
+    _add_robot_arg(p)
+    p.add_argument("--motions", type=Path, default=None,
+                   help="IK ground-truth cache (RobotMotion per clip, from retarget-all; missing ones are solved); "
+                        "default out/robot_motions, out/robot_motions_<robot> for another robot")
     p.add_argument("--mocap", type=Path, default=None, help="mocap folder (default ../shared/data/mocap if present)")
     p.add_argument("--suite", default="eight", help="action suite ('' = none)")
     p.add_argument("--trial-subjects", type=NONNEGATIVE_COUNT, default=3, help="sampled bodies per action as extra clips")
@@ -88,22 +109,26 @@ def _retarget(args: argparse.Namespace) -> int:
     from vpa_drake.fileio import write_json_atomic
     from vpa_drake.validation import check_output_file
 
+    from vpa_drake.robots import get_robot
+
     for flag, path in {"-o": args.output, "--report": args.report, "--preview": args.preview}.items():
         if path is not None:  # their suffixes differ, so no two can be one file
             check_output_file(path, inputs=(args.input, args.weights), suffixes=_SUFFIXES[flag], what=flag)
+    spec = get_robot(args.robot)
     human = _read_human(args.input)
     fps = args.fps or None
     if args.method == "ik":
         from vpa_drake.retarget.ik import IKConfig, retarget_ik
 
-        motion, report = retarget_ik(human, IKConfig(fps=fps), progress=True)
-        summary = report.to_dict()
+        motion, report = retarget_ik(human, IKConfig(fps=fps), progress=True, spec=spec)
+        summary = {"robot": spec.name, **report.to_dict()}
     else:
         from vpa_drake.retarget.network import load_retargeter
 
-        net = load_retargeter(args.weights, limb_stage=args.limb_stage)
+        net = load_retargeter(args.weights, limb_stage=args.limb_stage, robot=spec)
         motion = net.retarget(human, fps=fps)
-        summary = {"frames": motion.num_frames, "fps": motion.fps, "method": "net", "limb_stage": args.limb_stage}
+        summary = {"robot": spec.name, "frames": motion.num_frames, "fps": motion.fps, "method": "net",
+                   "limb_stage": args.limb_stage}
     motion.save(args.output)
     if args.report:
         write_json_atomic(args.report, summary)
@@ -125,6 +150,7 @@ def _retarget_all(args: argparse.Namespace) -> int:
     from vpa_drake.fileio import write_json_atomic
     from vpa_drake.retarget.clips import action_clips, load_clips, mocap_clips, trial_clips
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
+    from vpa_drake.robots import get_robot
     from vpa_drake.validation import check_writable_dir
 
     check_writable_dir(args.output)
@@ -136,7 +162,7 @@ def _retarget_all(args: argparse.Namespace) -> int:
     if args.skip_existing:
         loaders = {k: v for k, v in loaders.items() if not (args.output / f"{k}.npz").is_file()}
     motions, skipped = load_clips(loaders)
-    retargeter = IKRetargeter(IKConfig(fps=args.fps or None))
+    retargeter = IKRetargeter(IKConfig(fps=args.fps or None), get_robot(args.robot))
     table = Table("clip", "frames", "ms/frame", "failed", "lowest sole mm", "stance slide mm/frame")
     reports = {}
     for name, human in motions.items():
@@ -163,33 +189,38 @@ def _train(args: argparse.Namespace) -> int:
     from vpa_drake.fileio import write_json_atomic
     from vpa_drake.paths import models_dir
     from vpa_drake.retarget.dataset import add_mirrors, build_pairs, collect_clips, split_clips, with_mirrors
-    from vpa_drake.retarget.network import DEFAULT_WEIGHTS, save_checkpoint
+    from vpa_drake.retarget.network import save_checkpoint
     from vpa_drake.retarget.train import TrainConfig, ablations, cross_validate, train
+    from vpa_drake.robots import get_robot
     from vpa_drake.validation import check_output_file, check_writable_dir
 
-    output = args.output or models_dir() / DEFAULT_WEIGHTS
+    spec = get_robot(args.robot)
+    output = args.output or models_dir() / spec.retarget_weights
+    run = _robot_path(args, args.run, "runs/retarget")
     check_output_file(output, suffixes=(".pt",))
-    check_writable_dir(args.run, "--run folder")
+    check_writable_dir(run, "--run folder")
     torch.set_num_threads(1)
-    humans, robots, skipped = collect_clips(args.motions, mocap=args.mocap, suite=args.suite,
-                                            trial_subjects=args.trial_subjects, seed=args.seed)
+    humans, robots, skipped = collect_clips(_robot_path(args, args.motions, "out/robot_motions"), mocap=args.mocap,
+                                            suite=args.suite, trial_subjects=args.trial_subjects, seed=args.seed,
+                                            spec=spec)
     split = split_clips(humans, args.seed)
     add_mirrors(humans, robots)
     pairs = build_pairs(humans, robots, 50.0)
     config = TrainConfig(steps=args.steps, seed=args.seed)
     train_pairs = pairs.subset(with_mirrors(split.train))
-    summary = {"clips": len(split.test) + len(split.train), "train_pairs (with mirrors)": len(train_pairs),
-               "test_clips": list(split.test), "skipped": skipped}
+    summary = {"robot": spec.name, "clips": len(split.test) + len(split.train),
+               "train_pairs (with mirrors)": len(train_pairs), "test_clips": list(split.test), "skipped": skipped}
     if args.cv_steps:
         summary["cross_validation"] = cross_validate(train_pairs, split.folds,
-                                                     dataclasses.replace(config, steps=args.cv_steps), args.run / "cv")
-    net, history = train(train_pairs, None, config, args.run / "full", resume=args.resume)
+                                                     dataclasses.replace(config, steps=args.cv_steps), run / "cv",
+                                                     spec=spec)
+    net, history = train(train_pairs, None, config, run / "full", resume=args.resume, spec=spec)
     extra = {"split_test": list(split.test), "split_train": list(split.train), "seed": args.seed, "steps": args.steps}
     save_checkpoint(output, net, extra)
     if args.ablation_steps:
         for name, variant in ablations(dataclasses.replace(config, steps=args.ablation_steps)).items():
-            small, _ = train(train_pairs, None, variant, args.run / "ablation" / name)
-            save_checkpoint(args.run / "ablation" / f"{name}.pt", small, extra)
+            small, _ = train(train_pairs, None, variant, run / "ablation" / name, spec=spec)
+            save_checkpoint(run / "ablation" / f"{name}.pt", small, extra)
     write_json_atomic(Path(output).with_suffix(".json"), summary | {"config": dataclasses.asdict(config)})
     print(json.dumps({k: v for k, v in summary.items() if k != "skipped"}, indent=2))
     print(f"wrote {output}")
@@ -208,11 +239,14 @@ def _eval(args: argparse.Namespace) -> int:
     from vpa_drake.robot import KEYPOINT_GROUPS as GROUPS
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
     from vpa_drake.retarget.network import NetRetargeter, load_net
+    from vpa_drake.robots import get_robot
     from vpa_drake.validation import check_output_file
 
-    check_output_file(args.output, inputs=(args.weights,), suffixes=(".json",))
+    spec = get_robot(args.robot)
+    output = _robot_path(args, args.output, "out/eval_retarget", ".json")
+    check_output_file(output, inputs=(args.weights,), suffixes=(".json",))
     torch.set_num_threads(1)  # the machine is shared; throughput is per core
-    net, payload = load_net(args.weights)
+    net, payload = load_net(args.weights, robot=spec)
     test = list(payload.get("split_test", []))
     if not test:
         raise InputError("the checkpoint records no held-out clips (split_test); train it with vpa train-retargeter")
@@ -220,18 +254,20 @@ def _eval(args: argparse.Namespace) -> int:
     missing = sorted(set(test) - set(clip_loaders(**clips)))
     if missing:  # before anything is read or solved
         raise InputError(f"held-out clips not available here: {missing}")
-    humans, _, skipped = collect_clips(args.motions, **clips)
+    humans, _, skipped = collect_clips(_robot_path(args, args.motions, "out/robot_motions"), **clips, spec=spec)
     unreadable = sorted(set(test) - set(humans))
     if unreadable:
         raise InputError("held-out clips not readable here: " + "; ".join(skipped[n] for n in unreadable))
-    retargeter, ik = NetRetargeter(net), IKRetargeter(IKConfig(fps=None))
+    retargeter, ik = NetRetargeter(net), IKRetargeter(IKConfig(fps=None), spec)
     results = {name: evaluate_clip(retargeter, ik, humans[name], 50.0) for name in test}
-    variants = {p.stem: NetRetargeter(load_net(p)[0]) for p in sorted((args.run / "ablation").glob("*.pt"))}
-    report = summarise(results, retargeter, variants)
-    write_json_atomic(args.output, report)
+    run = _robot_path(args, args.run, "runs/retarget")
+    variants = {p.stem: NetRetargeter(load_net(p, robot=spec)[0]) for p in sorted((run / "ablation").glob("*.pt"))}
+    report = {"robot": spec.name, **summarise(results, retargeter, variants)}
+    write_json_atomic(output, report)
 
     console = Console()
-    table = Table("MPJPE (mm)", *GROUPS, "overall", title=f"held-out: {len(test)} clips, {report['frames']} frames")
+    table = Table("MPJPE (mm)", *GROUPS, "overall",
+                  title=f"{spec.name}, held-out: {len(test)} clips, {report['frames']} frames")
     stage = "limb stage " + "+".join(report["limb_stage"]) if report["limb_stage"] else "raw network"
     for frame, label in (("world", f"world ({stage})"), ("canonical", f"canonical ({stage})"),
                          ("world_limb_stage", "world, with LIMB_STAGE"),
@@ -252,5 +288,5 @@ def _eval(args: argparse.Namespace) -> int:
             ab.add_row(label, *(f"{v:.1f}" for v in report[f"ablation_canonical_mpjpe{key}_mm"].values()))
         console.print(ab)
     console.print({k: report[k] for k in ("joint_limit_violations", "feet", "throughput_fps")})
-    console.print(f"wrote {args.output}")
+    console.print(f"wrote {output}")
     return 0

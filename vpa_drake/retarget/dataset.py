@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.features import canonical_human, canonical_robot
 from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.robots import G1, RobotSpec
 
 
 @dataclass(frozen=True)
@@ -23,7 +23,7 @@ class PairSet:
         bones: (N, 20, 3) human unit bone directions (the network input).
         human_keypoints: (N, 14, 3) the human's 14 matched keypoints (m, human scale; for BAE).
         robot_keypoints: (N, 14, 3) IK robot keypoints (m).
-        joints: (N, 23) IK joint angles (rad).
+        joints: (N, J) IK joint angles (rad).
         tilt: (N, 2) IK pelvis roll, pitch (rad).
         clip: (N,) clip index into `clips`.
         clips: Clip names.
@@ -47,17 +47,18 @@ class PairSet:
         return len(self.clip)
 
 
-def ground_truth(name: str, human: HumanMotion, folder: Path, fps: float, retargeter=None) -> RobotMotion:
-    """The IK RobotMotion of a clip from `folder/<name>.npz`, solved (and saved there) if absent or stale."""
+def ground_truth(name: str, human: HumanMotion, folder: Path, fps: float, retargeter=None, spec: RobotSpec = G1
+                 ) -> RobotMotion:
+    """The robot's IK RobotMotion of a clip from `folder/<name>.npz`, solved (and saved there) if absent or stale."""
     path = folder / f"{name}.npz"
     expected = human.resample(fps).num_frames
     if path.is_file():
-        motion = RobotMotion.load(path)
+        motion = RobotMotion.load(path, spec)
         if motion.num_frames == expected and np.isclose(motion.fps, fps):
             return motion
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
 
-    retargeter = retargeter or IKRetargeter(IKConfig(fps=fps))
+    retargeter = retargeter or IKRetargeter(IKConfig(fps=fps), spec)
     motion, _ = retargeter.retarget(human, progress=True)
     motion.save(path)
     return motion
@@ -72,9 +73,9 @@ def build_pairs(humans: dict[str, HumanMotion], robots: dict[str, RobotMotion], 
         motion = robots[name]
         if motion.num_frames != human.num_frames:
             raise InputError(f"{name}: {human.num_frames} human frames but {motion.num_frames} robot frames")
-        bones, hkp = canonical_human(human.joints)
+        bones, hkp = canonical_human(human.joints, motion.robot)
         rkp, tilt = canonical_robot(motion.qpos, motion.keypoints)
-        parts.append((bones, hkp, rkp, motion.qpos[:, robot.QPOS_JOINTS], tilt, np.full(len(bones), i)))
+        parts.append((bones, hkp, rkp, motion.joint_positions, tilt, np.full(len(bones), i)))
     arrays = [np.concatenate(a).astype(np.float32 if k < 5 else np.int64) for k, a in enumerate(zip(*parts))]
     return PairSet(*arrays, clips=names)
 
@@ -146,15 +147,16 @@ def clip_loaders(*, mocap: Path | None, suite: str, trial_subjects: int, seed: i
 
 def collect_clips(
     motions: Path, *, mocap: Path | None = None, suite: str = "eight", trial_subjects: int = 3, seed: int = 0,
-    fps: float = robot.CONTROL_RATE_HZ, use_mocap: bool = True,
+    fps: float = G1.control_rate_hz, use_mocap: bool = True, spec: RobotSpec = G1,
 ) -> tuple[dict[str, HumanMotion], dict[str, RobotMotion], dict[str, str]]:
-    """Every readable clip (suite actions, their sampled trials, shared mocap) with its IK ground truth from
-    `motions/<name>.npz` (solved and cached there where missing). Returns humans, robots, skipped clips."""
+    """Every readable clip (suite actions, their sampled trials, shared mocap) with its IK ground truth for the
+    robot `spec` from `motions/<name>.npz` (solved and cached there where missing). Returns humans, robots,
+    skipped clips."""
     from vpa_drake.retarget.clips import load_clips
 
     loaders = clip_loaders(mocap=mocap, suite=suite, trial_subjects=trial_subjects, seed=seed, use_mocap=use_mocap)
     humans, skipped = load_clips(loaders)
     robots = {}
     for name, human in tqdm(humans.items(), desc="ground truth", unit="clip"):
-        robots[name] = ground_truth(name, human, Path(motions), fps)
+        robots[name] = ground_truth(name, human, Path(motions), fps, spec=spec)
     return humans, robots, skipped

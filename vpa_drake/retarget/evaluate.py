@@ -10,25 +10,25 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from vpa_drake import robot
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.evaluation import tracking_metrics
 from vpa_drake.retarget.features import canonical_human, canonical_robot
 from vpa_drake.retarget.feet import sole_heights
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.network import NetRetargeter
+from vpa_drake.robots import G1, RobotSpec
 
 
 def mpjpe_groups(predicted: np.ndarray, truth: np.ndarray) -> dict[str, float]:
-    """MPJPE (mm) per robot.KEYPOINT_GROUPS column and overall (mean over the 14 keypoints), (N, 14, 3) inputs."""
+    """MPJPE (mm) per KEYPOINT_GROUPS column and overall (mean over the 14 keypoints), (N, 14, 3) inputs."""
     metrics = tracking_metrics(predicted, truth)
     return {**metrics["mpjpe_by_group_mm"], "overall": metrics["mpjpe_mm"]}
 
 
-def joint_limit_violations(qpos: np.ndarray, tolerance: float = 1e-6) -> int:
-    """Joint values outside robot.POSITION_LIMITS (beyond `tolerance` rad), counted over frames and joints."""
-    j = qpos[:, robot.QPOS_JOINTS]
-    return int(((j < robot.POSITION_LOWER - tolerance) | (j > robot.POSITION_UPPER + tolerance)).sum())
+def joint_limit_violations(qpos: np.ndarray, tolerance: float = 1e-6, spec: RobotSpec = G1) -> int:
+    """Joint values outside the robot's position limits (beyond `tolerance` rad), counted over frames and joints."""
+    j = qpos[:, spec.qpos_joints]
+    return int(((j < spec.position_lower - tolerance) | (j > spec.position_upper + tolerance)).sum())
 
 
 @dataclass(frozen=True)
@@ -117,8 +117,8 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
         "ablation_canonical_mpjpe_mm": ablation,
         "ablation_canonical_mpjpe_limb_stage_mm": ablation_staged,
         "joint_limit_violations": {
-            "net": sum(joint_limit_violations(r.net.qpos) for r in results.values()),
-            "ik": sum(joint_limit_violations(r.ik.qpos) for r in results.values()),
+            "net": sum(joint_limit_violations(r.net.qpos, spec=r.net.robot) for r in results.values()),
+            "ik": sum(joint_limit_violations(r.ik.qpos, spec=r.ik.robot) for r in results.values()),
         },
         "feet": {},
         "throughput_fps": {
@@ -129,7 +129,8 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
         },
     }
     for method in ("net", "ik"):
-        heights = np.concatenate([sole_heights(getattr(r, method).qpos).min(axis=(1, 2)) for r in results.values()])
+        heights = np.concatenate([sole_heights(getattr(r, method).qpos, getattr(r, method).robot).min(axis=(1, 2))
+                                  for r in results.values()])
         report["feet"][method] = {"lowest_mm": float(heights.min() * 1e3),
                                   "frames_below_1cm": int((heights < -0.01).sum())}
     tp = report["throughput_fps"]

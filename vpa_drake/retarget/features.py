@@ -1,4 +1,4 @@
-"""Canonical body frames for the network: pelvis-relative, heading (yaw) removed, for humans and the G1.
+"""Canonical body frames for the network: pelvis-relative, heading (yaw) removed, for humans and robots.
 
 Without them the latent must also encode where the body is and which way it faces; public reproductions of
 the paper's loss report large orientation errors for exactly that reason.
@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from vpa_drake import robot
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
-from vpa_drake.retarget.targets import HUMAN_FOR_KEYPOINT, body_frame
+from vpa_drake.retarget.targets import body_frame
+from vpa_drake.robots import G1, RobotSpec
+from vpa_drake.robots.spec import KEYPOINT_NAMES, QPOS_ROOT_QUAT
 from vpa_drake.rotations import quat_to_matrix
 
 # Keypoint bones compared by BAE (Eq. 1): the eight limb bones and the hip and shoulder lines. Both skeletons
@@ -22,12 +23,16 @@ BAE_BONES: tuple[tuple[str, str], ...] = (
     ("right_shoulder", "right_elbow"), ("right_elbow", "right_wrist"),
     ("right_hip", "left_hip"), ("right_shoulder", "left_shoulder"),
 )
-_KP = {n: i for i, n in enumerate(robot.KEYPOINT_NAMES)}
+_KP = {n: i for i, n in enumerate(KEYPOINT_NAMES)}
 BAE_BONE_INDEX = np.array([[_KP[a], _KP[b]] for a, b in BAE_BONES])
-HUMAN_KEYPOINT_INDEX = np.array([JOINT_INDEX[HUMAN_FOR_KEYPOINT[n]] for n in robot.KEYPOINT_NAMES])
 HUMAN_BONE_INDEX = np.array([[JOINT_INDEX[a], JOINT_INDEX[b]] for a, b in HUMAN_BONES])
 HUMAN_FEATURES = 3 * len(HUMAN_BONES)
-ROBOT_FEATURES = 3 * len(robot.KEYPOINT_NAMES)
+ROBOT_FEATURES = 3 * len(KEYPOINT_NAMES)
+
+
+def human_keypoint_index(spec: RobotSpec = G1) -> np.ndarray:
+    """Indices into HUMAN_JOINTS of the human joints the robot's 14 keypoints follow (spec.human_keypoints)."""
+    return np.array([JOINT_INDEX[spec.human_keypoints[n]] for n in KEYPOINT_NAMES])
 
 
 def yaw_rotation(yaw: np.ndarray) -> np.ndarray:
@@ -44,15 +49,15 @@ def human_heading(joints: np.ndarray) -> np.ndarray:
     return np.arctan2(forward[:, 1], forward[:, 0])
 
 
-def canonical_human(joints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Human joints (T, 21, 3) -> (unit bone directions (T, 20, 3), the 14 matched keypoints (T, 14, 3)),
-    both pelvis-relative with the heading removed (keypoints still in metres, human scale)."""
+def canonical_human(joints: np.ndarray, spec: RobotSpec = G1) -> tuple[np.ndarray, np.ndarray]:
+    """Human joints (T, 21, 3) -> (unit bone directions (T, 20, 3), the 14 keypoints matched to the robot's
+    (T, 14, 3)), both pelvis-relative with the heading removed (keypoints still in metres, human scale)."""
     joints = np.asarray(joints, dtype=np.float64)
     inv = yaw_rotation(-human_heading(joints))
     local = np.einsum("tij,tkj->tki", inv, joints - joints[:, [JOINT_INDEX["hips"]]])
     bones = local[:, HUMAN_BONE_INDEX[:, 1]] - local[:, HUMAN_BONE_INDEX[:, 0]]
     bones /= np.maximum(np.linalg.norm(bones, axis=-1, keepdims=True), 1e-9)
-    return bones, local[:, HUMAN_KEYPOINT_INDEX]
+    return bones, local[:, human_keypoint_index(spec)]
 
 
 def root_yaw_tilt(quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -76,7 +81,7 @@ def tilt_matrix(tilt: np.ndarray) -> np.ndarray:
 
 def canonical_robot(qpos: np.ndarray, keypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Robot keypoints (T, 14, 3) -> pelvis-relative, heading-removed keypoints (T, 14, 3), and the tilt (T, 2)."""
-    yaw, tilt = root_yaw_tilt(qpos[:, robot.QPOS_ROOT_QUAT])
+    yaw, tilt = root_yaw_tilt(qpos[:, QPOS_ROOT_QUAT])
     rel = keypoints - keypoints[:, [0]]
     return np.einsum("tij,tkj->tki", yaw_rotation(-yaw), rel), tilt
 

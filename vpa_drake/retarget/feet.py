@@ -1,4 +1,5 @@
-"""The G1's sole points (the foot contact spheres of the MJCF) and foot metrics: ground clearance, stance slide."""
+"""A robot's sole points (the foot contact spheres of its MJCF; the G1's by default) and foot metrics: ground
+clearance, stance slide."""
 
 from __future__ import annotations
 
@@ -8,9 +9,9 @@ from functools import lru_cache
 import mujoco
 import numpy as np
 
-from vpa_drake import robot
 from vpa_drake.contact import ROBOT_SOLE, SIDES, kinematic_stance, lowest_point_motion, stance_phases
 from vpa_drake.paths import models_dir
+from vpa_drake.robots import G1, RobotSpec
 
 
 @dataclass(frozen=True)
@@ -21,27 +22,27 @@ class SoleSpheres:
     radius: float
 
 
-@lru_cache(maxsize=1)
-def _model() -> tuple[mujoco.MjModel, dict[str, np.ndarray], dict[str, int]]:
-    model = mujoco.MjModel.from_xml_path(str(models_dir() / robot.MODEL_FILE))
+@lru_cache(maxsize=None)
+def _model(spec: RobotSpec) -> tuple[mujoco.MjModel, dict[str, np.ndarray], dict[str, int]]:
+    model = mujoco.MjModel.from_xml_path(str(models_dir() / spec.model_file))
     geoms, bodies = {}, {}
     for side in SIDES:
         names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, i) or "" for i in range(model.ngeom)]
         geoms[side] = np.array([i for i, n in enumerate(names) if n.startswith(f"{side}_foot_contact")])
-        bodies[side] = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, robot.FOOT_BODIES[side])
+        bodies[side] = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, spec.foot_bodies[side])
     return model, geoms, bodies
 
 
-def sole_spheres() -> SoleSpheres:
+def sole_spheres(spec: RobotSpec = G1) -> SoleSpheres:
     """The foot contact spheres as the MJCF defines them."""
-    model, geoms, _ = _model()
+    model, geoms, _ = _model(spec)
     radius = float(model.geom_size[geoms["left"][0], 0])
     return SoleSpheres({s: model.geom_pos[g].copy() for s, g in geoms.items()}, radius)
 
 
-def sole_sphere_centres(qpos: np.ndarray) -> np.ndarray:
-    """World centres of every sole sphere. qpos (T, 30) -> (T, 2, 4, 3), sides left, right."""
-    model, geoms, _ = _model()
+def sole_sphere_centres(qpos: np.ndarray, spec: RobotSpec = G1) -> np.ndarray:
+    """World centres of every sole sphere. qpos (T, 7 + J) -> (T, 2, 4, 3), sides left, right."""
+    model, geoms, _ = _model(spec)
     data = mujoco.MjData(model)
     qpos = np.atleast_2d(qpos)
     out = np.empty((len(qpos), 2, len(geoms["left"]), 3))
@@ -53,30 +54,30 @@ def sole_sphere_centres(qpos: np.ndarray) -> np.ndarray:
     return out
 
 
-def sole_heights(qpos: np.ndarray) -> np.ndarray:
-    """Lowest point of every sole sphere above z = 0. qpos (T, 30) -> (T, 2, 4) (m), sides left, right."""
-    return sole_sphere_centres(qpos)[..., 2] - sole_spheres().radius
+def sole_heights(qpos: np.ndarray, spec: RobotSpec = G1) -> np.ndarray:
+    """Lowest point of every sole sphere above z = 0. qpos (T, 7 + J) -> (T, 2, 4) (m), sides left, right."""
+    return sole_sphere_centres(qpos, spec)[..., 2] - sole_spheres(spec).radius
 
 
-def sole_centres(qpos: np.ndarray) -> np.ndarray:
-    """World position of each sole's centre (mean of its spheres). qpos (T, 30) -> (T, 2, 3)."""
-    return sole_sphere_centres(qpos).mean(axis=2)
+def sole_centres(qpos: np.ndarray, spec: RobotSpec = G1) -> np.ndarray:
+    """World position of each sole's centre (mean of its spheres). qpos (T, 7 + J) -> (T, 2, 3)."""
+    return sole_sphere_centres(qpos, spec).mean(axis=2)
 
 
-def reference_stance(qpos: np.ndarray, fps: float) -> np.ndarray:
+def reference_stance(qpos: np.ndarray, fps: float, spec: RobotSpec = G1) -> np.ndarray:
     """(T, 2) bool stance of a robot motion's feet (left, right) by `contact.ROBOT_SOLE`: the lowest sole point
     near the ground (z = 0) and slow."""
-    height, moves = lowest_point_motion(sole_sphere_centres(qpos))
+    height, moves = lowest_point_motion(sole_sphere_centres(qpos, spec))
     return kinematic_stance(height, np.linalg.norm(moves, axis=-1) * fps, fps, ROBOT_SOLE)
 
 
-def pin_stance_feet(qpos: np.ndarray, stance: np.ndarray) -> np.ndarray:
-    """qpos (T, 30) with the root moved in xy so that the ground-contact points of the feet in `stance` (T, 2) stay
+def pin_stance_feet(qpos: np.ndarray, stance: np.ndarray, spec: RobotSpec = G1) -> np.ndarray:
+    """qpos (T, 7 + J) with the root moved in xy so that the ground-contact points of the feet in `stance` (T, 2) stay
     put: frame by frame, the mean horizontal slide of those that are also on the ground (lowest point within
     `contact.ROBOT_SOLE`'s height; the G1's shorter foot leaves the ground before a human's toe does) is taken off
     the whole robot (holosoma's anti-skate, as a translation). The body then moves as far as its stance feet carry
     it; poses and heights are unchanged."""
-    height, moves = lowest_point_motion(sole_sphere_centres(qpos))
+    height, moves = lowest_point_motion(sole_sphere_centres(qpos, spec))
     planted = stance & (height < ROBOT_SOLE.height_m)
     held = planted[1:] & planted[:-1]  # planted in both frames of a step
     count = held.sum(axis=1, keepdims=True)
@@ -86,10 +87,10 @@ def pin_stance_feet(qpos: np.ndarray, stance: np.ndarray) -> np.ndarray:
     return out
 
 
-def stance_drift_mm(qpos: np.ndarray, fps: float) -> np.ndarray:
+def stance_drift_mm(qpos: np.ndarray, fps: float, spec: RobotSpec = G1) -> np.ndarray:
     """Per stance phase of a robot motion (`reference_stance`), how far its ground-contact point drifted (mm): the
     largest horizontal distance from where the stance began (`contact.stance_phases`)."""
-    height, moves = lowest_point_motion(sole_sphere_centres(qpos))
+    height, moves = lowest_point_motion(sole_sphere_centres(qpos, spec))
     stance = kinematic_stance(height, np.linalg.norm(moves, axis=-1) * fps, fps, ROBOT_SOLE)
     return np.array([phase.slip_m * 1000 for phase in stance_phases(stance, moves)])
 
@@ -111,11 +112,11 @@ class FootMetrics:
     slide_mm_per_frame_max: float
 
 
-def foot_metrics(qpos: np.ndarray, stance: np.ndarray) -> FootMetrics:
-    """Clearance and stance slide of `qpos` (T, 30) given stance flags (T, 2); a step counts if both of its
+def foot_metrics(qpos: np.ndarray, stance: np.ndarray, spec: RobotSpec = G1) -> FootMetrics:
+    """Clearance and stance slide of `qpos` (T, 7 + J) given stance flags (T, 2); a step counts if both of its
     frames are stance."""
-    heights = sole_heights(qpos).min(axis=2)
-    centres = sole_centres(qpos)
+    heights = sole_heights(qpos, spec).min(axis=2)
+    centres = sole_centres(qpos, spec)
     step = np.linalg.norm(np.diff(centres[..., :2], axis=0), axis=-1)
     both = stance[1:] & stance[:-1]
     slides = step[both] * 1e3

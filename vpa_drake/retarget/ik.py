@@ -1,4 +1,5 @@
-"""Optimisation retargeter (the ground truth): per-frame inverse kinematics of the G1, solved by Newton SQP.
+"""Optimisation retargeter (the ground truth): per-frame inverse kinematics of a robot (a RobotSpec; the G1 by
+default), solved by Newton SQP.
 
 Per frame: scaled keypoint-position costs for the 14 keypoints, bone-direction costs for the 8 limb bones,
 pelvis/chest orientation costs, foot heading (and flatness in stance) costs (all as one residual vector,
@@ -30,21 +31,20 @@ from pydrake.solvers import SnoptSolver, SolverOptions
 from scipy.ndimage import gaussian_filter1d
 from tqdm import tqdm
 
-from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.feet import SIDES, FootMetrics, foot_metrics, sole_spheres
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.qp import solve_qp
 from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id, quat_velocity_map
-from vpa_drake.retarget.targets import LIMBS, TargetConfig, Targets, make_targets
-from vpa_drake.sim.plant import parse_g1, qpos_to_drake_order
+from vpa_drake.retarget.targets import TargetConfig, Targets, make_targets
+from vpa_drake.robots import G1, RobotSpec
+from vpa_drake.robots.spec import LIMB_BONES, QPOS_ROOT_POS, QPOS_ROOT_QUAT
+from vpa_drake.sim.plant import parse_robot, qpos_to_drake_order
 
 # Bumped when the retargeter's output changes for the same config (a library rebuilt by another version redoes its
 # clips).
 IK_VERSION = 2
-# Human body frame -> G1 body whose orientation follows it.
-ORIENTED_BODIES = {"pelvis": "pelvis", "chest": "torso_link"}
 SOLVERS = ("newton", "snopt")
 
 
@@ -77,7 +77,7 @@ class IKConfig:
         targets: How targets and stance are derived from the human motion.
     """
 
-    fps: float | None = robot.CONTROL_RATE_HZ
+    fps: float | None = G1.control_rate_hz
     position_weight: float = 100.0
     pelvis_weight: float = 200.0
     direction_weight: float = 5.0
@@ -107,7 +107,7 @@ class IKReport:
         fps: Solve rate.
         failed_frames: Indices whose solve failed (filled by interpolation from solved neighbours).
         solve_ms_per_frame: Mean solve time per frame (ms).
-        scale: G1 / human leg length.
+        scale: Robot / human leg length.
         feet: Ground clearance and stance slide of the output.
     """
 
@@ -127,25 +127,26 @@ class IKReport:
 
 
 class IKRetargeter:
-    """Per-frame IK of the G1 (rest geometry from a kinematics-only MultibodyPlant parsed from models/g1).
+    """Per-frame IK of a robot (rest geometry from a kinematics-only MultibodyPlant parsed from its model file).
 
     Every frame's problem has the same structure: only the tracking targets (read by the residual), the
-    temporal cost's centre and the stance pins' bounds change. Configurations are qpos (robot.QPOS_NAMES order).
+    temporal cost's centre and the stance pins' bounds change. Configurations are qpos (spec.qpos_names order).
     """
 
-    def __init__(self, config: IKConfig = IKConfig()):
+    def __init__(self, config: IKConfig = IKConfig(), spec: RobotSpec = G1):
         if config.solver not in SOLVERS:
             raise InputError(f"unknown IK solver {config.solver!r}; expected one of {SOLVERS}")
         self.config = config
+        self.spec = spec
         plant = MultibodyPlant(0.0)
-        model = parse_g1(plant)
+        model = parse_robot(plant, spec)
         plant.Finalize()
         self.plant = plant
         self._context = plant.CreateDefaultContext()
-        self._perm = qpos_to_drake_order(plant, model)  # drake_q = qpos[perm]
-        spheres = sole_spheres()
+        self._perm = qpos_to_drake_order(plant, model, spec)  # drake_q = qpos[perm]
+        spheres = sole_spheres(spec)
         layout, self._num_tracking = self._layout(model, spheres)
-        self._residuals = Residuals(layout)
+        self._residuals = Residuals(layout, spec)
         self._targets = np.zeros((len(layout.bodies), 3))  # this frame's; the foot points' stay 0
         self._sqrt_weights = np.ones(len(layout.bodies))
         tracking = 3 * self._num_tracking
@@ -156,8 +157,8 @@ class IKRetargeter:
         self._foot_lower = np.concatenate([np.full(len(sphere_terms), spheres.radius), np.full(4, -np.inf)])
         self._foot_upper = np.full(len(sphere_terms) + 4, np.inf)
         self._solve = {"newton": self._solve_newton, "snopt": self._solve_snopt}[config.solver]
-        ankles = [robot.QPOS_JOINTS.start + i for i, n in enumerate(robot.JOINT_NAMES) if "_ankle_" in n]
-        self._temporal_weights = np.full(len(robot.QPOS_NAMES), config.temporal_weight)  # per qpos coordinate
+        ankles = [spec.qpos_joints.start + spec.joint_index[n] for n in spec.ankle_joints]
+        self._temporal_weights = np.full(len(spec.qpos_names), config.temporal_weight)  # per qpos coordinate
         self._temporal_weights[ankles] = config.ankle_temporal_weight
         self._frame_weights = self._temporal_weights  # this frame's (solve_frame sets them)
         if config.solver == "snopt":
@@ -167,28 +168,28 @@ class IKRetargeter:
         """The residual's terms and how many of them track: keypoint positions, limb directions, pelvis/chest
         orientation axes, foot forward and up axes; then the points the foot constraints hold: every sole
         sphere centre (left, right), each sole's centre. The rest pose (zero joints) fixes the body axes."""
-        plant, context = self.plant, self._context
-        rest_qpos = np.zeros(len(robot.QPOS_NAMES))
+        plant, context, spec = self.plant, self._context, self.spec
+        rest_qpos = np.zeros(len(spec.qpos_names))
         rest_qpos[3] = 1.0
         plant.SetPositions(context, rest_qpos[self._perm])
         rest_pose = {b.name(): b.EvalPoseInWorld(context) for b in map(plant.get_body, plant.GetBodyIndices(model))}
-        rest_kp = {n: rest_pose[b].translation() for n, b in robot.KEYPOINT_BODIES.items()}
+        rest_kp = {n: rest_pose[b].translation() for n, b in spec.keypoint_bodies.items()}
 
         def in_body(name: str, v) -> np.ndarray:
             u = rest_pose[name].rotation().inverse().multiply(np.asarray(v, float))
             return u / np.linalg.norm(u)
 
-        feet = [robot.FOOT_BODIES[s] for s in SIDES]
-        directions = [(name, in_body(name, rest_kp[child] - rest_kp[parent]))
-                      for child, (parent, _, _, name) in LIMBS.items()]
-        directions += [(b, in_body(b, np.eye(3)[i])) for b in ORIENTED_BODIES.values() for i in range(3)]
+        feet = [spec.foot_bodies[s] for s in SIDES]
+        directions = [(spec.limb_bodies[child], in_body(spec.limb_bodies[child], rest_kp[child] - rest_kp[parent]))
+                      for child, parent in LIMB_BONES.items()]
+        directions += [(b, in_body(b, np.eye(3)[i])) for b in spec.oriented_bodies.values() for i in range(3)]
         directions += [(b, in_body(b, axis)) for b in feet for axis in ([1.0, 0, 0], [0, 0, 1.0])]
-        points = [(b, np.zeros(3)) for b in robot.KEYPOINT_BODIES.values()]
+        points = [(b, np.zeros(3)) for b in spec.keypoint_bodies.values()]
         foot_points = [(b, c) for b, s in zip(feet, SIDES) for c in spheres.centres[s]]
         foot_points += [(b, spheres.centres[s].mean(axis=0)) for b, s in zip(feet, SIDES)]
         terms = points + directions + foot_points
         rotational = [False] * len(points) + [True] * len(directions) + [False] * len(foot_points)
-        layout = TermLayout(np.array([body_id(b) for b, _ in terms]), np.array([a for _, a in terms]),
+        layout = TermLayout(np.array([body_id(b, spec) for b, _ in terms]), np.array([a for _, a in terms]),
                             np.array(rotational))
         return layout, len(points) + len(directions)
 
@@ -196,14 +197,14 @@ class IKRetargeter:
         """Frame t's tracking-term targets (m, 3) and square-root weights (m,), in the order of `_layout`."""
         c = self.config
         stance = targets.stance[t].astype(float)
-        orient = [_rotation(targets.frames[name][t]).matrix().T for name in ORIENTED_BODIES]
+        orient = [_rotation(targets.frames[name][t]).matrix().T for name in self.spec.oriented_bodies]
         feet = [v for k in range(2) for v in (targets.foot_forward[t, k], np.array([0.0, 0.0, 1.0]))]
         goal = np.concatenate([targets.keypoints[t], targets.bone_dirs[t], *orient, feet])
         nk, nl = targets.keypoints.shape[1], targets.bone_dirs.shape[1]
         weights = np.concatenate([
             np.sqrt(2 * (c.position_weight + np.eye(nk)[0] * c.pelvis_weight)),
             np.full(nl, np.sqrt(c.direction_weight)),
-            np.full(3 * len(ORIENTED_BODIES), np.sqrt(c.orientation_weight / 2)),
+            np.full(3 * len(self.spec.oriented_bodies), np.sqrt(c.orientation_weight / 2)),
             np.sqrt([c.foot_heading_weight, c.foot_flat_weight * stance[0],  # flat: stance feet only
                      c.foot_heading_weight, c.foot_flat_weight * stance[1]]),
         ])
@@ -300,7 +301,8 @@ class IKRetargeter:
 
         q = start.copy()  # a unit quaternion within the limits (a constant-velocity start may leave them)
         q[3:7] /= np.linalg.norm(q[3:7])
-        q[7:] = np.clip(q[7:], robot.POSITION_LOWER, robot.POSITION_UPPER)
+        lo, hi = self.spec.position_lower, self.spec.position_upper
+        q[7:] = np.clip(q[7:], lo, hi)
         values, jac, feet, cost, violation = evaluate(q)
         damping, penalty = 0.0, 0.0
         foot_multipliers = np.zeros(len(lower))
@@ -316,7 +318,7 @@ class IKRetargeter:
                 hessian = newton + (1e-6 - np.linalg.eigvalsh(newton)[0]) * np.eye(model.nv)
             gradient = jr.T @ values[:m] + 2 * tangent.T @ (w * (q - guess))
             normals = np.vstack([joint_normals, jf[finite_lo], -jf[finite_hi]])
-            bounds = np.concatenate([robot.POSITION_LOWER - q[7:], q[7:] - robot.POSITION_UPPER, (lower - feet)[finite_lo],
+            bounds = np.concatenate([lo - q[7:], q[7:] - hi, (lower - feet)[finite_lo],
                                      (feet - upper)[finite_hi]])
             solution = solve_qp(hessian + damping * np.diag(np.diag(hessian)), gradient, normals, bounds)
             if solution is None:
@@ -324,7 +326,7 @@ class IKRetargeter:
             step, multipliers = solution
             trial = q.copy()
             mujoco.mj_integratePos(model, trial, step, 1.0)
-            trial[7:] = np.clip(trial[7:], robot.POSITION_LOWER, robot.POSITION_UPPER)
+            trial[7:] = np.clip(trial[7:], lo, hi)
             trial_values, trial_jac, trial_feet, trial_cost, trial_violation = evaluate(trial)
             # L1 merit: a penalty above the multipliers makes the QP step a descent direction (Powell)
             penalty = max(penalty, 2.0 * multipliers.max(initial=0.0))
@@ -344,11 +346,11 @@ class IKRetargeter:
         return q, False
 
     def to_drake(self, qpos: np.ndarray) -> np.ndarray:
-        """A qpos (30,) in robot.QPOS_NAMES order -> Drake's position order."""
+        """A qpos (7 + J,) in spec.qpos_names order -> Drake's position order."""
         return qpos[self._perm]
 
     def from_drake(self, q: np.ndarray) -> np.ndarray:
-        """Drake's positions -> qpos (30,) in robot.QPOS_NAMES order."""
+        """Drake's positions -> qpos (7 + J,) in spec.qpos_names order."""
         out = np.empty_like(q)
         out[self._perm] = q
         return out
@@ -376,11 +378,11 @@ class IKRetargeter:
 
     def initial_guess(self, targets: Targets) -> np.ndarray:
         """Default pose at the first frame's pelvis target and heading (qpos)."""
-        qpos = robot.default_qpos()
-        qpos[robot.QPOS_ROOT_POS] = targets.keypoints[0, 0]
+        qpos = self.spec.default_qpos()
+        qpos[QPOS_ROOT_POS] = targets.keypoints[0, 0]
         forward = targets.frames["pelvis"][0][:, 0]
         yaw = np.arctan2(forward[1], forward[0])
-        qpos[robot.QPOS_ROOT_QUAT] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+        qpos[QPOS_ROOT_QUAT] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
         return qpos
 
     def retarget(self, motion: HumanMotion, *, progress: bool = False) -> tuple[RobotMotion, IKReport]:
@@ -388,7 +390,7 @@ class IKRetargeter:
         c = self.config
         if c.fps is not None:
             motion = motion.resample(c.fps)
-        targets = make_targets(motion, c.targets)
+        targets = make_targets(motion, c.targets, self.spec)
         T = motion.num_frames
         q = self.initial_guess(targets)
         solved = np.empty((T, len(q)))
@@ -413,11 +415,12 @@ class IKRetargeter:
                 q = guess
         ms = (time.perf_counter() - start) / T * 1e3
         qpos = _fill_failed(solved, ok)
-        qpos = _smooth(qpos, c.smoothing_sigma_s * motion.fps)
+        qpos = _smooth(qpos, c.smoothing_sigma_s * motion.fps, self.spec)
         failed = tuple(int(i) for i in np.flatnonzero(~ok))
         note = f" ({len(failed)} failed frames interpolated)" if failed else ""
-        out = RobotMotion.from_qpos(qpos, motion.fps, source=f"ik retarget of {motion.source}{note}")
-        report = IKReport(T, motion.fps, failed, ms, targets.scale, foot_metrics(out.qpos, targets.stance))
+        out = RobotMotion.from_qpos(qpos, motion.fps, source=f"ik retarget of {motion.source}{note}", robot=self.spec)
+        report = IKReport(T, motion.fps, failed, ms, targets.scale,
+                          foot_metrics(out.qpos, targets.stance, self.spec))
         return out, report
 
 
@@ -447,7 +450,7 @@ def _fill_failed(qpos: np.ndarray, ok: np.ndarray) -> np.ndarray:
     return out
 
 
-def _smooth(qpos: np.ndarray, sigma_frames: float) -> np.ndarray:
+def _smooth(qpos: np.ndarray, sigma_frames: float, spec: RobotSpec) -> np.ndarray:
     """Gaussian smoothing in time of the waist and arm joints (a convex combination: limits still hold).
 
     The root and the legs stay as solved, so stance pins and ground clearance hold exactly.
@@ -455,12 +458,11 @@ def _smooth(qpos: np.ndarray, sigma_frames: float) -> np.ndarray:
     if sigma_frames <= 0 or len(qpos) < 3:
         return qpos
     out = qpos.copy()
-    cols = [robot.QPOS_JOINTS.start + robot.JOINT_INDEX[n] for n in robot.JOINT_NAMES if n.split("_")[1] not in
-            ("hip", "knee", "ankle")]
+    cols = [spec.qpos_joints.start + i for i, n in enumerate(spec.joint_names) if n not in spec.leg_joints]
     out[:, cols] = gaussian_filter1d(qpos[:, cols], sigma_frames, axis=0, mode="nearest")
     return out
 
 
-def retarget_ik(motion: HumanMotion, config: IKConfig = IKConfig(), *, progress: bool = False):
-    """Convenience: `IKRetargeter(config).retarget(motion)` -> (RobotMotion, IKReport)."""
-    return IKRetargeter(config).retarget(motion, progress=progress)
+def retarget_ik(motion: HumanMotion, config: IKConfig = IKConfig(), *, progress: bool = False, spec: RobotSpec = G1):
+    """Convenience: `IKRetargeter(config, spec).retarget(motion)` -> (RobotMotion, IKReport)."""
+    return IKRetargeter(config, spec).retarget(motion, progress=progress)

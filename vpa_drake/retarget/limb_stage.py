@@ -1,5 +1,5 @@
 """The limb stage after the retargeting network: each limb chain's four joints moved so its distal keypoints lie
-along the human's bone directions at the G1's bone lengths (the IK's bone-direction rule).
+along the human's bone directions at the robot's bone lengths (the IK's bone-direction rule).
 
 Damped Gauss-Newton from the network's angles, inside the joint limits. Only the chains are recomputed: their
 parent frames and the fixed offsets below them come from the network's one FK pass, the Jacobian is analytic
@@ -14,22 +14,29 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HUMAN_BONES
-from vpa_drake.retarget.torch_fk import G1ForwardKinematics, hinge_rotation, kinematic_tree
+from vpa_drake.retarget.torch_fk import RobotForwardKinematics, hinge_rotation, kinematic_tree
+from vpa_drake.robots import G1, RobotSpec
+from vpa_drake.robots.spec import KEYPOINT_NAMES, SIDES
 
-# limb -> per side (the four joints it moves, the two bones it aligns as (G1 parent keypoint, G1 child keypoint,
-# human bone)). The chains share no joint and no aligned keypoint.
-LIMB_CHAINS: dict[str, tuple[tuple[tuple[str, ...], tuple[tuple[str, str, tuple[str, str]], ...]], ...]] = {
-    "leg": tuple(((f"{s}_hip_pitch_joint", f"{s}_hip_roll_joint", f"{s}_hip_yaw_joint", f"{s}_knee_joint"),
-                  ((f"{s}_hip", f"{s}_knee", (f"{s}_up_leg", f"{s}_leg")),
-                   (f"{s}_knee", f"{s}_ankle", (f"{s}_leg", f"{s}_foot")))) for s in ("left", "right")),
-    "arm": tuple(((f"{s}_shoulder_pitch_joint", f"{s}_shoulder_roll_joint", f"{s}_shoulder_yaw_joint",
-                   f"{s}_elbow_joint"),
-                  ((f"{s}_shoulder", f"{s}_elbow", (f"{s}_arm", f"{s}_forearm")),
-                   (f"{s}_elbow", f"{s}_wrist", (f"{s}_forearm", f"{s}_hand")))) for s in ("left", "right")),
-}
+# limb -> the three keypoints (root, middle, end) whose two bones its chain aligns.
+LIMB_KEYPOINTS: dict[str, tuple[str, str, str]] = {"leg": ("hip", "knee", "ankle"), "arm": ("shoulder", "elbow", "wrist")}
+
+
+def limb_chains(spec: RobotSpec = G1) -> dict[str, tuple[tuple[tuple[str, ...], tuple[tuple[str, str, tuple[str, str]],
+                                                                                     ...]], ...]]:
+    """limb -> per side (the four joints it moves (spec.limb_chains), the two bones it aligns as (parent keypoint,
+    child keypoint, human bone (spec.human_keypoints))). The chains share no joint and no aligned keypoint."""
+    out = {}
+    for limb, names in LIMB_KEYPOINTS.items():
+        chains = []
+        for side, joints in zip(SIDES, spec.limb_chains[limb]):
+            kps = [f"{side}_{n}" for n in names]
+            human = [spec.human_keypoints[k] for k in kps]
+            chains.append((joints, tuple((kps[i], kps[i + 1], (human[i], human[i + 1])) for i in range(2))))
+        out[limb] = tuple(chains)
+    return out
 
 
 @dataclass(frozen=True)
@@ -41,7 +48,7 @@ class LimbStageConfig:
     error further, most in the knees, ankles and wrists: `with_limb_stage(net)`, `vpa retarget --limb-stage`.
 
     Attributes:
-        limbs: Keys of LIMB_CHAINS to align; () = the raw network output.
+        limbs: Keys of LIMB_KEYPOINTS to align; () = the raw network output.
         iterations: Damped Gauss-Newton steps.
         damping: Levenberg damping (m^2 per rad^2): keeps each step a small correction of the network's angles.
     """
@@ -64,26 +71,27 @@ LIMB_STAGE = LimbStageConfig(limbs=("leg", "arm"))
 class LimbStage(torch.nn.Module):
     """The stage's tables (non-persistent buffers: checkpoints hold only the network) and its forward pass."""
 
-    def __init__(self, config: LimbStageConfig, fk: G1ForwardKinematics, joint_mid: torch.Tensor,
-                 joint_half: torch.Tensor):
-        """`joint_mid`, `joint_half` (23,): the joint limits as the network holds them (mid +- half)."""
+    def __init__(self, config: LimbStageConfig, fk: RobotForwardKinematics, joint_mid: torch.Tensor,
+                 joint_half: torch.Tensor, spec: RobotSpec = G1):
+        """`joint_mid`, `joint_half` (J,): the joint limits as the network holds them (mid +- half)."""
         super().__init__()
         from vpa_drake.retarget.targets import robot_rest
 
-        unknown = sorted(set(config.limbs) - set(LIMB_CHAINS))
+        unknown = sorted(set(config.limbs) - set(LIMB_KEYPOINTS))
         if unknown:
-            raise InputError(f"unknown limb-stage limbs {unknown}; expected some of {sorted(LIMB_CHAINS)}")
+            raise InputError(f"unknown limb-stage limbs {unknown}; expected some of {sorted(LIMB_KEYPOINTS)}")
         self.config = config
-        chains = [chain for limb in config.limbs for chain in LIMB_CHAINS[limb]]
-        tree = kinematic_tree()
+        all_chains = limb_chains(spec)
+        chains = [chain for limb in config.limbs for chain in all_chains[limb]]
+        tree = kinematic_tree(spec)
         body_of_joint = {j: b for b, j in enumerate(tree.joints) if j >= 0}
-        joints = [[robot.JOINT_INDEX[j] for j in names] for names, _ in chains]
+        joints = [[spec.joint_index[j] for j in names] for names, _ in chains]
         bodies = [[body_of_joint[j] for j in row] for row in joints]
         for row in bodies:
             if any(tree.parents[b] != a for a, b in zip(row[:-1], row[1:])):
                 raise ValueError(f"limb chain {[tree.names[b] for b in row]} is not a serial chain of bodies")
         # Keypoints the stage moves: those at or below a chain body; each hangs off its deepest chain body (slot).
-        kp_index = {n: i for i, n in enumerate(robot.KEYPOINT_NAMES)}
+        kp_index = {n: i for i, n in enumerate(KEYPOINT_NAMES)}
         moved = []
         for k, body in enumerate(fk.keypoints):
             while body >= 0 and not any(body in row for row in bodies):
@@ -92,7 +100,7 @@ class LimbStage(torch.nn.Module):
                 c = next(i for i, row in enumerate(bodies) if body in row)
                 moved.append((k, c, bodies[c].index(body)))
         slot_of = {k: (c, s) for k, c, s in moved}
-        rest, bone_index = robot_rest().keypoints, {b: i for i, b in enumerate(HUMAN_BONES)}
+        rest, bone_index = robot_rest(spec).keypoints, {b: i for i, b in enumerate(HUMAN_BONES)}
         child = [[kp_index[b] for _, b, _ in aligned] for _, aligned in chains]
         tables = {
             "joint_index": torch.tensor(joints), "parent": torch.tensor([tree.parents[row[0]] for row in bodies]),
@@ -132,7 +140,7 @@ class LimbStage(torch.nn.Module):
 
     def forward(self, bones: torch.Tensor, joints: torch.Tensor, pelvis_rotation: torch.Tensor,
                 rots: torch.Tensor, poss: torch.Tensor, keypoints: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """Canonical bone directions (B, 20, 3), the network's joints (B, 23), pelvis rotation (B, 3, 3), its FK
+        """Canonical bone directions (B, 20, 3), the network's joints (B, J), pelvis rotation (B, 3, 3), its FK
         frames (B, nbody, 3, 3), (B, nbody, 3) and keypoints (B, 14, 3) -> aligned joints and keypoints."""
         batch, chains = len(joints), len(self.joint_index)
         target = keypoints[:, self.root, None] + torch.cumsum(

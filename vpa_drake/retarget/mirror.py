@@ -1,17 +1,16 @@
-"""Left-right mirroring of human and G1 motions (training-data augmentation: doubles the pairs, and every
+"""Left-right mirroring of human and robot motions (training-data augmentation: doubles the pairs, and every
 asymmetric pose is seen on both sides). The mirror plane is the world xz-plane (y -> -y)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from vpa_drake import robot
 from vpa_drake.pose.motion import HUMAN_JOINTS, JOINT_INDEX, HumanMotion
 from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.robots import RobotSpec
+from vpa_drake.robots.spec import joint_kind
 
 MIRROR_SUFFIX = "~mirror"
-# Joint kinds whose angle changes sign in the mirror (rotations about the x or z axis); the rest keep it.
-NEGATED_KINDS = ("hip_roll", "hip_yaw", "ankle_roll", "waist_yaw", "waist_roll", "shoulder_roll", "shoulder_yaw")
 
 
 def _swap(name: str) -> str:
@@ -23,9 +22,14 @@ def _swap(name: str) -> str:
 
 
 HUMAN_MIRROR = np.array([JOINT_INDEX[_swap(n)] for n in HUMAN_JOINTS])
-JOINT_MIRROR = np.array([robot.JOINT_INDEX[_swap(n)] for n in robot.JOINT_NAMES])
-JOINT_SIGN = np.array([-1.0 if n.removeprefix("left_").removeprefix("right_").removesuffix("_joint") in NEGATED_KINDS
-                       else 1.0 for n in robot.JOINT_NAMES])
+
+
+def joint_mirror(spec: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
+    """(index of each joint's mirror joint, sign) in spec.joint_names order: the kinds in spec.mirror_negated
+    (rotations about the x or z axis) change sign, the rest keep it."""
+    index = spec.joint_index
+    return (np.array([index[_swap(n)] for n in spec.joint_names]),
+            np.array([-1.0 if joint_kind(n) in spec.mirror_negated else 1.0 for n in spec.joint_names]))
 
 
 def mirror_human(motion: HumanMotion) -> HumanMotion:
@@ -36,10 +40,11 @@ def mirror_human(motion: HumanMotion) -> HumanMotion:
 
 
 def mirror_robot(motion: RobotMotion) -> RobotMotion:
-    """The mirrored G1 motion: root y and the quaternion's x, z negated; joints swapped with sign flips."""
+    """The mirrored robot motion: root y and the quaternion's x, z negated; joints swapped with sign flips."""
+    mirror, sign = joint_mirror(motion.robot)
     qpos = motion.qpos.copy()
     qpos[:, 1] *= -1.0
     qpos[:, 4] *= -1.0  # qx
     qpos[:, 6] *= -1.0  # qz
-    qpos[:, robot.QPOS_JOINTS] = motion.joint_positions[:, JOINT_MIRROR] * JOINT_SIGN
-    return RobotMotion.from_qpos(qpos, motion.fps, motion.source + MIRROR_SUFFIX)
+    qpos[:, motion.robot.qpos_joints] = motion.joint_positions[:, mirror] * sign
+    return RobotMotion.from_qpos(qpos, motion.fps, motion.source + MIRROR_SUFFIX, motion.robot)

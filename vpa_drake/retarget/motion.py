@@ -1,7 +1,8 @@
-"""`RobotMotion`: a G1 reference motion, the output of retargeting and the input of tracking.
+"""`RobotMotion`: a robot's reference motion (the G1's by default), the output of retargeting and the input of
+tracking.
 
-Saved as `.npz` with `qpos` (T,30), `qvel` (T,29), `keypoints` (T,14,3), `keypoint_names` (14,),
-`joint_names` (23,), `fps` (), `source` ().
+Saved as `.npz` with `qpos` (T, 7+J), `qvel` (T, 6+J), `keypoints` (T,14,3), `keypoint_names` (14,),
+`joint_names` (J,), `fps` (), `source` (); the joint names say which robot it is (G1: J = 23, H1: J = 19).
 """
 
 from __future__ import annotations
@@ -12,9 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.fileio import save_npz_atomic
+from vpa_drake.robots import G1, ROBOTS, RobotSpec
+from vpa_drake.robots.spec import KEYPOINT_NAMES, QPOS_ROOT_QUAT
 from vpa_drake.validation import (
     check_fps, check_frames, check_real_array, check_robot_plausible, check_scalar, check_text, load_npz,
 )
@@ -22,14 +24,15 @@ from vpa_drake.validation import (
 
 @dataclass(frozen=True)
 class RobotMotion:
-    """A G1 motion.
+    """A robot motion.
 
     Attributes:
-        qpos: Shape (T, 30): root xyz (m), root quaternion wxyz, 23 joints (rad) in robot.JOINT_NAMES order.
-        qvel: Shape (T, 29): root linear velocity (world), root angular velocity (body frame), joint velocities.
-        keypoints: Shape (T, 14, 3): world positions of robot.KEYPOINT_NAMES (m).
+        qpos: Shape (T, 7 + J): root xyz (m), root quaternion wxyz, the J joints (rad) in robot.joint_names order.
+        qvel: Shape (T, 6 + J): root linear velocity (world), root angular velocity (body frame), joint velocities.
+        keypoints: Shape (T, 14, 3): world positions of the 14 keypoints (robots.spec.KEYPOINT_NAMES) (m).
         fps: Frames per second.
         source: Where it came from.
+        robot: Whose motion it is (default: the G1).
     """
 
     qpos: np.ndarray
@@ -37,6 +40,7 @@ class RobotMotion:
     keypoints: np.ndarray
     fps: float
     source: str = ""
+    robot: RobotSpec = G1
 
     def __post_init__(self) -> None:
         for name in ("qpos", "qvel", "keypoints"):
@@ -45,16 +49,16 @@ class RobotMotion:
         self._validate()
 
     @classmethod
-    def from_qpos(cls, qpos: np.ndarray, fps: float, source: str = "") -> "RobotMotion":
+    def from_qpos(cls, qpos: np.ndarray, fps: float, source: str = "", robot: RobotSpec = G1) -> "RobotMotion":
         """Build from configurations alone: velocities by finite differences, keypoints by FK."""
         from vpa_drake.kinematics import keypoints_from_qpos, qvel_from_qpos
 
         qpos = np.asarray(qpos, dtype=np.float64)
-        _check_qpos(qpos, source or "RobotMotion")
+        _check_qpos(qpos, source or "RobotMotion", robot)
         qpos = qpos.copy()
-        quat = qpos[:, robot.QPOS_ROOT_QUAT]
-        qpos[:, robot.QPOS_ROOT_QUAT] = quat / np.linalg.norm(quat, axis=1, keepdims=True)
-        return cls(qpos, qvel_from_qpos(qpos, fps), keypoints_from_qpos(qpos), fps, source)
+        quat = qpos[:, QPOS_ROOT_QUAT]
+        qpos[:, QPOS_ROOT_QUAT] = quat / np.linalg.norm(quat, axis=1, keepdims=True)
+        return cls(qpos, qvel_from_qpos(qpos, fps, robot), keypoints_from_qpos(qpos, robot), fps, source, robot)
 
     @property
     def num_frames(self) -> int:
@@ -68,17 +72,17 @@ class RobotMotion:
 
     @property
     def joint_positions(self) -> np.ndarray:
-        """Joint angles. Shape (T, 23)."""
-        return self.qpos[:, robot.QPOS_JOINTS]
+        """Joint angles. Shape (T, J)."""
+        return self.qpos[:, self.robot.qpos_joints]
 
     def _validate(self) -> None:
         what = self.source or "RobotMotion"
-        _check_qpos(self.qpos, what)
-        t = self.qpos.shape[0]
-        if self.qvel.shape != (t, 6 + robot.NUM_JOINTS):
-            raise InputError(f"{what}: qvel must have shape ({t}, {6 + robot.NUM_JOINTS}), got {self.qvel.shape}")
-        if self.keypoints.shape != (t, len(robot.KEYPOINT_NAMES), 3):
-            raise InputError(f"{what}: keypoints must have shape ({t}, {len(robot.KEYPOINT_NAMES)}, 3), "
+        _check_qpos(self.qpos, what, self.robot)
+        t, joints = self.qpos.shape[0], self.robot.num_joints
+        if self.qvel.shape != (t, 6 + joints):
+            raise InputError(f"{what}: qvel must have shape ({t}, {6 + joints}), got {self.qvel.shape}")
+        if self.keypoints.shape != (t, len(KEYPOINT_NAMES), 3):
+            raise InputError(f"{what}: keypoints must have shape ({t}, {len(KEYPOINT_NAMES)}, 3), "
                              f"got {self.keypoints.shape}")
         for name in ("qvel", "keypoints"):
             if not np.isfinite(getattr(self, name)).all():
@@ -93,37 +97,42 @@ class RobotMotion:
             qpos=self.qpos,
             qvel=self.qvel,
             keypoints=self.keypoints,
-            keypoint_names=np.array(robot.KEYPOINT_NAMES),
-            joint_names=np.array(robot.JOINT_NAMES),
+            keypoint_names=np.array(KEYPOINT_NAMES),
+            joint_names=np.array(self.robot.joint_names),
             fps=np.array(self.fps),
             source=np.array(self.source),
         )
 
     @classmethod
-    def load(cls, path: str | os.PathLike) -> "RobotMotion":
-        """Read and validate a RobotMotion `.npz` (no pickles); joint and keypoint names must match robot.py."""
+    def load(cls, path: str | os.PathLike, robot: RobotSpec = G1) -> "RobotMotion":
+        """Read and validate a RobotMotion `.npz` (no pickles) of `robot`; its joint and keypoint names must be
+        the robot's (a motion of another robot is refused, naming it)."""
         data = load_npz(path)
         missing = {"qpos", "qvel", "keypoints", "keypoint_names", "joint_names", "fps"} - set(data)
         if missing:
             raise InputError(f"{path}: not a RobotMotion file, missing arrays {sorted(missing)}")
-        if check_text(data["joint_names"], f"{path}: joint_names") != robot.JOINT_NAMES:
-            raise InputError(f"{path}: joint_names differ from robot.JOINT_NAMES (another robot or order)")
-        if check_text(data["keypoint_names"], f"{path}: keypoint_names") != robot.KEYPOINT_NAMES:
-            raise InputError(f"{path}: keypoint_names differ from robot.KEYPOINT_NAMES")
+        names = check_text(data["joint_names"], f"{path}: joint_names")
+        if names != robot.joint_names:
+            other = next((s.name for s in ROBOTS.values() if s.joint_names == names), None)
+            raise InputError(f"{path}: a motion of the {other}, not the {robot.name}" if other else
+                             f"{path}: joint_names differ from the {robot.name}'s (another robot or order)")
+        if check_text(data["keypoint_names"], f"{path}: keypoint_names") != KEYPOINT_NAMES:
+            raise InputError(f"{path}: keypoint_names differ from the 14 retargeting keypoints")
         arrays = {k: check_real_array(data[k], f"{path}: {k}") for k in ("qpos", "qvel", "keypoints")}
-        motion = cls(**arrays, fps=check_scalar(data["fps"], f"{path}: fps"), source=str(path))
-        check_robot_plausible(motion.qpos, str(path))
+        motion = cls(**arrays, fps=check_scalar(data["fps"], f"{path}: fps"), source=str(path), robot=robot)
+        check_robot_plausible(motion.qpos, str(path), robot)
         source = " ".join(check_text(data["source"], f"{path}: source")) if "source" in data else str(path)
         return dataclasses.replace(motion, source=source)
 
 
-def _check_qpos(qpos: np.ndarray, what: str) -> None:
-    """Raise InputError naming the problem if qpos is not (T>0, 30) and finite with unit-ish quaternions."""
-    if qpos.ndim != 2 or qpos.shape[1] != len(robot.QPOS_NAMES):
-        raise InputError(f"{what}: qpos must have shape (T, {len(robot.QPOS_NAMES)}), got {qpos.shape}")
+def _check_qpos(qpos: np.ndarray, what: str, robot: RobotSpec) -> None:
+    """Raise InputError naming the problem if qpos is not (T>0, 7 + J) and finite with unit-ish quaternions."""
+    if qpos.ndim != 2 or qpos.shape[1] != len(robot.qpos_names):
+        raise InputError(f"{what}: qpos must have shape (T, {len(robot.qpos_names)}) for the {robot.name}, "
+                         f"got {qpos.shape}")
     if qpos.shape[0] == 0:
         raise InputError(f"{what}: the motion has no frames")
     if not np.isfinite(qpos).all():
         raise InputError(f"{what}: qpos holds NaN or inf")
-    if (np.linalg.norm(qpos[:, robot.QPOS_ROOT_QUAT], axis=1) < 0.5).any():
+    if (np.linalg.norm(qpos[:, QPOS_ROOT_QUAT], axis=1) < 0.5).any():
         raise InputError(f"{what}: root quaternions must be (near) unit length")

@@ -1,11 +1,12 @@
 """The paper's retargeting network: E_h (human -> latent), E_r (robot -> latent), D_r (latent -> robot).
 
 Each is an MLP with 8 hidden layers of 128 ReLU units. D_r ends in a differentiable-FK head: it outputs the
-23 joint angles (tanh-squashed into robot.POSITION_LIMITS, so limits always hold) and the pelvis tilt,
-and forward kinematics turns them into the 14 keypoints. Inference is D_r(E_h(human)), then the limb stage:
+robot's joint angles (23 on the G1, 19 on the H1; tanh-squashed into its position limits, so limits always hold)
+and the pelvis tilt, and forward kinematics turns them into the 14 keypoints. A network is trained for one robot
+(a RobotSpec); its checkpoint records which (`robot`), and loading it builds that robot's head. Inference is D_r(E_h(human)), then the limb stage:
 a batched IK step of the issue's "14 keypoints -> 23 joint angles" that moves each limb's four joints (hip
 pitch/roll/yaw + knee, shoulder pitch/roll/yaw + elbow) a few damped Gauss-Newton steps so its two distal
-keypoints lie along the human's bone directions at the G1's bone lengths (the IK's bone-direction rule),
+keypoints lie along the human's bone directions at the robot's bone lengths (the IK's bone-direction rule),
 starting from the network's angles. Poses are in canonical body frames (vpa_drake/retarget/features.py).
 """
 
@@ -20,7 +21,6 @@ import numpy as np
 import torch
 from torch import nn
 
-from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.features import (
@@ -34,10 +34,12 @@ from vpa_drake.retarget.features import (
 from vpa_drake.retarget.losses import LossWeights
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.limb_stage import LIMB_STAGE, LimbStage, LimbStageConfig
-from vpa_drake.retarget.torch_fk import G1ForwardKinematics
+from vpa_drake.retarget.torch_fk import RobotForwardKinematics
+from vpa_drake.robots import G1, RobotSpec, get_robot
+from vpa_drake.robots.spec import QPOS_ROOT_POS, QPOS_ROOT_QUAT
 from vpa_drake.validation import load_torch
 
-DEFAULT_WEIGHTS = "retarget/retarget_net.pt"  # relative to vpa_drake.paths.models_dir()
+DEFAULT_WEIGHTS = G1.retarget_weights  # relative to vpa_drake.paths.models_dir(); a robot's: spec.retarget_weights
 
 @dataclass(frozen=True)
 class NetConfig:
@@ -105,25 +107,26 @@ def _tilt_matrix_torch(tilt: torch.Tensor) -> torch.Tensor:
 
 
 class RetargetNet(nn.Module):
-    """E_h, E_r, D_r and the FK head."""
+    """E_h, E_r, D_r and the FK head of the robot `spec`."""
 
-    def __init__(self, config: NetConfig = NetConfig()):
+    def __init__(self, config: NetConfig = NetConfig(), spec: RobotSpec = G1):
         super().__init__()
         self.config = config
+        self.spec = spec
         c = config
         self.E_h = mlp(HUMAN_FEATURES, c.latent_dim, c.hidden, c.layers)
         self.E_r = mlp(ROBOT_FEATURES, c.latent_dim, c.hidden, c.layers)
-        self.D_r = mlp(c.latent_dim, robot.NUM_JOINTS + 2, c.hidden, c.layers)
-        self.fk = G1ForwardKinematics()
-        lo = torch.tensor(robot.POSITION_LOWER, dtype=torch.float32)
-        hi = torch.tensor(robot.POSITION_UPPER, dtype=torch.float32)
+        self.D_r = mlp(c.latent_dim, spec.num_joints + 2, c.hidden, c.layers)
+        self.fk = RobotForwardKinematics(spec)
+        lo = torch.tensor(spec.position_lower, dtype=torch.float32)
+        hi = torch.tensor(spec.position_upper, dtype=torch.float32)
         self.register_buffer("joint_mid", (lo + hi) / 2)
         self.register_buffer("joint_half", (hi - lo) / 2)
         # Input standardisation (set from the training pairs by `set_normalisation`; saved with the weights).
         for name, size in (("human", HUMAN_FEATURES), ("robot", ROBOT_FEATURES)):
             self.register_buffer(f"{name}_mean", torch.zeros(size))
             self.register_buffer(f"{name}_std", torch.ones(size))
-        self.stage = (LimbStage(config.limb_stage, self.fk, self.joint_mid, self.joint_half)
+        self.stage = (LimbStage(config.limb_stage, self.fk, self.joint_mid, self.joint_half, spec)
                       if config.limb_stage.limbs else None)
 
     def set_normalisation(self, bones: torch.Tensor, keypoints: torch.Tensor) -> None:
@@ -145,11 +148,12 @@ class RetargetNet(nn.Module):
 
     def _angles(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         raw = self.D_r(z)
-        joints = self.joint_mid + self.joint_half * torch.tanh(raw[:, : robot.NUM_JOINTS])
-        return joints, self.config.max_tilt_rad * torch.tanh(raw[:, robot.NUM_JOINTS:])
+        n = self.spec.num_joints
+        joints = self.joint_mid + self.joint_half * torch.tanh(raw[:, :n])
+        return joints, self.config.max_tilt_rad * torch.tanh(raw[:, n:])
 
     def decode(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Latent -> (joint angles (B, 23) within limits, pelvis tilt (B, 2), canonical keypoints (B, 14, 3))."""
+        """Latent -> (joint angles (B, J) within limits, pelvis tilt (B, 2), canonical keypoints (B, 14, 3))."""
         joints, tilt = self._angles(z)
         return joints, tilt, self.fk(joints, _tilt_matrix_torch(tilt))
 
@@ -169,24 +173,32 @@ class RetargetNet(nn.Module):
 
 
 def save_checkpoint(path: str | os.PathLike, net: RetargetNet, extra: dict | None = None) -> None:
-    """Weights + config (+ training state) as a torch file that `torch.load(weights_only=True)` reads."""
+    """Weights + config + robot (+ training state) as a torch file that `torch.load(weights_only=True)` reads."""
     from vpa_drake.fileio import atomic_path
 
-    payload = {"config": asdict(net.config), "state_dict": net.state_dict(), **(extra or {})}
+    payload = {"config": asdict(net.config), "robot": net.spec.name, "state_dict": net.state_dict(), **(extra or {})}
     with atomic_path(path) as tmp:
         torch.save(payload, tmp)
 
 
-def load_net(path: str | os.PathLike | None = None) -> tuple[RetargetNet, dict]:
-    """Load a checkpoint (default: the committed weights); returns the net (eval mode) and the raw payload."""
+def load_net(path: str | os.PathLike | None = None, robot: RobotSpec | None = None) -> tuple[RetargetNet, dict]:
+    """Load a checkpoint (default: the committed weights of `robot`, the G1 if None); returns the net (eval mode,
+    built for the checkpoint's robot: its `robot` field, the G1 for checkpoints older than the field) and the raw
+    payload. A checkpoint of another robot than a given `robot` is refused."""
     from vpa_drake.paths import models_dir
 
-    path = Path(path) if path is not None else models_dir() / DEFAULT_WEIGHTS
+    path = Path(path) if path is not None else models_dir() / (robot or G1).retarget_weights
     if not path.is_file():
         raise InputError(f"{path}: no retargeting network checkpoint (train one with `vpa train-retargeter`)")
     payload = load_torch(path, "retargeting network checkpoint")
     try:
-        net = RetargetNet(NetConfig.from_dict(payload["config"]))
+        spec = get_robot(str(payload.get("robot", G1.name))) if isinstance(payload, dict) else G1
+    except InputError as err:
+        raise InputError(f"{path}: {err}") from None
+    if robot is not None and spec is not robot:
+        raise InputError(f"{path}: a retargeting network for the {spec.name}, not the {robot.name}")
+    try:
+        net = RetargetNet(NetConfig.from_dict(payload["config"]), spec)
         net.load_state_dict(payload["state_dict"])
     except (KeyError, RuntimeError, TypeError, ValueError, AttributeError) as err:
         raise InputError(f"{path}: not a retargeting network checkpoint ({' '.join(str(err).split())[:160]})") from None
@@ -201,44 +213,46 @@ class NetRetargeter:
 
     @torch.no_grad()
     def predict(self, bones: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Canonical bone directions (N, 20, 3) -> joints (N, 23), tilt (N, 2), canonical keypoints (N, 14, 3)
+        """Canonical bone directions (N, 20, 3) -> joints (N, J), tilt (N, 2), canonical keypoints (N, 14, 3)
         (the network and its limb stage)."""
         out = self.net.infer(torch.as_tensor(bones, dtype=torch.float32))
         return tuple(t.numpy().astype(np.float64) for t in out)
 
-    def retarget(self, motion: HumanMotion, *, fps: float | None = robot.CONTROL_RATE_HZ) -> RobotMotion:
+    def retarget(self, motion: HumanMotion, *, fps: float | None = G1.control_rate_hz) -> RobotMotion:
         """Retarget a motion: joints and pelvis tilt from the network, root position (scaled, on the ground) and
         heading from the human, as in the IK retargeter's targets; a root below ground is lifted, and moved in xy
         so that the feet in stance (the human's, `contact.HUMAN_FOOT`) do not slide (`feet.pin_stance_feet`)."""
         from vpa_drake.retarget.feet import pin_stance_feet, sole_heights
         from vpa_drake.retarget.targets import make_targets
 
+        spec = self.net.spec
         if fps is not None:
             motion = motion.resample(fps)
-        targets = make_targets(motion)
+        targets = make_targets(motion, spec=spec)
         bones, _ = canonical_human(motion.joints)
         joints, tilt, _ = self.predict(bones)
         rot = yaw_rotation(human_heading(motion.joints.astype(np.float64))) @ tilt_matrix(tilt)
-        qpos = np.zeros((motion.num_frames, len(robot.QPOS_NAMES)))
-        qpos[:, robot.QPOS_ROOT_POS] = targets.keypoints[:, 0]
-        qpos[:, robot.QPOS_ROOT_QUAT] = _matrix_to_quat(rot)
-        qpos[:, robot.QPOS_JOINTS] = joints
-        qpos[:, 2] += np.maximum(0.0, -sole_heights(qpos).min(axis=(1, 2)))
-        qpos = pin_stance_feet(qpos, targets.stance)
-        return RobotMotion.from_qpos(qpos, motion.fps, source=f"net retarget of {motion.source}")
+        qpos = np.zeros((motion.num_frames, len(spec.qpos_names)))
+        qpos[:, QPOS_ROOT_POS] = targets.keypoints[:, 0]
+        qpos[:, QPOS_ROOT_QUAT] = _matrix_to_quat(rot)
+        qpos[:, spec.qpos_joints] = joints
+        qpos[:, 2] += np.maximum(0.0, -sole_heights(qpos, spec).min(axis=(1, 2)))
+        qpos = pin_stance_feet(qpos, targets.stance, spec)
+        return RobotMotion.from_qpos(qpos, motion.fps, source=f"net retarget of {motion.source}", robot=spec)
 
 
 def with_limb_stage(net: RetargetNet, stage: LimbStageConfig = LIMB_STAGE) -> RetargetNet:
     """The same trained network (shared weights) run with `stage` after D_r(E_h(.)), in eval mode."""
-    staged = RetargetNet(dataclasses.replace(net.config, limb_stage=stage))
+    staged = RetargetNet(dataclasses.replace(net.config, limb_stage=stage), net.spec)
     staged.load_state_dict(net.state_dict())
     return staged.eval()
 
 
-def load_retargeter(path: str | os.PathLike | None = None, *, limb_stage: bool = False) -> NetRetargeter:
-    """The network retargeter from a checkpoint (default: models/retarget/retarget_net.pt), with `LIMB_STAGE`
-    when `limb_stage`."""
-    net = load_net(path)[0]
+def load_retargeter(path: str | os.PathLike | None = None, *, limb_stage: bool = False,
+                    robot: RobotSpec | None = None) -> NetRetargeter:
+    """The network retargeter from a checkpoint (default: `robot`'s committed weights, the G1's
+    models/retarget/retarget_net.pt if None), with `LIMB_STAGE` when `limb_stage`."""
+    net = load_net(path, robot)[0]
     return NetRetargeter(with_limb_stage(net) if limb_stage else net)
 
 

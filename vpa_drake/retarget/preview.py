@@ -1,4 +1,4 @@
-"""Meshcat HTML preview: the G1 RobotMotion beside the human skeleton it came from (a standalone recording)."""
+"""Meshcat HTML preview: a RobotMotion (any robot) beside the human skeleton it came from (a standalone recording)."""
 
 from __future__ import annotations
 
@@ -14,18 +14,18 @@ from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.targets import make_targets
 from vpa_drake.sim.meshcat_io import AddMeshcatRecording, make_meshcat, save_recording, start_recording
-from vpa_drake.sim.retargeter_system import AddG1Puppet
+from vpa_drake.sim.retargeter_system import AddRobotPuppet
 from vpa_drake.sim.skeleton import SKELETON_OFFSET_M, animate_skeleton
 
 
 def write_preview(motion: RobotMotion, human: HumanMotion, path: str | os.PathLike) -> None:
     """Write a Meshcat HTML that replays `motion` with `human` (resampled to the motion's rate, scaled to the
-    G1's leg length) beside it."""
+    robot's leg length) beside it."""
     human = human.resample(motion.fps)
     frames = min(motion.num_frames, human.num_frames)
     times = np.arange(frames) / motion.fps
     builder = DiagramBuilder()
-    puppet = AddG1Puppet(builder)
+    puppet = AddRobotPuppet(builder, spec=motion.robot)
     qpos = motion.qpos[:frames]
     traj = (PiecewisePolynomial.FirstOrderHold(times, qpos.T) if frames > 1
             else PiecewisePolynomial(qpos[0].reshape(-1, 1)))
@@ -40,7 +40,7 @@ def write_preview(motion: RobotMotion, human: HumanMotion, path: str | os.PathLi
     diagram = builder.Build()
     start_recording(visualizer)
 
-    scale = make_targets(human).scale  # the skeleton at the robot's size, so both travel alike
+    scale = make_targets(human, spec=motion.robot).scale  # the skeleton at the robot's size, so both travel alike
     animate_skeleton(meshcat, scale * human.joints[:frames].astype(np.float64) + SKELETON_OFFSET_M, times)
     simulator = Simulator(diagram)
     simulator.AdvanceTo(times[-1])

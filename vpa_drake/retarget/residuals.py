@@ -19,18 +19,18 @@ from functools import lru_cache
 import mujoco
 import numpy as np
 
-from vpa_drake import robot
 from vpa_drake.paths import models_dir
+from vpa_drake.robots import G1, RobotSpec
 
 
-@lru_cache(maxsize=1)
-def _model() -> mujoco.MjModel:
-    return mujoco.MjModel.from_xml_path(str(models_dir() / robot.MODEL_FILE))
+@lru_cache(maxsize=None)
+def _model(spec: RobotSpec) -> mujoco.MjModel:
+    return mujoco.MjModel.from_xml_path(str(models_dir() / spec.model_file))
 
 
-def body_id(name: str) -> int:
-    """MuJoCo body id of a G1 body."""
-    return mujoco.mj_name2id(_model(), mujoco.mjtObj.mjOBJ_BODY, name)
+def body_id(name: str, spec: RobotSpec = G1) -> int:
+    """MuJoCo body id of a body of the robot."""
+    return mujoco.mj_name2id(_model(spec), mujoco.mjtObj.mjOBJ_BODY, name)
 
 
 @dataclass(frozen=True)
@@ -60,10 +60,10 @@ def _chain_mask(model: mujoco.MjModel) -> np.ndarray:
 
 
 class Residuals:
-    """Evaluates a TermLayout's residuals and their Jacobian with respect to qpos (robot.QPOS_NAMES order, 30)."""
+    """Evaluates a TermLayout's residuals and their Jacobian with respect to qpos (spec.qpos_names order, 7 + J)."""
 
-    def __init__(self, layout: TermLayout) -> None:
-        self.model = _model()
+    def __init__(self, layout: TermLayout, spec: RobotSpec = G1) -> None:
+        self.model = _model(spec)
         self.data = mujoco.MjData(self.model)
         self.layout = layout
         chain = _chain_mask(self.model)
@@ -77,16 +77,16 @@ class Residuals:
         self._same_body = (body[:, None] == body[None, :]) & turns[:, None] & turns[None, :]  # turning dofs
 
     def pattern(self) -> np.ndarray:
-        """(3n, 30) bool: the qpos entries each residual row can depend on (the root and its body's chain)."""
+        """(3n, 7 + J) bool: the qpos entries each residual row can depend on (the root and its body's chain)."""
         chain = self._mask
-        out = np.ones((len(chain), len(robot.QPOS_NAMES)), dtype=bool)
+        out = np.ones((len(chain), self.model.nq), dtype=bool)
         out[:, 7:] = chain[:, 6:]
         return np.repeat(out, 3, axis=0)
 
     def evaluate(self, qpos: np.ndarray, targets: np.ndarray, sqrt_weights: np.ndarray, *, velocity: bool = False
                  ) -> tuple[np.ndarray, np.ndarray]:
         """(values (3n,), Jacobian) at `qpos` for per-term targets (n, 3) and weights (n,). The Jacobian is with
-        respect to qpos (3n, 30), or with `velocity` to MuJoCo's qvel (3n, 29: world-frame root velocity,
+        respect to qpos (3n, 7 + J), or with `velocity` to MuJoCo's qvel (3n, 6 + J: world-frame root velocity,
         body-frame angular velocity, joints; the tangent that mj_integratePos steps along)."""
         m, d, lay = self.model, self.data, self.layout
         d.qpos[:] = qpos
@@ -105,7 +105,7 @@ class Residuals:
         jac_vel *= self._row_mask * np.repeat(sqrt_weights, 3)[:, None]
         if velocity:
             return values, jac_vel
-        jac = np.empty((len(values), len(robot.QPOS_NAMES)))
+        jac = np.empty((len(values), m.nq))
         jac[:, 0:3] = jac_vel[:, 0:3]
         jac[:, 3:7] = jac_vel[:, 3:6] @ quat_velocity_map(qpos[3:7])
         jac[:, 7:] = jac_vel[:, 6:]

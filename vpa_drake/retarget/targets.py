@@ -1,12 +1,13 @@
-"""Human motion -> G1-sized keypoint targets: automatic rest alignment, body-size scaling, stance detection.
+"""Human motion -> robot-sized keypoint targets: automatic rest alignment, body-size scaling, stance detection.
 
-No per-skeleton tuning: everything is derived from the clip and the G1's rest kinematics.
-- Scale: the G1's leg length over the human's median leg length (from the clip) scales the root trajectory.
-- Rigid parts (pelvis -> hips, pelvis -> torso, torso -> shoulders) take the G1's own rest offsets, turned by
+No per-skeleton tuning: everything is derived from the clip and the robot's rest kinematics (the G1's by default;
+any RobotSpec: its keypoint bodies say where the 14 keypoints are on it).
+- Scale: the robot's leg length over the human's median leg length (from the clip) scales the root trajectory.
+- Rigid parts (pelvis -> hips, pelvis -> torso, torso -> shoulders) take the robot's own rest offsets, turned by
   the human's pelvis / chest frame (built from the hip and shoulder joints), so differing rest geometry
   (where a skeleton puts its hip or shoulder joints) never bends the robot.
-- Limbs take the human bone direction at the G1's bone length, parents first.
-- Ground: the human's stance ankle height is mapped to the G1's ankle height over a flat sole.
+- Limbs take the human bone direction at the robot's bone length, parents first.
+- Ground: the human's stance ankle height is mapped to the robot's ankle height over a flat sole.
 """
 
 from __future__ import annotations
@@ -15,24 +16,14 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from vpa_drake import robot
+
 from vpa_drake.contact import HUMAN_FOOT, SIDES, KinematicStance, kinematic_stance, runs
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
+from vpa_drake.robots import G1, RobotSpec
+from vpa_drake.robots.spec import KEYPOINT_NAMES, LIMB_BONES
 
-# Limb bones: child keypoint -> (parent keypoint, human parent joint, human child joint, G1 body the bone
-# is fixed in (for the bone-direction cost)). Order: parents before children.
-LIMBS: dict[str, tuple[str, str, str, str]] = {
-    "left_knee": ("left_hip", "left_up_leg", "left_leg", "left_hip_yaw_link"),
-    "left_ankle": ("left_knee", "left_leg", "left_foot", "left_knee_link"),
-    "right_knee": ("right_hip", "right_up_leg", "right_leg", "right_hip_yaw_link"),
-    "right_ankle": ("right_knee", "right_leg", "right_foot", "right_knee_link"),
-    "left_elbow": ("left_shoulder", "left_arm", "left_forearm", "left_shoulder_yaw_link"),
-    "left_wrist": ("left_elbow", "left_forearm", "left_hand", "left_elbow_link"),
-    "right_elbow": ("right_shoulder", "right_arm", "right_forearm", "right_shoulder_yaw_link"),
-    "right_wrist": ("right_elbow", "right_forearm", "right_hand", "right_elbow_link"),
-}
-# Rigid offsets: child keypoint -> (parent keypoint, human body frame that turns the G1's rest offset).
+# Rigid offsets: child keypoint -> (parent keypoint, human body frame that turns the robot's rest offset).
 RIGID: dict[str, tuple[str, str]] = {
     "left_hip": ("pelvis", "pelvis"),
     "right_hip": ("pelvis", "pelvis"),
@@ -44,14 +35,6 @@ RIGID: dict[str, tuple[str, str]] = {
 BODY_FRAMES: dict[str, tuple[str, str, str, str]] = {
     "pelvis": ("left_up_leg", "right_up_leg", "hips", "thorax"),
     "chest": ("left_arm", "right_arm", "spine", "neck"),
-}
-# Human keypoint joint for each G1 keypoint (for MPJPE-style comparisons and the network's inputs).
-HUMAN_FOR_KEYPOINT: dict[str, str] = {
-    "pelvis": "hips", "torso": "spine",
-    "left_hip": "left_up_leg", "left_knee": "left_leg", "left_ankle": "left_foot",
-    "right_hip": "right_up_leg", "right_knee": "right_leg", "right_ankle": "right_foot",
-    "left_shoulder": "left_arm", "left_elbow": "left_forearm", "left_wrist": "left_hand",
-    "right_shoulder": "right_arm", "right_elbow": "right_forearm", "right_wrist": "right_hand",
 }
 FOOT_JOINTS = {side: (f"{side}_foot", f"{side}_toe_base") for side in SIDES}
 LEG_CHAIN = {side: (f"{side}_up_leg", f"{side}_leg", f"{side}_foot") for side in SIDES}
@@ -74,15 +57,15 @@ class TargetConfig:
 
 @dataclass(frozen=True)
 class Targets:
-    """Per-frame retargeting targets at G1 scale.
+    """Per-frame retargeting targets at the robot's scale.
 
     Attributes:
-        keypoints: (T, 14, 3) G1-sized keypoint targets (robot.KEYPOINT_NAMES order), world frame.
-        bone_dirs: (T, len(LIMBS), 3) unit human limb directions (LIMBS order).
+        keypoints: (T, 14, 3) robot-sized keypoint targets (KEYPOINT_NAMES order), world frame.
+        bone_dirs: (T, len(LIMB_BONES), 3) unit human limb directions (LIMB_BONES order).
         frames: {"pelvis", "chest"} -> (T, 3, 3) human body rotations (columns forward, left, up).
         foot_forward: (T, 2, 3) unit horizontal human foot directions (left, right), held through each stance.
         stance: (T, 2) bool, foot in stance (left, right).
-        scale: G1 leg length / human leg length.
+        scale: Robot leg length / human leg length.
     """
 
     keypoints: np.ndarray
@@ -95,26 +78,26 @@ class Targets:
 
 @dataclass(frozen=True)
 class RobotRest:
-    """The G1's rest kinematics (zero joints, root at the origin): keypoints, bone lengths, ankle height."""
+    """A robot's rest kinematics (zero joints, root at the origin): keypoints, bone lengths, ankle height."""
 
     keypoints: dict[str, np.ndarray]
     leg_length: float
     ankle_height: float  # ankle keypoint above the flat sole
 
 
-@lru_cache(maxsize=1)
-def robot_rest() -> RobotRest:
-    """The G1's rest geometry by FK of the zero pose."""
+@lru_cache(maxsize=None)
+def robot_rest(spec: RobotSpec = G1) -> RobotRest:
+    """The robot's rest geometry by FK of the zero pose."""
     from vpa_drake.kinematics import keypoints_from_qpos
     from vpa_drake.retarget.feet import sole_heights
 
-    qpos = np.zeros((1, len(robot.QPOS_NAMES)))
+    qpos = np.zeros((1, len(spec.qpos_names)))
     qpos[0, 3] = 1.0
-    kp = keypoints_from_qpos(qpos)[0]
-    rest = {name: kp[i] for i, name in enumerate(robot.KEYPOINT_NAMES)}
+    kp = keypoints_from_qpos(qpos, spec)[0]
+    rest = {name: kp[i] for i, name in enumerate(KEYPOINT_NAMES)}
     legs = [np.linalg.norm(rest[f"{s}_knee"] - rest[f"{s}_hip"])
             + np.linalg.norm(rest[f"{s}_ankle"] - rest[f"{s}_knee"]) for s in SIDES]
-    ankle_height = float(rest["left_ankle"][2] - sole_heights(qpos)[0, 0].min())
+    ankle_height = float(rest["left_ankle"][2] - sole_heights(qpos, spec)[0, 0].min())
     return RobotRest(rest, float(np.mean(legs)), ankle_height)
 
 
@@ -157,10 +140,10 @@ def detect_stance(joints: np.ndarray, fps: float, config: TargetConfig) -> np.nd
     return kinematic_stance(np.stack(heights, axis=1), np.stack(speeds, axis=1), fps, config.stance)
 
 
-def make_targets(motion: HumanMotion, config: TargetConfig = TargetConfig()) -> Targets:
-    """G1-scale keypoint, bone-direction, body-frame and stance targets for every frame of `motion`."""
+def make_targets(motion: HumanMotion, config: TargetConfig = TargetConfig(), spec: RobotSpec = G1) -> Targets:
+    """Robot-scale keypoint, bone-direction, body-frame and stance targets for every frame of `motion`."""
     check_motion(motion)
-    rest = robot_rest()
+    rest = robot_rest(spec)
     joints = motion.joints.astype(np.float64)
     scale = rest.leg_length / human_leg_length(joints)
     frames = {name: body_frame(joints, name) for name in BODY_FRAMES}
@@ -177,7 +160,8 @@ def make_targets(motion: HumanMotion, config: TargetConfig = TargetConfig()) -> 
     for child, (parent, frame) in RIGID.items():
         kp[child] = kp[parent] + frames[frame] @ (rest.keypoints[child] - rest.keypoints[parent])
     dirs = []
-    for child, (parent, human_a, human_b, _) in LIMBS.items():
+    for child, parent in LIMB_BONES.items():
+        human_a, human_b = spec.human_keypoints[parent], spec.human_keypoints[child]
         d = _unit(joints[:, JOINT_INDEX[human_b]] - joints[:, JOINT_INDEX[human_a]])
         kp[child] = kp[parent] + d * np.linalg.norm(rest.keypoints[child] - rest.keypoints[parent])
         dirs.append(d)
@@ -189,11 +173,11 @@ def make_targets(motion: HumanMotion, config: TargetConfig = TargetConfig()) -> 
         f = toe - ankle
         f[:, 2] = 0.0
         f = _unit(f)
-        for a, b in runs(stance[:, k]):  # a stance foot keeps the heading it landed with: a G1 foot on its sole
+        for a, b in runs(stance[:, k]):  # a stance foot keeps the heading it landed with: a robot foot on its sole
             f[a:b] = f[a]  # spheres can only turn on the ground by sliding (a person pivots on the ball of the foot)
         forward.append(f)
     return Targets(
-        keypoints=np.stack([kp[name] for name in robot.KEYPOINT_NAMES], axis=1),
+        keypoints=np.stack([kp[name] for name in KEYPOINT_NAMES], axis=1),
         bone_dirs=np.stack(dirs, axis=1),
         frames=frames,
         foot_forward=np.stack(forward, axis=1),

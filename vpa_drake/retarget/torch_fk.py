@@ -1,7 +1,7 @@
-"""Differentiable, batched forward kinematics of the G1 in torch (the network's joint-angle -> keypoint head).
+"""Differentiable, batched forward kinematics of a robot in torch (the network's joint-angle -> keypoint head).
 
-The kinematic tree (body offsets, rest rotations, hinge axes) is read from the MJCF through MuJoCo, so it
-always matches `models/g1/g1_23dof.xml`. The pelvis sits at the origin; a pelvis rotation can be given.
+The kinematic tree (body offsets, rest rotations, hinge axes) is read from the robot's MJCF through MuJoCo, so it
+always matches `models/<robot>/`. The pelvis sits at the origin; a pelvis rotation can be given.
 """
 
 from __future__ import annotations
@@ -13,14 +13,14 @@ import mujoco
 import numpy as np
 import torch
 
-from vpa_drake import robot
 from vpa_drake.paths import models_dir
+from vpa_drake.robots import G1, RobotSpec
 
 
 @dataclass(frozen=True)
 class KinematicTree:
     """Bodies below the pelvis in topological order: parent index (into this list, -1 = pelvis), offset in the
-    parent frame (3,), rest rotation (3, 3), hinge axis (3,) and joint index into robot.JOINT_NAMES (-1 = fixed)."""
+    parent frame (3,), rest rotation (3, 3), hinge axis (3,) and joint index into spec.joint_names (-1 = fixed)."""
 
     names: tuple[str, ...]
     parents: tuple[int, ...]
@@ -30,12 +30,12 @@ class KinematicTree:
     joints: tuple[int, ...]
 
 
-@lru_cache(maxsize=1)
-def kinematic_tree() -> KinematicTree:
-    """The G1's tree from the MJCF."""
-    model = mujoco.MjModel.from_xml_path(str(models_dir() / robot.MODEL_FILE))
+@lru_cache(maxsize=None)
+def kinematic_tree(spec: RobotSpec = G1) -> KinematicTree:
+    """The robot's tree from its MJCF."""
+    model = mujoco.MjModel.from_xml_path(str(models_dir() / spec.model_file))
     name = lambda b: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b)  # noqa: E731
-    pelvis = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "pelvis")
+    pelvis = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, spec.root_body)
     order = [b for b in range(model.nbody) if b > pelvis]
     index = {pelvis: -1} | {b: i for i, b in enumerate(order)}
     rotations, axes, joints = [], [], []
@@ -46,7 +46,7 @@ def kinematic_tree() -> KinematicTree:
         if model.body_jntnum[b]:
             j = model.body_jntadr[b]
             axes.append(model.jnt_axis[j].copy())
-            joints.append(robot.JOINT_INDEX[mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j)])
+            joints.append(spec.joint_index[mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j)])
         else:
             axes.append(np.zeros(3))
             joints.append(-1)
@@ -72,12 +72,12 @@ def hinge_rotation(rest: torch.Tensor, rest_k: torch.Tensor, rest_k2: torch.Tens
     return rest + sin * rest_k + one_minus_cos * rest_k2
 
 
-class G1ForwardKinematics(torch.nn.Module):
-    """joints (B, 23) [, pelvis rotation (B, 3, 3)] -> keypoints (B, 14, 3) relative to the pelvis origin."""
+class RobotForwardKinematics(torch.nn.Module):
+    """joints (B, J) [, pelvis rotation (B, 3, 3)] -> keypoints (B, 14, 3) relative to the pelvis origin."""
 
-    def __init__(self) -> None:
+    def __init__(self, spec: RobotSpec = G1) -> None:
         super().__init__()
-        tree = kinematic_tree()
+        tree = kinematic_tree(spec)
         self.parents = tree.parents
         self.joints = tree.joints
         # Local rotation of body i: rest @ (I + sin(q) K + (1 - cos(q)) K^2) (Rodrigues; K = axis cross matrix),
@@ -87,7 +87,7 @@ class G1ForwardKinematics(torch.nn.Module):
                             ("rest_k2", tree.rotations @ k @ k)):
             self.register_buffer(name, torch.tensor(value, dtype=torch.float32))
         position = {n: i for i, n in enumerate(tree.names)}
-        self.keypoints = [-1 if b == "pelvis" else position[b] for b in robot.KEYPOINT_BODIES.values()]
+        self.keypoints = [-1 if b == spec.root_body else position[b] for b in spec.keypoint_bodies.values()]
 
     def frames(self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None = None
                ) -> tuple[torch.Tensor, torch.Tensor]:

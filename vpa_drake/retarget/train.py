@@ -17,6 +17,7 @@ from tqdm import tqdm
 from vpa_drake.retarget.dataset import PairSet, with_mirrors
 from vpa_drake.retarget.losses import bae, latent_consistency, reconstruction, total, triplet
 from vpa_drake.retarget.network import NetConfig, RetargetNet, save_checkpoint, with_limb_stage
+from vpa_drake.robots import G1, RobotSpec
 from vpa_drake.validation import load_torch
 
 
@@ -95,15 +96,17 @@ def train(
     *,
     resume: bool = False,
     progress: bool = True,
+    spec: RobotSpec = G1,
 ) -> tuple[RetargetNet, list[dict]]:
-    """Train a network; returns it (eval mode) and the validation history [{step, val_mpjpe_mm}]."""
+    """Train a network for the robot `spec` (the pairs' robot); returns it (eval mode) and the validation history
+    [{step, val_mpjpe_mm}]."""
     from torch.utils.tensorboard import SummaryWriter
 
     torch.set_num_threads(config.threads)
     torch.manual_seed(config.seed)
     run_dir = Path(run_dir)
     gen = torch.Generator().manual_seed(config.seed)
-    net = RetargetNet(config.net)
+    net = RetargetNet(config.net, spec)
     data = _tensors(train_pairs)
     net.set_normalisation(data["bones"], data["robot_keypoints"])
     opt = torch.optim.Adam(net.parameters(), lr=config.lr)
@@ -152,14 +155,14 @@ def ablations(config: TrainConfig) -> dict[str, TrainConfig]:
 
 
 def cross_validate(pairs: PairSet, folds: tuple[tuple[str, ...], ...], config: TrainConfig, run_dir: str | Path,
-                   *, progress: bool = True) -> dict:
+                   *, progress: bool = True, spec: RobotSpec = G1) -> dict:
     """k-fold CV over clip folds: train on k-1 folds (with their mirrored copies), MPJPE on the held fold's
     original clips, of the raw network and with the limb stage; mean and std over folds."""
     raw, staged = [], []
     for k, held in enumerate(folds):
         rest = with_mirrors([n for f in folds if f is not held for n in f])
         net, hist = train(pairs.subset(rest), pairs.subset(held), config, Path(run_dir) / f"fold{k}",
-                          progress=progress)
+                          progress=progress, spec=spec)
         raw.append(hist[-1]["val_mpjpe_mm"])
         staged.append(mpjpe_mm(net, pairs.subset(held), stage=True))
     return {"fold_mpjpe_mm": raw, "mean_mm": float(np.mean(raw)), "std_mm": float(np.std(raw)),
