@@ -8,7 +8,10 @@ import pytest
 
 from vpa_drake.actions import make_action
 from vpa_drake.cli import main
+from vpa_drake.paths import models_dir
 from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.retarget import RobotMotion
+from vpa_drake.robots import H1
 
 from sim.test_policy_system import ZeroPolicy, write_policy
 
@@ -131,3 +134,27 @@ def test_run_offers_every_retargeter_the_pipeline_knows(capsys):
         parser.parse_args(["run", "in.mp4", "--output", "out", "--retargeter", "bogus"])
     offered = re.search(r"choose from (.*)\)", capsys.readouterr().err).group(1)
     assert set(re.findall(r"'(\w+)'", offered)) == set(RETARGETERS)
+
+
+def test_run_on_the_h1_retargets_and_shows_it_and_says_it_is_not_tracked(tmp_path, capsys):
+    source = tmp_path / "wood_panel_carry.npz"
+    human = make_action("wood_panel_carry", seed=1, real=False)
+    human.frames(0, 60).save(source)
+    out = tmp_path / "out"
+    assert main(["run", str(source), "--robot", "h1", "--retargeter", "ik", "--output", str(out)]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert report["robot"] == "h1_19dof" and report["tracked"] is False
+    motion = RobotMotion.load(out / "wood_panel_carry_robot_motion.npz", H1)
+    assert motion.num_frames > 0
+    assert (out / "wood_panel_carry_meshcat.html").stat().st_size > 100_000
+    said = capsys.readouterr().out
+    assert "tracking on the h1_19dof is not part of this version" in said
+
+
+def test_run_on_the_h1_with_a_g1_policy_is_refused_saying_so(tmp_path, capsys):
+    source = tmp_path / "pipe_carry.npz"
+    make_action("pipe_carry", seed=1, real=False).save(source)
+    policy = str(models_dir() / "policy/student.onnx")
+    assert main(["run", str(source), "--robot", "h1", "--policy", policy, "--output", str(tmp_path / "o")]) == 2
+    assert "a policy for the g1_23dof cannot drive the h1_19dof" in capsys.readouterr().err
+    assert not (tmp_path / "o" / "report.json").exists()

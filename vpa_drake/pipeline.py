@@ -2,7 +2,9 @@
 
 `run_pipeline` does it for one input file, `run_demo` for the construction suite's eight actions (embedded:
 no shared data, no download). Each writes its intermediate motions, report.json / report.md, Meshcat
-recordings with the human skeleton beside the robot, and plots.
+recordings with the human skeleton beside the robot, and plots. For another robot (`run_pipeline(robot=H1)`) the
+motion is retargeted to it and shown in Meshcat; tracking it is not part of this version (policies, the env and
+the verification diagram are the G1's), and the run says so.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from vpa_drake.paths import models_dir
 from vpa_drake.plots import write_run_plots
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.robots import G1, RobotSpec
 from vpa_drake.validation import check_simulated_clip, safe_name
 
 DEFAULT_POLICY = "policy/student.onnx"  # under models/
@@ -50,18 +53,18 @@ def _skeleton_decorator(humans: dict[str, HumanMotion]):
 RETARGETERS = {"network": "network + limb stage", "ik": "Drake IK, the ground truth"}
 
 
-def _retarget_function(kind: str) -> Callable[[HumanMotion], RobotMotion]:
-    """HumanMotion -> RobotMotion at 50 fps by the `RETARGETERS` kind."""
+def _retarget_function(kind: str, robot: RobotSpec = G1) -> Callable[[HumanMotion], RobotMotion]:
+    """HumanMotion -> the robot's RobotMotion at 50 fps by the `RETARGETERS` kind."""
     if kind == "ik":
         from vpa_drake.retarget.ik import IKConfig, IKRetargeter
 
-        ik = IKRetargeter(IKConfig(fps=50.0))
+        ik = IKRetargeter(IKConfig(fps=50.0), robot)
         return lambda human: ik.retarget(human)[0]
     if kind != "network":
         raise InputError(f"unknown retargeter {kind!r}; choose one of {sorted(RETARGETERS)}")
     from vpa_drake.retarget.network import load_retargeter
 
-    return load_retargeter(limb_stage=True).retarget  # the network's most accurate form
+    return load_retargeter(limb_stage=True, robot=robot).retarget  # the network's most accurate form
 
 
 def verify_humans(
@@ -124,17 +127,50 @@ def _fmt(value, digits: int) -> str:
     return "–" if value is None else f"{value:.{digits}f}"
 
 
+def retarget_and_show(humans: dict[str, HumanMotion], output_dir: Path, *, robot: RobotSpec, retargeter: str,
+                      console: Console, humans_saved: bool = False) -> dict:
+    """Retarget each human motion to `robot` and write its motion and a Meshcat preview (robot beside the human);
+    no tracking (the path for robots without policies). Writes report.json; returns it."""
+    from vpa_drake.fileio import write_json_atomic
+    from vpa_drake.retarget.preview import write_preview
+
+    retarget = _retarget_function(retargeter, robot)
+    actions = {}
+    with console.status(f"retargeting to the {robot.name} ({RETARGETERS[retargeter]})"):
+        for name, human in humans.items():
+            if not humans_saved:
+                human.save(output_dir / f"{name}_human_motion.npz")
+            motion = retarget(human)
+            motion.save(output_dir / f"{name}_robot_motion.npz")
+            write_preview(motion, human, output_dir / f"{name}_meshcat.html")
+            actions[name] = {"robot_motion": f"{name}_robot_motion.npz", "meshcat_html": f"{name}_meshcat.html",
+                             "frames": motion.num_frames}
+    report = {"robot": robot.name, "retargeter": retargeter, "tracked": False, "actions": actions}
+    write_json_atomic(output_dir / "report.json", report)
+    console.print(f"[green]retargeted[/green] {len(actions)} motion(s) to the {robot.name} at 50 fps "
+                  f"({RETARGETERS[retargeter]}); Meshcat: " + ", ".join(a["meshcat_html"] for a in actions.values()))
+    console.print(f"tracking on the {robot.name} is not part of this version (no policy drives it yet): "
+                  "its motion is retargeted and shown, not verified")
+    return report
+
+
 def run_pipeline(
     input_path: str | Path, output_dir: str | Path, *, policy: str | Path | None = None,
     simulators: tuple[str, ...] = ("drake",), kind: str | None = None, fov_deg: float | None = None,
-    retargeter: str = "network", console: Console | None = None, gate: Gate | None = None,
+    retargeter: str = "network", console: Console | None = None, gate: Gate | None = None, robot: RobotSpec = G1,
 ) -> dict:
-    """Video / image / BVH / C3D / npz -> verified report in output_dir."""
+    """Video / image / BVH / C3D / npz -> verified report in output_dir (another robot than the G1: retargeted and
+    shown, `retarget_and_show`; a `policy` given for it must be that robot's)."""
     from vpa_drake.pose.readers import motion_kind, read_motion
 
     console = console or Console()
     input_path, output_dir = Path(input_path), Path(output_dir)
-    policy = resolve_policy(policy)
+    if robot is G1:
+        policy = resolve_policy(policy)
+    elif policy is not None:
+        from vpa_drake.rl.export import load_policy
+
+        load_policy(resolve_policy(policy), robot=robot)  # a G1 policy is refused here, saying so
     if not input_path.exists():
         raise InputError(f"input not found: {input_path}")
     options = {"fov_deg": fov_deg} if fov_deg is not None and motion_kind(input_path, kind) == "video" else {}
@@ -146,6 +182,10 @@ def run_pipeline(
     human.save(output_dir / f"{name}_human_motion.npz")
     console.print(f"[green]pose[/green] {human.num_frames} frames at {human.fps:.1f} fps ({human.duration_s:.1f} s)")
     humans = person_stretches(name, human, console)
+    if robot is not G1:
+        console.print(f"[bold]2/3 retarget[/bold] to the {robot.name}")
+        return retarget_and_show(humans, output_dir, robot=robot, retargeter=retargeter, console=console,
+                                 humans_saved=list(humans) == [name])
     console.print("[bold]2/3 retarget[/bold] and [bold]3/3 verify[/bold] in Drake")
     report = verify_humans(humans, output_dir, title=input_path.name, policy=policy, simulators=simulators,
                            console=console, humans_saved=list(humans) == [name], retargeter=retargeter, gate=gate)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from vpa_drake.robots import ROBOTS
 from vpa_drake.validation import FOV_DEG, SEED
 
 
@@ -16,7 +17,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("--kind", default=None, help="input type (bvh, c3d, npz, video) when the extension misleads")
     run.add_argument("--fov-deg", type=FOV_DEG, default=None, help="camera field of view across the long side (video)")
     run.add_argument("--retargeter", choices=("network", "ik"), default="network",  # pipeline.RETARGETERS (a test keeps them equal)
-                     help="human -> G1: the learned network with its limb stage (default) or the Drake IK ground truth")
+                     help="human -> robot: the learned network with its limb stage (default) or the Drake IK ground truth")
+    run.add_argument("--robot", choices=sorted(ROBOTS), default="g1",
+                     help="the robot (default g1); another is retargeted and shown in Meshcat, not tracked")
     _common(run)
     run.set_defaults(func=_run)
     demo = sub.add_parser("demo", help="the eight construction actions end to end, on a fresh machine (no data needed)",
@@ -34,20 +37,25 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--output", required=True, help="output folder (replaced as a whole when the run completes)")
 
 
-def _checked(args: argparse.Namespace, inputs: tuple) -> tuple:
-    """(policy path, simulators, gate) after every check that needs no work: the policy loads and fits this robot,
+def _checked(args: argparse.Namespace, inputs: tuple, robot=None) -> tuple:
+    """(policy path, simulators, gate) after every check that needs no work: the policy loads and fits `robot` (a
+    vpa_drake.robots spec, the G1 by default; for another robot a policy is optional, and one given must be its),
     the simulators are known, the gate loads, the output folder can take the result."""
     from vpa_drake.gate import load_gate
     from vpa_drake.pipeline import resolve_policy
     from vpa_drake.rl.export import load_policy
+    from vpa_drake.robots import G1
     from vpa_drake.sim.verify import SIMULATORS
     from vpa_drake.validation import check_output_dir, parse_simulators
 
+    robot = robot or G1
     simulators = parse_simulators(args.simulators, SIMULATORS, required="drake")
-    policy = resolve_policy(args.policy)
-    load_policy(policy)
+    policy = resolve_policy(args.policy) if robot is G1 or args.policy is not None else None
+    if policy is not None:
+        load_policy(policy, robot=robot)  # a G1 policy is refused on another robot, saying so
     gate = load_gate(args.gate)
-    check_output_dir(args.output, inputs=(*inputs, policy, policy.with_suffix(".json"), args.gate))
+    policy_files = (policy, policy.with_suffix(".json")) if policy is not None else ()
+    check_output_dir(args.output, inputs=(*inputs, *policy_files, args.gate))
     return policy, simulators, gate
 
 
@@ -60,13 +68,19 @@ def _run(args: argparse.Namespace) -> int:
     from vpa_drake.pipeline import run_pipeline
     from vpa_drake.pose.readers import motion_kind
 
+    from vpa_drake.robots import G1, get_robot
+
     if not Path(args.input).exists():
         raise InputError(f"input not found: {args.input}")
     motion_kind(args.input, args.kind)
-    policy, simulators, gate = _checked(args, (args.input,))
+    robot = get_robot(args.robot)
+    policy, simulators, gate = _checked(args, (args.input,), robot)
     with staged_dir(args.output) as out:
         report = run_pipeline(args.input, out, policy=policy, simulators=simulators, kind=args.kind,
-                              fov_deg=args.fov_deg, retargeter=args.retargeter, gate=gate)
+                              fov_deg=args.fov_deg, retargeter=args.retargeter, gate=gate, robot=robot)
+    if robot is not G1:  # retargeted and shown, not tracked: no verdict
+        print(f"output: {args.output}/report.json")
+        return 0
     print(f"report: {args.output}/report.md")
     return verdict_exit(report["summary"]["passed"], report["summary"]["actions"])
 

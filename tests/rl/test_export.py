@@ -118,6 +118,20 @@ def test_bad_policy_files_are_refused_in_one_line(tmp_path):
         load_policy(tmp_path / "renamed.onnx")
 
 
+def test_a_g1_policy_is_refused_on_the_h1_in_one_line(tmp_path):
+    from vpa_drake.robots import G1, H1
+
+    path = write_linear(tmp_path / "p.onnx")
+    assert load_policy(path, robot=G1).meta["robot"] == "g1_23dof"
+    with pytest.raises(InputError, match="p.onnx: a policy for the g1_23dof cannot drive the h1_19dof") as err:
+        load_policy(path, robot=H1)
+    assert "\n" not in str(err.value)
+    meta = json.loads((tmp_path / "p.json").read_text())
+    (tmp_path / "p.json").write_text(json.dumps(meta | {"robot": "atlas"}))
+    with pytest.raises(InputError, match="unknown robot 'atlas'"):
+        load_policy(path)
+
+
 def test_onnxruntime_session_is_single_threaded_unless_asked(tmp_path):
     path = write_linear(tmp_path / "p.onnx")
     options = load_policy(path).session.get_session_options()

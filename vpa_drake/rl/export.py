@@ -1,5 +1,9 @@
 """Policy files: an ONNX model plus JSON metadata; loading refuses metadata that differs from robot.py.
 
+The metadata's `robot` field names the robot the policy drives (a vpa_drake.robots spec name); a policy asked to
+drive another robot (`load_policy(path, robot=H1)` with a G1 policy) is refused in one line. Policies exist for the
+G1 alone so far: the observation layout (rl/obs.py) and the env are the G1's.
+
 `<name>.onnx` maps one flat observation `obs` (N, sum(input_sizes)), the groups in `input_groups` order (see
 obs.layout()), to the policy output `actions` (N, 23); joint targets = reference joint positions +
 action_scale * output. `<name>.json` beside it records joint order, gains, default pose, action scale,
@@ -25,6 +29,7 @@ from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.fileio import atomic_path, write_json_atomic
 from vpa_drake.rl import obs as O
+from vpa_drake.robots import RobotSpec, get_robot
 from vpa_drake.validation import MAX_ACTION_SCALE, check_input_file, check_number, load_json, short_error
 
 FORMAT = "vpa-drake-policy/1"
@@ -119,12 +124,24 @@ class TorchScriptPolicy(Policy):
 MAX_POLICY_BYTES = 1 << 30
 
 
-def _check(meta: dict, path: Path) -> None:
-    """Raise InputError naming the first mismatch between policy metadata and robot.py (types checked first)."""
+def policy_robot(meta: dict, path: Path) -> RobotSpec:
+    """The robot a policy's metadata names (its `robot` field)."""
+    try:
+        return get_robot(str(meta.get("robot")))
+    except InputError as err:
+        raise InputError(f"{path}: {err}") from None
+
+
+def _check(meta: dict, path: Path, robot: RobotSpec | None = None) -> None:
+    """Raise InputError naming the first mismatch between policy metadata and robot.py (types checked first); a
+    policy for another robot than `robot` (when given) is refused first, saying whose it is."""
     if not isinstance(meta, dict):
         raise InputError(f"{path}: policy metadata must be a JSON object, got {type(meta).__name__}")
     if meta.get("format") != FORMAT:
         raise InputError(f"{path}: not a {FORMAT} policy (format {meta.get('format')!r})")
+    own = policy_robot(meta, path)
+    if robot is not None and own is not robot:
+        raise InputError(f"{path}: a policy for the {own.name} cannot drive the {robot.name}")
     if not isinstance(meta.get("kind"), str):
         raise InputError(f"{path}: metadata 'kind' must be text, got {meta.get('kind')!r}")
     groups = meta.get("input_groups")
@@ -195,9 +212,9 @@ def _check_network(policy: Policy, path: Path) -> None:
 _LOADERS = {".onnx": _load_onnx, ".pt": _load_torchscript}
 
 
-def load_policy(path: str | Path, *, threads: int = 1) -> Policy:
+def load_policy(path: str | Path, *, threads: int = 1, robot: RobotSpec | None = None) -> Policy:
     """Load a policy file (.onnx, or an older TorchScript .pt) and its metadata; refuse one made for another
-    joint order, gains or layout, and one whose network does not fit its metadata.
+    robot (`robot`, when given), joint order, gains or layout, and one whose network does not fit its metadata.
 
     `threads`: onnxruntime's intra-op threads; 1 by default, since the policy runs one observation at a time
     beside a simulator.
@@ -211,7 +228,7 @@ def load_policy(path: str | Path, *, threads: int = 1) -> Policy:
     if not path.is_file() or not meta_path.is_file():
         raise InputError(f"policy file or its metadata missing: {path}, {meta_path}")
     meta = load_json(meta_path, "policy metadata")
-    _check(meta, path)
+    _check(meta, path, robot)
     check_input_file(path, "policy", MAX_POLICY_BYTES)
     policy = _LOADERS[path.suffix](path, meta, threads)
     _check_network(policy, path)
