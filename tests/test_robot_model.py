@@ -147,7 +147,7 @@ def test_g1_wrists_are_locked():
 def test_model_file_is_what_the_generator_writes(spec, shared_data, tmp_path):
     key, reference, _ = REFERENCES[spec]
     out = tmp_path / "model.xml"
-    subprocess.run([sys.executable, str(REPO / "tools/make_g1_model.py"), key,
+    subprocess.run([sys.executable, str(REPO / "tools/make_robot_model.py"), key,
                     str(shared_data / "reference" / reference), str(out)], check=True)
     assert out.read_text() == (models_dir() / spec.model_file).read_text()
 
@@ -164,3 +164,4 @@ def test_robot_py_is_the_g1_spec():
     assert robot.SPEC is G1 and robot.JOINT_NAMES == G1.joint_names and len(robot.JOINT_NAMES) == 23
     assert robot.MODEL_FILE == G1.model_file and robot.KP == dict(G1.kp)
     assert H1.num_joints == 19 and H1.keypoint_bodies["left_wrist"] == "left_hand_sphere_link"
+

@@ -1,5 +1,5 @@
 <mujoco model="g1_23dof">
-  <!-- Written by tools/make_g1_model.py from the Unitree G1 29-DoF description (Apache-2.0, via holosoma); wrists locked; primitive geometry. Do not edit by hand. -->
+  <!-- Written by tools/make_robot_model.py from the Unitree G1 29-DoF description (Apache-2.0, via holosoma); wrists locked; primitive geometry. Do not edit by hand. -->
   <compiler angle="radian" autolimits="true" />
   <worldbody>
     <body name="pelvis" pos="0 0 0.78422">

@@ -1,5 +1,5 @@
 <mujoco model="h1_19dof">
-  <!-- Written by tools/make_g1_model.py from the Unitree H1 19-DoF description (Apache-2.0, holosoma-retargeting 0.1.0); primitive geometry. Do not edit by hand. -->
+  <!-- Written by tools/make_robot_model.py from the Unitree H1 19-DoF description (Apache-2.0, holosoma-retargeting 0.1.0); primitive geometry. Do not edit by hand. -->
   <compiler angle="radian" autolimits="true" />
   <worldbody>
     <body name="pelvis" pos="0 0 1.03423">

@@ -2,10 +2,8 @@
 
 Run once per robot by a developer (the output is committed; nothing reads the reference at run time):
 
-    python tools/make_g1_model.py g1 ../shared/data/reference/g1/g1_29dof.xml models/g1/g1_23dof.xml
-    python tools/make_g1_model.py h1 ../shared/data/reference/h1/h1_19dof.urdf models/h1/h1_19dof.xml
-
-(The file keeps its first robot's name: the G1 model's header names it, and that file stays byte-identical.)
+    python tools/make_robot_model.py g1 ../shared/data/reference/g1/g1_29dof.xml models/g1/g1_23dof.xml
+    python tools/make_robot_model.py h1 ../shared/data/reference/h1/h1_19dof.urdf models/h1/h1_19dof.xml
 
 What it does, and why:
 - keeps the kinematic tree, joint axes, limits, masses and inertias of the reference description (a URDF is read
@@ -305,7 +303,7 @@ class ModelWriter:
     def model(self) -> ET.Element:
         """The whole <mujoco> element."""
         model = ET.Element("mujoco", model=self.spec.name)
-        model.append(ET.Comment(f" Written by tools/make_g1_model.py from {self.table.source}; "
+        model.append(ET.Comment(f" Written by tools/make_robot_model.py from {self.table.source}; "
                                 "primitive geometry. Do not edit by hand. "))
         model.append(ET.Element("compiler", angle="radian", autolimits="true"))
         world = ET.SubElement(model, "worldbody")
