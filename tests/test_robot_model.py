@@ -165,3 +165,21 @@ def test_robot_py_is_the_g1_spec():
     assert robot.MODEL_FILE == G1.model_file and robot.KP == dict(G1.kp)
     assert H1.num_joints == 19 and H1.keypoint_bodies["left_wrist"] == "left_hand_sphere_link"
 
+
+def test_the_g1_spec_is_the_robot_its_committed_policies_and_network_were_made_for():
+    """The facts robot.py held before robots were data, as the committed student and teacher metadata and the
+    retargeting checkpoint recorded them when they were written: the G1 spec must still be that robot."""
+    import json
+
+    import torch
+
+    for kind in ("student", "teacher"):
+        meta = json.loads((models_dir() / "policy" / f"{kind}.json").read_text())
+        assert meta["robot"] == G1.name and tuple(meta["joint_names"]) == G1.joint_names
+        assert meta["kp"] == [G1.kp[n] for n in G1.joint_names] and meta["kd"] == [G1.kd[n] for n in G1.joint_names]
+        assert np.allclose(meta["default_pose"], G1.default_qpos()[7:]) and meta["control_period_s"] == 0.02
+    payload = torch.load(models_dir() / G1.retarget_weights, map_location="cpu", weights_only=True)
+    assert payload.get("robot", G1.name) == G1.name
+    state = payload["state_dict"]  # the joint range its tanh head was built on
+    assert np.allclose(state["joint_mid"] - state["joint_half"], G1.position_lower, atol=1e-6)
+    assert np.allclose(state["joint_mid"] + state["joint_half"], G1.position_upper, atol=1e-6)
