@@ -39,7 +39,9 @@ from vpa_drake.retarget.qp import solve_qp
 from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id, quat_velocity_map
 from vpa_drake.retarget.targets import TargetConfig, Targets, make_targets
 from vpa_drake.robots import G1, RobotSpec
-from vpa_drake.robots.spec import LIMB_BONES, QPOS_ROOT_POS, QPOS_ROOT_QUAT
+from vpa_drake.robots.spec import (
+    LIMB_BONES, QPOS_ROOT_POS, QPOS_ROOT_QUAT, QVEL_ROOT_ANGULAR_BODY, QVEL_ROOT_LINEAR,
+)
 from vpa_drake.sim.plant import parse_robot, qpos_to_drake_order
 
 # Bumped when the retargeter's output changes for the same config (a library rebuilt by another version redoes its
@@ -288,8 +290,9 @@ class IKRetargeter:
         w = self._frame_weights
         finite_lo, finite_hi = np.isfinite(lower), np.isfinite(upper)
         tangent = np.eye(len(start), model.nv, -1)  # d qpos / d qvel: identity but for the quaternion block
-        tangent[:3, :3] = np.eye(3)
-        joint_normals = np.vstack([np.eye(model.nv)[6:], -np.eye(model.nv)[6:]])
+        tangent[QPOS_ROOT_POS, QVEL_ROOT_LINEAR] = np.eye(3)
+        joints, joint_rates = self.spec.qpos_joints, self.spec.qvel_joints
+        joint_normals = np.vstack([np.eye(model.nv)[joint_rates], -np.eye(model.nv)[joint_rates]])
         weights = np.zeros(3 * len(self._targets))  # per residual row: its value (tracking), -multiplier (feet)
 
         def evaluate(q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
@@ -300,14 +303,14 @@ class IKRetargeter:
             return values, jac, feet, cost, violation
 
         q = start.copy()  # a unit quaternion within the limits (a constant-velocity start may leave them)
-        q[3:7] /= np.linalg.norm(q[3:7])
+        q[QPOS_ROOT_QUAT] /= np.linalg.norm(q[QPOS_ROOT_QUAT])
         lo, hi = self.spec.position_lower, self.spec.position_upper
-        q[7:] = np.clip(q[7:], lo, hi)
+        q[joints] = np.clip(q[joints], lo, hi)
         values, jac, feet, cost, violation = evaluate(q)
         damping, penalty = 0.0, 0.0
         foot_multipliers = np.zeros(len(lower))
         for iteration in range(c.max_iterations):
-            tangent[3:7, 3:6] = quat_velocity_map(q[3:7]).T / 4
+            tangent[QPOS_ROOT_QUAT, QVEL_ROOT_ANGULAR_BODY] = quat_velocity_map(q[QPOS_ROOT_QUAT]).T / 4
             jr, jf = jac[:m], jac[rows[m:]]
             weights[:m], weights[rows[m:]] = values[:m], foot_multipliers
             hessian = jr.T @ jr + 2 * tangent.T @ (w[:, None] * tangent)  # Gauss-Newton: positive definite
@@ -318,7 +321,7 @@ class IKRetargeter:
                 hessian = newton + (1e-6 - np.linalg.eigvalsh(newton)[0]) * np.eye(model.nv)
             gradient = jr.T @ values[:m] + 2 * tangent.T @ (w * (q - guess))
             normals = np.vstack([joint_normals, jf[finite_lo], -jf[finite_hi]])
-            bounds = np.concatenate([lo - q[7:], q[7:] - hi, (lower - feet)[finite_lo],
+            bounds = np.concatenate([lo - q[joints], q[joints] - hi, (lower - feet)[finite_lo],
                                      (feet - upper)[finite_hi]])
             solution = solve_qp(hessian + damping * np.diag(np.diag(hessian)), gradient, normals, bounds)
             if solution is None:
@@ -326,7 +329,7 @@ class IKRetargeter:
             step, multipliers = solution
             trial = q.copy()
             mujoco.mj_integratePos(model, trial, step, 1.0)
-            trial[7:] = np.clip(trial[7:], lo, hi)
+            trial[joints] = np.clip(trial[joints], lo, hi)
             trial_values, trial_jac, trial_feet, trial_cost, trial_violation = evaluate(trial)
             # L1 merit: a penalty above the multipliers makes the QP step a descent direction (Powell)
             penalty = max(penalty, 2.0 * multipliers.max(initial=0.0))

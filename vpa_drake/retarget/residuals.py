@@ -21,6 +21,7 @@ import numpy as np
 
 from vpa_drake.paths import models_dir
 from vpa_drake.robots import G1, RobotSpec
+from vpa_drake.robots.spec import QPOS_ROOT_POS, QPOS_ROOT_QUAT, QVEL_ROOT_ANGULAR_BODY, QVEL_ROOT_LINEAR
 
 
 @lru_cache(maxsize=None)
@@ -64,6 +65,7 @@ class Residuals:
 
     def __init__(self, layout: TermLayout, spec: RobotSpec = G1) -> None:
         self.model = _model(spec)
+        self.spec = spec
         self.data = mujoco.MjData(self.model)
         self.layout = layout
         chain = _chain_mask(self.model)
@@ -80,7 +82,7 @@ class Residuals:
         """(3n, 7 + J) bool: the qpos entries each residual row can depend on (the root and its body's chain)."""
         chain = self._mask
         out = np.ones((len(chain), self.model.nq), dtype=bool)
-        out[:, 7:] = chain[:, 6:]
+        out[:, self.spec.qpos_joints] = chain[:, self.spec.qvel_joints]
         return np.repeat(out, 3, axis=0)
 
     def evaluate(self, qpos: np.ndarray, targets: np.ndarray, sqrt_weights: np.ndarray, *, velocity: bool = False
@@ -106,9 +108,9 @@ class Residuals:
         if velocity:
             return values, jac_vel
         jac = np.empty((len(values), m.nq))
-        jac[:, 0:3] = jac_vel[:, 0:3]
-        jac[:, 3:7] = jac_vel[:, 3:6] @ quat_velocity_map(qpos[3:7])
-        jac[:, 7:] = jac_vel[:, 6:]
+        jac[:, QPOS_ROOT_POS] = jac_vel[:, QVEL_ROOT_LINEAR]
+        jac[:, QPOS_ROOT_QUAT] = jac_vel[:, QVEL_ROOT_ANGULAR_BODY] @ quat_velocity_map(qpos[QPOS_ROOT_QUAT])
+        jac[:, self.spec.qpos_joints] = jac_vel[:, self.spec.qvel_joints]
         return values, jac
 
     def curvature(self, jac_vel: np.ndarray, weights: np.ndarray) -> np.ndarray:

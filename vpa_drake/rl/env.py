@@ -153,16 +153,17 @@ class TrackingEnv:
         self.episode_length_buf += 1
         r = self._robot()
         qpos, qvel, kp = r.qpos, r.qvel, r.keypoints
-        fails = failures(qpos[:, 0:3], qpos[:, 3:7], kp, ref.root_pos, ref.root_quat, ref.keypoints,
-                         self.cfg.terminations)
+        fails = failures(qpos[:, robot.QPOS_ROOT_POS], qpos[:, robot.QPOS_ROOT_QUAT], kp, ref.root_pos,
+                         ref.root_quat, ref.keypoints, self.cfg.terminations)
         terminated = torch.stack(list(fails.values())).any(0)
         time_out = (self.time >= self.lib.duration[self.clip] - 0.5 * self.dt) | (
             self.episode_length_buf >= self.max_episode_length)
         time_out &= ~terminated
         terms = compute_terms(RewardInputs(
-            joint_pos=qpos[:, 7:], ref_joint_pos=ref.joint_pos, keypoints=kp, ref_keypoints=ref.keypoints,
-            root_lin_vel=qvel[:, 0:3], ref_root_lin_vel=ref.root_lin_vel, root_quat=qpos[:, 3:7],
-            ref_root_quat=ref.root_quat, contact=loaded_now(r.foot_force, robot.BODY_WEIGHT_N),
+            joint_pos=qpos[:, robot.QPOS_JOINTS], ref_joint_pos=ref.joint_pos, keypoints=kp,
+            ref_keypoints=ref.keypoints, root_lin_vel=qvel[:, robot.QVEL_ROOT_LINEAR],
+            ref_root_lin_vel=ref.root_lin_vel, root_quat=qpos[:, robot.QPOS_ROOT_QUAT], ref_root_quat=ref.root_quat,
+            contact=loaded_now(r.foot_force, robot.BODY_WEIGHT_N),
             ref_contact=ref.stance, foot_vel=r.foot_vel, foot_force_mean=r.foot_force_mean,
             ankle_height=kp[:, _ANKLES, 2] - _FLAT_ANKLE_HEIGHT_M, action=action,
             prev_action=self.prev_action, torque=r.torque, arm_distance=r.arm_distance, terminated=terminated,
@@ -174,7 +175,7 @@ class TrackingEnv:
         logged = {**{f"/reward/{k}": v for k, v in terms.items()},
                   **{f"/termination/{k}": v for k, v in fails.items()},
                   "/metrics/keypoint_error_m": (kp - ref.keypoints).norm(dim=-1).mean(-1),
-                  "/metrics/joint_error_rad": (qpos[:, 7:] - ref.joint_pos).abs().mean(-1)}
+                  "/metrics/joint_error_rad": (qpos[:, robot.QPOS_JOINTS] - ref.joint_pos).abs().mean(-1)}
         log = dict(zip(logged, torch.stack([v.float() for v in logged.values()]).mean(1).tolist()))
         self._push()
         reset_ids = torch.nonzero(dones).flatten() if self.auto_reset else torch.zeros(0, dtype=torch.long)

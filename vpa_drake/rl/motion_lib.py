@@ -73,7 +73,8 @@ class MotionLibrary:
         qvel = row[:, 30:59]
         return MotionFrame(
             root_pos=row[:, robot.QPOS_ROOT_POS], root_quat=root_quat, joint_pos=row[:, robot.QPOS_JOINTS],
-            root_lin_vel=qvel[:, 0:3], root_ang_vel=qvel[:, 3:6], joint_vel=qvel[:, 6:],
+            root_lin_vel=qvel[:, robot.QVEL_ROOT_LINEAR], root_ang_vel=qvel[:, robot.QVEL_ROOT_ANGULAR_BODY],
+            joint_vel=qvel[:, robot.QVEL_JOINTS],
             keypoints=row[:, 59:101].reshape(-1, len(robot.KEYPOINT_NAMES), 3),
             stance=torch.where((frac < 0.5)[:, None], row_a[:, _STANCE], row_b[:, _STANCE]) > 0.5,
         )

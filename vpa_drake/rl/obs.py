@@ -47,8 +47,9 @@ class ObsInputs:
         qpos, qvel = t(qpos), t(qvel)
         return cls(
             root_pos=qpos[:, robot.QPOS_ROOT_POS], root_quat=qpos[:, robot.QPOS_ROOT_QUAT],
-            root_lin_vel=qvel[:, 0:3], root_ang_vel=qvel[:, 3:6], joint_pos=qpos[:, robot.QPOS_JOINTS],
-            joint_vel=qvel[:, 6:], prev_action=t(prev_action), ref=ref, keypoints=t(keypoints),
+            root_lin_vel=qvel[:, robot.QVEL_ROOT_LINEAR], root_ang_vel=qvel[:, robot.QVEL_ROOT_ANGULAR_BODY],
+            joint_pos=qpos[:, robot.QPOS_JOINTS], joint_vel=qvel[:, robot.QVEL_JOINTS], prev_action=t(prev_action),
+            ref=ref, keypoints=t(keypoints),
         )
 
 
