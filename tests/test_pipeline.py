@@ -141,9 +141,9 @@ def test_run_on_the_h1_retargets_and_shows_it_and_says_it_is_not_tracked(tmp_pat
     human = make_action("wood_panel_carry", seed=1, real=False)
     human.frames(0, 60).save(source)
     out = tmp_path / "out"
-    assert main(["run", str(source), "--robot", "h1", "--retargeter", "ik", "--output", str(out)]) == 0
+    assert main(["run", str(source), "--robot", "h1", "--output", str(out)]) == 0  # by IK: no H1 network yet
     report = json.loads((out / "report.json").read_text())
-    assert report["robot"] == "h1_19dof" and report["tracked"] is False
+    assert report["robot"] == "h1_19dof" and report["tracked"] is False and report["retargeter"] == "ik"
     motion = RobotMotion.load(out / "wood_panel_carry_robot_motion.npz", H1)
     assert motion.num_frames > 0
     assert (out / "wood_panel_carry_meshcat.html").stat().st_size > 100_000
@@ -158,3 +158,12 @@ def test_run_on_the_h1_with_a_g1_policy_is_refused_saying_so(tmp_path, capsys):
     assert main(["run", str(source), "--robot", "h1", "--policy", policy, "--output", str(tmp_path / "o")]) == 2
     assert "a policy for the g1_23dof cannot drive the h1_19dof" in capsys.readouterr().err
     assert not (tmp_path / "o" / "report.json").exists()
+
+
+def test_run_on_the_h1_by_a_network_it_does_not_have_is_refused_before_any_work(tmp_path, capsys):
+    source = tmp_path / "pipe_carry.npz"
+    make_action("pipe_carry", seed=1, real=False).frames(0, 30).save(source)
+    out = tmp_path / "o"
+    assert main(["run", str(source), "--robot", "h1", "--retargeter", "network", "--output", str(out)]) == 2
+    assert "no retargeting network checkpoint for the h1_19dof" in capsys.readouterr().err
+    assert not out.exists()

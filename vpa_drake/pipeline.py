@@ -53,6 +53,11 @@ def _skeleton_decorator(humans: dict[str, HumanMotion]):
 RETARGETERS = {"network": "network + limb stage", "ik": "Drake IK, the ground truth"}
 
 
+def default_retargeter(robot: RobotSpec) -> str:
+    """The network where the robot has committed weights (the G1), else Drake IK (the H1: no network yet)."""
+    return "network" if (models_dir() / robot.retarget_weights).is_file() else "ik"
+
+
 def _retarget_function(kind: str, robot: RobotSpec = G1) -> Callable[[HumanMotion], RobotMotion]:
     """HumanMotion -> the robot's RobotMotion at 50 fps by the `RETARGETERS` kind."""
     if kind == "ik":
@@ -157,7 +162,7 @@ def retarget_and_show(humans: dict[str, HumanMotion], output_dir: Path, *, robot
 def run_pipeline(
     input_path: str | Path, output_dir: str | Path, *, policy: str | Path | None = None,
     simulators: tuple[str, ...] = ("drake",), kind: str | None = None, fov_deg: float | None = None,
-    retargeter: str = "network", console: Console | None = None, gate: Gate | None = None, robot: RobotSpec = G1,
+    retargeter: str | None = None, console: Console | None = None, gate: Gate | None = None, robot: RobotSpec = G1,
 ) -> dict:
     """Video / image / BVH / C3D / npz -> verified report in output_dir (another robot than the G1: retargeted and
     shown, `retarget_and_show`; a `policy` given for it must be that robot's)."""
@@ -165,6 +170,7 @@ def run_pipeline(
 
     console = console or Console()
     input_path, output_dir = Path(input_path), Path(output_dir)
+    retargeter = retargeter or default_retargeter(robot)
     if robot is G1:
         policy = resolve_policy(policy)
     elif policy is not None:

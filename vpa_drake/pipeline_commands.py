@@ -16,8 +16,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("input", help="video (.mp4 ...), image or image folder, .bvh, .c3d or .npz")
     run.add_argument("--kind", default=None, help="input type (bvh, c3d, npz, video) when the extension misleads")
     run.add_argument("--fov-deg", type=FOV_DEG, default=None, help="camera field of view across the long side (video)")
-    run.add_argument("--retargeter", choices=("network", "ik"), default="network",  # pipeline.RETARGETERS (a test keeps them equal)
-                     help="human -> robot: the learned network with its limb stage (default) or the Drake IK ground truth")
+    run.add_argument("--retargeter", choices=("network", "ik"), default=None,  # pipeline.RETARGETERS (a test keeps them equal)
+                     help="human -> robot: the learned network with its limb stage (default where the robot has "
+                          "one committed: the G1) or the Drake IK ground truth (the default for the H1)")
     run.add_argument("--robot", choices=sorted(ROBOTS), default="g1",
                      help="the robot (default g1); another is retargeted and shown in Meshcat, not tracked")
     _common(run)
@@ -65,8 +66,9 @@ def _run(args: argparse.Namespace) -> int:
     from vpa_drake.cli import verdict_exit
     from vpa_drake.errors import InputError
     from vpa_drake.fileio import staged_dir
-    from vpa_drake.pipeline import run_pipeline
+    from vpa_drake.pipeline import default_retargeter, run_pipeline
     from vpa_drake.pose.readers import motion_kind
+    from vpa_drake.retarget.network import load_net
 
     from vpa_drake.robots import G1, get_robot
 
@@ -74,10 +76,13 @@ def _run(args: argparse.Namespace) -> int:
         raise InputError(f"input not found: {args.input}")
     motion_kind(args.input, args.kind)
     robot = get_robot(args.robot)
+    retargeter = args.retargeter or default_retargeter(robot)
+    if retargeter == "network":
+        load_net(robot=robot)  # before any work: the robot has a network
     policy, simulators, gate = _checked(args, (args.input,), robot)
     with staged_dir(args.output) as out:
         report = run_pipeline(args.input, out, policy=policy, simulators=simulators, kind=args.kind,
-                              fov_deg=args.fov_deg, retargeter=args.retargeter, gate=gate, robot=robot)
+                              fov_deg=args.fov_deg, retargeter=retargeter, gate=gate, robot=robot)
     if robot is not G1:  # retargeted and shown, not tracked: no verdict
         print(f"output: {args.output}/report.json")
         return 0

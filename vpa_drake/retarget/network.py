@@ -189,7 +189,8 @@ def load_net(path: str | os.PathLike | None = None, robot: RobotSpec | None = No
 
     path = Path(path) if path is not None else models_dir() / (robot or G1).retarget_weights
     if not path.is_file():
-        raise InputError(f"{path}: no retargeting network checkpoint (train one with `vpa train-retargeter`)")
+        raise InputError(f"{path}: no retargeting network checkpoint for the {(robot or G1).name} (train one with "
+                         "`vpa train-retargeter`, or retarget by IK)")
     payload = load_torch(path, "retargeting network checkpoint")
     try:
         spec = get_robot(str(payload.get("robot", G1.name))) if isinstance(payload, dict) else G1
