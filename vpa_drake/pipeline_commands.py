@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from vpa_drake.robots import ROBOTS
+from vpa_drake.robots import ROBOTS, RobotSpec
 from vpa_drake.validation import FOV_DEG, SEED
 
 
@@ -38,7 +38,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--output", required=True, help="output folder (replaced as a whole when the run completes)")
 
 
-def _checked(args: argparse.Namespace, inputs: tuple, robot=None) -> tuple:
+def _checked(args: argparse.Namespace, inputs: tuple, robot: RobotSpec | None = None) -> tuple:
     """(policy path, simulators, gate) after every check that needs no work: the policy loads and fits `robot` (a
     vpa_drake.robots spec, the G1 by default; for another robot a policy is optional, and one given must be its),
     the simulators are known, the gate loads, the output folder can take the result."""
@@ -69,7 +69,6 @@ def _run(args: argparse.Namespace) -> int:
     from vpa_drake.pipeline import default_retargeter, run_pipeline
     from vpa_drake.pose.readers import motion_kind
     from vpa_drake.retarget.network import load_net
-
     from vpa_drake.robots import G1, get_robot
 
     if not Path(args.input).exists():

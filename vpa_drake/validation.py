@@ -20,11 +20,14 @@ import zipfile
 import zlib
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from vpa_drake.errors import InputError
+
+if TYPE_CHECKING:
+    from vpa_drake.robots import RobotSpec
 
 # Frame rates (fps) a motion file may state: below 1 fps nothing moves, above 2 kHz no mocap records.
 MIN_FPS, MAX_FPS = 1.0, 2000.0
@@ -234,7 +237,7 @@ def body_height(joints: np.ndarray) -> float:
     return float(np.sum(np.median(segments, axis=0)))
 
 
-def check_robot_plausible(qpos: np.ndarray, what: str, robot=None) -> None:
+def check_robot_plausible(qpos: np.ndarray, what: str, robot: RobotSpec | None = None) -> None:
     """A reference of `robot` (a vpa_drake.robots spec; the G1 by default), (T, 7 + J): pelvis at a plausible height
     and place, joint angles near the robot's limits."""
     from vpa_drake.robots import G1

@@ -58,8 +58,8 @@ def _stand(args: argparse.Namespace) -> int:
     with staged_dir(scenario.output_dir) as out:
         metrics = run(scenario, out, spec)
     print(json.dumps(metrics, indent=2))
-    print(f"the {spec.name} {'FELL' if metrics['fell'] else 'stood'} for {metrics['duration_s']:.1f} s in {args.simulator}; "
-          f"wrote {scenario.output_dir}/metrics.json")
+    print(f"the {spec.name} {'FELL' if metrics['fell'] else 'stood'} for {metrics['duration_s']:.1f} s in "
+          f"{args.simulator}; wrote {scenario.output_dir}/metrics.json")
     return 1 if metrics["fell"] else 0
 
 
