@@ -7,6 +7,7 @@ import argparse
 
 from vpa_drake.errors import InputError
 from vpa_drake.learn_commands import add_learn_arguments, run_learn
+from vpa_drake.robots import ROBOTS, RobotSpec
 from vpa_drake.validation import FOV_DEG, SEED
 
 
@@ -18,8 +19,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("input", help="video (.mp4 ...), image or image folder, .bvh, .c3d or .npz")
     run.add_argument("--kind", default=None, help="input type (bvh, c3d, npz, video) when the extension misleads")
     run.add_argument("--fov-deg", type=FOV_DEG, default=None, help="camera field of view across the long side (video)")
-    run.add_argument("--retargeter", choices=("network", "ik"), default="network",  # pipeline.RETARGETERS (a test keeps them equal)
-                     help="human -> G1: the learned network with its limb stage (default) or the Drake IK ground truth")
+    run.add_argument("--retargeter", choices=("network", "ik"), default=None,  # pipeline.RETARGETERS (a test keeps them equal)
+                     help="human -> robot: the learned network with its limb stage (default where the robot has "
+                          "one committed: the G1) or the Drake IK ground truth (the default for the H1)")
+    run.add_argument("--robot", choices=sorted(ROBOTS), default="g1",
+                     help="the robot (default g1); another is retargeted and shown in Meshcat, not tracked")
     _common(run)
     run.add_argument("--learn", action="store_true", help="if the policy fails the clip, learn it (`vpa learn`)")
     add_learn_arguments(run)
@@ -39,20 +43,25 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--output", required=True, help="output folder (replaced as a whole when the run completes)")
 
 
-def _checked(args: argparse.Namespace, inputs: tuple) -> tuple:
-    """(policy path, simulators, gate) after every check that needs no work: the policy loads and fits this robot,
+def _checked(args: argparse.Namespace, inputs: tuple, robot: RobotSpec | None = None) -> tuple:
+    """(policy path, simulators, gate) after every check that needs no work: the policy loads and fits `robot` (a
+    vpa_drake.robots spec, the G1 by default; for another robot a policy is optional, and one given must be its),
     the simulators are known, the gate loads, the output folder can take the result."""
     from vpa_drake.gate import load_gate
     from vpa_drake.pipeline import resolve_policy
     from vpa_drake.rl.export import load_policy
+    from vpa_drake.robots import G1
     from vpa_drake.sim.verify import SIMULATORS
     from vpa_drake.validation import check_output_dir, parse_simulators
 
+    robot = robot or G1
     simulators = parse_simulators(args.simulators, SIMULATORS, required="drake")
-    policy = resolve_policy(args.policy)
-    load_policy(policy)
+    policy = resolve_policy(args.policy) if robot is G1 or args.policy is not None else None
+    if policy is not None:
+        load_policy(policy, robot=robot)  # a G1 policy is refused on another robot, saying so
     gate = load_gate(args.gate)
-    check_output_dir(args.output, inputs=(*inputs, policy, policy.with_suffix(".json"), args.gate))
+    policy_files = (policy, policy.with_suffix(".json")) if policy is not None else ()
+    check_output_dir(args.output, inputs=(*inputs, *policy_files, args.gate))
     return policy, simulators, gate
 
 
@@ -61,10 +70,14 @@ def _run(args: argparse.Namespace) -> int:
 
     from vpa_drake.cli import verdict_exit
     from vpa_drake.fileio import staged_dir
-    from vpa_drake.pipeline import run_pipeline
+    from vpa_drake.pipeline import default_retargeter, run_pipeline
     from vpa_drake.pose.readers import motion_kind
+    from vpa_drake.retarget.network import load_net
+    from vpa_drake.robots import G1, get_robot
 
     if args.learn:
+        if args.robot != "g1":
+            raise InputError(f"--learn trains G1 policies only; --robot {args.robot} is retargeted, not tracked")
         return run_learn(args)
     given = [o for o, v in (("--budget-min", args.budget_min), ("--resume", args.resume), ("--library", args.library),
                             ("--no-library", args.no_library), ("--learn-config", args.learn_config)) if v]
@@ -73,10 +86,17 @@ def _run(args: argparse.Namespace) -> int:
     if not Path(args.input).exists():
         raise InputError(f"input not found: {args.input}")
     motion_kind(args.input, args.kind)
-    policy, simulators, gate = _checked(args, (args.input,))
+    robot = get_robot(args.robot)
+    retargeter = args.retargeter or default_retargeter(robot)
+    if retargeter == "network":
+        load_net(robot=robot)  # before any work: the robot has a network
+    policy, simulators, gate = _checked(args, (args.input,), robot)
     with staged_dir(args.output) as out:
         report = run_pipeline(args.input, out, policy=policy, simulators=simulators, kind=args.kind,
-                              fov_deg=args.fov_deg, retargeter=args.retargeter, gate=gate)
+                              fov_deg=args.fov_deg, retargeter=retargeter, gate=gate, robot=robot)
+    if robot is not G1:  # retargeted and shown, not tracked: no verdict
+        print(f"output: {args.output}/report.json")
+        return 0
     print(f"report: {args.output}/report.md")
     return verdict_exit(report["summary"]["passed"], report["summary"]["actions"])
 
