@@ -59,14 +59,19 @@ def from_data(schema: type, data: typing.Any, where: str) -> typing.Any:
     unknown = sorted(str(k) for k in set(data) - set(names))
     if unknown:
         raise InputError(f"{where}: unknown key(s) {unknown} (known: {sorted(names)})")
-    kwargs = {key: _value(hints[key], value, f"{where}.{key}") for key, value in data.items()}
+    required = [f.name for f in dataclasses.fields(schema)
+                if f.init and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]
+    missing = [name for name in required if name not in data]
+    if missing:
+        raise InputError(f"{where}: missing required key(s) {missing}")
+    kwargs = {key: value_of(hints[key], value, f"{where}.{key}") for key, value in data.items()}
     try:
         return schema(**kwargs)
     except (ValueError, TypeError) as err:
         raise InputError(f"{where}: {err}") from None
 
 
-def _value(hint: typing.Any, value: typing.Any, where: str) -> typing.Any:
+def value_of(hint: typing.Any, value: typing.Any, where: str) -> typing.Any:
     """`value` checked (and converted where lossless: int -> float, list -> tuple) against the type `hint`."""
     origin, args = typing.get_origin(hint), typing.get_args(hint)
     if dataclasses.is_dataclass(hint):
@@ -77,7 +82,7 @@ def _value(hint: typing.Any, value: typing.Any, where: str) -> typing.Any:
         errors = []
         for arg in (a for a in args if a is not type(None)):
             try:
-                return _value(arg, value, where)
+                return value_of(arg, value, where)
             except InputError as err:
                 errors.append(str(err))
         raise InputError(errors[0] if len(errors) == 1 else f"{where}: {value!r} matches none of {args}")
@@ -91,15 +96,15 @@ def _value(hint: typing.Any, value: typing.Any, where: str) -> typing.Any:
         if origin is tuple and args and args[-1] is not Ellipsis:
             if len(value) != len(args):
                 raise InputError(f"{where}: expected {len(args)} values, got {len(value)}")
-            return tuple(_value(a, v, f"{where}[{i}]") for i, (a, v) in enumerate(zip(args, value)))
+            return tuple(value_of(a, v, f"{where}[{i}]") for i, (a, v) in enumerate(zip(args, value)))
         item = args[0] if args else typing.Any
-        items = [_value(item, v, f"{where}[{i}]") for i, v in enumerate(value)]
+        items = [value_of(item, v, f"{where}[{i}]") for i, v in enumerate(value)]
         return tuple(items) if origin is tuple else items
     if origin is dict:
         if not isinstance(value, dict):
             raise InputError(f"{where}: expected a mapping, got {type(value).__name__}")
         key_type, value_type = args or (typing.Any, typing.Any)
-        return {_value(key_type, k, f"{where}"): _value(value_type, v, f"{where}.{k}") for k, v in value.items()}
+        return {value_of(key_type, k, f"{where}"): value_of(value_type, v, f"{where}.{k}") for k, v in value.items()}
     if hint is typing.Any:
         return value
     if hint is bool:

@@ -45,6 +45,11 @@ def test_unknown_catalogue_key_is_a_clear_error(tmp_path):
     bad.write_text(yaml.safe_dump(raw))
     with pytest.raises(InputError, match="expected 3 values"):
         read_catalogue(bad)
+    raw["postures"]["free"]["load"]["hand"] = [0.0, 1.0, 0.0]
+    raw["actions"][3].pop("name")
+    bad.write_text(yaml.safe_dump(raw))
+    with pytest.raises(InputError, match=r"actions\[3\]: missing required key\(s\) \['name'\]"):
+        read_catalogue(bad)
 
 
 @pytest.mark.parametrize("seed", [0, 7])

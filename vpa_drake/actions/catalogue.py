@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-import types
 import typing
 from dataclasses import dataclass
 from functools import lru_cache
@@ -14,6 +12,7 @@ from typing import Any
 import yaml
 
 from vpa_drake.actions.upper import Posture
+from vpa_drake.config import from_data, value_of
 from vpa_drake.errors import InputError
 
 SOURCES = ("parametric", "recording")
@@ -95,51 +94,6 @@ class Catalogue:
         return self.suites[name]
 
 
-def _convert(tp: Any, value: Any, where: str) -> Any:
-    """Convert a YAML value to the annotated type `tp`, or raise InputError naming `where`."""
-    if dataclasses.is_dataclass(tp):
-        return build(tp, value, where)
-    origin, args = typing.get_origin(tp), typing.get_args(tp)
-    if origin in (typing.Union, types.UnionType):
-        if value is None and type(None) in args:
-            return None
-        return _convert(next(a for a in args if a is not type(None)), value, where)
-    if origin is tuple:
-        if not isinstance(value, list):
-            raise InputError(f"{where}: expected a list, got {value!r}")
-        if args[-1] is not Ellipsis and len(value) != len(args):
-            raise InputError(f"{where}: expected {len(args)} values, got {len(value)}")
-        return tuple(_convert(args[0], v, f"{where}[{i}]") for i, v in enumerate(value))
-    if origin is dict:
-        if not isinstance(value, dict):
-            raise InputError(f"{where}: expected a mapping, got {value!r}")
-        return {str(k): _convert(args[1], v, f"{where}.{k}") for k, v in value.items()}
-    if tp is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InputError(f"{where}: expected a number, got {value!r}")
-        return float(value)
-    if not isinstance(value, tp):
-        raise InputError(f"{where}: expected {tp.__name__}, got {value!r}")
-    return value
-
-
-def build(cls: type, raw: Any, where: str) -> Any:
-    """Build dataclass `cls` from a YAML mapping, rejecting unknown keys and missing required ones."""
-    if not isinstance(raw, dict):
-        raise InputError(f"{where}: expected a mapping, got {raw!r}")
-    hints = typing.get_type_hints(cls)
-    names = [f.name for f in dataclasses.fields(cls)]
-    unknown = sorted(set(raw) - set(names))
-    if unknown:
-        raise InputError(f"{where}: unknown key(s) {unknown}; allowed keys: {names}")
-    required = [f.name for f in dataclasses.fields(cls)
-                if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]
-    missing = [n for n in required if n not in raw]
-    if missing:
-        raise InputError(f"{where}: missing required key(s) {missing}")
-    return cls(**{k: _convert(hints[k], v, f"{where}.{k}") for k, v in raw.items()})
-
-
 def parse_catalogue(raw: Any, where: str) -> Catalogue:
     """Build a Catalogue from the parsed YAML document and check its cross references."""
     if not isinstance(raw, dict):
@@ -147,7 +101,7 @@ def parse_catalogue(raw: Any, where: str) -> Catalogue:
     entries = raw.get("actions")
     if not isinstance(entries, list):
         raise InputError(f"{where}: 'actions' must be a list")
-    actions = [build(Action, e, f"{where}: actions[{i}]") for i, e in enumerate(entries)]
+    actions = [from_data(Action, e, f"{where}: actions[{i}]") for i, e in enumerate(entries)]
     doc = dict(raw, actions={a.name: a for a in actions})
     if len(doc["actions"]) != len(actions):
         raise InputError(f"{where}: duplicate action names")
@@ -156,10 +110,10 @@ def parse_catalogue(raw: Any, where: str) -> Catalogue:
     if unknown:
         raise InputError(f"{where}: unknown top-level key(s) {unknown}; allowed: {sorted(hints)}")
     cat = Catalogue(
-        fps=_convert(float, doc.get("fps"), f"{where}: fps"),
-        postures=_convert(hints["postures"], doc.get("postures"), f"{where}: postures"),
+        fps=value_of(float, doc.get("fps"), f"{where}: fps"),
+        postures=value_of(hints["postures"], doc.get("postures"), f"{where}: postures"),
         actions=doc["actions"],
-        suites=_convert(hints["suites"], doc.get("suites", {}), f"{where}: suites"),
+        suites=value_of(hints["suites"], doc.get("suites", {}), f"{where}: suites"),
     )
     for a in actions:
         if a.posture not in cat.postures:
