@@ -8,6 +8,7 @@ from vpa_drake.errors import InputError
 from vpa_drake.evaluation import RunLog
 from vpa_drake.paths import models_dir
 from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.rl.config import RewardScales
 
 T = np.arange(200) * 0.01
 
@@ -59,11 +60,30 @@ def test_reward_terms_on_a_log_that_tracks_perfectly():
                  pelvis_quat_wxyz=np.tile([1.0, 0, 0, 0], (5, 1)), foot_force_n=force,
                  support_margin_m=np.full(5, 0.05), foot_velocity=np.zeros((5, 2, 3)), wall_time_s=0.1,
                  reference_stance=np.tile([True, False], (5, 1)))
-    terms = analysis.logged_reward_terms(log)
+    scales = RewardScales()
+    terms = analysis.logged_reward_terms(log, scales)
     assert np.allclose(terms["keypoint_tracking"], 1.0) and np.allclose(terms["upper_body_coherence"], 1.0)
     assert np.allclose(terms["feet_air_time"], 0.0) and np.allclose(terms["feet_slip"], 0.0)
     moving = RunLog(**{**log.__dict__, "foot_velocity": np.full((5, 2, 3), 0.5)})
-    assert np.allclose(analysis.logged_reward_terms(moving)["feet_slip"], 0.5)  # the loaded foot only
+    assert np.allclose(analysis.logged_reward_terms(moving, scales)["feet_slip"], 0.5)  # the loaded foot only
+    shifted = RunLog(**{**log.__dict__, "keypoints": kp + [0.1, 0.0, 0.0]})  # 10 cm off: the kernel width decides
+    narrow = analysis.logged_reward_terms(shifted, RewardScales(keypoint_sigma_m=0.10))["keypoint_tracking"]
+    assert np.allclose(narrow, np.exp(-1.0)) and (analysis.logged_reward_terms(shifted, scales)["keypoint_tracking"] > narrow).all()
+
+
+def test_training_rewards_come_from_the_policy_or_else_the_committed_recipe(tmp_path):
+    import json
+
+    from vpa_drake.rl.config import EnvConfig, to_dict
+
+    (tmp_path / "report.json").write_text(json.dumps({"actions": {}, "policy_training": {"samples": 1}}))
+    scales, weights, source = analysis.training_rewards(tmp_path)
+    assert scales.keypoint_sigma_m == 0.10 and weights.feet_slip == -10.0 and "teacher.yaml" in source
+    env = to_dict(EnvConfig())
+    env["reward_scales"]["keypoint_sigma_m"] = 0.2
+    (tmp_path / "report.json").write_text(json.dumps({"actions": {}, "policy_training": {"env": env}}))
+    scales, weights, source = analysis.training_rewards(tmp_path)
+    assert scales.keypoint_sigma_m == 0.2 and weights == EnvConfig().reward_weights and "metadata" in source
 
 
 def robot_rest_keypoints() -> np.ndarray:

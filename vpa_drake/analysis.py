@@ -39,18 +39,36 @@ def stance_phases(contact: np.ndarray, times: np.ndarray) -> dict[str, list[tupl
             for i, side in enumerate(SIDES)}
 
 
-def logged_reward_terms(log) -> dict[str, np.ndarray]:
-    """The training reward terms computable from a RunLog, per sample (T,), by vpa_drake.rl.rewards itself.
+def training_rewards(folder) -> tuple:
+    """(RewardScales, RewardWeights, where they come from) that the policy of a `vpa verify` / `vpa run` output
+    folder trained with: its metadata's env config when the policy carries one, else the committed teacher
+    recipe's (systems/training/teacher.yaml: a student is distilled from that teacher's actions)."""
+    import json
+    from pathlib import Path
+
+    from vpa_drake.paths import systems_dir
+    from vpa_drake.rl.config import EnvConfig, from_dict, load_config
+
+    training = json.loads((Path(folder) / "report.json").read_text()).get("policy_training", {})
+    if "env" in training:
+        env, source = from_dict(EnvConfig, training["env"], f"{folder}: policy_training.env"), "the policy's metadata"
+    else:
+        recipe = systems_dir() / "training" / "teacher.yaml"
+        env, source = load_config(recipe).env, f"{recipe.name} (the policy carries no env config)"
+    return env.reward_scales, env.reward_weights, source
+
+
+def logged_reward_terms(log, scales) -> dict[str, np.ndarray]:
+    """The training reward terms computable from a RunLog, per sample (T,), by vpa_drake.rl.rewards itself,
+    with the kernel widths and thresholds `scales` (`training_rewards`: those the policy trained with).
 
     Contact follows the training rule (the loaded-foot rule for the robot, the reference's stance from the log);
-    terms needing actions are not in a log. The scales are the env config's defaults.
+    terms needing actions are not in a log.
     """
     import torch
 
     from vpa_drake.rl import rewards
-    from vpa_drake.rl.config import EnvConfig
 
-    scales = EnvConfig().reward_scales
     tensor = lambda a: torch.as_tensor(np.asarray(a), dtype=torch.float32)  # noqa: E731
     kp, ref_kp = tensor(log.keypoints), tensor(log.reference_keypoints)
     contact = torch.as_tensor(loaded_feet(log))
