@@ -1,8 +1,26 @@
 """The `vpa` command line: each subpackage registers its own commands.
 
 A command module exposes `register(subparsers)`, which adds its parsers and sets `func` (called with the
-parsed args; its return value is the exit code). Heavy imports stay inside the command functions so
-`vpa --help` is instant.
+parsed args; its return value is the exit code). Heavy imports stay inside the command functions.
+
+Where each command lives (registered in -> implemented by):
+  demo, run            pipeline_commands -> pipeline.py (run_demo, run_pipeline)
+  learn                learn_commands -> learn.py, learn_report.py
+  pose                 pose/commands -> pose/readers.py (mocap), pose/video.py (video, images), pose/multiview.py
+  eval-pose            pose/eval_commands -> pose/evaluation.py
+  train-lifter, combine-lifters
+                       pose/eval_commands -> pose/lifter_training.py, pose/lifter_ensembles.py
+  actions list|make    actions/commands -> actions/generate.py
+  retarget, retarget-all
+                       retarget/commands -> retarget/ik.py (IK), retarget/network.py (the network)
+  train-retargeter, eval-retarget
+                       retarget/commands -> retarget/train.py, retarget/evaluate.py
+  library build|list   library/commands -> library/build.py
+  train teacher|student|curves
+                       rl/commands -> rl/train.py, rl/curves.py
+  track, export-onnx   rl/commands -> rl/track.py, rl/export.py
+  stand                sim/commands -> sim/stand.py (Drake), rl/stand_mujoco.py (MuJoCo)
+  verify               sim/commands -> sim/verify.py
 
 Exit status: 0 pass (or done), 1 a verdict failed (an action fails in Drake, a tracked clip or a stand run
 failed), 2 bad input (options, files, output paths; one line naming the file and field), 3 an internal error

@@ -26,7 +26,6 @@ def mocap_dirs(given: list[str] | None) -> tuple[Path, ...]:
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `train-lifter`, `combine-lifters` and `eval-pose` commands."""
     from vpa_drake.pose.lifter_clips import PoseMixConfig
-    from vpa_drake.pose.lifter_training import TrainLifterConfig
 
     t = subparsers.add_parser(
         "train-lifter",
@@ -40,8 +39,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     t.add_argument("-o", "--output", default="models/pose/lifter.pt", help="checkpoint path")
     t.add_argument("--log-dir", default="runs/lifter", help="TensorBoard log folder")
     t.add_argument("--steps", type=COUNT, default=3000, help="optimizer steps")
-    t.add_argument("--learning-rate", dest="learning_rate", type=number(0.0, 1.0, lo_open=True), default=TrainLifterConfig.learning_rate,
-                   help="peak of the one-cycle schedule (default %(default)s; lower, e.g. 1e-4, to fine-tune)")
+    t.add_argument("--learning-rate", dest="learning_rate", type=number(0.0, 1.0, lo_open=True), default=None,
+                   help="peak of the one-cycle schedule (default: TrainLifterConfig.learning_rate; lower, e.g. 1e-4, to "
+                        "fine-tune)")
     t.add_argument("--init", default=None, metavar="CHECKPOINT", help="start from this lifter (one network or an ensemble, "
                    "e.g. the committed models/pose/lifter.pt) instead of random weights: to fine-tune")
     t.add_argument("--own", nargs="+", default=(), metavar="DIR", help="folders of your own recordings (any mocap format, e.g. "
@@ -104,7 +104,7 @@ def run_train_lifter(args: argparse.Namespace) -> int:
         log_dir=Path(args.log_dir),
         steps=args.steps,
         batch_size=args.batch_size,
-        learning_rate=args.learning_rate,
+        **({} if args.learning_rate is None else {"learning_rate": args.learning_rate}),
         seed=args.seed,
         threads=args.threads,
         mix=PoseMixConfig(own_fraction=args.own_fraction),
