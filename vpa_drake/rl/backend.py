@@ -1,22 +1,30 @@
 """Physics backends of the RL env: N G1 instances stepped in parallel, filling one set of state arrays.
 
-The env's observation, reward and termination math only reads `PhysicsState`; a backend (CPU MuJoCo now,
-MuJoCo Warp on a GPU later) only has to fill it. `MujocoBackend` steps all envs with `mujoco.rollout` on a
-persistent thread pool (the GIL is released inside), one MjModel per env so domain randomisation is per env.
+The env's observation, reward and termination math only reads `PhysicsState`; a backend only has to fill it.
+Both backends share `BatchedBackend`: the model, the host arrays the env reads (`full` in MuJoCo's FULLPHYSICS
+layout, `sensors`, `foot_force_mean`, float64), the held joint targets with their latency, and the values of the
+randomised model fields. `MujocoBackend` steps all envs with `mujoco.rollout` on a persistent thread pool (the GIL
+is released inside), one MjModel per env so domain randomisation is per env; `WarpBackend`
+(vpa_drake/rl/warp_backend.py, the optional `gpu` extra) steps them as one batch of MuJoCo Warp worlds.
 """
 
 from __future__ import annotations
 
 import copy
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
 from mujoco import rollout
 
 from vpa_drake import robot
+from vpa_drake.errors import InputError
 from vpa_drake.rl.mujoco_model import control_substeps, load_model
 from vpa_drake.sim.scenario import MujocoPhysics
+
+if TYPE_CHECKING:
+    from vpa_drake.rl.config import EnvConfig
 
 # Name prefixes of the sensors appended to the model (sensordata order: keypoints, foot velocities, torques,
 # foot normal forces, arm-to-body distances).
@@ -84,25 +92,33 @@ SENSOR_FOOT_FORCE = slice(SENSOR_TORQUE.stop, SENSOR_TORQUE.stop + 2)
 SENSOR_ARM_DISTANCE = slice(SENSOR_FOOT_FORCE.stop, SENSOR_FOOT_FORCE.stop + len(ARM_DISTANCE_PAIRS))
 
 
-class MujocoBackend:
-    """CPU MuJoCo: `num_envs` G1s, one MjModel each (randomisable), stepped by `mujoco.rollout` threads."""
+@dataclass
+class ModelDraw:
+    """Values of the randomised model fields for the envs of one `randomize` call (leading axis: those envs)."""
 
-    def __init__(self, physics: MujocoPhysics, num_envs: int, nthread: int = 2) -> None:
+    friction: np.ndarray  # (n,) sliding friction of every geom
+    body_mass: np.ndarray  # (n, nbody)
+    body_inertia: np.ndarray  # (n, nbody, 3)
+    kp: np.ndarray  # (n, nu) position gain: actuator_gainprm[:, 0] = kp, actuator_biasprm[:, 1] = -kp
+    kd: np.ndarray  # (n, nu) velocity gain: actuator_biasprm[:, 2] = -kd
+    forcerange: np.ndarray  # (n, nu, 2)
+
+
+class BatchedBackend:
+    """What every backend shares: the G1 model with the env's sensors, the host state arrays the env reads, and
+    the joint targets held over each control step. Subclasses step the physics (`step`, `set_state`,
+    `randomize`, `close`)."""
+
+    def __init__(self, physics: MujocoPhysics, num_envs: int) -> None:
         self.base = load_model(physics, edit=add_env_sensors)
         self.substeps = control_substeps(physics)
         self.num_envs = num_envs
-        self.models = [copy.deepcopy(self.base) for _ in range(num_envs)]  # randomised separately
-        self.datas = [mujoco.MjData(self.base) for _ in range(max(nthread, 1))]
-        self.pool = rollout.Rollout(nthread=nthread)
         self.spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
         self.nstate = mujoco.mj_stateSize(self.base, self.spec)
         self.full = np.zeros((num_envs, self.nstate))
         self.sensors = np.zeros((num_envs, self.base.nsensordata))
         self.foot_force_mean = np.zeros((num_envs, 2))
-        self.warmstart = np.zeros((num_envs, self.base.nv))
         self._control = np.zeros((num_envs, self.substeps, self.base.nu))
-        self._out_state = np.zeros((num_envs, self.substeps, self.nstate))
-        self._out_sensors = np.zeros((num_envs, self.substeps, self.base.nsensordata))
         # Columns of qpos and qvel in the FULLPHYSICS state rows (time, qpos, qvel, ...).
         self._qpos = slice(1, 1 + self.base.nq)
         self._qvel = slice(1 + self.base.nq, 1 + self.base.nq + self.base.nv)
@@ -138,14 +154,51 @@ class MujocoBackend:
         """Make `ctrl` (N, 23) the joint targets of the last step (what a latent step holds first; for a resume)."""
         self._control[:] = np.asarray(ctrl, dtype=np.float64)[:, None, :]
 
-    def step(self, ctrl: np.ndarray, latency_substeps: np.ndarray | None = None) -> None:
-        """Hold joint targets `ctrl` (N, 23) for one control period (`substeps` physics steps); with
+    def _set_targets(self, ctrl: np.ndarray, latency_substeps: np.ndarray | None) -> None:
+        """Fill the per-substep targets (N, substeps, 23) of the next control step: `ctrl`, except that with
         `latency_substeps` (N,) an env keeps its previous targets for that many physics steps first."""
         previous = self._control[:, -1].copy()
         self._control[:] = np.asarray(ctrl, dtype=np.float64)[:, None, :]
         if latency_substeps is not None:
             late = np.arange(self.substeps)[None, :] < np.asarray(latency_substeps)[:, None]  # (N, substeps)
             self._control[late] = np.broadcast_to(previous[:, None, :], self._control.shape)[late]
+
+    def add_root_velocity(self, env_ids: np.ndarray, delta: np.ndarray) -> None:
+        """A push: add `delta` (len(env_ids), 3) m/s to the root linear velocity of envs `env_ids`."""
+        self.full[env_ids, self._qvel.start:self._qvel.start + 3] += delta
+
+    def _draw(self, friction: np.ndarray, mass_scale: np.ndarray, kp_scale: np.ndarray, kd_scale: np.ndarray,
+              strength: np.ndarray, payload_kg: np.ndarray) -> ModelDraw:
+        """The randomised field values (arguments as `randomize`'s): one formula for every backend."""
+        n, b = len(friction), self._robot_bodies
+        mass = np.repeat(self.base.body_mass[None], n, axis=0)
+        inertia = np.repeat(self.base.body_inertia[None], n, axis=0)
+        mass[:, b] = self.base.body_mass[b] * mass_scale
+        inertia[:, b] = self.base.body_inertia[b] * mass_scale[:, :, None]
+        mass[:, self._palms] += np.asarray(payload_kg)[:, None] / 2  # a point mass at each wrist body's origin, near the palm
+        kp0 = self.base.actuator_gainprm[:, 0]
+        kd0 = -self.base.actuator_biasprm[:, 2]
+        return ModelDraw(friction=np.asarray(friction, dtype=np.float64), body_mass=mass, body_inertia=inertia,
+                         kp=kp0 * kp_scale, kd=kd0 * kd_scale,
+                         forcerange=self.base.actuator_forcerange * strength[:, :, None])
+
+
+class MujocoBackend(BatchedBackend):
+    """CPU MuJoCo: `num_envs` G1s, one MjModel each (randomisable), stepped by `mujoco.rollout` threads."""
+
+    def __init__(self, physics: MujocoPhysics, num_envs: int, nthread: int = 2) -> None:
+        super().__init__(physics, num_envs)
+        self.models = [copy.deepcopy(self.base) for _ in range(num_envs)]  # randomised separately
+        self.datas = [mujoco.MjData(self.base) for _ in range(max(nthread, 1))]
+        self.pool = rollout.Rollout(nthread=nthread)
+        self.warmstart = np.zeros((num_envs, self.base.nv))
+        self._out_state = np.zeros((num_envs, self.substeps, self.nstate))
+        self._out_sensors = np.zeros((num_envs, self.substeps, self.base.nsensordata))
+
+    def step(self, ctrl: np.ndarray, latency_substeps: np.ndarray | None = None) -> None:
+        """Hold joint targets `ctrl` (N, 23) for one control period (`substeps` physics steps); with
+        `latency_substeps` (N,) an env keeps its previous targets for that many physics steps first."""
+        self._set_targets(ctrl, latency_substeps)
         self.pool.rollout(
             self.models, self.datas, self.full, self._control, nstep=self.substeps, initial_warmstart=self.warmstart,
             state=self._out_state, sensordata=self._out_sensors, control_spec=mujoco.mjtState.mjSTATE_CTRL.value,
@@ -167,10 +220,6 @@ class MujocoBackend:
             self.sensors[i] = data.sensordata
             self.foot_force_mean[i] = data.sensordata[SENSOR_FOOT_FORCE]
 
-    def add_root_velocity(self, env_ids: np.ndarray, delta: np.ndarray) -> None:
-        """A push: add `delta` (len(env_ids), 3) m/s to the root linear velocity of envs `env_ids`."""
-        self.full[env_ids, self._qvel.start:self._qvel.start + 3] += delta
-
     def randomize(self, env_ids: np.ndarray, friction: np.ndarray, mass_scale: np.ndarray,
                   kp_scale: np.ndarray, kd_scale: np.ndarray, strength: np.ndarray, payload_kg: np.ndarray) -> None:
         """Per-env floor/foot friction, link-mass scale (per body), PD gain scale and motor strength (effort-limit
@@ -178,19 +227,28 @@ class MujocoBackend:
 
         friction (n,), mass_scale (n, nbody-1), kp_scale, kd_scale and strength (n, 23), payload_kg (n,).
         """
-        kp0 = self.base.actuator_gainprm[:, 0]
-        kd0 = -self.base.actuator_biasprm[:, 2]
+        draw = self._draw(friction, mass_scale, kp_scale, kd_scale, strength, payload_kg)
         for k, i in enumerate(env_ids):
             m = self.models[i]
-            m.geom_friction[:, 0] = friction[k]
-            m.body_mass[self._robot_bodies] = self.base.body_mass[self._robot_bodies] * mass_scale[k]
-            m.body_inertia[self._robot_bodies] = self.base.body_inertia[self._robot_bodies] * mass_scale[k][:, None]
-            m.body_mass[self._palms] += payload_kg[k] / 2  # a point mass at each wrist body's origin, near the palm
-            m.actuator_gainprm[:, 0] = kp0 * kp_scale[k]
-            m.actuator_biasprm[:, 1] = -kp0 * kp_scale[k]
-            m.actuator_biasprm[:, 2] = -kd0 * kd_scale[k]
-            m.actuator_forcerange[:] = self.base.actuator_forcerange * strength[k][:, None]
+            m.geom_friction[:, 0] = draw.friction[k]
+            m.body_mass[:] = draw.body_mass[k]
+            m.body_inertia[:] = draw.body_inertia[k]
+            m.actuator_gainprm[:, 0] = draw.kp[k]
+            m.actuator_biasprm[:, 1] = -draw.kp[k]
+            m.actuator_biasprm[:, 2] = -draw.kd[k]
+            m.actuator_forcerange[:] = draw.forcerange[k]
 
     def close(self) -> None:
         """Stop the thread pool."""
         self.pool.close()
+
+
+def make_backend(cfg: EnvConfig) -> BatchedBackend:
+    """The physics backend `cfg.backend` names: C MuJoCo threads, or MuJoCo Warp on `cfg.device`."""
+    if cfg.backend == "warp":
+        try:
+            from vpa_drake.rl.warp_backend import WarpBackend  # the optional `gpu` extra
+        except ImportError as err:
+            raise InputError(f"env.backend warp needs MuJoCo Warp ({err}): pip install -e .[gpu]") from err
+        return WarpBackend(cfg.physics, cfg.num_envs, device=cfg.device)
+    return MujocoBackend(cfg.physics, cfg.num_envs, cfg.nthread)

@@ -7,6 +7,7 @@ nested type is an `InputError` naming the key.
 from __future__ import annotations
 
 import dataclasses
+import re
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -15,6 +16,11 @@ from vpa_drake.config import from_data, read_yaml
 from vpa_drake.errors import InputError
 from vpa_drake.sim.scenario import MujocoPhysics
 from vpa_drake.validation import check_config_bounds
+
+# Physics backends of the env (vpa_drake/rl/backend.py: make_backend).
+Backend = typing.Literal["mujoco", "warp"]
+# Where torch or MuJoCo Warp computes: the CPU, the current GPU or GPU N.
+DEVICE = re.compile(r"cpu|cuda(:\d+)?")
 
 
 @dataclass
@@ -132,6 +138,11 @@ class EnvConfig:
     action_clip: float = 10.0
     # Threads of the MuJoCo rollout pool.
     nthread: int = 2
+    # Physics backend: "mujoco" (C MuJoCo, `nthread` rollout threads) or "warp" (MuJoCo Warp, one batch of worlds on
+    # `device`; needs `pip install -e .[gpu]`). Both fill the same state, so observations and rewards are the same.
+    backend: Backend = "mujoco"
+    # Where the "warp" backend steps: "cuda" ("cuda:N") or "cpu". The "mujoco" backend runs on the CPU only.
+    device: str = "cpu"
     physics: MujocoPhysics = field(default_factory=MujocoPhysics)
     randomization: Randomization = field(default_factory=Randomization)
     sampling: Sampling = field(default_factory=Sampling)
@@ -145,6 +156,12 @@ class EnvConfig:
                 raise InputError(f"env.shares[{pattern!r}]: a share is a number in (0, 1], got {share!r}")
         if sum(self.shares.values()) > 1 + 1e-9:
             raise InputError(f"env.shares: the shares add up to {sum(self.shares.values()):g}, more than 1")
+        if self.backend not in typing.get_args(Backend):
+            raise InputError(f"backend: must be one of {list(typing.get_args(Backend))}, got {self.backend!r}")
+        if not DEVICE.fullmatch(self.device):
+            raise InputError(f"device: {self.device!r} is not cpu, cuda or cuda:N")
+        if self.device != "cpu" and self.backend != "warp":
+            raise InputError(f"device: {self.device!r} needs backend warp (the mujoco backend runs on the CPU)")
 
 
 @dataclass
@@ -206,6 +223,12 @@ class TrainConfig:
     checkpoint_every_s: float = 180.0
     # TensorBoard logs and checkpoints go here (relative to the current directory).
     run_dir: str = "runs/teacher"
+    # Where the policy acts and learns: "cpu" or "cuda" (under torchrun: each process's own GPU, cuda:LOCAL_RANK).
+    device: str = "cpu"
+
+    def __post_init__(self) -> None:
+        if not DEVICE.fullmatch(self.device):
+            raise InputError(f"device: {self.device!r} is not cpu, cuda or cuda:N")
 
 
 def from_dict(cls: type, data: dict, where: str) -> typing.Any:

@@ -16,7 +16,7 @@ from vpa_drake import robot
 from vpa_drake.contact import loaded_now
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.rl import obs as O
-from vpa_drake.rl.backend import MujocoBackend, PhysicsState
+from vpa_drake.rl.backend import BatchedBackend, PhysicsState, make_backend
 from vpa_drake.rl.config import EnvConfig
 from vpa_drake.rl.motion_lib import MotionFrame, MotionLibrary
 from vpa_drake.rl.sampling import StartSampler
@@ -33,7 +33,7 @@ class TrackingEnv:
     """N G1s tracking reference clips. `step(actions)` -> (obs, rewards, dones, extras) as rsl_rl expects."""
 
     def __init__(self, cfg: EnvConfig, motions: list[RobotMotion], seed: int = 0,
-                 backend: MujocoBackend | None = None, groups: tuple[str, ...] = O.ALL_GROUPS,
+                 backend: BatchedBackend | None = None, groups: tuple[str, ...] = O.ALL_GROUPS,
                  clip_groups: list[int] | None = None) -> None:
         """`clip_groups`: each motion's index into `cfg.shares` (-1: the rest; default: all), as
         `clips.load_training_clips` gives them."""
@@ -44,7 +44,7 @@ class TrackingEnv:
         self.dt = robot.CONTROL_PERIOD_S
         self.max_episode_length = int(round(cfg.episode_length_s / self.dt))
         self.lib = MotionLibrary(motions)
-        self.backend = backend or MujocoBackend(cfg.physics, cfg.num_envs, cfg.nthread)
+        self.backend = backend or make_backend(cfg)
         self.gen = torch.Generator().manual_seed(seed)
         self.limits = soft_limits(cfg.reward_scales.soft_joint_limit)
         n, nb = self.num_envs, self.backend.base.nbody - 1

@@ -10,7 +10,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
-from pydrake.common.yaml import yaml_load_typed
 
 from vpa_drake import robot
 from vpa_drake.errors import InputError
@@ -117,6 +116,8 @@ SCENARIO_BOUNDS: dict[str, tuple[float, float, bool]] = {
 
 def load_scenario(path: "str | Path | None" = None, **overrides) -> Scenario:
     """Load a scenario YAML (default: systems/stand.yaml) into `Scenario`, then apply keyword overrides."""
+    from pydrake.common.yaml import yaml_load_typed  # here: the RL config imports MujocoPhysics without Drake
+
     path = Path(path) if path is not None else systems_dir() / "stand.yaml"
     if not path.is_file():
         raise InputError(f"scenario file not found: {path}")
