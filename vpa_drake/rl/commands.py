@@ -15,7 +15,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     for kind, text in (("teacher", "PPO teacher with privileged observations"),
                        ("student", "DAgger student distilled from a teacher checkpoint")):
         p = kinds.add_parser(kind, help=text)
-        p.add_argument("--config", required=True, help="training YAML (see vpa_drake/rl/config.py)")
+        p.add_argument("--config", required=True, help="training YAML (see vpa_drake/rl/config.py); several "
+                       "processes: torchrun --nproc-per-node N -m vpa_drake.cli train ...")
         p.add_argument("--resume", action="store_true", help="continue from RUN_DIR/latest.pt")
         p.add_argument("--max-iterations", type=NONNEGATIVE_COUNT, help="override the config's total iterations")
         p.add_argument("--run-dir", help="override the config's run_dir")
@@ -48,6 +49,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _train(args: argparse.Namespace) -> int:
+    import os
+
     import torch
 
     from vpa_drake.rl.config import load_config
@@ -62,8 +65,9 @@ def _train(args: argparse.Namespace) -> int:
     check_writable_dir(cfg.run_dir, "run folder")
     torch.set_num_threads(cfg.torch_threads)
     progress = train(cfg, args.kind, resume=args.resume, show_progress=not args.no_progress)
-    print(f"{args.kind}: iteration {progress['iteration']}, {progress['samples']} samples, "
-          f"{progress['wall_s']:.0f} s; checkpoint {cfg.run_dir}/latest.pt")
+    if os.environ.get("RANK", "0") == "0":  # under torchrun: one line, from the rank that wrote the checkpoint
+        print(f"{args.kind}: iteration {progress['iteration']}, {progress['samples']} samples, "
+              f"{progress['wall_s']:.0f} s; checkpoint {cfg.run_dir}/latest.pt")
     return 0
 
 
