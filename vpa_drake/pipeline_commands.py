@@ -1,5 +1,5 @@
-"""`vpa run` (one video or mocap file, end to end; `--learn` goes on into `vpa learn`) and `vpa demo` (the eight
-construction actions)."""
+"""`vpa run` (one video or mocap file, end to end; `--learn` goes on into `vpa learn`), `vpa batch` (a folder of
+them, as Ray tasks) and `vpa demo` (the eight construction actions)."""
 
 from __future__ import annotations
 
@@ -8,11 +8,11 @@ import argparse
 from vpa_drake.errors import InputError
 from vpa_drake.learn_commands import add_learn_arguments, run_learn
 from vpa_drake.robots import ROBOTS, RobotSpec
-from vpa_drake.validation import FOV_DEG, SEED
+from vpa_drake.validation import COUNT, FOV_DEG, SEED
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add the `run` and `demo` commands."""
+    """Add the `run`, `batch` and `demo` commands."""
     run = sub.add_parser("run", help="video/BVH/C3D/npz -> human motion -> G1 -> policy verified in Drake -> report",
                          description="The whole pipeline on one input; writes motions, report, Meshcat and plots. "
                                      "Exit status 0 when every action passes in Drake, 1 when one fails, 2 bad input.")
@@ -28,6 +28,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("--learn", action="store_true", help="if the policy fails the clip, learn it (`vpa learn`)")
     add_learn_arguments(run)
     run.set_defaults(func=_run)
+    batch = sub.add_parser("batch", help="`vpa run` on every file of a folder as Ray tasks (local Ray or a cluster)",
+                           description="Run the pipeline on each input file of INPUT_DIR in its own Ray task; a bad "
+                                       "file is a failed row, finished files are skipped on a rerun; writes "
+                                       "OUTPUT/summary.md and OUTPUT/summary.json, and each file's outputs in "
+                                       "OUTPUT/<file>/. Needs the batch extra (pip install -e .[batch]). Exit status "
+                                       "0 when every file passes in Drake, 1 when one fails or errors, 2 bad input.")
+    batch.add_argument("input_dir", help="folder of inputs (.bvh, .c3d, .npz, DeepMimic .txt, videos, images)")
+    batch.add_argument("--address", default=None,
+                       help="a running Ray cluster (auto, HOST:PORT or ray://HOST:PORT); default: a local Ray on "
+                            "127.0.0.1")
+    batch.add_argument("--num-cpus", type=COUNT, default=None, help="CPUs of the local Ray (default: all)")
+    batch.add_argument("--retargeter", choices=("network", "ik"), default="network",  # pipeline.RETARGETERS
+                       help="human -> G1: the network with its limb stage (default) or the Drake IK ground truth")
+    _common(batch)
+    batch.set_defaults(func=_batch)
     demo = sub.add_parser("demo", help="the eight construction actions end to end, on a fresh machine (no data needed)",
                           description="Generate the eight evaluated construction actions, retarget them with the "
                                       "network and verify the committed student policy on each in Drake.")
@@ -111,3 +126,22 @@ def _demo(args: argparse.Namespace) -> int:
         report = run_demo(out, policy=policy, simulators=simulators, seed=args.seed, gate=gate)
     print(f"report: {args.output}/report.md")
     return verdict_exit(report["summary"]["passed"], report["summary"]["actions"])
+
+
+def _batch(args: argparse.Namespace) -> int:
+    from vpa_drake.batch import BatchOptions, run_batch
+    from vpa_drake.cli import verdict_exit
+
+    def show(row) -> None:
+        extra = f" ({row.failure})" if row.failure else ""
+        when = " [earlier run]" if row.skipped else f" [{row.wall_s:.0f} s]"
+        print(f"{row.file}: {row.verdict or 'error'}{extra}{when}", flush=True)
+
+    options = BatchOptions(policy=args.policy, simulators=args.simulators, retargeter=args.retargeter, gate=args.gate)
+    rows = run_batch(args.input_dir, args.output, options=options, address=args.address, num_cpus=args.num_cpus,
+                     on_row=show)
+    passed = sum(r.verdict == "pass" for r in rows)
+    errors = sum(r.status == "error" for r in rows)
+    print(f"{len(rows)} files: {passed} pass, {len(rows) - passed - errors} fail, {errors} errors; "
+          f"summary: {args.output}/summary.md")
+    return verdict_exit(passed, len(rows))
