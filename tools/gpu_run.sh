@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
-# The prepared GPU run (issue #28 part 2), on a device machine, in the repo root:
+# The prepared GPU run (issue #28 part 2), on a device machine, in the repo root. NOT YET RUN ON A GPU: no device
+# machine has been lent to this work so far; the first run is its test.
 #
-#   bash tools/gpu_run.sh [BACKEND] [BUDGET_S]
+#   bash tools/gpu_stage.sh                     # here first, once (a machine that reaches PyPI): the wheels
+#   OUT=/some/folder bash tools/gpu_run.sh [BACKEND] [BUDGET_S]
 #
 # BACKEND: mujoco (default: C MuJoCo on the machine's CPU cores, the policy and its update on the GPU) or warp
 # (MuJoCo Warp on the GPU: needs every part of .gpu/warp on the machine, see tools/gpu_stage.sh). BUDGET_S
 # (default 540) is the wall time of this whole script; give the call that runs it a timeout_s about 60 s longer.
 # It installs the staged wheels (.gpu/wheels) and this repo into /tmp/site, resumes the teacher
 # (runs/teacher/latest.pt when carried, else the committed models/policy/checkpoints/teacher_latest.pt), trains
-# 4,096 envs (systems/training/teacher_gpu.yaml) until the budget, and writes to $OUT: throughput.json,
-# progress.jsonl, teacher_policy.onnx + .json, teacher_gpu_latest.pt and run.log.
+# 4,096 envs (systems/training/teacher.yaml's recipe on the GPU, see tools/gpu_train.py) until the budget, and
+# writes to $OUT: throughput.json (card, env steps/s), progress.jsonl, teacher_policy.onnx + .json,
+# teacher_gpu_latest.pt and run.log.
 set -euo pipefail
 T0=$SECONDS
 : "${OUT:?OUT must name the output folder}"
@@ -32,4 +35,23 @@ python3 -m pip install -q --no-index --no-deps --no-build-isolation --ignore-req
   --no-cache-dir --target /tmp/site .
 export PYTHONPATH=/tmp/site PYTHONUNBUFFERED=1
 echo "installed in $((SECONDS - T0)) s"
+# What the image must bring itself (torch with CUDA and the rest of the pyproject's dependencies that training
+# imports): name every missing one at once rather than fail minutes into the run.
+python3 - "$BACKEND" <<'PY'
+import importlib, sys
+need = ["torch", "numpy", "scipy", "yaml", "tqdm", "rich", "onnx", "onnxscript", "tensorboard", "mujoco", "rsl_rl",
+        "tensordict", "vpa_drake"] + (["warp", "mujoco_warp"] if sys.argv[-1] == "warp" else [])
+missing = []
+for name in need:
+    try:
+        importlib.import_module(name)
+    except ImportError as err:
+        missing.append(f"{name} ({err})")
+if missing:
+    sys.exit(f"gpu_run: missing on this machine: {'; '.join(missing)} (stage their wheels in .gpu/wheels)")
+import torch
+if not torch.cuda.is_available():
+    sys.exit(f"gpu_run: torch {torch.__version__} sees no CUDA GPU")
+print(f"torch {torch.__version__}, {torch.cuda.get_device_name(0)}")
+PY
 python3 tools/gpu_train.py --out "$OUT" --backend "$BACKEND" --budget-s $((BUDGET - (SECONDS - T0)))

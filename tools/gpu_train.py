@@ -3,6 +3,12 @@ write the checkpoint, policy, progress and a throughput figure to an output fold
 
     python tools/gpu_train.py --out OUT [--budget-s 540] [--backend warp|mujoco] [--envs 4096]
 
+The recipe is the committed teacher's (systems/training/teacher.yaml: clips, rewards, randomisation), with what a
+GPU run changes: `--envs` envs on `--backend` (MuJoCo Warp on the GPU, or C MuJoCo on the machine's cores), the
+policy and its update on the GPU, and no motion library (out/library does not travel to a device machine; the
+committed clips do). It resumes the committed teacher (or runs/teacher/latest.pt when carried): weights,
+normalisers and optimizer continue; the env starts afresh (another num_envs).
+
 The budget covers this whole process (imports, env build, kernel compilation, training); training stops
 `--reserve-s` before it, which leaves the final checkpoint, ONNX export and copies their time.
 """
@@ -12,6 +18,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import shutil
 import statistics
 import time
@@ -33,19 +40,21 @@ MAX_FILE_BYTES = 15 * 2**20  # what comes back from the device machine: 16 MiB a
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", required=True, help="output folder ($OUT on the device machine)")
-    parser.add_argument("--config", default="systems/training/teacher_gpu.yaml")
+    parser.add_argument("--config", default="systems/training/teacher.yaml")
     parser.add_argument("--budget-s", type=float, default=540.0, help="wall time of this whole process (s)")
     parser.add_argument("--reserve-s", type=float, default=60.0, help="kept for the final save and copies (s)")
     parser.add_argument("--backend", choices=("warp", "mujoco"), default="warp")
     parser.add_argument("--envs", type=int, default=4096)
+    parser.add_argument("--threads", type=int, default=os.cpu_count(), help="CPU threads (C MuJoCo and torch)")
     args = parser.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
 
     cfg = load_config(args.config)
-    env = dataclasses.replace(cfg.env, num_envs=args.envs, backend=args.backend,
-                              device=cfg.env.device if args.backend == "warp" else "cpu")
-    cfg = dataclasses.replace(cfg, env=env)
+    env = dataclasses.replace(cfg.env, num_envs=args.envs, backend=args.backend, library="", nthread=args.threads,
+                              device="cuda" if args.backend == "warp" else "cpu")
+    cfg = dataclasses.replace(cfg, env=env, device="cuda", torch_threads=args.threads, run_dir="runs/teacher_gpu",
+                              checkpoint_every_s=120.0)
     torch.set_num_threads(cfg.torch_threads)
     start = next(p for p in STARTS if p.is_file())
     run_dir = Path(cfg.run_dir)
