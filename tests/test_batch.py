@@ -1,5 +1,6 @@
 """`vpa batch` on a local Ray with 2 CPUs: three short inputs, one corrupt; isolation, summary, resume, loopback."""
 
+import importlib.util
 import ipaddress
 import json
 import re
@@ -9,7 +10,9 @@ import sys
 import numpy as np
 import pytest
 
-pytest.importorskip("ray", reason="Ray is the optional batch extra: pip install -e .[batch]")
+# Not imported here: the local Ray binds to loopback only if vpa_drake.batch sets its switch before the first import.
+pytestmark = pytest.mark.skipif(importlib.util.find_spec("ray") is None,
+                                reason="Ray is the optional batch extra: pip install -e .[batch]")
 
 from vpa_drake.actions import make_action
 from vpa_drake.batch import BatchOptions, run_batch
