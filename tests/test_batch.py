@@ -82,3 +82,20 @@ def test_vpa_help_and_other_commands_do_not_import_ray():
             "'--output', 'o']); print('ray' in sys.modules)")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize("args, mentions", [
+    (["{tmp}/none", "--output", "{tmp}/o"], "input folder not found"),
+    (["{inputs}", "--simulators", "gazebo", "--output", "{tmp}/o"], "--simulators"),
+    (["{inputs}", "--policy", "{tmp}/none.onnx", "--output", "{tmp}/o"], "none.onnx"),
+    (["{inputs}", "--num-cpus", "0", "--output", "{tmp}/o"], "--num-cpus"),
+    (["{inputs}", "--output", "{inputs}/notes.md"], "not a folder"),
+])
+def test_bad_batch_options_are_one_line_before_any_task(inputs, tmp_path, capsys, args, mentions):
+    from test_hostile import assert_bad_input
+
+    from vpa_drake.cli import main
+
+    rc = main(["batch", *(a.format(tmp=tmp_path, inputs=inputs) for a in args)])
+    assert_bad_input(rc, capsys.readouterr().err, mentions)
+    assert not (tmp_path / "o").exists()

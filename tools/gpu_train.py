@@ -45,6 +45,8 @@ def main() -> None:
     parser.add_argument("--reserve-s", type=float, default=60.0, help="kept for the final save and copies (s)")
     parser.add_argument("--backend", choices=("warp", "mujoco"), default="warp")
     parser.add_argument("--envs", type=int, default=4096)
+    parser.add_argument("--run-dir", default="runs/teacher_gpu", help="the run's own folder (checkpoints, logs)")
+    parser.add_argument("--device", default="cuda", help="where the policy learns (cpu: a dry run of this script)")
     parser.add_argument("--threads", type=int, default=os.cpu_count(), help="CPU threads (C MuJoCo and torch)")
     args = parser.parse_args()
     out = Path(args.out)
@@ -52,8 +54,8 @@ def main() -> None:
 
     cfg = load_config(args.config)
     env = dataclasses.replace(cfg.env, num_envs=args.envs, backend=args.backend, library="", nthread=args.threads,
-                              device="cuda" if args.backend == "warp" else "cpu")
-    cfg = dataclasses.replace(cfg, env=env, device="cuda", torch_threads=args.threads, run_dir="runs/teacher_gpu",
+                              device=args.device if args.backend == "warp" else "cpu")
+    cfg = dataclasses.replace(cfg, env=env, device=args.device, torch_threads=args.threads, run_dir=args.run_dir,
                               checkpoint_every_s=120.0)
     torch.set_num_threads(cfg.torch_threads)
     start = next(p for p in STARTS if p.is_file())

@@ -42,12 +42,17 @@ def tiny(run_dir, iterations: int, num_envs: int, **ppo) -> TrainConfig:
     )
 
 
-def _flat(state: dict) -> torch.Tensor:
-    return torch.cat([v.flatten().float() for v in state.values()])
+def _flat(state: dict, normalizers: bool) -> torch.Tensor:
+    """The weights (normalizers False) or the observation normalisers' statistics (True) of a state dict."""
+    return torch.cat([v.flatten().double() for k, v in state.items() if ("normalizer" in k) == normalizers])
 
 
-def _update_on(alg, rollout: dict, share: slice) -> torch.Tensor:
-    """One single-process update of `alg` on envs `share` of `rollout`; its actor and critic parameters after."""
+def _model(actor: dict, critic: dict, normalizers: bool = False) -> torch.Tensor:
+    return torch.cat([_flat(actor, normalizers), _flat(critic, normalizers)])
+
+
+def _update_on(alg, rollout: dict, share: slice) -> tuple[dict, dict]:
+    """One single-process update of `alg` on envs `share` of `rollout`; its actor and critic state after."""
     st = alg.storage
     for name in STORAGE:  # new tensors: compute_returns left inference-mode ones, which refuse in-place writes
         setattr(st, name, rollout[name][:, share].clone())
@@ -56,13 +61,14 @@ def _update_on(alg, rollout: dict, share: slice) -> torch.Tensor:
     st.distribution_params = tuple(p[:, share].clone() for p in rollout["distribution_params"])
     st.step = st.num_transitions_per_env
     distributed.update(alg, Ranks())
-    return torch.cat([_flat(alg.actor.state_dict()), _flat(alg.critic.state_dict())])
+    return alg.actor.state_dict(), alg.critic.state_dict()
 
 
 def test_two_ranks_update_like_one_process_with_all_their_envs(tmp_path):
     """A rollout of 4 envs, split 2 + 2 between two ranks: their averaged update equals the one-process update
     on all 4 (one minibatch per epoch: rsl_rl shuffles each process's samples into its own minibatches), and
-    differs from an update on one rank's half alone (the averaging is what makes them equal)."""
+    differs from an update on one rank's half alone (the averaging is what makes them equal); the observation
+    normalisers pool both ranks' samples."""
     cfg = tiny(tmp_path, 1, num_envs=4, num_mini_batches=1, num_learning_epochs=2, learning_rate=1e-3)
     env, alg = build(cfg, "teacher")
     try:
@@ -82,8 +88,10 @@ def test_two_ranks_update_like_one_process_with_all_their_envs(tmp_path):
     torch.save({"alg": before, "config": json.dumps(to_dict(cfg)), "storage": rollout}, tmp_path / "rollout.pt")
     torchrun(str(HERE / "distributed_update.py"), str(tmp_path / "rollout.pt"), str(tmp_path))
     ranks = [torch.load(tmp_path / f"rank{r}.pt", weights_only=True) for r in (0, 1)]
-    assert all(torch.equal(_flat(ranks[0][m]), _flat(ranks[1][m])) for m in ("actor", "critic"))  # in step
-    two_ranks = torch.cat([_flat(ranks[0]["actor"]), _flat(ranks[0]["critic"])])
+    for normalizers in (False, True):  # the ranks stay in step
+        assert torch.equal(_model(ranks[0]["actor"], ranks[0]["critic"], normalizers),
+                           _model(ranks[1]["actor"], ranks[1]["critic"], normalizers))
+    two_ranks = (ranks[0]["actor"], ranks[0]["critic"])
 
     one_process = _update_on(alg, rollout, slice(0, 4))
     half_env, half = build(tiny(tmp_path, 1, num_envs=2, num_mini_batches=1, num_learning_epochs=2,
@@ -91,15 +99,20 @@ def test_two_ranks_update_like_one_process_with_all_their_envs(tmp_path):
     half_env.close()
     half.load(before, None, strict=True)
     half_only = _update_on(half, rollout, slice(0, 2))
-    start = torch.cat([_flat(before["actor_state_dict"]), _flat(before["critic_state_dict"])])
-    step = (one_process - start).abs().max().item()  # the largest weight change of the update (2 Adam steps)
-    apart = (two_ranks - one_process).abs().max().item()
-    half_apart = (half_only - one_process).abs().max().item()
+    start = _model(before["actor_state_dict"], before["critic_state_dict"])
+    step = (_model(*one_process) - start).abs().max().item()  # the largest weight change (2 Adam steps)
+    apart = (_model(*two_ranks) - _model(*one_process)).abs().max().item()
+    half_apart = (_model(*half_only) - _model(*one_process)).abs().max().item()
     assert step > 1e-3, step  # the update moved the weights
-    # Float32 sums in another order; Adam's normalised steps amplify rounding of nearly cancelling gradients
-    # (measured: 6.0e-6 of a 2e-3 step).
+    # Float32 sums in another order; Adam's normalised steps amplify the rounding of nearly cancelling gradients
+    # (measured: 6.0e-6 apart, the update's largest weight change 2.0e-3).
     assert apart <= 0.01 * step, (apart, step)
     assert half_apart > 0.1 * step, (half_apart, step)
+    # The normalisers' mean, variance and count over both ranks' 16 samples are the one process's.
+    stats_two, stats_one = _model(*two_ranks, normalizers=True), _model(*one_process, normalizers=True)
+    # (measured: 2.9e-6 apart; float32 means and variances pooled from two halves)
+    assert torch.allclose(stats_two, stats_one, rtol=1e-5, atol=1e-5), (stats_two - stats_one).abs().max()
+    assert not torch.allclose(_model(*half_only, normalizers=True), stats_one, rtol=1e-3)
 
 
 def _write_config(path: Path, run_dir: Path, iterations: int) -> Path:

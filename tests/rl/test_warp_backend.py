@@ -85,7 +85,7 @@ def test_env_on_the_warp_backend_sees_the_c_observations_and_rewards(motions):
 
 
 def test_warp_settings_are_checked_at_config_load():
-    with pytest.raises(InputError, match=r"cfg\.env: .*backend.*'wrap'"):
+    with pytest.raises(InputError, match=r"cfg\.env\.backend: must be one of \['mujoco', 'warp'\], got 'wrap'"):
         from_dict(TrainConfig, {"env": {"backend": "wrap"}}, "cfg")
     with pytest.raises(InputError, match="needs backend warp"):
         from_dict(TrainConfig, {"env": {"device": "cuda"}}, "cfg")  # the C backend runs on the CPU only
