@@ -23,9 +23,10 @@ from vpa_drake.rl.export import load_policy  # noqa: E402
 from vpa_drake.rl.warp_backend import WarpBackend  # noqa: E402
 
 CLIPS = ["models/motions/eight/pipe_carry.npz", "models/motions/eight/wheelbarrow_pushing.npz"]
-# One control step from the same state (float32 against float64, two solver implementations).
-STEP_TOLERANCE = {"root_pos_m": 1e-4, "joint_pos_rad": 2e-3, "joint_vel_radps": 0.2, "keypoint_m": 1e-3,
-                  "foot_force_n": 20.0}
+# One control step from the same state (float32 against float64, two solver implementations): about 10x the
+# largest differences measured over this test's run (BENCHMARKS.md, bench/bench_warp_parity.py).
+STEP_TOLERANCE = {"root_pos_m": 1e-5, "joint_pos_rad": 1e-5, "joint_vel_radps": 2e-3, "keypoint_m": 2e-5,
+                  "foot_force_n": 0.1}
 
 
 @pytest.fixture(scope="module")
@@ -42,8 +43,8 @@ def test_warp_follows_c_mujoco_step_by_step_along_a_tracking_run(motions):
                                checkpoints=(25, 50, 100))
     for quantity, tolerance in STEP_TOLERANCE.items():
         assert figures[f"step_{quantity}"] <= tolerance, (quantity, figures)
-    # The open-loop replay drifts (contact is chaotic) but stays on the same motion for the first second.
-    assert figures["free_keypoint_m_at"][50] <= 0.05, figures
+    # The open-loop replay drifts apart (contact is chaotic: 7 cm by step 200) but not in its first 2 s.
+    assert figures["free_keypoint_m_at"][100] <= 1e-3, figures
 
 
 def test_per_env_randomisation_reaches_the_warp_worlds():
