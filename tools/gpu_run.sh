@@ -5,6 +5,12 @@
 #   bash tools/gpu_stage.sh                     # here first, once (a machine that reaches PyPI): the wheels
 #   OUT=/some/folder bash tools/gpu_run.sh [BACKEND] [BUDGET_S]
 #
+# From a session with a device machine: the `run` tool with command "bash tools/gpu_run.sh mujoco 540",
+# carry [".gpu/wheels"] and timeout_s 600 (the tracked tree is about 28 MiB, .gpu/wheels 31 MB: within the 64 MiB a
+# call carries). The warp backend's warp-lang wheel (144 MB, 5 parts of 30 MB) takes a call per part on a machine
+# kept warm between calls, more device time than a 15-minute loan leaves for training; the mujoco backend is the
+# one to run first.
+#
 # BACKEND: mujoco (default: C MuJoCo on the machine's CPU cores, the policy and its update on the GPU) or warp
 # (MuJoCo Warp on the GPU: needs every part of .gpu/warp on the machine, see tools/gpu_stage.sh). BUDGET_S
 # (default 540) is the wall time of this whole script; give the call that runs it a timeout_s about 60 s longer.
