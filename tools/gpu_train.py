@@ -71,7 +71,7 @@ def main() -> None:
     print(json.dumps(facts), flush=True)
 
     time_limit = args.budget_s - args.reserve_s - (time.monotonic() - START)
-    progress = train(cfg, "teacher", resume=True, show_progress=False, time_limit_s=time_limit)
+    progress = train(cfg, "teacher", resume=True, show_progress=False, stop_after_s=time_limit)
 
     records = [json.loads(ln) for ln in (run_dir / "progress.jsonl").read_text().splitlines()]
     records = [r for r in records if r["iteration"] > first]
