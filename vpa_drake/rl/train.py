@@ -212,7 +212,13 @@ def _train(cfg: TrainConfig, kind: str, resume: bool, show_progress: bool, stop_
                desc=f"train {kind}", unit="it", dynamic_ncols=True)
     try:
         alg.train_mode()
+        first = progress["iteration"]
         while progress["iteration"] < cfg.max_iterations:
+            # Every rank stops together (a signal may reach one rank only); a timed call always trains once.
+            out_of_time = stop_after_s is not None and progress["iteration"] != first and \
+                time.monotonic() - started >= stop_after_s
+            if distributed.any_rank([stop.requested or out_of_time], ranks)[0]:
+                break
             t0 = time.monotonic()
             finished_len, finished_ret, failed, logs = [], [], 0, {}
             with torch.inference_mode():
@@ -262,14 +268,7 @@ def _train(cfg: TrainConfig, kind: str, resume: bool, show_progress: bool, stop_
             bar.set_postfix(samples=f"{progress['samples'] / 1e6:.2f}M", sps=f"{record['samples_per_s']:.0f}",
                             kp_mm=f"{1000 * logs['/metrics/keypoint_error_m']:.0f}",
                             fail=f"{record['failures_per_env_step']:.4f}")
-            now = time.monotonic()
-            # Decisions every rank takes together (a signal may reach one rank only; rank 0's clock rules saving).
-            out_of_time = stop_after_s is not None and now - started >= stop_after_s
-            halt, save = distributed.any_rank(
-                [stop.requested or out_of_time, main and now - last_save >= cfg.checkpoint_every_s], ranks)
-            if halt:
-                break
-            if save:
+            if distributed.any_rank([main and time.monotonic() - last_save >= cfg.checkpoint_every_s], ranks)[0]:
                 _save(ckpt_path, kind, cfg, env, alg, progress, ranks)
                 last_save = time.monotonic()
         _save(ckpt_path, kind, cfg, env, alg, progress, ranks)
