@@ -1,4 +1,5 @@
-"""Layers: the simulator-neutral core imports neither simulator; every subpackage's public names resolve."""
+"""Layers: the simulator-neutral core imports neither simulator, training imports no Drake; every subpackage's
+public names resolve."""
 
 import importlib
 import subprocess
@@ -9,6 +10,7 @@ import pytest
 CORE = ("vpa_drake.robot", "vpa_drake.robots", "vpa_drake.contact", "vpa_drake.falls", "vpa_drake.feasibility",
         "vpa_drake.gate", "vpa_drake.evaluation", "vpa_drake.rotations", "vpa_drake.pose.motion",
         "vpa_drake.retarget.motion", "vpa_drake.library.split")
+TRAINING = ("vpa_drake.rl.train", "vpa_drake.rl.track", "vpa_drake.rl.export", "vpa_drake.rl.stand_mujoco")
 PACKAGES = ("vpa_drake.actions", "vpa_drake.library", "vpa_drake.pose", "vpa_drake.retarget", "vpa_drake.rl",
             "vpa_drake.robots", "vpa_drake.sim")
 
@@ -22,6 +24,11 @@ def loaded_simulators(module: str) -> set[str]:
 @pytest.mark.parametrize("module", CORE)
 def test_the_core_loads_no_simulator(module: str) -> None:
     assert loaded_simulators(module) == set()
+
+
+@pytest.mark.parametrize("module", TRAINING)
+def test_training_loads_no_drake(module: str) -> None:
+    assert loaded_simulators(module) == {"mujoco"}
 
 
 @pytest.mark.parametrize("package", PACKAGES)

@@ -46,10 +46,9 @@ MIN_HIPS_Z_M, MAX_HIPS_Z_M = -1.0, 5.0
 # A robot reference: pelvis height (m) and how far a joint angle may lie outside the G1's limits (rad).
 MIN_PELVIS_Z_M, MAX_PELVIS_Z_M = -0.5, 3.0
 JOINT_LIMIT_SLACK_RAD = 0.5
-# Memory a file may ask for (bytes, all its arrays together), the largest input file, the largest YAML.
+# Memory a file may ask for (bytes, all its arrays together), the largest input file (config files: config.py).
 MAX_ARRAY_BYTES = 4 << 30
 MAX_INPUT_BYTES = 16 << 30
-MAX_YAML_BYTES = 1 << 20
 MAX_YAML_DEPTH = 32
 MAX_JSON_BYTES = 16 << 20
 MAX_NPZ_MEMBERS = 256
@@ -386,17 +385,6 @@ def check_yaml_text(text: str, path: Path) -> None:
                 depth -= 1
     except yaml.YAMLError as err:
         raise InputError(f"{path}: invalid YAML ({short_error(err)})") from None
-
-
-def read_yaml_text(path: str | os.PathLike, what: str) -> str:
-    """The text of a YAML file after `check_yaml_text` (size, encoding, aliases, tags, depth)."""
-    path = check_input_file(path, what, MAX_YAML_BYTES)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (UnicodeDecodeError, OSError) as err:
-        raise InputError(f"{path}: not a readable {what} ({short_error(err)})") from None
-    check_yaml_text(text, path)
-    return text
 
 
 def check_image_size(path: str | os.PathLike) -> tuple[int, int]:

@@ -1,7 +1,7 @@
 """Scenario: everything a Drake (or MuJoCo) run is made of, loaded from `systems/*.yaml`.
 
-The YAML loads into the `Scenario` dataclass with `yaml_load_typed`, so an unknown key or a wrong type is
-an error at load time that names the key, not a surprise deep in a run.
+The YAML loads into the `Scenario` dataclass with `vpa_drake.config.load_typed` (the loader of every recipe), so
+an unknown key or a wrong type is an error at load time that names the key, not a surprise deep in a run.
 """
 
 
@@ -9,12 +9,11 @@ import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
 from vpa_drake import robot
+from vpa_drake.config import load_typed
 from vpa_drake.errors import InputError
 from vpa_drake.paths import systems_dir
-from vpa_drake.validation import MAX_CLIP_S, MAX_SEED, check_number, read_yaml_text
+from vpa_drake.validation import MAX_CLIP_S, MAX_SEED, check_number
 
 
 @dataclass
@@ -115,17 +114,13 @@ SCENARIO_BOUNDS: dict[str, tuple[float, float, bool]] = {
 
 
 def load_scenario(path: "str | Path | None" = None, **overrides) -> Scenario:
-    """Load a scenario YAML (default: systems/stand.yaml) into `Scenario`, then apply keyword overrides."""
-    from pydrake.common.yaml import yaml_load_typed  # here: the RL config imports MujocoPhysics without Drake
-
+    """Load a scenario YAML (default: systems/stand.yaml) into `Scenario` (vpa_drake.config: keys, types, finite
+    numbers; tags, aliases and oversized files refused), then apply keyword overrides."""
     path = Path(path) if path is not None else systems_dir() / "stand.yaml"
     if not path.is_file():
         raise InputError(f"scenario file not found: {path}")
-    text = read_yaml_text(path, "scenario")  # aliases, tags, nesting and size refused before Drake parses it
+    scenario = load_typed(Scenario, path)
     try:
-        scenario = yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
         return dataclasses.replace(scenario, **{k: v for k, v in overrides.items() if v is not None})
     except InputError as err:
         raise InputError(f"{path}: {err}") from None
-    except (RuntimeError, ValueError, TypeError, AssertionError, yaml.YAMLError) as err:
-        raise InputError(f"{path}: invalid scenario: {' '.join(str(err).split())}") from None
