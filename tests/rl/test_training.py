@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from vpa_drake.errors import InputError
-from vpa_drake.rl.config import EnvConfig, PPOConfig, TrainConfig, load_config
+from vpa_drake.rl.config import EnvConfig, PPOConfig, TrainConfig, load_config, to_dict
 from vpa_drake.rl.export import load_policy
 from vpa_drake.rl.track import track
 from vpa_drake.rl.train import build, train
@@ -58,6 +58,7 @@ def test_student_distills_and_exports_a_policy_that_refuses_a_wrong_joint_order(
     policy_path = tmp_path / "student" / "student_policy.onnx"
     policy = load_policy(policy_path)
     assert policy.input_groups == ("history", "proprioception", "targets")
+    assert policy.meta["training"]["env"] == json.loads(json.dumps(to_dict(cfg.env)))  # it trained with these
     # The exported ONNX policy computes what the trained torch student computes (batch of 1 and of 64).
     x = torch.randn(64, sum(policy.meta["input_sizes"]), generator=torch.Generator().manual_seed(0))
     with torch.inference_mode():

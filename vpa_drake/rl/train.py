@@ -128,7 +128,8 @@ def _save(path: Path, kind: str, cfg: TrainConfig, env: TrackingEnv, alg, progre
     groups = O.TEACHER_GROUPS if kind == "teacher" else O.STUDENT_GROUPS
     meta = metadata(kind, groups, cfg.env.action_scale,
                     {"iteration": progress["iteration"], "samples": progress["samples"],
-                     "wall_s": round(progress["wall_s"], 1), "motions": cfg.env.motions})
+                     "wall_s": round(progress["wall_s"], 1), "motions": cfg.env.motions,
+                     "env": to_dict(cfg.env)})  # the env and reward config it trained with (analysis reads it)
     export_policy(policy.export_module(), meta, path.parent / f"{kind}_policy.onnx")
 
 
