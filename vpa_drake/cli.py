@@ -5,6 +5,7 @@ parsed args; its return value is the exit code). Heavy imports stay inside the c
 
 Where each command lives (registered in -> implemented by):
   demo, run            pipeline_commands -> pipeline.py (run_demo, run_pipeline)
+  batch                pipeline_commands -> batch.py (run per file as Ray tasks)
   learn                learn_commands -> learn.py, learn_report.py
   pose                 pose/commands -> pose/readers.py (mocap), pose/video.py (video, images), pose/multiview.py
   eval-pose            pose/eval_commands -> pose/evaluation.py
