@@ -53,8 +53,10 @@ def main() -> None:
     print(f"10 s 720p video -> verified report: {wall:.1f} s wall (target < 120 s)")
     for name, entry in report["actions"].items():  # one entry per stretch that shows the person
         at = f" ({entry['failure']} at {entry['at_s']:.2f} s)" if entry["verdict"] != "pass" else ""
-        print(f"  {name}: {entry['verdict']}{at}, {entry['drake']['duration_s']:.2f} s simulated, "
-              f"Drake {entry['drake']['realtime_factor']:.1f}x real time")
+        print(
+            f"  {name}: {entry['verdict']}{at}, {entry['drake']['duration_s']:.2f} s simulated, "
+            f"Drake {entry['drake']['realtime_factor']:.1f}x real time"
+        )
 
 
 if __name__ == "__main__":

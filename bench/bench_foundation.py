@@ -43,8 +43,10 @@ def main() -> None:
     mujoco_rtf = raw * MujocoPhysics().time_step
     for contact in ("point", "hydroelastic_feet"):
         metrics = run_stand_drake(load_scenario(contact_model=contact, record_meshcat=False), "out/bench_stand")
-        print(f"Drake stand, 2 ms SAP, {contact:18s} real-time factor {metrics['realtime_factor']:6.2f}x"
-              f" (fell: {metrics['fell']}); MuJoCo raw physics is {mujoco_rtf / metrics['realtime_factor']:.0f}x faster")
+        print(
+            f"Drake stand, 2 ms SAP, {contact:18s} real-time factor {metrics['realtime_factor']:6.2f}x"
+            f" (fell: {metrics['fell']}); MuJoCo raw physics is {mujoco_rtf / metrics['realtime_factor']:.0f}x faster"
+        )
 
 
 if __name__ == "__main__":

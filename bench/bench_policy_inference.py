@@ -58,8 +58,13 @@ def main() -> None:
     torch_system = StudentPolicySystem(args.torchscript, built.g1.plant, built.g1.model)
     simulator = Simulator(built.diagram)
     context = simulator.get_mutable_context()
-    set_robot_state(built.g1.plant, built.g1.plant.GetMyMutableContextFromRoot(context), built.g1.model,
-                    motion.qpos[0], motion.qvel[0])
+    set_robot_state(
+        built.g1.plant,
+        built.g1.plant.GetMyMutableContextFromRoot(context),
+        built.g1.model,
+        motion.qpos[0],
+        motion.qvel[0],
+    )
     simulator.Initialize()
     policy_context = onnx_system.GetMyContextFromRoot(context)
     seconds = {"onnxruntime": [], "torchscript": []}
@@ -68,8 +73,9 @@ def main() -> None:
     for step in range(steps):
         simulator.AdvanceTo((step + 0.5) * robot.CONTROL_PERIOD_S)
         groups, _, _ = onnx_system.observe(policy_context)
-        x = torch.as_tensor(np.concatenate([groups[g] for g in onnx_system.policy.input_groups]),
-                            dtype=torch.float32)[None]
+        x = torch.as_tensor(np.concatenate([groups[g] for g in onnx_system.policy.input_groups]), dtype=torch.float32)[
+            None
+        ]
         order = [("onnxruntime", onnx_system), ("torchscript", torch_system)]
         outputs = {}
         for name, system in order if step % 2 == 0 else order[::-1]:
@@ -78,9 +84,17 @@ def main() -> None:
                 seconds[name].append(dt)
         largest = max(largest, float(np.abs(outputs["onnxruntime"] - outputs["torchscript"]).max()))
     median_us = {k: 1e6 * float(np.median(v)) for k, v in seconds.items()}
-    print(json.dumps({"calls": len(seconds["onnxruntime"]), "median_us_per_call": median_us,
-                      "onnxruntime_over_torchscript": median_us["onnxruntime"] / median_us["torchscript"],
-                      "max_abs_output_difference": largest}, indent=1))
+    print(
+        json.dumps(
+            {
+                "calls": len(seconds["onnxruntime"]),
+                "median_us_per_call": median_us,
+                "onnxruntime_over_torchscript": median_us["onnxruntime"] / median_us["torchscript"],
+                "max_abs_output_difference": largest,
+            },
+            indent=1,
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -49,7 +49,9 @@ def main() -> None:
     from vpa_drake.pose.video import read_video
 
     torch.set_num_threads(int(os.environ.get("OMP_NUM_THREADS", "2")))
-    print(f"| resolution | frames | seconds | frames/s | method |  (cores: {os.cpu_count()}, torch threads: {torch.get_num_threads()})")
+    print(
+        f"| resolution | frames | seconds | frames/s | method |  (cores: {os.cpu_count()}, torch threads: {torch.get_num_threads()})"
+    )
     print("|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for name, size in RESOLUTIONS.items():

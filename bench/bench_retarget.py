@@ -28,8 +28,16 @@ from vpa_drake.retarget.features import canonical_human
 from vpa_drake.retarget.ik import IKConfig, IKRetargeter
 from vpa_drake.retarget.network import NetRetargeter, load_net
 
-WALKS = ("131_01", "131_02", "neutral_01_000", "angry_13_000", "depressed_13_000", "old_13_000",
-         "strutting_01_000", "walk_meredith")
+WALKS = (
+    "131_01",
+    "131_02",
+    "neutral_01_000",
+    "angry_13_000",
+    "depressed_13_000",
+    "old_13_000",
+    "strutting_01_000",
+    "walk_meredith",
+)
 SHARED_BVH = Path(__file__).resolve().parents[1] / "../shared/data/mocap/bvh"
 
 
@@ -80,28 +88,59 @@ def main() -> int:
     fast_fps = ik_frames / sum(r["frames_120fps"] / r["ik_source_fps_fast_path"] for r in rows.values())
     gap_mean = sum(r["keypoints_vs_snopt_mm_mean"] * r["frames_120fps"] for r in rows.values()) / ik_frames
     gap_max = max(r["keypoints_vs_snopt_mm_max"] for r in rows.values())
-    result = {"clips": rows, "ik_fps_120": ik_fps, "snopt_fps_120": snopt_fps, "ik_over_snopt": ik_fps / snopt_fps,
-              "keypoints_vs_snopt_mm_mean": gap_mean, "keypoints_vs_snopt_mm_max": gap_max,
-              "ik_source_fps_fast_path": fast_fps, "net_batched_fps": net_fps, "net_over_ik": net_fps / ik_fps,
-              "frames": int(ik_frames), "load_average": os.getloadavg()}
+    result = {
+        "clips": rows,
+        "ik_fps_120": ik_fps,
+        "snopt_fps_120": snopt_fps,
+        "ik_over_snopt": ik_fps / snopt_fps,
+        "keypoints_vs_snopt_mm_mean": gap_mean,
+        "keypoints_vs_snopt_mm_max": gap_max,
+        "ik_source_fps_fast_path": fast_fps,
+        "net_batched_fps": net_fps,
+        "net_over_ik": net_fps / ik_fps,
+        "frames": int(ik_frames),
+        "load_average": os.getloadavg(),
+    }
     write_json_atomic(args.output, result)
 
-    table = Table("walk (120 fps)", "frames", "IK fps", "SNOPT fps", "vs SNOPT mm mean/max", "50 fps path: out fps",
-                  "120 fps in/s", "failed", "lowest foot mm", "slide mm/frame mean", "max")
+    table = Table(
+        "walk (120 fps)",
+        "frames",
+        "IK fps",
+        "SNOPT fps",
+        "vs SNOPT mm mean/max",
+        "50 fps path: out fps",
+        "120 fps in/s",
+        "failed",
+        "lowest foot mm",
+        "slide mm/frame mean",
+        "max",
+    )
     for name, r in rows.items():
-        table.add_row(name, str(r["frames_120fps"]), f"{r['ik_fps_120']:.1f}", f"{r['snopt_fps_120']:.1f}",
-                      f"{r['keypoints_vs_snopt_mm_mean']:.3f} / {r['keypoints_vs_snopt_mm_max']:.2f}",
-                      f"{r['ik_fps_fast_path_50']:.1f}",
-                      f"{r['ik_source_fps_fast_path']:.1f}", str(r["failed"]), f"{r['lowest_foot_mm']:.1f}",
-                      f"{r['stance_slide_mm_per_frame_mean']:.2f}",
-                      f"{r['stance_slide_mm_per_frame_max']:.2f}")
+        table.add_row(
+            name,
+            str(r["frames_120fps"]),
+            f"{r['ik_fps_120']:.1f}",
+            f"{r['snopt_fps_120']:.1f}",
+            f"{r['keypoints_vs_snopt_mm_mean']:.3f} / {r['keypoints_vs_snopt_mm_max']:.2f}",
+            f"{r['ik_fps_fast_path_50']:.1f}",
+            f"{r['ik_source_fps_fast_path']:.1f}",
+            str(r["failed"]),
+            f"{r['lowest_foot_mm']:.1f}",
+            f"{r['stance_slide_mm_per_frame_mean']:.2f}",
+            f"{r['stance_slide_mm_per_frame_max']:.2f}",
+        )
     console = Console()
     console.print(table)
-    console.print(f"IK at 120 fps: {ik_fps:.1f} frames/s (SNOPT {snopt_fps:.1f}, {ik_fps / snopt_fps:.1f}x; keypoints "
-                  f"{gap_mean:.3f} mm mean, {gap_max:.2f} mm max from SNOPT's); 50 fps path: {fast_fps:.1f} "
-                  f"input frames/s; load average {result['load_average'][0]:.1f}")
-    console.print(f"network batched: {net_fps:,.0f} frames/s vs IK {ik_fps:.1f} frames/s "
-                  f"({net_fps / ik_fps:,.0f}x), {ik_frames} frames; wrote {args.output}")
+    console.print(
+        f"IK at 120 fps: {ik_fps:.1f} frames/s (SNOPT {snopt_fps:.1f}, {ik_fps / snopt_fps:.1f}x; keypoints "
+        f"{gap_mean:.3f} mm mean, {gap_max:.2f} mm max from SNOPT's); 50 fps path: {fast_fps:.1f} "
+        f"input frames/s; load average {result['load_average'][0]:.1f}"
+    )
+    console.print(
+        f"network batched: {net_fps:,.0f} frames/s vs IK {ik_fps:.1f} frames/s "
+        f"({net_fps / ik_fps:,.0f}x), {ik_frames} frames; wrote {args.output}"
+    )
     return 0
 
 

@@ -36,7 +36,8 @@ def clip_figures(retargeter: IKRetargeter, human) -> dict:
     lowest = sole_heights(motion.qpos, spec).min(axis=2)  # (T, 2) per foot
     speed = np.abs(motion.qvel[:, spec.qvel_joints]) / np.array([spec.velocity_limit[n] for n in spec.joint_names])
     return {
-        "frames": motion.num_frames, "failed_frames": len(report.failed_frames),
+        "frames": motion.num_frames,
+        "failed_frames": len(report.failed_frames),
         "joint_limit_violations": joint_limit_violations(motion.qpos, spec=spec),
         "stance_lowest_sole_mm_min": float(lowest[stance].min() * 1e3),
         "stance_lowest_sole_mm_max": float(lowest[stance].max() * 1e3),
@@ -63,14 +64,28 @@ def main() -> int:
         retargeter = IKRetargeter(IKConfig(fps=50.0), spec)
         results[spec.name] = {clip: clip_figures(retargeter, human) for clip, human in humans.items()}
     write_json_atomic(args.output, results)
-    table = Table("robot", "clip", "frames", "failed", "limit viol.", "stance sole mm (min..max)",
-                  "speed/limit (frames over)", "keypoints vs targets mm (mean / p95)")
+    table = Table(
+        "robot",
+        "clip",
+        "frames",
+        "failed",
+        "limit viol.",
+        "stance sole mm (min..max)",
+        "speed/limit (frames over)",
+        "keypoints vs targets mm (mean / p95)",
+    )
     for robot, clips in results.items():
         for clip, r in clips.items():
-            table.add_row(robot, clip, str(r["frames"]), str(r["failed_frames"]), str(r["joint_limit_violations"]),
-                          f"{r['stance_lowest_sole_mm_min']:.2f}..{r['stance_lowest_sole_mm_max']:.2f}",
-                          f"{r['joint_speed_over_limit_max']:.2f} ({r['frames_over_speed_limit']})",
-                          f"{r['keypoint_error_mm_mean']:.1f} / {r['keypoint_error_mm_p95']:.1f}")
+            table.add_row(
+                robot,
+                clip,
+                str(r["frames"]),
+                str(r["failed_frames"]),
+                str(r["joint_limit_violations"]),
+                f"{r['stance_lowest_sole_mm_min']:.2f}..{r['stance_lowest_sole_mm_max']:.2f}",
+                f"{r['joint_speed_over_limit_max']:.2f} ({r['frames_over_speed_limit']})",
+                f"{r['keypoint_error_mm_mean']:.1f} / {r['keypoint_error_mm_p95']:.1f}",
+            )
     Console().print(table)
     print(f"wrote {args.output}")
     return 0

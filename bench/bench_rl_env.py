@@ -40,8 +40,12 @@ class PairedPhysics:
         backend.step = self._step
 
     def _step(self, ctrl: np.ndarray, latency_substeps: np.ndarray | None = None) -> None:
-        self.call = (self.backend.full.copy(), np.array(ctrl, dtype=np.float64), self.backend._control.copy(),
-                     latency_substeps)
+        self.call = (
+            self.backend.full.copy(),
+            np.array(ctrl, dtype=np.float64),
+            self.backend._control.copy(),
+            latency_substeps,
+        )
         MujocoBackend.step(self.backend, ctrl, latency_substeps)
 
     def replay_last(self) -> float:
@@ -59,8 +63,11 @@ class PairedPhysics:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", default="systems/training/teacher.yaml")
-    parser.add_argument("--checkpoint", default="models/policy/checkpoints/teacher_latest.pt",
-                        help='teacher training checkpoint to act with ("": an untrained teacher)')
+    parser.add_argument(
+        "--checkpoint",
+        default="models/policy/checkpoints/teacher_latest.pt",
+        help='teacher training checkpoint to act with ("": an untrained teacher)',
+    )
     parser.add_argument("--envs", type=int, help="override the config's num_envs")
     parser.add_argument("--torch-threads", type=int, help="override the config's torch_threads")
     parser.add_argument("--steps", type=int, default=48, help="env steps per timed rollout")
@@ -101,11 +108,21 @@ def main() -> None:
     update_s = time.perf_counter() - t
     env.close()
     n = cfg.env.num_envs * args.steps * args.repeats
-    result = {"config": args.config, "checkpoint": args.checkpoint, "envs": cfg.env.num_envs, "nthread": cfg.env.nthread,
-              "torch_threads": cfg.torch_threads, "steps": args.steps, "repeats": args.repeats}
+    result = {
+        "config": args.config,
+        "checkpoint": args.checkpoint,
+        "envs": cfg.env.num_envs,
+        "nthread": cfg.env.nthread,
+        "torch_threads": cfg.torch_threads,
+        "steps": args.steps,
+        "repeats": args.repeats,
+    }
     for name, (loop_s, physics_s) in times.items():
-        result[name] = {"physics_env_steps_per_s": round(n / physics_s), "loop_env_steps_per_s": round(n / loop_s),
-                        "ratio": round(physics_s / loop_s, 3)}
+        result[name] = {
+            "physics_env_steps_per_s": round(n / physics_s),
+            "loop_env_steps_per_s": round(n / loop_s),
+            "ratio": round(physics_s / loop_s, 3),
+        }
     rollout_s = times["rollout"][0] / args.repeats
     result["ppo_update_s"] = round(update_s, 2)
     result["training_samples_per_s"] = round(n / args.repeats / (rollout_s + update_s))

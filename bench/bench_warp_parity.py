@@ -31,7 +31,9 @@ def step_time(cfg: EnvConfig, steps: int = 20) -> float:
     try:
         from vpa_drake import robot
 
-        qpos = np.tile(np.r_[0.0, 0.0, 0.80, 1.0, 0.0, 0.0, 0.0, robot.as_vector(robot.DEFAULT_POSE)], (cfg.num_envs, 1))
+        qpos = np.tile(
+            np.r_[0.0, 0.0, 0.80, 1.0, 0.0, 0.0, 0.0, robot.as_vector(robot.DEFAULT_POSE)], (cfg.num_envs, 1)
+        )
         backend.set_state(np.arange(cfg.num_envs), qpos, np.zeros((cfg.num_envs, 29)))
         backend.step(qpos[:, 7:])
         start = time.perf_counter()
@@ -49,8 +51,14 @@ def main() -> None:
     args = parser.parse_args()
     cfg = EnvConfig(num_envs=args.envs, nthread=1)
     warp = dataclasses.replace(cfg, backend="warp", device="cpu")
-    figures = compare_backends(cfg, warp, load_clips(CLIPS), load_policy(models_dir() / "policy" / "teacher.onnx"),
-                               steps=args.steps, checkpoints=(25, 50, 100, 150))
+    figures = compare_backends(
+        cfg,
+        warp,
+        load_clips(CLIPS),
+        load_policy(models_dir() / "policy" / "teacher.onnx"),
+        steps=args.steps,
+        checkpoints=(25, 50, 100, 150),
+    )
     figures["control_step_s"] = {"mujoco": step_time(cfg), "warp_cpu": step_time(warp)}
     print(json.dumps(figures, indent=1))
 

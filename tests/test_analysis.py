@@ -56,10 +56,18 @@ def test_reward_terms_on_a_log_that_tracks_perfectly():
     kp = np.tile(robot_rest_keypoints(), (5, 1, 1))
     force = np.full((5, 2), 150.0)
     force[:, 1] = 5.0  # the right foot carries under 5 % of body weight: not in contact
-    log = RunLog(times=T[:5], keypoints=kp, reference_keypoints=kp, pelvis_z=kp[:, 0, 2],
-                 pelvis_quat_wxyz=np.tile([1.0, 0, 0, 0], (5, 1)), foot_force_n=force,
-                 support_margin_m=np.full(5, 0.05), foot_velocity=np.zeros((5, 2, 3)), wall_time_s=0.1,
-                 reference_stance=np.tile([True, False], (5, 1)))
+    log = RunLog(
+        times=T[:5],
+        keypoints=kp,
+        reference_keypoints=kp,
+        pelvis_z=kp[:, 0, 2],
+        pelvis_quat_wxyz=np.tile([1.0, 0, 0, 0], (5, 1)),
+        foot_force_n=force,
+        support_margin_m=np.full(5, 0.05),
+        foot_velocity=np.zeros((5, 2, 3)),
+        wall_time_s=0.1,
+        reference_stance=np.tile([True, False], (5, 1)),
+    )
     scales = RewardScales()
     terms = analysis.logged_reward_terms(log, scales)
     assert np.allclose(terms["keypoint_tracking"], 1.0) and np.allclose(terms["upper_body_coherence"], 1.0)
@@ -68,7 +76,10 @@ def test_reward_terms_on_a_log_that_tracks_perfectly():
     assert np.allclose(analysis.logged_reward_terms(moving, scales)["feet_slip"], 0.5)  # the loaded foot only
     shifted = RunLog(**{**log.__dict__, "keypoints": kp + [0.1, 0.0, 0.0]})  # 10 cm off: the kernel width decides
     narrow = analysis.logged_reward_terms(shifted, RewardScales(keypoint_sigma_m=0.10))["keypoint_tracking"]
-    assert np.allclose(narrow, np.exp(-1.0)) and (analysis.logged_reward_terms(shifted, scales)["keypoint_tracking"] > narrow).all()
+    assert (
+        np.allclose(narrow, np.exp(-1.0))
+        and (analysis.logged_reward_terms(shifted, scales)["keypoint_tracking"] > narrow).all()
+    )
 
 
 def test_training_rewards_come_from_the_policy_or_else_the_committed_recipe(tmp_path):
@@ -125,7 +136,9 @@ def test_logged_support_polygon_reproduces_the_logged_margin(zero_policy_logs, s
 
 def test_old_logs_without_the_optional_arrays_load(zero_policy_logs, tmp_path):
     log = zero_policy_logs["drake"]
-    np.savez(tmp_path / "old.npz", **{k: v for k, v in log.__dict__.items()
-                                      if k not in ("com", "cop_xy", "support_polygon_xy")})
+    np.savez(
+        tmp_path / "old.npz",
+        **{k: v for k, v in log.__dict__.items() if k not in ("com", "cop_xy", "support_polygon_xy")},
+    )
     old = RunLog.load(tmp_path / "old.npz")
     assert old.com is None and old.support_polygon_xy is None and np.array_equal(old.times, log.times)

@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 
 # Not imported here: the local Ray binds to loopback only if vpa_drake.batch sets its switch before the first import.
-pytestmark = pytest.mark.skipif(importlib.util.find_spec("ray") is None,
-                                reason="Ray is the optional batch extra: pip install -e .[batch]")
+pytestmark = pytest.mark.skipif(
+    importlib.util.find_spec("ray") is None, reason="Ray is the optional batch extra: pip install -e .[batch]"
+)
 
 from vpa_drake.actions import make_action
 from vpa_drake.batch import BatchOptions, run_batch
@@ -26,8 +27,11 @@ RAY_PROCESSES = re.compile(r'"(gcs_server|raylet|ray::[^"]*)"')
 def ray_listening_addresses() -> list[str]:
     """Local addresses of the TCP sockets Ray's processes listen on (ss -ltnp)."""
     out = subprocess.run(["ss", "-ltnpH"], capture_output=True, text=True, check=True).stdout
-    return [line.split()[3].rsplit(":", 1)[0].strip("[]").removeprefix("::ffff:")
-            for line in out.splitlines() if RAY_PROCESSES.search(line)]
+    return [
+        line.split()[3].rsplit(":", 1)[0].strip("[]").removeprefix("::ffff:")
+        for line in out.splitlines()
+        if RAY_PROCESSES.search(line)
+    ]
 
 
 @pytest.fixture(scope="module")
@@ -64,9 +68,13 @@ def test_batch_isolates_the_bad_file_resumes_and_listens_on_loopback(inputs, tmp
     assert addresses and all(ipaddress.ip_address(a).is_loopback for a in addresses), addresses
 
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["counts"] == {"files": 3, "passed": sum(r.verdict == "pass" for r in rows.values()),
-                                 "failed": sum(r.verdict == "fail" for r in rows.values()), "errors": 1,
-                                 "skipped": 0}
+    assert summary["counts"] == {
+        "files": 3,
+        "passed": sum(r.verdict == "pass" for r in rows.values()),
+        "failed": sum(r.verdict == "fail" for r in rows.values()),
+        "errors": 1,
+        "skipped": 0,
+    }
     table = (out / "summary.md").read_text()
     assert "| broken.bvh | error |" in table and table.count("\n| ") == 1 + 3  # header + a row per file
 
@@ -78,19 +86,24 @@ def test_batch_isolates_the_bad_file_resumes_and_listens_on_loopback(inputs, tmp
 
 
 def test_vpa_help_and_other_commands_do_not_import_ray():
-    code = ("import sys; from vpa_drake.cli import build_parser; build_parser().parse_args(['batch', 'in', "
-            "'--output', 'o']); print('ray' in sys.modules)")
+    code = (
+        "import sys; from vpa_drake.cli import build_parser; build_parser().parse_args(['batch', 'in', "
+        "'--output', 'o']); print('ray' in sys.modules)"
+    )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "False"
 
 
-@pytest.mark.parametrize("args, mentions", [
-    (["{tmp}/none", "--output", "{tmp}/o"], "input folder not found"),
-    (["{inputs}", "--simulators", "gazebo", "--output", "{tmp}/o"], "--simulators"),
-    (["{inputs}", "--policy", "{tmp}/none.onnx", "--output", "{tmp}/o"], "none.onnx"),
-    (["{inputs}", "--num-cpus", "0", "--output", "{tmp}/o"], "--num-cpus"),
-    (["{inputs}", "--output", "{inputs}/notes.md"], "not a folder"),
-])
+@pytest.mark.parametrize(
+    "args, mentions",
+    [
+        (["{tmp}/none", "--output", "{tmp}/o"], "input folder not found"),
+        (["{inputs}", "--simulators", "gazebo", "--output", "{tmp}/o"], "--simulators"),
+        (["{inputs}", "--policy", "{tmp}/none.onnx", "--output", "{tmp}/o"], "none.onnx"),
+        (["{inputs}", "--num-cpus", "0", "--output", "{tmp}/o"], "--num-cpus"),
+        (["{inputs}", "--output", "{inputs}/notes.md"], "not a folder"),
+    ],
+)
 def test_bad_batch_options_are_one_line_before_any_task(inputs, tmp_path, capsys, args, mentions):
     from test_hostile import assert_bad_input
 

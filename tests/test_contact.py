@@ -14,7 +14,9 @@ def test_convex_hull_drops_interior_points():
     assert len(hull) == 4 and not any(np.allclose(p, [0.5, 0.5]) for p in hull)
 
 
-@pytest.mark.parametrize("point, margin", [([0.5, 0.5], 0.5), ([0.9, 0.5], 0.1), ([1.5, 0.5], -0.5), ([2, 2], -np.sqrt(2))])
+@pytest.mark.parametrize(
+    "point, margin", [([0.5, 0.5], 0.5), ([0.9, 0.5], 0.1), ([1.5, 0.5], -0.5), ([2, 2], -np.sqrt(2))]
+)
 def test_support_margin_is_signed_distance(point, margin):
     assert support_margin(np.array(point, float), convex_hull(SQUARE)) == pytest.approx(margin)
 
@@ -68,8 +70,9 @@ def test_the_contact_point_of_a_rolling_foot_does_not_move():
     heel, toe = np.array([0.0, 0.0, 0.01]), np.array([0.17, 0.0, 0.01])
     frames = []
     for angle in np.linspace(0.0, 0.3, 5):  # toe lifting about the heel
-        lifted = heel + (toe - heel) @ np.array([[np.cos(angle), 0, np.sin(angle)], [0, 1, 0], [-np.sin(angle), 0,
-                                                                                                 np.cos(angle)]])
+        lifted = heel + (toe - heel) @ np.array(
+            [[np.cos(angle), 0, np.sin(angle)], [0, 1, 0], [-np.sin(angle), 0, np.cos(angle)]]
+        )
         frames.append([[lifted, heel], [lifted + [0, 0.3, 0], heel + [0.01 * len(frames), 0.3, 0]]])
     height, moves = contact.lowest_point_motion(np.array(frames))  # (T, 2 feet, 2 spheres, 3)
     assert height == pytest.approx(0.0)

@@ -53,9 +53,15 @@ def test_run_log_round_trips_through_npz(tmp_path):
 
     rng = np.random.default_rng(2)
     log = RunLog(
-        times=np.arange(4) * 0.02, keypoints=rng.normal(size=(4, 14, 3)), reference_keypoints=rng.normal(size=(4, 14, 3)),
-        pelvis_z=np.full(4, 0.78), pelvis_quat_wxyz=np.tile([1.0, 0, 0, 0], (4, 1)), foot_force_n=rng.uniform(size=(4, 2)),
-        support_margin_m=np.array([0.05, np.nan, 0.02, 0.01]), foot_velocity=rng.normal(size=(4, 2, 3)), wall_time_s=0.5,
+        times=np.arange(4) * 0.02,
+        keypoints=rng.normal(size=(4, 14, 3)),
+        reference_keypoints=rng.normal(size=(4, 14, 3)),
+        pelvis_z=np.full(4, 0.78),
+        pelvis_quat_wxyz=np.tile([1.0, 0, 0, 0], (4, 1)),
+        foot_force_n=rng.uniform(size=(4, 2)),
+        support_margin_m=np.array([0.05, np.nan, 0.02, 0.01]),
+        foot_velocity=rng.normal(size=(4, 2, 3)),
+        wall_time_s=0.5,
     )
     log.save(tmp_path / "log.npz")
     loaded = RunLog.load(tmp_path / "log.npz")

@@ -48,8 +48,9 @@ def test_a_drop_from_30_cm_fails_as_stomping():
     motion = standing_clip(1.5)
     qpos = motion.qpos.copy()
     qpos[0, 2] += 0.3  # the run starts from the first frame: 30 cm above the ground
-    evaluation, _ = run_drake(STUDENT, RobotMotion.from_qpos(qpos, motion.fps, source="drop"),
-                              Scenario(record_meshcat=False), None)
+    evaluation, _ = run_drake(
+        STUDENT, RobotMotion.from_qpos(qpos, motion.fps, source="drop"), Scenario(record_meshcat=False), None
+    )
     assert STOMPING in evaluation["gate_failures"]
     assert evaluation["touchdown_peak_body_weights_max"] > Gate().max_touchdown_peak_body_weights_p99
 
@@ -68,8 +69,9 @@ def test_an_arm_driven_into_the_torso_fails_as_self_collision():
     motion = standing_clip()
     qpos = motion.qpos.copy()
     qpos[:, robot.QPOS_JOINTS.start + robot.JOINT_INDEX["left_shoulder_roll_joint"]] = -1.2  # inward, through the trunk
-    evaluation, log = run_drake(STUDENT, RobotMotion.from_qpos(qpos, motion.fps, source="arm in"),
-                                Scenario(record_meshcat=False), None)
+    evaluation, log = run_drake(
+        STUDENT, RobotMotion.from_qpos(qpos, motion.fps, source="arm in"), Scenario(record_meshcat=False), None
+    )
     assert SELF_COLLISION in evaluation["gate_failures"]
     assert log.self_collision_m.max() > Gate().self_collision_depth_m
 
@@ -98,8 +100,17 @@ def test_gate_yaml_is_typed_and_a_typo_names_the_key(tmp_path):
 
 def test_an_old_log_without_the_new_arrays_is_judged_on_what_it_has(tmp_path):
     evaluation, log = run_drake(STUDENT, standing_clip(1.0), Scenario(record_meshcat=False), None)
-    kept = ("times", "keypoints", "reference_keypoints", "pelvis_z", "pelvis_quat_wxyz", "foot_force_n",
-            "support_margin_m", "foot_velocity", "wall_time_s")
+    kept = (
+        "times",
+        "keypoints",
+        "reference_keypoints",
+        "pelvis_z",
+        "pelvis_quat_wxyz",
+        "foot_force_n",
+        "support_margin_m",
+        "foot_velocity",
+        "wall_time_s",
+    )
     np.savez(tmp_path / "old.npz", **{k: np.asarray(getattr(log, k)) for k in kept})
     old = evaluate_run(RunLog.load(tmp_path / "old.npz"))
     assert old["stance_slip_mm_p95"] is None and old["torque_saturation_fraction"] is None

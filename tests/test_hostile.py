@@ -38,8 +38,13 @@ from vpa_drake.pose.readers import read_motion
 from vpa_drake.retarget.motion import RobotMotion
 
 UNSAFE_ADVICE = ("allow_pickle", "weights_only", "unsafe", "trust the source", "Traceback")
-PROPERTY = settings(max_examples=30, deadline=None, database=None, derandomize=True,
-                    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+PROPERTY = settings(
+    max_examples=30,
+    deadline=None,
+    database=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
 
 
 # ---------------------------------------------------------------- the corpus and how a case is judged
@@ -99,13 +104,21 @@ def vpa_subprocess(*argv, cwd: Path, timeout: float = 300.0) -> subprocess.Compl
     """`vpa ARGV` in a child process (a crash or hang cannot take the tests with it). The timeout bounds a hang;
     it is generous because a loaded 2-core machine takes tens of seconds to start the interpreter and its imports."""
     env = {**os.environ, LOG_DIR_ENV: str(cwd / "logs")}
-    return subprocess.run([sys.executable, "-m", "vpa_drake.cli", *map(str, argv)], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "vpa_drake.cli", *map(str, argv)],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 def hidden_or_partial(folder: Path) -> list[Path]:
     """Temporary files and staging folders left anywhere under `folder`."""
-    return [p for p in folder.rglob("*") if p.name.startswith(".") or ".incomplete-" in p.name or ".replaced-" in p.name]
+    return [
+        p for p in folder.rglob("*") if p.name.startswith(".") or ".incomplete-" in p.name or ".replaced-" in p.name
+    ]
 
 
 def broken_variants(data: bytes) -> dict[str, bytes]:
@@ -138,36 +151,66 @@ def test_corrupt_npz_is_one_line_in_every_command(good, tmp_path, capsys, varian
     bad(capsys, "pose", human, "-o", tmp_path / "pose.npz", "--no-progress", mentions=(str(human),))
     bad(capsys, "retarget", human, "-o", tmp_path / "retarget.npz", mentions=(str(human),))
     bad(capsys, "run", human, "--policy", good["policy"], "--output", tmp_path / "run", mentions=(str(human),))
-    bad(capsys, "track", "--policy", good["policy"], "--motion", robot, "--output", tmp_path / "track",
-        mentions=(str(robot),))
+    bad(
+        capsys,
+        "track",
+        "--policy",
+        good["policy"],
+        "--motion",
+        robot,
+        "--output",
+        tmp_path / "track",
+        mentions=(str(robot),),
+    )
     assert sorted(p.name for p in tmp_path.iterdir()) == ["human.npz", "robot.npz"]
 
 
 def test_npy_header_declaring_1e9_frames_is_refused_without_allocating(good, tmp_path, capsys):
     human = HumanMotion.load(good["human"])
-    path = C.npz_with_header(tmp_path / "huge.npz", {
-        "joints": human.joints, "joint_names": np.array(HUMAN_JOINTS), "fps": np.array(human.fps),
-        "confidence": human.confidence}, {"joints": (10**9, 21, 3)})
+    path = C.npz_with_header(
+        tmp_path / "huge.npz",
+        {
+            "joints": human.joints,
+            "joint_names": np.array(HUMAN_JOINTS),
+            "fps": np.array(human.fps),
+            "confidence": human.confidence,
+        },
+        {"joints": (10**9, 21, 3)},
+    )
     message = bad(capsys, "retarget", path, "-o", tmp_path / "out.npz", mentions=(str(path), "joints"))
     assert "declares shape (1000000000, 21, 3)" in message
     motion = RobotMotion.load(good["robot"])
-    arrays = {"qpos": motion.qpos, "qvel": motion.qvel, "keypoints": motion.keypoints, "fps": np.array(motion.fps),
-              "keypoint_names": np.array(robot.KEYPOINT_NAMES), "joint_names": np.array(robot.JOINT_NAMES)}
+    arrays = {
+        "qpos": motion.qpos,
+        "qvel": motion.qvel,
+        "keypoints": motion.keypoints,
+        "fps": np.array(motion.fps),
+        "keypoint_names": np.array(robot.KEYPOINT_NAMES),
+        "joint_names": np.array(robot.JOINT_NAMES),
+    }
     path = C.npz_with_header(tmp_path / "huge_robot.npz", arrays, {"qpos": (4 * 10**9, 30)})
     bad(capsys, "track", "--policy", good["policy"], "--motion", path, "--output", tmp_path / "t", mentions=("qpos",))
 
 
 def test_pickled_arrays_are_never_loaded(good, tmp_path, capsys):
     path = tmp_path / "pickled.npz"
-    np.savez(path, joints=np.array([{"x": 1}], dtype=object), joint_names=np.array(HUMAN_JOINTS),
-             fps=np.array(30.0), confidence=np.zeros((1, 21)))
+    np.savez(
+        path,
+        joints=np.array([{"x": 1}], dtype=object),
+        joint_names=np.array(HUMAN_JOINTS),
+        fps=np.array(30.0),
+        confidence=np.zeros((1, 21)),
+    )
     bad(capsys, "pose", path, "-o", tmp_path / "out.npz", mentions=("Python objects",))
 
 
-@pytest.mark.parametrize("array, mentions", [
-    (np.ones((45, 21, 3), dtype=bool), "real numbers"),
-    (np.ones((45, 21, 3), dtype=complex), "real numbers"),
-])
+@pytest.mark.parametrize(
+    "array, mentions",
+    [
+        (np.ones((45, 21, 3), dtype=bool), "real numbers"),
+        (np.ones((45, 21, 3), dtype=complex), "real numbers"),
+    ],
+)
 def test_bool_or_complex_joint_arrays_are_refused(tmp_path, capsys, array, mentions):
     path = C.save_named_arrays(tmp_path / "odd.npz", array)
     bad(capsys, "pose", path, "-o", tmp_path / "out.npz", mentions=(mentions,))
@@ -183,20 +226,31 @@ def test_integer_millimetres_are_not_read_as_metres(good, tmp_path, capsys):
 
 def test_nan_and_odd_human_motions_name_the_file(good, tmp_path, capsys):
     human = HumanMotion.load(good["human"])
-    arrays = {"joints": human.joints, "joint_names": np.array(HUMAN_JOINTS), "fps": np.array(human.fps),
-              "confidence": human.confidence, "source": np.array("INTERNAL-SOURCE-TEXT")}
+    arrays = {
+        "joints": human.joints,
+        "joint_names": np.array(HUMAN_JOINTS),
+        "fps": np.array(human.fps),
+        "confidence": human.confidence,
+        "source": np.array("INTERNAL-SOURCE-TEXT"),
+    }
     cases = {
         "nan": {"joints": np.where(np.arange(45)[:, None, None] == 7, np.nan, human.joints)},
-        "far_joint": {"joints": np.where((np.arange(21) == 8)[None, :, None] & (np.arange(45) == 5)[:, None, None],
-                                         np.float32(1e30), human.joints)},
+        "far_joint": {
+            "joints": np.where(
+                (np.arange(21) == 8)[None, :, None] & (np.arange(45) == 5)[:, None, None],
+                np.float32(1e30),
+                human.joints,
+            )
+        },
         "fps_1e9": {"fps": np.array(1e9)},
         "fps_text": {"fps": np.array("fast")},
     }
     for name, change in cases.items():
         path = tmp_path / f"{name}.npz"
         np.savez(path, **(arrays | change))
-        message = bad(capsys, "run", path, "--policy", good["policy"], "--output", tmp_path / "out",
-                      mentions=(str(path),))
+        message = bad(
+            capsys, "run", path, "--policy", good["policy"], "--output", tmp_path / "out", mentions=(str(path),)
+        )
         assert "INTERNAL-SOURCE-TEXT" not in message
     assert not (tmp_path / "out").exists()
 
@@ -207,13 +261,30 @@ def test_too_short_clips_are_refused_before_verification(good, tmp_path, capsys,
     human = HumanMotion.load(good["human"])
     short = human.frames(0, frames or int(seconds * human.fps))
     short.save(tmp_path / "short.npz")
-    bad(capsys, "run", tmp_path / "short.npz", "--policy", good["policy"], "--output", tmp_path / "out",
-        mentions=("short.npz", "a simulated clip needs at least 1 s"))
+    bad(
+        capsys,
+        "run",
+        tmp_path / "short.npz",
+        "--policy",
+        good["policy"],
+        "--output",
+        tmp_path / "out",
+        mentions=("short.npz", "a simulated clip needs at least 1 s"),
+    )
     robot = RobotMotion.load(good["robot"])
     n = frames or int(seconds * robot.fps)
     RobotMotion(robot.qpos[:n], robot.qvel[:n], robot.keypoints[:n], robot.fps).save(tmp_path / "short_robot.npz")
-    bad(capsys, "track", "--policy", good["policy"], "--motion", tmp_path / "short_robot.npz", "--output",
-        tmp_path / "t", mentions=("short_robot.npz", "at least 1 s"))
+    bad(
+        capsys,
+        "track",
+        "--policy",
+        good["policy"],
+        "--motion",
+        tmp_path / "short_robot.npz",
+        "--output",
+        tmp_path / "t",
+        mentions=("short_robot.npz", "at least 1 s"),
+    )
 
 
 def test_bvh_frame_time_1e300_is_not_1e300_fps(tmp_path, capsys):
@@ -236,8 +307,10 @@ def test_c3d_cut_in_half_is_truncated_not_a_shorter_clip(good, tmp_path, capsys)
 def test_damaged_c3d_never_kills_the_process(good, tmp_path):
     """Flipped bytes after the header once crashed `pose`, `run` and `eval-retarget` inside ezc3d."""
     data = good["walk"].read_bytes()
-    variants = {f"flip{seed}.c3d": C.bit_flipped(data, seed=seed, flips=flips, start=512)
-                for seed, flips in ((0, 1), (1, 8), (2, 64), (3, 512))}
+    variants = {
+        f"flip{seed}.c3d": C.bit_flipped(data, seed=seed, flips=flips, start=512)
+        for seed, flips in ((0, 1), (1, 8), (2, 64), (3, 512))
+    }
     variants["header.c3d"] = C.bit_flipped(data, seed=4, flips=8, start=0)[:512] + data[512:]
     mocap = tmp_path / "mocap"
     mocap.mkdir()
@@ -253,8 +326,18 @@ def test_damaged_c3d_never_kills_the_process(good, tmp_path):
     policy = good["policy"]
     result = vpa_subprocess("run", mocap / "flip2.c3d", "--policy", policy, "--output", tmp_path / "run", cwd=tmp_path)
     assert result.returncode in (1, 2) and "Traceback" not in result.stderr, result.stderr
-    result = vpa_subprocess("eval-retarget", "--mocap", mocap, "--suite", "", "--trial-subjects", "0",
-                            "-o", tmp_path / "eval.json", cwd=tmp_path)
+    result = vpa_subprocess(
+        "eval-retarget",
+        "--mocap",
+        mocap,
+        "--suite",
+        "",
+        "--trial-subjects",
+        "0",
+        "-o",
+        tmp_path / "eval.json",
+        cwd=tmp_path,
+    )
     assert_bad_input(result.returncode, result.stderr)
 
 
@@ -321,11 +404,21 @@ def test_bad_policy_files_are_refused_before_any_run(good, tmp_path, capsys):
         policy.write_bytes(model)
         text = json.dumps(meta)[:100] if metadata is None else json.dumps(metadata)
         policy.with_suffix(".json").write_text(text)
-        bad(capsys, "track", "--policy", policy, "--motion", good["robot"], "--output", tmp_path / "t", mentions=("p.",))
+        bad(
+            capsys, "track", "--policy", policy, "--motion", good["robot"], "--output", tmp_path / "t", mentions=("p.",)
+        )
         if name == "teacher network, student JSON":
             bad(capsys, "verify", "--policy", policy, "--output", tmp_path / "v", mentions=("observation values",))
-            bad(capsys, "run", good["bvh"], "--policy", policy, "--output", tmp_path / "r",
-                mentions=("observation values",))
+            bad(
+                capsys,
+                "run",
+                good["bvh"],
+                "--policy",
+                policy,
+                "--output",
+                tmp_path / "r",
+                mentions=("observation values",),
+            )
         for leftover in (policy, policy.with_suffix(".json")):
             leftover.unlink()
     assert [p.name for p in tmp_path.iterdir()] == ["teacher_net.pt"]
@@ -334,14 +427,42 @@ def test_bad_policy_files_are_refused_before_any_run(good, tmp_path, capsys):
 def test_wrong_checkpoints_are_refused(good, tmp_path, capsys):
     """`--lifter` given the retargeting network's checkpoint, or a random file; a training checkpoint that is not one."""
     retarget_net = models_dir() / "retarget" / "retarget_net.pt"
-    bad(capsys, "pose", good["image"], "-o", tmp_path / "o.npz", "--lifter", retarget_net, "--no-progress",
-        mentions=("not a lifter checkpoint",))
+    bad(
+        capsys,
+        "pose",
+        good["image"],
+        "-o",
+        tmp_path / "o.npz",
+        "--lifter",
+        retarget_net,
+        "--no-progress",
+        mentions=("not a lifter checkpoint",),
+    )
     junk = tmp_path / "junk.pt"
     junk.write_bytes(os.urandom(2048))
-    bad(capsys, "pose", good["image"], "-o", tmp_path / "o.npz", "--lifter", junk, "--no-progress",
-        mentions=("junk.pt",))
-    bad(capsys, "retarget", good["human"], "-o", tmp_path / "o.npz", "--method", "net", "--weights", junk,
-        mentions=("junk.pt",))
+    bad(
+        capsys,
+        "pose",
+        good["image"],
+        "-o",
+        tmp_path / "o.npz",
+        "--lifter",
+        junk,
+        "--no-progress",
+        mentions=("junk.pt",),
+    )
+    bad(
+        capsys,
+        "retarget",
+        good["human"],
+        "-o",
+        tmp_path / "o.npz",
+        "--method",
+        "net",
+        "--weights",
+        junk,
+        mentions=("junk.pt",),
+    )
 
 
 def test_malicious_payloads_never_run(good, tmp_path, capsys):
@@ -352,8 +473,17 @@ def test_malicious_payloads_never_run(good, tmp_path, capsys):
             return (os.system, (f"touch {marker}",))
 
     torch.save({"config": Payload()}, tmp_path / "evil.pt")
-    bad(capsys, "pose", good["image"], "-o", tmp_path / "o.npz", "--lifter", tmp_path / "evil.pt", "--no-progress",
-        mentions=("never loaded",))
+    bad(
+        capsys,
+        "pose",
+        good["image"],
+        "-o",
+        tmp_path / "o.npz",
+        "--lifter",
+        tmp_path / "evil.pt",
+        "--no-progress",
+        mentions=("never loaded",),
+    )
     (tmp_path / "evil.yaml").write_text(f'run_dir: !!python/object/apply:os.system ["touch {marker}"]\n')
     bad(capsys, "train", "teacher", "--config", tmp_path / "evil.yaml", mentions=("tag",))
     (tmp_path / "evil_scenario.yaml").write_text(f'output_dir: !!python/object/apply:os.system ["touch {marker}"]\n')
@@ -368,26 +498,30 @@ def test_malicious_payloads_never_run(good, tmp_path, capsys):
 
 
 BILLION_LAUGHS = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
-    f"{n}: &{n} [*{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}]\n" for p, n in zip("abcdefgh", "bcdefghi"))
+    f"{n}: &{n} [*{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}]\n" for p, n in zip("abcdefgh", "bcdefghi")
+)
 
 
-@pytest.mark.parametrize("text, mentions", [
-    ("env:\n  num_envs: many\n", ("env.num_envs", "integer")),
-    ("ppo:\n  learning_rate: fast\n", ("ppo.learning_rate", "number")),
-    ("ppo:\n  learning_rate: .nan\n", ("ppo.learning_rate", "finite")),
-    ("env:\n  num_envs: 0\n", ("env.num_envs: must be within [1, 65536]",)),
-    ("env:\n  num_envs: true\n", ("env.num_envs",)),
-    ("seed: -1\n", ("seed",)),
-    ("checkpoint_every_s: 0\n", ("checkpoint_every_s",)),
-    ("env:\n  randomization:\n    friction: [2.0, 1.0]\n", ("low <= high",)),
-    ("env:\n  motions: models/x.npz\n", ("env.motions", "list")),
-    ("env:\n  physics:\n    time_step: -0.005\n", ("mujoco.time_step",)),
-    ("env: [unclosed\n", ("YAML",)),
-    ("env:\n  x: " + "[" * 200 + "]" * 200 + "\n", ("nested deeper",)),
-    ("run_dir: !!python/name:os.system\n", ("tag",)),
-    ("- 1\n- 2\n", ("expected a mapping",)),
-    ("\x00\xff binary", ("train.yaml",)),
-])
+@pytest.mark.parametrize(
+    "text, mentions",
+    [
+        ("env:\n  num_envs: many\n", ("env.num_envs", "integer")),
+        ("ppo:\n  learning_rate: fast\n", ("ppo.learning_rate", "number")),
+        ("ppo:\n  learning_rate: .nan\n", ("ppo.learning_rate", "finite")),
+        ("env:\n  num_envs: 0\n", ("env.num_envs: must be within [1, 65536]",)),
+        ("env:\n  num_envs: true\n", ("env.num_envs",)),
+        ("seed: -1\n", ("seed",)),
+        ("checkpoint_every_s: 0\n", ("checkpoint_every_s",)),
+        ("env:\n  randomization:\n    friction: [2.0, 1.0]\n", ("low <= high",)),
+        ("env:\n  motions: models/x.npz\n", ("env.motions", "list")),
+        ("env:\n  physics:\n    time_step: -0.005\n", ("mujoco.time_step",)),
+        ("env: [unclosed\n", ("YAML",)),
+        ("env:\n  x: " + "[" * 200 + "]" * 200 + "\n", ("nested deeper",)),
+        ("run_dir: !!python/name:os.system\n", ("tag",)),
+        ("- 1\n- 2\n", ("expected a mapping",)),
+        ("\x00\xff binary", ("train.yaml",)),
+    ],
+)
 def test_training_yaml_is_typed(tmp_path, capsys, text, mentions):
     path = tmp_path / "train.yaml"
     path.write_bytes(text.encode("latin1"))
@@ -404,21 +538,24 @@ def test_yaml_alias_bomb_as_checkpoint_every_s_is_refused_at_once(tmp_path):
     assert not (tmp_path / "runs").exists()
 
 
-@pytest.mark.parametrize("change, mentions", [
-    ("duration_s: .nan", "duration_s"),
-    ("kp_scale: .nan", "kp_scale"),
-    ("friction: .nan", "friction"),
-    ("friction: -1", "friction"),
-    ("mujoco:\n  time_step: 0.0", "mujoco.time_step"),
-    ("mujoco:\n  time_step: -0.005", "mujoco.time_step"),
-    ("mujoco:\n  time_step: 0.003", "does not divide"),
-    ("drop_height_m: 1.0e9", "drop_height_m"),
-    ("random_seed: -1", "random_seed"),
-    ("push:\n  force_n: .inf", "push.force_n"),
-    ("contact_model: soap", "contact_model"),
-    ("time_step: [1, 2]", "scenario"),
-    ("a: &a 1\nfriction: *a", "aliases"),
-])
+@pytest.mark.parametrize(
+    "change, mentions",
+    [
+        ("duration_s: .nan", "duration_s"),
+        ("kp_scale: .nan", "kp_scale"),
+        ("friction: .nan", "friction"),
+        ("friction: -1", "friction"),
+        ("mujoco:\n  time_step: 0.0", "mujoco.time_step"),
+        ("mujoco:\n  time_step: -0.005", "mujoco.time_step"),
+        ("mujoco:\n  time_step: 0.003", "does not divide"),
+        ("drop_height_m: 1.0e9", "drop_height_m"),
+        ("random_seed: -1", "random_seed"),
+        ("push:\n  force_n: .inf", "push.force_n"),
+        ("contact_model: soap", "contact_model"),
+        ("time_step: [1, 2]", "scenario"),
+        ("a: &a 1\nfriction: *a", "aliases"),
+    ],
+)
 def test_scenario_yaml_is_finite_and_bounded(good, tmp_path, capsys, change, mentions):
     path = tmp_path / "scenario.yaml"
     path.write_text(change + "\n")
@@ -427,10 +564,13 @@ def test_scenario_yaml_is_finite_and_bounded(good, tmp_path, capsys, change, men
     assert sorted(p.name for p in tmp_path.iterdir()) == ["scenario.yaml"]
 
 
-@pytest.mark.parametrize("change, mentions", [
-    ("time_step: .nan", "time_step"),  # once a raw Drake assertion (multibody_plant.cc 'time_step >= 0')
-    ("recording_fps: 1.0e9", "recording_fps"),  # once a hang
-])
+@pytest.mark.parametrize(
+    "change, mentions",
+    [
+        ("time_step: .nan", "time_step"),  # once a raw Drake assertion (multibody_plant.cc 'time_step >= 0')
+        ("recording_fps: 1.0e9", "recording_fps"),  # once a hang
+    ],
+)
 def test_scenarios_that_crashed_or_hung_drake(tmp_path, change, mentions):
     path = tmp_path / "scenario.yaml"
     path.write_text(change + "\n")
@@ -441,26 +581,37 @@ def test_scenarios_that_crashed_or_hung_drake(tmp_path, change, mentions):
 # ---------------------------------------------------------------- options: numbers and names
 
 
-@pytest.mark.parametrize("argv, mentions", [
-    (["retarget", "{human}", "-o", "{tmp}/o.npz", "--fps", "nan"], "--fps"),
-    (["retarget", "{human}", "-o", "{tmp}/o.npz", "--fps", "inf"], "--fps"),
-    (["retarget", "{human}", "-o", "{tmp}/o.npz", "--fps", "1e9"], "--fps"),
-    (["retarget", "{human}", "-o", "{tmp}/o.npz", "--fps", "-5"], "--fps"),
-    (["actions", "make", "pipe_carry", "--seed", "-1", "-o", "{tmp}/o.npz"], "--seed"),
-    (["demo", "--seed", "99999999999", "--output", "{tmp}/o"], "--seed"),
-    (["pose", "{bvh}", "-o", "{tmp}/o.npz", "--fps", "0"], "--fps"),
-    (["run", "{bvh}", "--fov-deg", "500", "--output", "{tmp}/o"], "--fov-deg"),
-    (["stand", "--duration", "nan", "--output", "{tmp}/o"], "--duration"),
-    (["train", "teacher", "--config", "{training}", "--max-iterations", "-3"], "--max-iterations"),
-    (["run", "{bvh}", "--simulators", "gazebo", "--policy", "{policy}", "--output", "{tmp}/o"], "--simulators"),
-    (["run", "{bvh}", "--simulators", "mujoco", "--policy", "{policy}", "--output", "{tmp}/o"], "must include drake"),
-    (["run", "{bvh}", "--policy", "{tmp}/none.pt", "--output", "{tmp}/o"], "none.pt"),
-    (["verify", "--policy", "{policy}", "--simulators", "drake,drake", "--output", "{tmp}/o"], "--simulators"),
-])
+@pytest.mark.parametrize(
+    "argv, mentions",
+    [
+        (["retarget", "{human}", "-o", "{tmp}/o.npz", "--fps", "nan"], "--fps"),
+        (["retarget", "{human}", "-o", "{tmp}/o.npz", "--fps", "inf"], "--fps"),
+        (["retarget", "{human}", "-o", "{tmp}/o.npz", "--fps", "1e9"], "--fps"),
+        (["retarget", "{human}", "-o", "{tmp}/o.npz", "--fps", "-5"], "--fps"),
+        (["actions", "make", "pipe_carry", "--seed", "-1", "-o", "{tmp}/o.npz"], "--seed"),
+        (["demo", "--seed", "99999999999", "--output", "{tmp}/o"], "--seed"),
+        (["pose", "{bvh}", "-o", "{tmp}/o.npz", "--fps", "0"], "--fps"),
+        (["run", "{bvh}", "--fov-deg", "500", "--output", "{tmp}/o"], "--fov-deg"),
+        (["stand", "--duration", "nan", "--output", "{tmp}/o"], "--duration"),
+        (["train", "teacher", "--config", "{training}", "--max-iterations", "-3"], "--max-iterations"),
+        (["run", "{bvh}", "--simulators", "gazebo", "--policy", "{policy}", "--output", "{tmp}/o"], "--simulators"),
+        (
+            ["run", "{bvh}", "--simulators", "mujoco", "--policy", "{policy}", "--output", "{tmp}/o"],
+            "must include drake",
+        ),
+        (["run", "{bvh}", "--policy", "{tmp}/none.pt", "--output", "{tmp}/o"], "none.pt"),
+        (["verify", "--policy", "{policy}", "--simulators", "drake,drake", "--output", "{tmp}/o"], "--simulators"),
+    ],
+)
 def test_bad_options_are_refused_before_any_work(good, tmp_path, capsys, argv, mentions):
     """--fps -5 is named as --fps (never 'the motion has no frames'); --simulators and --policy before pose."""
-    names = {"human": good["human"], "bvh": good["bvh"], "policy": good["policy"], "training": good["training"],
-             "tmp": tmp_path}
+    names = {
+        "human": good["human"],
+        "bvh": good["bvh"],
+        "policy": good["policy"],
+        "training": good["training"],
+        "tmp": tmp_path,
+    }
     message = bad(capsys, *(a.format(**names) for a in argv), mentions=(mentions,))
     assert "no frames" not in message
     assert list(tmp_path.iterdir()) == []
@@ -474,19 +625,37 @@ def test_bad_output_paths_are_refused_first(good, tmp_path, capsys):
     (tmp_path / "afile").write_text("mine")
     human = tmp_path / "human.npz"
     human.write_bytes(good["human"].read_bytes())
-    for output, mentions in ((tmp_path / "folder", "is a folder"), (tmp_path / "afile" / "x.npz", "is a file"),
-                             ("/proc/self/x.npz", "/proc"), ("/dev/full", "/dev"), ("/dev/null", "/dev")):
+    for output, mentions in (
+        (tmp_path / "folder", "is a folder"),
+        (tmp_path / "afile" / "x.npz", "is a file"),
+        ("/proc/self/x.npz", "/proc"),
+        ("/dev/full", "/dev"),
+        ("/dev/null", "/dev"),
+    ):
         bad(capsys, "pose", human, "-o", output, mentions=(mentions,))
     assert stat.S_ISCHR(os.stat("/dev/full").st_mode) and stat.S_ISCHR(os.stat("/dev/null").st_mode)
     before = human.read_bytes()
     bad(capsys, "retarget", human, "-o", human, mentions=("is also an input",))
     bad(capsys, "retarget", human, "-o", tmp_path / "r.npz", "--report", human, mentions=("must end in .json",))
     assert human.read_bytes() == before
-    for output, mentions in ((tmp_path / "afile", "not a folder"), (tmp_path, "holds"), ("/proc/vpa", "/proc"),
-                             (tmp_path / "afile" / "run", "is a file")):
+    for output, mentions in (
+        (tmp_path / "afile", "not a folder"),
+        (tmp_path, "holds"),
+        ("/proc/vpa", "/proc"),
+        (tmp_path / "afile" / "run", "is a file"),
+    ):
         bad(capsys, "run", human, "--policy", good["policy"], "--output", output, mentions=(mentions,))
-        bad(capsys, "track", "--policy", good["policy"], "--motion", good["robot"], "--output", output,
-            mentions=(mentions,))
+        bad(
+            capsys,
+            "track",
+            "--policy",
+            good["policy"],
+            "--motion",
+            good["robot"],
+            "--output",
+            output,
+            mentions=(mentions,),
+        )
     bad(capsys, "actions", "make", "pipe_carry", "-o", tmp_path / "folder", mentions=("is a folder",))
     bad(capsys, "eval-retarget", "-o", "/proc/eval.json", mentions=("/proc",))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["afile", "folder", "human.npz"]
@@ -500,7 +669,16 @@ def test_read_only_output_folder_is_refused(good, tmp_path, capsys):
     locked.chmod(0o555)
     try:
         bad(capsys, "pose", good["bvh"], "-o", locked / "o.npz", mentions=("cannot write",))
-        bad(capsys, "run", good["bvh"], "--policy", good["policy"], "--output", locked / "run", mentions=("cannot write",))
+        bad(
+            capsys,
+            "run",
+            good["bvh"],
+            "--policy",
+            good["policy"],
+            "--output",
+            locked / "run",
+            mentions=("cannot write",),
+        )
     finally:
         locked.chmod(0o755)
 
@@ -510,7 +688,11 @@ def test_safe_and_unique_names():
     assert validation.safe_name("<b>walk</b>") == "_b_walk_b_"
     assert validation.safe_name(".hidden") == "hidden" and validation.safe_name("a/../b") == "a_.._b"
     assert validation.unique_names(["a/walk.npz", "b/walk.npz", "c/Walk.npz", "...npz"]) == [
-        "walk", "walk_2", "Walk_3", "clip"]
+        "walk",
+        "walk_2",
+        "Walk_3",
+        "clip",
+    ]
 
 
 def test_track_keeps_every_clip_inside_its_output(good, tmp_path, capsys, monkeypatch):
@@ -559,13 +741,15 @@ def test_a_simulator_warning_is_never_a_pass(good, tmp_path, capsys, monkeypatch
     for name, at in (("glitchy", frames - 2), ("steady", -1)):
         torch.jit.script(Glitch(torch.jit.load(str(student)), at=at)).save(str(tmp_path / f"{name}.pt"))
         (tmp_path / f"{name}.json").write_text(student.with_suffix(".json").read_text())
-    rc, _, _ = vpa(capsys, "track", "--policy", tmp_path / "glitchy.pt", "--motion", good["robot"], "--output",
-                   tmp_path / "out")
+    rc, _, _ = vpa(
+        capsys, "track", "--policy", tmp_path / "glitchy.pt", "--motion", good["robot"], "--output", tmp_path / "out"
+    )
     metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
     assert rc == 1 and metrics["success"] is False and metrics["run_check"] == run_checks.SIMULATOR_WARNING
     assert metrics["failure_mode"] == run_checks.SIMULATOR_WARNING and metrics["fell_at_s"] is None
-    rc, _, _ = vpa(capsys, "track", "--policy", tmp_path / "steady.pt", "--motion", good["robot"], "--output",
-                   tmp_path / "steady")
+    rc, _, _ = vpa(
+        capsys, "track", "--policy", tmp_path / "steady.pt", "--motion", good["robot"], "--output", tmp_path / "steady"
+    )
     steady = json.loads((tmp_path / "steady" / "metrics.json").read_text())
     assert steady["run_check"] is None and steady["fell_at_s"] is None and rc == (0 if steady["success"] else 1)
 
@@ -590,8 +774,9 @@ def test_robot_motion_at_1e_9_fps_is_refused_not_tracked_forever(good, tmp_path)
     path = tmp_path / "slow.npz"
     with np.load(good["robot"]) as data:
         np.savez(path, **{k: data[k] for k in data.files} | {"fps": np.array(1e-9)})
-    result = vpa_subprocess("track", "--policy", good["policy"], "--motion", path, "--output", tmp_path / "t",
-                            cwd=tmp_path)
+    result = vpa_subprocess(
+        "track", "--policy", good["policy"], "--motion", path, "--output", tmp_path / "t", cwd=tmp_path
+    )
     assert_bad_input(result.returncode, result.stderr, "fps")
 
 
@@ -601,8 +786,12 @@ def test_robot_motion_at_1e_9_fps_is_refused_not_tracked_forever(good, tmp_path)
 def earlier_result(folder: Path) -> dict[str, bytes]:
     """A folder holding an earlier run's result; its files and bytes."""
     folder.mkdir(parents=True)
-    for name, text in (("report.json", "{}"), ("report.md", "# earlier"), ("earlier_plots.png", "png"),
-                       ("earlier_human_motion.npz", "npz")):
+    for name, text in (
+        ("report.json", "{}"),
+        ("report.md", "# earlier"),
+        ("earlier_plots.png", "png"),
+        ("earlier_human_motion.npz", "npz"),
+    ):
         (folder / name).write_text(text)
     return snapshot(folder)
 
@@ -626,9 +815,24 @@ def test_a_failed_command_loses_nothing(good, tmp_path, capsys):
 def start_run(good: dict, out: Path, cwd: Path) -> subprocess.Popen:
     """`vpa run` on the generated person, with the zero policy, into `out`, in a child process."""
     env = {**os.environ, LOG_DIR_ENV: str(cwd / "logs")}
-    return subprocess.Popen([sys.executable, "-m", "vpa_drake.cli", "run", str(good["human"]), "--policy",
-                             str(good["policy"]), "--output", str(out)], cwd=cwd, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "vpa_drake.cli",
+            "run",
+            str(good["human"]),
+            "--policy",
+            str(good["policy"]),
+            "--output",
+            str(out),
+        ],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def wait_for_staging(child: subprocess.Popen, out: Path, timeout_s: float = 90.0) -> None:
@@ -697,11 +901,12 @@ def _mutate(data: bytes, how: str, where: float, seed: int, count: int) -> bytes
     if how == "flip":
         return C.bit_flipped(data, seed, count, start=int(where * len(data)))
     start = int(where * len(data))
-    return data[:start] + np.random.default_rng(seed).bytes(count) + data[start + count:]
+    return data[:start] + np.random.default_rng(seed).bytes(count) + data[start + count :]
 
 
-MUTATIONS = st.tuples(st.sampled_from(["truncate", "flip", "splice"]), st.floats(0.0, 1.0),
-                      st.integers(0, 2**16), st.integers(1, 64))
+MUTATIONS = st.tuples(
+    st.sampled_from(["truncate", "flip", "splice"]), st.floats(0.0, 1.0), st.integers(0, 2**16), st.integers(1, 64)
+)
 
 
 def _accepts_or_refuses(read, path: Path) -> None:
@@ -732,8 +937,13 @@ def test_bvh_reader_property(good, tmp_path, mutation):
     _accepts_or_refuses(read_motion, path)
 
 
-@settings(max_examples=12, deadline=None, database=None, derandomize=True,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@settings(
+    max_examples=12,
+    deadline=None,
+    database=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
 @given(mutation=MUTATIONS)
 def test_c3d_reader_property(good, tmp_path, monkeypatch, mutation):
     import vpa_drake.pose.c3d as c3d
@@ -744,8 +954,13 @@ def test_c3d_reader_property(good, tmp_path, monkeypatch, mutation):
     _accepts_or_refuses(read_motion, path)
 
 
-@settings(max_examples=15, deadline=None, database=None, derandomize=True,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@settings(
+    max_examples=15,
+    deadline=None,
+    database=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
 @given(mutation=MUTATIONS, part=st.sampled_from(["onnx", "json"]))
 def test_policy_loader_property(good, tmp_path, mutation, part):
     from vpa_drake.rl.export import load_policy
@@ -766,9 +981,15 @@ def test_image_reader_property(good, tmp_path, mutation):
     _accepts_or_refuses(open_source, path)
 
 
-YAML_VALUES = st.one_of(st.none(), st.booleans(), st.integers(-2**70, 2**70), st.floats(allow_nan=True),
-                        st.text(max_size=8), st.lists(st.integers(), max_size=3),
-                        st.dictionaries(st.text(max_size=3), st.integers(), max_size=2))
+YAML_VALUES = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-(2**70), 2**70),
+    st.floats(allow_nan=True),
+    st.text(max_size=8),
+    st.lists(st.integers(), max_size=3),
+    st.dictionaries(st.text(max_size=3), st.integers(), max_size=2),
+)
 
 
 def _training_keys() -> list[tuple[str, ...]]:
@@ -805,7 +1026,9 @@ def test_training_config_property(tmp_path, key, value):
     got = _owner(config, key)
     hint = typing.get_type_hints(type(got))[key[-1]]
     got = getattr(got, key[-1])
-    expected = {float: float, int: int, bool: bool, str: str}.get(typing.get_origin(hint) or hint, typing.get_origin(hint))
+    expected = {float: float, int: int, bool: bool, str: str}.get(
+        typing.get_origin(hint) or hint, typing.get_origin(hint)
+    )
     assert isinstance(got, expected) and not (expected is int and isinstance(got, bool))
     if isinstance(got, float):
         assert np.isfinite(got)
@@ -818,9 +1041,24 @@ def _owner(config, key):
 
 
 @PROPERTY
-@given(key=st.sampled_from(["time_step", "friction", "duration_s", "drop_height_m", "recording_fps", "kp_scale",
-                            "random_seed", "hand_payload_kg", "record_meshcat", "push", "mujoco"]),
-       value=YAML_VALUES)
+@given(
+    key=st.sampled_from(
+        [
+            "time_step",
+            "friction",
+            "duration_s",
+            "drop_height_m",
+            "recording_fps",
+            "kp_scale",
+            "random_seed",
+            "hand_payload_kg",
+            "record_meshcat",
+            "push",
+            "mujoco",
+        ]
+    ),
+    value=YAML_VALUES,
+)
 def test_scenario_loader_property(tmp_path, key, value):
     """Any value for a scenario key: a Scenario with finite, bounded numbers, or an InputError."""
     from vpa_drake.sim.scenario import SCENARIO_BOUNDS, load_scenario
@@ -848,4 +1086,3 @@ def test_yaml_text_property(good, tmp_path, mutation):
         path = tmp_path / f"{name}.yaml"
         path.write_bytes(_mutate(good[name].read_bytes(), *mutation))
         _accepts_or_refuses(load, path)
-

@@ -7,12 +7,29 @@ import sys
 
 import pytest
 
-CORE = ("vpa_drake.robot", "vpa_drake.robots", "vpa_drake.contact", "vpa_drake.falls", "vpa_drake.feasibility",
-        "vpa_drake.gate", "vpa_drake.evaluation", "vpa_drake.rotations", "vpa_drake.pose.motion",
-        "vpa_drake.retarget.motion", "vpa_drake.library.split")
+CORE = (
+    "vpa_drake.robot",
+    "vpa_drake.robots",
+    "vpa_drake.contact",
+    "vpa_drake.falls",
+    "vpa_drake.feasibility",
+    "vpa_drake.gate",
+    "vpa_drake.evaluation",
+    "vpa_drake.rotations",
+    "vpa_drake.pose.motion",
+    "vpa_drake.retarget.motion",
+    "vpa_drake.library.split",
+)
 TRAINING = ("vpa_drake.rl.train", "vpa_drake.rl.track", "vpa_drake.rl.export", "vpa_drake.rl.stand_mujoco")
-PACKAGES = ("vpa_drake.actions", "vpa_drake.library", "vpa_drake.pose", "vpa_drake.retarget", "vpa_drake.rl",
-            "vpa_drake.robots", "vpa_drake.sim")
+PACKAGES = (
+    "vpa_drake.actions",
+    "vpa_drake.library",
+    "vpa_drake.pose",
+    "vpa_drake.retarget",
+    "vpa_drake.rl",
+    "vpa_drake.robots",
+    "vpa_drake.sim",
+)
 
 
 def loaded_simulators(module: str) -> set[str]:

@@ -31,8 +31,8 @@ def tiny_config(folder: Path) -> Path:
 student_s: 4.0
 teacher_envs: 8
 student_envs: 8
-replay: ["{folder / 'reg' / 'pipe.npz'}"]
-regression: ["{folder / 'reg' / '*.npz'}"]
+replay: ["{folder / "reg" / "pipe.npz"}"]
+regression: ["{folder / "reg" / "*.npz"}"]
 """)
     return path
 
@@ -53,17 +53,33 @@ def learned(tmp_path_factory) -> dict:
     gate = folder / "strict_gate.yaml"
     gate.write_text("max_mpjpe_mm: 5.0\n")
     clip, out = short_clip(folder, "pipe_carry", 1.2), folder / "out"
-    command = ["learn", str(clip), "--output", str(out), "--learn-config", str(tiny_config(folder)),
-               "--gate", str(gate), "--no-library", "--budget-min"]
+    command = [
+        "learn",
+        str(clip),
+        "--output",
+        str(out),
+        "--learn-config",
+        str(tiny_config(folder)),
+        "--gate",
+        str(gate),
+        "--no-library",
+        "--budget-min",
+    ]
     first_code = main([*command, "0.01"])
     first = json.loads((out / "report.json").read_text())
     state = json.loads((out / "learn" / "state.json").read_text())
     before_mtime = os.stat(out / "before" / "report.json").st_mtime_ns
     budget_s = state["clip_verify_s"] + state["regression_verify_s"] + 12.0
     second_code = main([*command, f"{budget_s / 60:.4f}"])
-    return {"out": out, "clip": clip, "first": (first_code, first), "second": second_code, "budget_s": budget_s,
-            "before_redone": os.stat(out / "before" / "report.json").st_mtime_ns != before_mtime,
-            "report": json.loads((out / "report.json").read_text())}
+    return {
+        "out": out,
+        "clip": clip,
+        "first": (first_code, first),
+        "second": second_code,
+        "budget_s": budget_s,
+        "before_redone": os.stat(out / "before" / "report.json").st_mtime_ns != before_mtime,
+        "report": json.loads((out / "report.json").read_text()),
+    }
 
 
 def test_a_budget_too_small_for_a_round_reports_the_base_verdict_and_exits_1(learned):
@@ -140,13 +156,15 @@ def test_bad_input_gets_one_line_errors_before_any_work(tmp_path, capsys):
 
     clip, out = short_clip(tmp_path, "pipe_carry", 1.2), tmp_path / "out"
     no_checkpoints = write_policy(tmp_path / "p" / "student.onnx")
-    cases = [(["learn", str(tmp_path / "none.bvh")], "none.bvh"),
-             (["learn", str(clip), "--budget-min", "0"], "--budget-min"),
-             (["learn", str(clip), "--budget-min", "nan"], "--budget-min"),
-             (["learn", str(clip), "--policy", no_checkpoints], "checkpoints"),
-             (["learn", str(clip), "--gate", str(tmp_path / "none.yaml")], "none.yaml"),
-             (["run", str(clip), "--budget-min", "3"], "--learn"),
-             (["run", str(clip), "--learn", "--simulators", "mujoco,drake"], "--simulators")]
+    cases = [
+        (["learn", str(tmp_path / "none.bvh")], "none.bvh"),
+        (["learn", str(clip), "--budget-min", "0"], "--budget-min"),
+        (["learn", str(clip), "--budget-min", "nan"], "--budget-min"),
+        (["learn", str(clip), "--policy", no_checkpoints], "checkpoints"),
+        (["learn", str(clip), "--gate", str(tmp_path / "none.yaml")], "none.yaml"),
+        (["run", str(clip), "--budget-min", "3"], "--learn"),
+        (["run", str(clip), "--learn", "--simulators", "mujoco,drake"], "--simulators"),
+    ]
     for argv, named in cases:
         assert main([*argv, "--output", str(out)]) == EXIT_BAD_INPUT, argv
         err = capsys.readouterr().err
@@ -156,10 +174,27 @@ def test_bad_input_gets_one_line_errors_before_any_work(tmp_path, capsys):
 
 def test_a_clip_the_base_passes_stops_at_step_one_without_training(tmp_path):
     clip, out = short_clip(tmp_path, "wood_panel_carry", 2.0), tmp_path / "out"
-    gate = tmp_path / "gate.yaml"  # the default gate but stomping: the base stomps once in these 2 s (p99 3.08 body weights)
+    gate = (
+        tmp_path / "gate.yaml"
+    )  # the default gate but stomping: the base stomps once in these 2 s (p99 3.08 body weights)
     gate.write_text("max_touchdown_peak_body_weights_p99: 100.0\n")
-    assert main(["run", str(clip), "--learn", "--output", str(out), "--gate", str(gate), "--no-library",
-                 "--learn-config", str(tiny_config(tmp_path))]) == 0  # `vpa run --learn` chains
+    assert (
+        main(
+            [
+                "run",
+                str(clip),
+                "--learn",
+                "--output",
+                str(out),
+                "--gate",
+                str(gate),
+                "--no-library",
+                "--learn-config",
+                str(tiny_config(tmp_path)),
+            ]
+        )
+        == 0
+    )  # `vpa run --learn` chains
     report = json.loads((out / "report.json").read_text())
     assert report["result"] == "base passes" and report["rounds"] == 0 and report["samples"] == 0
     assert report["clips"]["wood_panel_carry_short"]["before"]["verdict"] == "pass"

@@ -76,8 +76,13 @@ def test_retarget_quality_runs_on_a_motion_pair_and_an_eval_report(tmp_path, mon
     n = min(len(targets), motion.num_frames)
     groups = mpjpe_groups(motion.keypoints[:n], targets[:n])  # the eval-retarget report's fields, real values
     write_json_atomic(tmp_path / "eval.json", {"mpjpe_world_mm": groups, "mpjpe_canonical_mm": groups})
-    outputs = execute("retarget_quality", monkeypatch, VPA_HUMAN_MOTION=str(tmp_path / "human.npz"),
-                      VPA_ROBOT_MOTION=str(tmp_path / "robot.npz"), VPA_RETARGET_REPORT=str(tmp_path / "eval.json"))
+    outputs = execute(
+        "retarget_quality",
+        monkeypatch,
+        VPA_HUMAN_MOTION=str(tmp_path / "human.npz"),
+        VPA_ROBOT_MOTION=str(tmp_path / "robot.npz"),
+        VPA_RETARGET_REPORT=str(tmp_path / "eval.json"),
+    )
     assert images(outputs) >= 2  # per-group figure and the eval report's
     overall = float(text(outputs).split("overall mean keypoint error ")[1].split(" mm")[0])
     assert overall == pytest.approx(groups["overall"], abs=0.05) and np.isfinite(overall)

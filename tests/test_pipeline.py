@@ -37,9 +37,17 @@ def test_run_on_a_generated_human_motion_without_shared_data(zero_policy, tmp_pa
     assert report["actions"]["pipe_carry"]["verdict"] == "fail"  # a zero policy cannot carry a pipe
 
 
-@pytest.mark.parametrize("relative", ["mocap/bvh/131_01.bvh", "mocap/c3d/MAC_Walk1.c3d",
-                                      "mocap/omomo/sub3_largebox_003.npz", "video/walk_side_whitebg.mp4",
-                                      "video/sports2d_walk_jump.mp4", "video/pose2sim_single_person/videos/cam01.mp4"])
+@pytest.mark.parametrize(
+    "relative",
+    [
+        "mocap/bvh/131_01.bvh",
+        "mocap/c3d/MAC_Walk1.c3d",
+        "mocap/omomo/sub3_largebox_003.npz",
+        "video/walk_side_whitebg.mp4",
+        "video/sports2d_walk_jump.mp4",
+        "video/pose2sim_single_person/videos/cam01.mp4",
+    ],
+)
 def test_run_on_shared_mocap_and_videos(zero_policy, shared_data, tmp_path, relative):
     path = shared_data / relative
     rc = main(["run", str(path), "--policy", zero_policy, "--output", str(tmp_path)])
@@ -118,7 +126,6 @@ def test_run_with_the_ik_retargeter_verifies_the_ik_reference(zero_policy, tmp_p
     expected, _ = retarget_ik(HumanMotion.load(source), IKConfig(fps=50.0))
     assert robot.fps == 50.0
     np.testing.assert_allclose(robot.qpos, expected.qpos, atol=1e-6)
-
 
 
 def test_run_offers_every_retargeter_the_pipeline_knows(capsys):

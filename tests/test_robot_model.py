@@ -43,8 +43,9 @@ def drake_robot(spec):
 def random_qpos(spec, rng: np.random.Generator) -> np.ndarray:
     """A random in-limit configuration with a random base pose."""
     quat = rng.normal(size=4)
-    return np.concatenate([rng.uniform(-2, 2, 3), quat / np.linalg.norm(quat),
-                           rng.uniform(spec.position_lower, spec.position_upper)])
+    return np.concatenate(
+        [rng.uniform(-2, 2, 3), quat / np.linalg.norm(quat), rng.uniform(spec.position_lower, spec.position_upper)]
+    )
 
 
 def test_keypoint_forward_kinematics_agree_between_mujoco_and_drake(spec, mj_model, drake_robot):
@@ -110,8 +111,9 @@ def test_limits_are_the_reference_descriptions(spec, shared_data):
     assert {n: float(limits[n].get("velocity")) for n in spec.joint_names} == dict(spec.velocity_limit)
     if spec is H1:  # the G1's position and effort limits come from its MJCF (the other test checks the model)
         assert {n: float(limits[n].get("effort")) for n in spec.joint_names} == dict(spec.effort_limit)
-        assert {n: (float(limits[n].get("lower")), float(limits[n].get("upper"))) for n in spec.joint_names} \
-            == dict(spec.position_limits)
+        assert {n: (float(limits[n].get("lower")), float(limits[n].get("upper"))) for n in spec.joint_names} == dict(
+            spec.position_limits
+        )
 
 
 def test_sole_spheres_in_the_spec_are_the_models(spec, mj_model):
@@ -147,8 +149,16 @@ def test_g1_wrists_are_locked():
 def test_model_file_is_what_the_generator_writes(spec, shared_data, tmp_path):
     key, reference, _ = REFERENCES[spec]
     out = tmp_path / "model.xml"
-    subprocess.run([sys.executable, str(REPO / "tools/make_robot_model.py"), key,
-                    str(shared_data / "reference" / reference), str(out)], check=True)
+    subprocess.run(
+        [
+            sys.executable,
+            str(REPO / "tools/make_robot_model.py"),
+            key,
+            str(shared_data / "reference" / reference),
+            str(out),
+        ],
+        check=True,
+    )
     assert out.read_text() == (models_dir() / spec.model_file).read_text()
 
 

@@ -53,10 +53,17 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
 
     cfg = load_config(args.config)
-    env = dataclasses.replace(cfg.env, num_envs=args.envs, backend=args.backend, library="", nthread=args.threads,
-                              device=args.device if args.backend == "warp" else "cpu")
-    cfg = dataclasses.replace(cfg, env=env, device=args.device, torch_threads=args.threads, run_dir=args.run_dir,
-                              checkpoint_every_s=120.0)
+    env = dataclasses.replace(
+        cfg.env,
+        num_envs=args.envs,
+        backend=args.backend,
+        library="",
+        nthread=args.threads,
+        device=args.device if args.backend == "warp" else "cpu",
+    )
+    cfg = dataclasses.replace(
+        cfg, env=env, device=args.device, torch_threads=args.threads, run_dir=args.run_dir, checkpoint_every_s=120.0
+    )
     torch.set_num_threads(cfg.torch_threads)
     start = next(p for p in STARTS if p.is_file())
     run_dir = Path(cfg.run_dir)
@@ -65,9 +72,14 @@ def main() -> None:
     resumed = load_checkpoint(run_dir / "latest.pt")
     first, first_samples = resumed["iteration"], resumed["samples"]
     cfg.max_iterations = first + 10**7  # the wall time ends the run
-    facts = {"start_checkpoint": str(start), "start_iteration": first, "backend": args.backend,
-             "num_envs": args.envs, "torch": torch.__version__,
-             "gpu": torch.cuda.get_device_name(0) if torch.cuda.is_available() else None}
+    facts = {
+        "start_checkpoint": str(start),
+        "start_iteration": first,
+        "backend": args.backend,
+        "num_envs": args.envs,
+        "torch": torch.__version__,
+        "gpu": torch.cuda.get_device_name(0) if torch.cuda.is_available() else None,
+    }
     print(json.dumps(facts), flush=True)
 
     time_limit = args.budget_s - args.reserve_s - (time.monotonic() - START)
@@ -77,7 +89,9 @@ def main() -> None:
     records = [r for r in records if r["iteration"] > first]
     steady = records[1:] or records  # the first iteration pays for kernel compilation and warm-up
     throughput = {
-        **facts, "iterations": len(records), "end_iteration": progress["iteration"],
+        **facts,
+        "iterations": len(records),
+        "end_iteration": progress["iteration"],
         "samples": progress["samples"] - first_samples,
         "samples_per_s_median": statistics.median(r["samples_per_s"] for r in steady) if steady else None,
         "collect_s_median": statistics.median(r["collect_s"] for r in steady) if steady else None,

@@ -97,9 +97,13 @@ def quat_to_mat(q: np.ndarray) -> np.ndarray:
 def rpy_to_mat(rpy: np.ndarray) -> np.ndarray:
     """URDF's roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
     (cr, cp, cy), (sr, sp, sy) = np.cos(rpy), np.sin(rpy)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
 
 
 def floats(text: str | None, default: list[float]) -> np.ndarray:
@@ -173,8 +177,13 @@ def urdf_root_body(path: str) -> ET.Element:
             out.set("quat", fmt(mat_to_quat(rpy_to_mat(floats(origin.get("rpy"), [0, 0, 0])))))
             if joint.get("type") == "revolute":
                 limit = joint.find("limit")
-                ET.SubElement(out, "joint", name=joint.get("name"), axis=joint.find("axis").get("xyz"),
-                              range=f"{limit.get('lower')} {limit.get('upper')}")
+                ET.SubElement(
+                    out,
+                    "joint",
+                    name=joint.get("name"),
+                    axis=joint.find("axis").get("xyz"),
+                    range=f"{limit.get('lower')} {limit.get('upper')}",
+                )
         inertial = links[name].find("inertial")
         if inertial is None:
             ET.SubElement(out, "inertial", pos="0 0 0", mass="0", fullinertia="0 0 0 0 0 0")
@@ -182,11 +191,21 @@ def urdf_root_body(path: str) -> ET.Element:
             origin = inertial.find("origin")
             rot = rpy_to_mat(floats(origin.get("rpy") if origin is not None else None, [0, 0, 0]))
             i = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}
-            tensor = rot @ np.array([[i["ixx"], i["ixy"], i["ixz"]], [i["ixy"], i["iyy"], i["iyz"]],
-                                     [i["ixz"], i["iyz"], i["izz"]]]) @ rot.T
+            tensor = (
+                rot
+                @ np.array(
+                    [[i["ixx"], i["ixy"], i["ixz"]], [i["ixy"], i["iyy"], i["iyz"]], [i["ixz"], i["iyz"], i["izz"]]]
+                )
+                @ rot.T
+            )
             full = [tensor[0, 0], tensor[1, 1], tensor[2, 2], tensor[0, 1], tensor[0, 2], tensor[1, 2]]
-            ET.SubElement(out, "inertial", pos=origin.get("xyz") if origin is not None else "0 0 0",
-                          mass=inertial.find("mass").get("value"), fullinertia=fmt(full))
+            ET.SubElement(
+                out,
+                "inertial",
+                pos=origin.get("xyz") if origin is not None else "0 0 0",
+                mass=inertial.find("mass").get("value"),
+                fullinertia=fmt(full),
+            )
         for child in joints[name]:
             out.append(body(child.find("child").get("link"), child))
         return out
@@ -199,13 +218,17 @@ class ModelWriter:
 
     def __init__(self, spec: RobotSpec, table: Table, root: ET.Element):
         self.spec, self.table, self.root = spec, table, root
-        moved = {body.get("name") for body in root.iter("body")
-                 if any(j.get("name") in spec.joint_names for j in body.findall("joint"))}
+        moved = {
+            body.get("name")
+            for body in root.iter("body")
+            if any(j.get("name") in spec.joint_names for j in body.findall("joint"))
+        }
         # Bodies kept as bodies; every other body is folded (mass and inertia) into its nearest kept ancestor.
         self.kept = {spec.root_body} | moved | set(spec.keypoint_bodies.values())
 
-    def folded_parts(self, body: ET.Element, rot: np.ndarray, pos: np.ndarray
-                     ) -> list[tuple[float, np.ndarray, np.ndarray]]:
+    def folded_parts(
+        self, body: ET.Element, rot: np.ndarray, pos: np.ndarray
+    ) -> list[tuple[float, np.ndarray, np.ndarray]]:
         """Inertial parts of `body` and of its folded descendants, in the frame (rot, pos) maps into."""
         m, c, i = inertial_in_body(body)
         parts = [(m, rot @ c + pos, rot @ i @ rot.T)]
@@ -241,8 +264,15 @@ class ModelWriter:
         if joint is not None and joint.get("name") in self.spec.joint_names:
             jname = joint.get("name")
             lo, hi = floats(joint.get("range"), [])
-            out.append(ET.Element("joint", name=jname, axis=joint.get("axis"), range=f"{lo:.9g} {hi:.9g}",
-                                  armature=f"{self.spec.armature[jname]:.9g}"))
+            out.append(
+                ET.Element(
+                    "joint",
+                    name=jname,
+                    axis=joint.get("axis"),
+                    range=f"{lo:.9g} {hi:.9g}",
+                    armature=f"{self.spec.armature[jname]:.9g}",
+                )
+            )
         elif src.find("freejoint") is not None:
             out.append(ET.Element("freejoint", name="floating_base"))
         children = self.kept_children(src)
@@ -256,24 +286,36 @@ class ModelWriter:
         """Primitive visuals and collisions for one link."""
         t, spec = self.table, self.spec
         if name == spec.root_body:
-            return [ET.Element("geom", type="box", pos=t.pelvis[0], size=t.pelvis[1], **VISUAL),
-                    ET.Element("geom", name="pelvis_collision", type="box", pos=t.pelvis[0], size=t.pelvis[2],
-                               **COLLISION)]
+            return [
+                ET.Element("geom", type="box", pos=t.pelvis[0], size=t.pelvis[1], **VISUAL),
+                ET.Element("geom", name="pelvis_collision", type="box", pos=t.pelvis[0], size=t.pelvis[2], **COLLISION),
+            ]
         if name == spec.oriented_bodies["chest"]:
-            return [ET.Element("geom", type="box", pos=t.torso[0], size=t.torso[1], **VISUAL),
-                    ET.Element("geom", type="sphere", pos=t.head[0], size=t.head[1], **VISUAL),
-                    ET.Element("geom", name="torso_collision", type="box", pos=t.torso[0], size=t.torso[2],
-                               **COLLISION),
-                    ET.Element("geom", name="head_collision", type="sphere", pos=t.head[0], size=t.head[2],
-                               **COLLISION)]
+            return [
+                ET.Element("geom", type="box", pos=t.torso[0], size=t.torso[1], **VISUAL),
+                ET.Element("geom", type="sphere", pos=t.head[0], size=t.head[1], **VISUAL),
+                ET.Element("geom", name="torso_collision", type="box", pos=t.torso[0], size=t.torso[2], **COLLISION),
+                ET.Element("geom", name="head_collision", type="sphere", pos=t.head[0], size=t.head[2], **COLLISION),
+            ]
         for side, foot in spec.foot_bodies.items():
             if name == foot:
                 sole_z = min(c[2] for c in spec.sole_spheres) - spec.sole_sphere_radius
-                geoms = [ET.Element("geom", type="box", pos=f"{t.foot_box[0]} 0 {sole_z + 0.015}", size=t.foot_box[1],
-                                    **VISUAL)]
+                geoms = [
+                    ET.Element(
+                        "geom", type="box", pos=f"{t.foot_box[0]} 0 {sole_z + 0.015}", size=t.foot_box[1], **VISUAL
+                    )
+                ]
                 for k, centre in enumerate(spec.sole_spheres):
-                    geoms.append(ET.Element("geom", name=f"{side}_foot_contact_{k}", type="sphere", pos=fmt(centre),
-                                            size=f"{spec.sole_sphere_radius}", **COLLISION))
+                    geoms.append(
+                        ET.Element(
+                            "geom",
+                            name=f"{side}_foot_contact_{k}",
+                            type="sphere",
+                            pos=fmt(centre),
+                            size=f"{spec.sole_sphere_radius}",
+                            **COLLISION,
+                        )
+                    )
                 return geoms
         if name in (spec.keypoint_bodies["left_wrist"], spec.keypoint_bodies["right_wrist"]):
             return [ET.Element("geom", type="sphere", pos=t.hand[0], size=t.hand[1], **VISUAL)]
@@ -282,12 +324,22 @@ class ModelWriter:
         for child in child_positions:
             if np.linalg.norm(child) > 0.05:
                 radius = 0.03 if "knee" in name or "hip" in name else 0.025
-                geoms.append(ET.Element("geom", type="capsule", fromto=fmt(np.r_[np.zeros(3), child]),
-                                        size=f"{radius}", **VISUAL))
+                geoms.append(
+                    ET.Element(
+                        "geom", type="capsule", fromto=fmt(np.r_[np.zeros(3), child]), size=f"{radius}", **VISUAL
+                    )
+                )
                 if collide:
-                    geoms.append(ET.Element("geom", name=f"{name}_collision", type="capsule",
-                                            fromto=fmt(np.r_[np.zeros(3), child]), size=f"{radius * 0.9:.4g}",
-                                            **COLLISION))
+                    geoms.append(
+                        ET.Element(
+                            "geom",
+                            name=f"{name}_collision",
+                            type="capsule",
+                            fromto=fmt(np.r_[np.zeros(3), child]),
+                            size=f"{radius * 0.9:.4g}",
+                            **COLLISION,
+                        )
+                    )
         return geoms
 
     def actuators(self) -> ET.Element:
@@ -295,16 +347,28 @@ class ModelWriter:
         spec = self.spec
         act = ET.Element("actuator")
         for name in spec.joint_names:
-            act.append(ET.Element("position", name=name.replace("_joint", ""), joint=name,
-                                  kp=f"{spec.kp[name]:g}", kv=f"{spec.kd[name]:g}", forcelimited="true",
-                                  forcerange=f"{-spec.effort_limit[name]:g} {spec.effort_limit[name]:g}"))
+            act.append(
+                ET.Element(
+                    "position",
+                    name=name.replace("_joint", ""),
+                    joint=name,
+                    kp=f"{spec.kp[name]:g}",
+                    kv=f"{spec.kd[name]:g}",
+                    forcelimited="true",
+                    forcerange=f"{-spec.effort_limit[name]:g} {spec.effort_limit[name]:g}",
+                )
+            )
         return act
 
     def model(self) -> ET.Element:
         """The whole <mujoco> element."""
         model = ET.Element("mujoco", model=self.spec.name)
-        model.append(ET.Comment(f" Written by tools/make_robot_model.py from {self.table.source}; "
-                                "primitive geometry. Do not edit by hand. "))
+        model.append(
+            ET.Comment(
+                f" Written by tools/make_robot_model.py from {self.table.source}; "
+                "primitive geometry. Do not edit by hand. "
+            )
+        )
         model.append(ET.Element("compiler", angle="radian", autolimits="true"))
         world = ET.SubElement(model, "worldbody")
         world.append(self.convert_body(self.root, np.eye(3), np.array([0.0, 0.0, self.spec.default_base_height])))

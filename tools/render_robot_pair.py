@@ -30,8 +30,9 @@ def _add_capsule(scene: mujoco.MjvScene, a: np.ndarray, b: np.ndarray, radius: f
     if scene.ngeom >= scene.maxgeom:
         return
     geom = scene.geoms[scene.ngeom]
-    mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_CAPSULE, np.zeros(3), np.zeros(3), np.zeros(9),
-                        np.asarray(rgba, dtype=np.float32))
+    mujoco.mjv_initGeom(
+        geom, mujoco.mjtGeom.mjGEOM_CAPSULE, np.zeros(3), np.zeros(3), np.zeros(9), np.asarray(rgba, dtype=np.float32)
+    )
     mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_CAPSULE, radius, a, b)
     scene.ngeom += 1
 
@@ -50,8 +51,13 @@ def render(robot_name: str, qpos: np.ndarray, human: np.ndarray, size: tuple[int
     with mujoco.Renderer(model, size[1], size[0]) as renderer:
         renderer.update_scene(data, camera)
         for parent, child in HUMAN_BONES:
-            _add_capsule(renderer.scene, human[JOINT_INDEX[parent]] + SKELETON_OFFSET,
-                         human[JOINT_INDEX[child]] + SKELETON_OFFSET, 0.02, (0.95, 0.55, 0.1, 1.0))
+            _add_capsule(
+                renderer.scene,
+                human[JOINT_INDEX[parent]] + SKELETON_OFFSET,
+                human[JOINT_INDEX[child]] + SKELETON_OFFSET,
+                0.02,
+                (0.95, 0.55, 0.1, 1.0),
+            )
         return renderer.render()
 
 

@@ -35,8 +35,10 @@ def air_times(contact: np.ndarray, times: np.ndarray) -> dict[str, np.ndarray]:
 def stance_phases(contact: np.ndarray, times: np.ndarray) -> dict[str, list[tuple[float, float]]]:
     """Per foot, (start, end) times (s) of each stance phase (for shading plots)."""
     dt = sample_dt(times)
-    return {side: [(float(times[a]), float(times[b - 1] + dt[b - 1])) for a, b in runs(contact[:, i])]
-            for i, side in enumerate(SIDES)}
+    return {
+        side: [(float(times[a]), float(times[b - 1] + dt[b - 1])) for a, b in runs(contact[:, i])]
+        for i, side in enumerate(SIDES)
+    }
 
 
 def training_rewards(folder) -> tuple:
@@ -80,8 +82,9 @@ def logged_reward_terms(log, scales) -> dict[str, np.ndarray]:
     if log.reference_stance is not None:
         terms["feet_air_time"] = rewards.feet_air_time(contact, torch.as_tensor(log.reference_stance))
     if log.foot_force_mean_n is not None:
-        terms["feet_impact"] = rewards.feet_impact(tensor(log.foot_force_mean_n), robot.BODY_WEIGHT_N,
-                                                   scales.impact_threshold_body_weights)
+        terms["feet_impact"] = rewards.feet_impact(
+            tensor(log.foot_force_mean_n), robot.BODY_WEIGHT_N, scales.impact_threshold_body_weights
+        )
     return {name: value.numpy().astype(float) for name, value in terms.items()}
 
 
@@ -101,8 +104,10 @@ def first_exceedance(times: np.ndarray, values: np.ndarray, threshold: float) ->
 
 def group_errors(errors: np.ndarray) -> dict[str, np.ndarray]:
     """Per-frame error of each robot.KEYPOINT_GROUPS group (the paper's Table 3/4 columns). (T, 14) -> (T,) each."""
-    return {g: np.asarray(errors)[:, [robot.KEYPOINT_NAMES.index(k) for k in ks]].mean(axis=1)
-            for g, ks in robot.KEYPOINT_GROUPS.items()}
+    return {
+        g: np.asarray(errors)[:, [robot.KEYPOINT_NAMES.index(k) for k in ks]].mean(axis=1)
+        for g, ks in robot.KEYPOINT_GROUPS.items()
+    }
 
 
 def verify_outputs(folder, action: str | None = None) -> tuple[str, dict, dict]:

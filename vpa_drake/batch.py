@@ -94,13 +94,24 @@ def run_file(input_path: str, output_dir: str, options: dict) -> dict:
     start = time.perf_counter()
     with staged_dir(output_dir) as out, open(out / "log.txt", "w") as log:
         try:
-            report = run_pipeline(path, out, policy=options["policy"], simulators=tuple(options["simulators"]),
-                                  retargeter=options["retargeter"], gate=load_gate(options["gate"]),
-                                  console=Console(file=log, width=120))
-            actions = {name: {"verdict": r["verdict"], "failures": r["failures"], "mpjpe_mm": r["drake"]["mpjpe_mm"]}
-                       for name, r in report["actions"].items()}
-            failed = [f"{name}: {', '.join(a['failures']) or 'fails'}" for name, a in actions.items()
-                      if a["verdict"] != "pass"]
+            report = run_pipeline(
+                path,
+                out,
+                policy=options["policy"],
+                simulators=tuple(options["simulators"]),
+                retargeter=options["retargeter"],
+                gate=load_gate(options["gate"]),
+                console=Console(file=log, width=120),
+            )
+            actions = {
+                name: {"verdict": r["verdict"], "failures": r["failures"], "mpjpe_mm": r["drake"]["mpjpe_mm"]}
+                for name, r in report["actions"].items()
+            }
+            failed = [
+                f"{name}: {', '.join(a['failures']) or 'fails'}"
+                for name, a in actions.items()
+                if a["verdict"] != "pass"
+            ]
             row.status, row.actions = "done", actions
             row.verdict = "fail" if failed else "pass"
             row.failure = "; ".join(failed) or None
@@ -131,14 +142,20 @@ def _done_row(path: Path, out: Path, options: dict) -> Row | None:
 
 def summary_markdown(rows: list[Row], title: str) -> str:
     """The summary table as markdown."""
+
     def cell(value) -> str:
         return "–" if value is None else str(value).replace("|", "/").replace("\n", " ")
 
     counts = _counts(rows)
-    lines = [f"# vpa batch: {title}", "",
-             f"{counts['files']} files: {counts['passed']} pass, {counts['failed']} fail, {counts['errors']} errors "
-             f"({counts['skipped']} reused from an earlier run).", "",
-             "| file | verdict | failure | MPJPE mm | wall s |", "|---|---|---|---|---|"]
+    lines = [
+        f"# vpa batch: {title}",
+        "",
+        f"{counts['files']} files: {counts['passed']} pass, {counts['failed']} fail, {counts['errors']} errors "
+        f"({counts['skipped']} reused from an earlier run).",
+        "",
+        "| file | verdict | failure | MPJPE mm | wall s |",
+        "|---|---|---|---|---|",
+    ]
     for r in rows:
         verdict = r.verdict or "error"
         mpjpe = None if r.mpjpe_mm is None else f"{r.mpjpe_mm:.1f}"
@@ -148,16 +165,26 @@ def summary_markdown(rows: list[Row], title: str) -> str:
 
 
 def _counts(rows: list[Row]) -> dict:
-    return {"files": len(rows), "passed": sum(r.verdict == "pass" for r in rows),
-            "failed": sum(r.verdict == "fail" for r in rows), "errors": sum(r.status == "error" for r in rows),
-            "skipped": sum(r.skipped for r in rows)}
+    return {
+        "files": len(rows),
+        "passed": sum(r.verdict == "pass" for r in rows),
+        "failed": sum(r.verdict == "fail" for r in rows),
+        "errors": sum(r.status == "error" for r in rows),
+        "skipped": sum(r.skipped for r in rows),
+    }
 
 
 def _write_summary(output: Path, title: str, rows: dict[str, Row | None]) -> None:
     finished = [r for r in rows.values() if r is not None]
-    write_json_atomic(output / "summary.json", {"input": title, "counts": _counts(finished),
-                                                "pending": [name for name, r in rows.items() if r is None],
-                                                "files": [asdict(r) for r in finished]})
+    write_json_atomic(
+        output / "summary.json",
+        {
+            "input": title,
+            "counts": _counts(finished),
+            "pending": [name for name, r in rows.items() if r is None],
+            "files": [asdict(r) for r in finished],
+        },
+    )
     write_text_atomic(output / "summary.md", summary_markdown(finished, title))
 
 
@@ -176,13 +203,24 @@ def _checked_options(options: BatchOptions, input_dir: Path, output: Path) -> di
     load_policy(policy)
     load_gate(options.gate)
     check_output_dir(output, inputs=(input_dir, policy, policy.with_suffix(".json"), options.gate))
-    return {"policy": str(policy.resolve()), "simulators": list(simulators), "retargeter": options.retargeter,
-            "gate": None if options.gate is None else str(Path(options.gate).resolve())}
+    return {
+        "policy": str(policy.resolve()),
+        "simulators": list(simulators),
+        "retargeter": options.retargeter,
+        "gate": None if options.gate is None else str(Path(options.gate).resolve()),
+    }
 
 
-def run_batch(input_dir: str | Path, output: str | Path, *, options: BatchOptions = BatchOptions(),
-              address: str | None = None, num_cpus: int | None = None, cpus_per_file: float = 1.0,
-              on_row=None) -> list[Row]:
+def run_batch(
+    input_dir: str | Path,
+    output: str | Path,
+    *,
+    options: BatchOptions = BatchOptions(),
+    address: str | None = None,
+    num_cpus: int | None = None,
+    cpus_per_file: float = 1.0,
+    on_row=None,
+) -> list[Row]:
     """Run every input file of `input_dir` as a Ray task; the rows in file order (see the module docstring).
 
     `address`: a Ray cluster ("auto", "HOST:PORT", "ray://HOST:PORT"); None starts a local Ray on 127.0.0.1 with
@@ -207,8 +245,17 @@ def run_batch(input_dir: str | Path, output: str | Path, *, options: BatchOption
     return [rows[p.name] for p in files]
 
 
-def _run_tasks(todo: list[Path], output: Path, opts: dict, rows: dict, title: str, address: str | None,
-               num_cpus: int | None, cpus_per_file: float, on_row) -> None:
+def _run_tasks(
+    todo: list[Path],
+    output: Path,
+    opts: dict,
+    rows: dict,
+    title: str,
+    address: str | None,
+    num_cpus: int | None,
+    cpus_per_file: float,
+    on_row,
+) -> None:
     if address is None:
         # A private local Ray, every server on 127.0.0.1: Ray's single-machine mode (its default on macOS and
         # Windows) takes the loopback address as the node's, and binds to it. Read when ray is first imported.
@@ -219,14 +266,17 @@ def _run_tasks(todo: list[Path], output: Path, opts: dict, rows: dict, title: st
         raise InputError(f"vpa batch needs Ray ({err}): pip install -e .[batch]") from None
 
     if address is None:
-        ray.init(address="local", num_cpus=num_cpus, include_dashboard=False, log_to_driver=False,
-                 configure_logging=False)
+        ray.init(
+            address="local", num_cpus=num_cpus, include_dashboard=False, log_to_driver=False, configure_logging=False
+        )
     else:
         ray.init(address=address, log_to_driver=False, configure_logging=False)
     try:
         if address is None and not ipaddress.ip_address(ray.util.get_node_ip_address()).is_loopback:
-            raise RuntimeError(f"the local Ray took {ray.util.get_node_ip_address()} (not loopback): ray was "
-                               f"imported before {LOCAL_ONLY_ENV}=0 was set; run vpa batch in a new process")
+            raise RuntimeError(
+                f"the local Ray took {ray.util.get_node_ip_address()} (not loopback): ray was "
+                f"imported before {LOCAL_ONLY_ENV}=0 was set; run vpa batch in a new process"
+            )
         task = ray.remote(num_cpus=cpus_per_file, max_retries=0)(run_file)
         pending = {task.remote(str(p.resolve()), str((output / p.name).resolve()), opts): p for p in todo}
         while pending:

@@ -73,9 +73,10 @@ class OneLineParser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     """The full `vpa` parser with every registered command."""
     parser = OneLineParser(
-        prog="vpa", description="vpa-drake: teach a Unitree G1 construction actions from video, verify in Drake.",
+        prog="vpa",
+        description="vpa-drake: teach a Unitree G1 construction actions from video, verify in Drake.",
         epilog="exit status: 0 pass, 1 verdict fail, 2 bad input, 3 internal error (see the log it names), "
-               "130/143 interrupted",
+        "130/143 interrupted",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in COMMAND_MODULES:
@@ -146,18 +147,26 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as err:  # the file system refused (disk full, permissions): the environment, not the code
         log = write_crash_log(command.removeprefix("vpa "), argv)
         where = f" {err.filename}" if err.filename else ""
-        print(f"{command}: error: {one_line(err.strerror or err)}:{where}" + (f" (details: {log})" if log else ""),
-              file=sys.stderr)
+        print(
+            f"{command}: error: {one_line(err.strerror or err)}:{where}" + (f" (details: {log})" if log else ""),
+            file=sys.stderr,
+        )
         return EXIT_BAD_INPUT
     except Exception as err:  # noqa: BLE001 - the last resort: one line and a log, never a traceback
         interrupt = _interrupt_behind(err)
         if interrupt is not None:  # e.g. an extension module's import stopped by Ctrl-C: "initialization failed"
-            print(f"{command}: {'terminated' if isinstance(interrupt, Terminated) else 'interrupted'}; nothing "
-                  "half-written was kept", file=sys.stderr)
+            print(
+                f"{command}: {'terminated' if isinstance(interrupt, Terminated) else 'interrupted'}; nothing "
+                "half-written was kept",
+                file=sys.stderr,
+            )
             return EXIT_SIGTERM if isinstance(interrupt, Terminated) else EXIT_SIGINT
         log = write_crash_log(command.removeprefix("vpa "), argv)
-        print(f"{command}: internal error: {one_line(f'{type(err).__name__}: {err}')}"
-              + (f"; details in {log}" if log else ""), file=sys.stderr)
+        print(
+            f"{command}: internal error: {one_line(f'{type(err).__name__}: {err}')}"
+            + (f"; details in {log}" if log else ""),
+            file=sys.stderr,
+        )
         return EXIT_INTERNAL
     finally:
         if in_main_thread:

@@ -59,8 +59,11 @@ def from_data(schema: type, data: typing.Any, where: str) -> typing.Any:
     unknown = sorted(str(k) for k in set(data) - set(names))
     if unknown:
         raise InputError(f"{where}: unknown key(s) {unknown} (known: {sorted(names)})")
-    required = [f.name for f in dataclasses.fields(schema)
-                if f.init and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]
+    required = [
+        f.name
+        for f in dataclasses.fields(schema)
+        if f.init and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+    ]
     missing = [name for name in required if name not in data]
     if missing:
         raise InputError(f"{where}: missing required key(s) {missing}")

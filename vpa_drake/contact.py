@@ -163,7 +163,7 @@ def stance_phases(stance: np.ndarray, point_moves: np.ndarray, foot_yaw: np.ndar
     out = []
     for k, side in enumerate(SIDES):
         for a, b in runs(stance[:, k]):
-            travelled = np.cumsum(point_moves[a + 1:b, k], axis=0)
+            travelled = np.cumsum(point_moves[a + 1 : b, k], axis=0)
             slip = float(np.linalg.norm(travelled, axis=-1).max()) if len(travelled) else 0.0
             yaw = 0.0
             if foot_yaw is not None:

@@ -115,8 +115,10 @@ class RunLog:
 
     def save(self, path) -> None:
         """Write the arrays to `.npz` atomically (notebooks and reports read them back with `load`)."""
-        save_npz_atomic(path, **{f.name: np.asarray(getattr(self, f.name)) for f in fields(self)
-                                 if getattr(self, f.name) is not None})
+        save_npz_atomic(
+            path,
+            **{f.name: np.asarray(getattr(self, f.name)) for f in fields(self) if getattr(self, f.name) is not None},
+        )
 
     @classmethod
     def load(cls, path) -> "RunLog":
@@ -152,7 +154,9 @@ def failure_mode(times: np.ndarray, fell_index: int | None, breakdown_index: int
     """
     if fell_index is None and breakdown_index is None:
         return None
-    if breakdown_index is not None and (fell_index is None or times[fell_index] > times[breakdown_index] + FALL_GRACE_S):
+    if breakdown_index is not None and (
+        fell_index is None or times[fell_index] > times[breakdown_index] + FALL_GRACE_S
+    ):
         return TRACKING_BREAKDOWN
     return UNSTABLE_RECOVERY if recoveries(deviation[: fell_index + 1]) >= 1 else LOSS_OF_BALANCE
 
@@ -166,8 +170,9 @@ def evaluate_run(log: RunLog, gate: Gate | None = None) -> dict:
     """
     gate = gate or load_gate()
     pelvis = robot.KEYPOINT_NAMES.index("pelvis")
-    fell = fall_index(log.pelvis_z, log.pelvis_quat_wxyz, log.reference_keypoints[:, pelvis, 2],
-                      log.reference_pelvis_quat_wxyz)
+    fell = fall_index(
+        log.pelvis_z, log.pelvis_quat_wxyz, log.reference_keypoints[:, pelvis, 2], log.reference_pelvis_quat_wxyz
+    )
     deviation = mean_keypoint_deviation(log.keypoints, log.reference_keypoints)
     broke = np.flatnonzero(deviation > MAX_MEAN_KEYPOINT_DEVIATION_M)
     breakdown = int(broke[0]) if len(broke) else None

@@ -36,8 +36,9 @@ def pelvis_tilt(quat_wxyz: np.ndarray) -> np.ndarray:
     return tilt_between(quat_wxyz, UPRIGHT_WXYZ)
 
 
-def fallen(pelvis_z: np.ndarray, quat_wxyz: np.ndarray, reference_z: np.ndarray,
-           reference_wxyz: np.ndarray | None = None) -> np.ndarray:
+def fallen(
+    pelvis_z: np.ndarray, quat_wxyz: np.ndarray, reference_z: np.ndarray, reference_wxyz: np.ndarray | None = None
+) -> np.ndarray:
     """(T,) bool: the pelvis `FALL_DROP_M` below the reference's or tilted `FALL_TILT_RAD` from it.
 
     pelvis_z, reference_z: (T,) or scalars; quat_wxyz, reference_wxyz: (T, 4) or (4,) (default upright).
@@ -47,15 +48,21 @@ def fallen(pelvis_z: np.ndarray, quat_wxyz: np.ndarray, reference_z: np.ndarray,
     return (drop > FALL_DROP_M) | (tilt_between(quat_wxyz, reference_wxyz) > FALL_TILT_RAD)
 
 
-def fall_index(pelvis_z: np.ndarray, quat_wxyz: np.ndarray, reference_z: np.ndarray,
-               reference_wxyz: np.ndarray | None = None) -> int | None:
+def fall_index(
+    pelvis_z: np.ndarray, quat_wxyz: np.ndarray, reference_z: np.ndarray, reference_wxyz: np.ndarray | None = None
+) -> int | None:
     """First sample where the robot counts as fallen (`fallen`), or None."""
     down = fallen(pelvis_z, quat_wxyz, reference_z, reference_wxyz)
     return int(np.argmax(down)) if down.any() else None
 
 
 def stand_metrics(
-    times: np.ndarray, pelvis_z: np.ndarray, quat_wxyz: np.ndarray, *, wall_s: float, simulator: str,
+    times: np.ndarray,
+    pelvis_z: np.ndarray,
+    quat_wxyz: np.ndarray,
+    *,
+    wall_s: float,
+    simulator: str,
     standing_height_m: float = robot.DEFAULT_BASE_HEIGHT,
 ) -> dict:
     """metrics.json of a stand run, judged against the default pose upright (its pelvis at `standing_height_m`, the

@@ -12,7 +12,11 @@ import numpy as np
 
 from vpa_drake import robot
 from vpa_drake.contact import (
-    loaded, lowest_point_motion, polygon_has_area, polygon_margins, stance_phases,
+    loaded,
+    lowest_point_motion,
+    polygon_has_area,
+    polygon_margins,
+    stance_phases,
 )
 from vpa_drake.rotations import quat_to_matrix, yaw_of_quat
 
@@ -81,7 +85,7 @@ def touchdown_peaks(stance: np.ndarray, force_n: np.ndarray, dt: float) -> tuple
     for k in range(2):
         starts = np.flatnonzero(stance[1:, k] & ~stance[:-1, k]) + 1
         samples += starts.tolist()
-        peaks += [float(force_n[a:a + window, k].max()) for a in starts]
+        peaks += [float(force_n[a : a + window, k].max()) for a in starts]
     return samples, peaks
 
 
@@ -106,41 +110,65 @@ def feasibility_figures(log, stop: int | None = None, *, self_collision_depth_m:
         phases = stance_phases(stance, moves, yaw_of_quat(log.foot_quat_wxyz[:end]))
         slips = np.array([p.slip_m for p in phases]) * 1000
         yaws = np.degrees([p.yaw_slip_rad for p in phases])
-        out.update(stance_phases=len(phases), stance_slip_mm_p95=_percentile(slips, 95), stance_slip_mm_max=_max(slips),
-                   stance_yaw_slip_deg_p95=_percentile(yaws, 95), stance_yaw_slip_deg_max=_max(yaws),
-                   stance_slip_mm=[float(s) for s in slips], stance_start_s=[float(times[p.start]) for p in phases])
+        out.update(
+            stance_phases=len(phases),
+            stance_slip_mm_p95=_percentile(slips, 95),
+            stance_slip_mm_max=_max(slips),
+            stance_yaw_slip_deg_p95=_percentile(yaws, 95),
+            stance_yaw_slip_deg_max=_max(yaws),
+            stance_slip_mm=[float(s) for s in slips],
+            stance_start_s=[float(times[p.start]) for p in phases],
+        )
     else:
-        out.update(stance_phases=None, stance_slip_mm_p95=None, stance_slip_mm_max=None,
-                   stance_yaw_slip_deg_p95=None, stance_yaw_slip_deg_max=None, stance_slip_mm=None,
-                   stance_start_s=None)
+        out.update(
+            stance_phases=None,
+            stance_slip_mm_p95=None,
+            stance_slip_mm_max=None,
+            stance_yaw_slip_deg_p95=None,
+            stance_yaw_slip_deg_max=None,
+            stance_slip_mm=None,
+            stance_start_s=None,
+        )
 
     period_force = log.foot_force_mean_n if log.foot_force_mean_n is not None else log.foot_force_n
     starts, peaks = touchdown_peaks(stance, np.asarray(period_force, float)[:end], dt)
     peaks = np.array(peaks) / weight
-    out.update(touchdowns=len(peaks), touchdown_peak_body_weights_p99=_percentile(peaks, 99),
-               touchdown_peak_body_weights_max=_max(peaks), touchdown_peak_body_weights=[float(p) for p in peaks],
-               touchdown_s=[float(times[a]) for a in starts])
+    out.update(
+        touchdowns=len(peaks),
+        touchdown_peak_body_weights_p99=_percentile(peaks, 99),
+        touchdown_peak_body_weights_max=_max(peaks),
+        touchdown_peak_body_weights=[float(p) for p in peaks],
+        touchdown_s=[float(times[a]) for a in starts],
+    )
 
     if log.torque is not None:
         saturated = np.abs(log.torque[:end]) >= SATURATION_FRACTION * robot.as_vector(robot.EFFORT_LIMIT)
         per_joint = saturated.mean(axis=0)
-        out.update(torque_saturation_fraction=float(per_joint.max()) if len(per_joint) else 0.0,
-                   torque_saturation_by_joint={n: float(v) for n, v in zip(robot.JOINT_NAMES, per_joint) if v > 0})
+        out.update(
+            torque_saturation_fraction=float(per_joint.max()) if len(per_joint) else 0.0,
+            torque_saturation_by_joint={n: float(v) for n, v in zip(robot.JOINT_NAMES, per_joint) if v > 0},
+        )
     else:
         out.update(torque_saturation_fraction=None, torque_saturation_by_joint=None)
 
     if log.joint_pos is not None:
         q = np.asarray(log.joint_pos, float)[:end]
-        at_limit = (q <= robot.POSITION_LOWER + JOINT_LIMIT_MARGIN_RAD) | (q >= robot.POSITION_UPPER - JOINT_LIMIT_MARGIN_RAD)
-        out.update(joint_limit_s=float((at_limit.any(axis=1) * dt_all).sum()),
-                   joint_limit_by_joint={n: float(v) for n, v in zip(robot.JOINT_NAMES, at_limit.mean(axis=0)) if v > 0})
+        at_limit = (q <= robot.POSITION_LOWER + JOINT_LIMIT_MARGIN_RAD) | (
+            q >= robot.POSITION_UPPER - JOINT_LIMIT_MARGIN_RAD
+        )
+        out.update(
+            joint_limit_s=float((at_limit.any(axis=1) * dt_all).sum()),
+            joint_limit_by_joint={n: float(v) for n, v in zip(robot.JOINT_NAMES, at_limit.mean(axis=0)) if v > 0},
+        )
     else:
         out.update(joint_limit_s=None, joint_limit_by_joint=None)
 
     if log.self_collision_m is not None:
         depth = np.asarray(log.self_collision_m, float)[:end]
-        out.update(self_collision_s=float(((depth > self_collision_depth_m) * dt_all).sum()),
-                   self_collision_depth_mm_max=float(depth.max() * 1000) if len(depth) else 0.0)
+        out.update(
+            self_collision_s=float(((depth > self_collision_depth_m) * dt_all).sum()),
+            self_collision_depth_mm_max=float(depth.max() * 1000) if len(depth) else 0.0,
+        )
     else:
         out.update(self_collision_s=None, self_collision_depth_mm_max=None)
 
@@ -152,13 +180,18 @@ def feasibility_figures(log, stop: int | None = None, *, self_collision_depth_m:
     else:
         area = supported
         out["edge_or_point_support_fraction"] = None
-    out.update(support_margin_p5_m=_percentile(margins[area], 5), support_margin_median_m=_percentile(margins[area], 50),
-               min_support_margin_m=_percentile(margins[area], 0))
+    out.update(
+        support_margin_p5_m=_percentile(margins[area], 5),
+        support_margin_median_m=_percentile(margins[area], 50),
+        min_support_margin_m=_percentile(margins[area], 0),
+    )
     if log.com is not None and log.support_polygon_xy is not None and end >= 3:
         zmp = zmp_xy(times, log.com[:end], smooth_samples=ZMP_SMOOTH_SAMPLES)
         zmp_margin = polygon_margins(zmp, log.support_polygon_xy[:end])
-        out.update(zmp_margin_p5_m=_percentile(zmp_margin, 5),
-                   zmp_outside_fraction=float((zmp_margin[supported] < 0).mean()) if supported.any() else None)
+        out.update(
+            zmp_margin_p5_m=_percentile(zmp_margin, 5),
+            zmp_outside_fraction=float((zmp_margin[supported] < 0).mean()) if supported.any() else None,
+        )
     else:
         out.update(zmp_margin_p5_m=None, zmp_outside_fraction=None)
     return out

@@ -96,7 +96,9 @@ def staged_dir(path: str | os.PathLike) -> Iterator[Path]:
                     os.rename(path, old)
                 except OSError as err:
                     keep = True
-                    raise InputError(f"cannot replace {path} ({err.strerror}); the new results are in {stage}") from None
+                    raise InputError(
+                        f"cannot replace {path} ({err.strerror}); the new results are in {stage}"
+                    ) from None
                 os.rename(stage, path)
                 shutil.rmtree(old, ignore_errors=True)
             else:

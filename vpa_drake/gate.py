@@ -72,8 +72,15 @@ def gate_checks(figures: dict, gate: Gate) -> list[dict]:
     rows = []
     for mode, figure, field in CHECKS:
         value, limit = figures.get(figure), getattr(gate, field)
-        rows.append({"mode": mode, "figure": figure, "value": value, "limit": limit,
-                     "passed": None if value is None else bool(value <= limit)})
+        rows.append(
+            {
+                "mode": mode,
+                "figure": figure,
+                "value": value,
+                "limit": limit,
+                "passed": None if value is None else bool(value <= limit),
+            }
+        )
     return rows
 
 

@@ -165,8 +165,10 @@ def base_checkpoints(policy: Path) -> dict[str, Path]:
     paths = {kind: policy.parent / CHECKPOINTS / f"{kind}_latest.pt" for kind in ("teacher", "student")}
     missing = [str(p) for p in paths.values() if not p.is_file()]
     if missing:
-        raise InputError(f"cannot learn from {policy}: its training checkpoints are missing ({', '.join(missing)}); "
-                         "vpa learn fine-tunes a policy's teacher and student")
+        raise InputError(
+            f"cannot learn from {policy}: its training checkpoints are missing ({', '.join(missing)}); "
+            "vpa learn fine-tunes a policy's teacher and student"
+        )
     loaded = load_policy(policy)
     if loaded.meta.get("kind") != "student":
         raise InputError(f"cannot learn from {policy}: it is a {loaded.meta.get('kind')} policy, not a student")
@@ -174,8 +176,9 @@ def base_checkpoints(policy: Path) -> dict[str, Path]:
         if load_checkpoint(path).get("kind") != kind:
             raise InputError(f"{path}: not a {kind} checkpoint")
     state = load_checkpoint(paths["student"])["alg"]["student_state_dict"]
-    module = exported_policy("student", {k: v for k, v in state.items() if k.startswith(("latent.", "mlp."))},
-                             paths["student"])
+    module = exported_policy(
+        "student", {k: v for k, v in state.items() if k.startswith(("latent.", "mlp."))}, paths["student"]
+    )
     probe = torch.randn(16, sum(loaded.meta["input_sizes"]), generator=torch.Generator().manual_seed(0))
     with torch.inference_mode():
         if (module(probe) - loaded(probe)).abs().max() > 1e-4:
@@ -285,8 +288,14 @@ class Learner:
         torch.set_num_threads(cfg.torch_threads)
         started = time.monotonic()
         with contextlib.redirect_stdout(io.StringIO()):  # rsl_rl prints each model it builds
-            result = train(cfg, kind, resume=kind == "teacher" or (Path(cfg.run_dir) / "latest.pt").is_file(),
-                           show_progress=False, stop_after_s=seconds, on_iteration=progress)
+            result = train(
+                cfg,
+                kind,
+                resume=kind == "teacher" or (Path(cfg.run_dir) / "latest.pt").is_file(),
+                show_progress=False,
+                stop_after_s=seconds,
+                on_iteration=progress,
+            )
         s.phase_overhead_s = max(s.phase_overhead_s, time.monotonic() - started - seconds)
         if kind == "teacher":
             s.teacher_samples = result["samples"] - s.teacher_base_samples
@@ -311,17 +320,30 @@ class Learner:
         shares = {clip_pattern: cfg.clip_share}
         if s.library:
             shares.update(dict.fromkeys(cfg.replay, cfg.replay_share / len(cfg.replay)))
-        env = dataclasses.replace(env, motions=list(cfg.replay), library=s.library, shares=shares,
-                                  num_envs=cfg.teacher_envs if kind == "teacher" else cfg.student_envs)
+        env = dataclasses.replace(
+            env,
+            motions=list(cfg.replay),
+            library=s.library,
+            shares=shares,
+            num_envs=cfg.teacher_envs if kind == "teacher" else cfg.student_envs,
+        )
         if kind == "teacher":
-            return dataclasses.replace(recipe, env=env, seed=cfg.seed, max_iterations=10**9,
-                                       run_dir=str(self.work / "teacher"))
+            return dataclasses.replace(
+                recipe, env=env, seed=cfg.seed, max_iterations=10**9, run_dir=str(self.work / "teacher")
+            )
         student = load_config(systems_dir() / cfg.student_recipe)
         previous = self._round_dir(s.rounds) / "latest.pt" if s.rounds else self.work / "base_student.pt"
-        distill = dataclasses.replace(student.distill, teacher_checkpoint=str(self.work / "teacher" / "latest.pt"),
-                                      student_init=str(previous))
-        return dataclasses.replace(student, env=env, distill=distill, seed=cfg.seed + s.rounds + 1,
-                                   max_iterations=10**9, run_dir=str(self._round_dir()))
+        distill = dataclasses.replace(
+            student.distill, teacher_checkpoint=str(self.work / "teacher" / "latest.pt"), student_init=str(previous)
+        )
+        return dataclasses.replace(
+            student,
+            env=env,
+            distill=distill,
+            seed=cfg.seed + s.rounds + 1,
+            max_iterations=10**9,
+            run_dir=str(self._round_dir()),
+        )
 
     # ----- verification -----
     def _verify_round(self) -> dict:
@@ -333,16 +355,29 @@ class Learner:
         policy = self._round_dir() / "student_policy.onnx"
         out = self.work / "evals" / f"round_{s.rounds + 1:03d}"
         started = time.monotonic()
-        report = verify_motions(policy, self.clips, title=f"{', '.join(s.clips)}: round {s.rounds + 1}",
-                                simulators=("drake",), output_dir=out, decorate=skeleton_decorator(self.humans),
-                                gate=self.gate)
+        report = verify_motions(
+            policy,
+            self.clips,
+            title=f"{', '.join(s.clips)}: round {s.rounds + 1}",
+            simulators=("drake",),
+            output_dir=out,
+            decorate=skeleton_decorator(self.humans),
+            gate=self.gate,
+        )
         s.clip_verify_s = max(s.clip_verify_s, time.monotonic() - started)
         self._tick()
-        entry = {"round": s.rounds + 1, "elapsed_s": round(s.total_s, 1), "samples": s.samples,
-                 "teacher_samples": s.teacher_samples, "student_samples": s.student_samples,
-                 "policy": str(policy.relative_to(self.out)), "verification": str(out.relative_to(self.out)),
-                 "clip": {n: clip_figures(a) for n, a in report["actions"].items()},
-                 "clip_passed": report["summary"]["passed"] == report["summary"]["actions"], "regression": None}
+        entry = {
+            "round": s.rounds + 1,
+            "elapsed_s": round(s.total_s, 1),
+            "samples": s.samples,
+            "teacher_samples": s.teacher_samples,
+            "student_samples": s.student_samples,
+            "policy": str(policy.relative_to(self.out)),
+            "verification": str(out.relative_to(self.out)),
+            "clip": {n: clip_figures(a) for n, a in report["actions"].items()},
+            "clip_passed": report["summary"]["passed"] == report["summary"]["actions"],
+            "regression": None,
+        }
         if entry["clip_passed"]:
             self._regression(entry)
         entry["passed"] = entry["clip_passed"] and entry["regression"]["passed"] >= s.regression_needed
@@ -358,9 +393,15 @@ class Learner:
         from vpa_drake.sim.verify import verify_motions
 
         started = time.monotonic()
-        report = verify_motions(self.out / entry["policy"], self.regression, title="regression set",
-                                simulators=("drake",), output_dir=self.out / entry["verification"] / "regression",
-                                record=False, gate=self.gate)
+        report = verify_motions(
+            self.out / entry["policy"],
+            self.regression,
+            title="regression set",
+            simulators=("drake",),
+            output_dir=self.out / entry["verification"] / "regression",
+            record=False,
+            gate=self.gate,
+        )
         self.state.regression_verify_s = max(self.state.regression_verify_s, time.monotonic() - started)
         entry["regression"] = regression_figures(report, self.state.regression_needed)
 
@@ -379,18 +420,30 @@ def full_run_estimate(report: dict) -> float:
 def clip_figures(action: dict) -> dict:
     """A verified action's verdict and the figures a report compares before vs after."""
     d = action["drake"]
-    return {"verdict": action["verdict"], "failures": action["failures"], "at_s": action["at_s"],
-            "mpjpe_mm": d["mpjpe_mm"], "mpjpe_root_relative_mm": d["mpjpe_root_relative_mm"],
-            "stance_slip_mm_p95": d["stance_slip_mm_p95"],
-            "touchdown_peak_body_weights_p99": d["touchdown_peak_body_weights_p99"],
-            "torque_saturation_fraction": d["torque_saturation_fraction"], "self_collision_s": d["self_collision_s"]}
+    return {
+        "verdict": action["verdict"],
+        "failures": action["failures"],
+        "at_s": action["at_s"],
+        "mpjpe_mm": d["mpjpe_mm"],
+        "mpjpe_root_relative_mm": d["mpjpe_root_relative_mm"],
+        "stance_slip_mm_p95": d["stance_slip_mm_p95"],
+        "touchdown_peak_body_weights_p99": d["touchdown_peak_body_weights_p99"],
+        "torque_saturation_fraction": d["torque_saturation_fraction"],
+        "self_collision_s": d["self_collision_s"],
+    }
 
 
 def regression_figures(report: dict, needed: int) -> dict:
     """Passes of a regression-set verification and each action's verdict."""
-    return {"passed": report["summary"]["passed"], "of": report["summary"]["actions"], "needed": needed,
-            "actions": {n: {"verdict": a["verdict"], "failures": a["failures"], "mpjpe_mm": a["drake"]["mpjpe_mm"]}
-                        for n, a in report["actions"].items()}}
+    return {
+        "passed": report["summary"]["passed"],
+        "of": report["summary"]["actions"],
+        "needed": needed,
+        "actions": {
+            n: {"verdict": a["verdict"], "failures": a["failures"], "mpjpe_mm": a["drake"]["mpjpe_mm"]}
+            for n, a in report["actions"].items()
+        },
+    }
 
 
 def _read_state(output: Path) -> LearnState | None:
@@ -412,10 +465,19 @@ def _copy_atomic(source: Path, target: Path) -> None:
 
 
 def learn(
-    input_path: str | Path, output_dir: str | Path, *, budget_min: float | None = None,
-    policy: str | Path | None = None, config: LearnConfig | None = None, resume: bool = False,
-    library: str | Path | None = None, kind: str | None = None, fov_deg: float | None = None,
-    retargeter: str = "network", gate: Gate | None = None, console: Console | None = None,
+    input_path: str | Path,
+    output_dir: str | Path,
+    *,
+    budget_min: float | None = None,
+    policy: str | Path | None = None,
+    config: LearnConfig | None = None,
+    resume: bool = False,
+    library: str | Path | None = None,
+    kind: str | None = None,
+    fov_deg: float | None = None,
+    retargeter: str = "network",
+    gate: Gate | None = None,
+    console: Console | None = None,
 ) -> dict:
     """Learn the motion in `input_path` (video, image folder, BVH, C3D, npz) into `output_dir`; return the report.
 
@@ -442,8 +504,10 @@ def learn(
     if state is None:
         if resume:
             raise InputError(f"--resume: no learn to resume in {output}")
-        if output.is_dir() and any(p.name not in ("before", "learn") and STAGING not in p.name and REPLACED not in p.name
-                                   for p in output.iterdir()):
+        if output.is_dir() and any(
+            p.name not in ("before", "learn") and STAGING not in p.name and REPLACED not in p.name
+            for p in output.iterdir()
+        ):
             raise InputError(f"{output} holds files of something other than a learn; choose another --output")
     else:
         _check_same_learn(state, output, clip_hash, options, policy, resume)
@@ -467,8 +531,9 @@ def learn(
             signal.signal(s, handler)
 
 
-def _check_same_learn(state: LearnState, output: Path, clip_hash: str, options: dict, policy: Path,
-                      resume: bool) -> None:
+def _check_same_learn(
+    state: LearnState, output: Path, clip_hash: str, options: dict, policy: Path, resume: bool
+) -> None:
     """Refuse to continue a learn of another clip, retargeting or base policy; an interrupted one needs --resume."""
     if state.clip_sha256 != clip_hash:
         raise InputError(f"{output} holds a learn of another clip ({state.input}); choose another --output")
@@ -480,8 +545,17 @@ def _check_same_learn(state: LearnState, output: Path, clip_hash: str, options: 
         raise InputError(f"{output} holds an interrupted learn of this clip; pass --resume to continue it")
 
 
-def _start(input_path: Path, output: Path, clip_hash: str, options: dict, policy: Path, cfg: LearnConfig,
-           gate: Gate, library: str | Path | None, console: Console) -> LearnState:
+def _start(
+    input_path: Path,
+    output: Path,
+    clip_hash: str,
+    options: dict,
+    policy: Path,
+    cfg: LearnConfig,
+    gate: Gate,
+    library: str | Path | None,
+    console: Console,
+) -> LearnState:
     """Step 1: pose, retarget, verify the base on the clip; when it fails, on the regression set too, and set up the
     training state (the base's checkpoints copied into DIR/learn)."""
     from vpa_drake.pipeline import run_pipeline
@@ -495,19 +569,38 @@ def _start(input_path: Path, output: Path, clip_hash: str, options: dict, policy
     if library is None:  # replay what the base was trained on
         library = json.loads(teacher["config"])["env"].get("library") or ""
         if library and not (Path(library) / "manifest.json").is_file():
-            console.print(f"the base policy trained on the motion library {library}, which is not here: the replay "
-                          "has the eight actions only (pass --library DIR)")
+            console.print(
+                f"the base policy trained on the motion library {library}, which is not here: the replay "
+                "has the eight actions only (pass --library DIR)"
+            )
             library = ""
     elif library and not (Path(library) / "manifest.json").is_file():
         raise InputError(f"--library {library}: no motion library there (build one with `vpa library build`)")
     before, work = output / "before", output / "learn"
     with staged_dir(before) as stage:
-        report = run_pipeline(input_path, stage, policy=policy, kind=options["kind"], fov_deg=options["fov_deg"],
-                              retargeter=options["retargeter"], console=console, gate=gate)
-    state = LearnState(input=str(input_path), clip_sha256=clip_hash, options=options, base_policy=str(policy),
-                       base_sha256=content_hash(policy), clips=list(report["actions"]), library=str(library),
-                       before={n: clip_figures(a) for n, a in report["actions"].items()}, regression_before={},
-                       regression_needed=0, clip_verify_s=full_run_estimate(report))
+        report = run_pipeline(
+            input_path,
+            stage,
+            policy=policy,
+            kind=options["kind"],
+            fov_deg=options["fov_deg"],
+            retargeter=options["retargeter"],
+            console=console,
+            gate=gate,
+        )
+    state = LearnState(
+        input=str(input_path),
+        clip_sha256=clip_hash,
+        options=options,
+        base_policy=str(policy),
+        base_sha256=content_hash(policy),
+        clips=list(report["actions"]),
+        library=str(library),
+        before={n: clip_figures(a) for n, a in report["actions"].items()},
+        regression_before={},
+        regression_needed=0,
+        clip_verify_s=full_run_estimate(report),
+    )
     for name in state.clips:
         RobotMotion.load(before / f"{name}_robot_motion.npz").save(work / "clips" / f"{name}.npz")
     if report["summary"]["passed"] == report["summary"]["actions"]:
@@ -517,13 +610,22 @@ def _start(input_path: Path, output: Path, clip_hash: str, options: dict, policy
         return state
     regression = {p.stem: RobotMotion.load(p) for p in resolve_clip_paths(list(cfg.regression))}
     with staged_dir(before / "regression") as stage:
-        base_regression = verify_motions(policy, regression, title="regression set, base policy",
-                                         simulators=("drake",), output_dir=stage, record=False, gate=gate)
+        base_regression = verify_motions(
+            policy,
+            regression,
+            title="regression set, base policy",
+            simulators=("drake",),
+            output_dir=stage,
+            record=False,
+            gate=gate,
+        )
     state.regression_verify_s = full_run_estimate(base_regression)
     state.regression_needed = min(cfg.regression_min_passes, base_regression["summary"]["passed"])
     state.regression_before = regression_figures(base_regression, state.regression_needed)
-    console.print(f"the base policy passes {base_regression['summary']['passed']} of {len(regression)} regression "
-                  f"actions; an adapted student must keep {state.regression_needed}")
+    console.print(
+        f"the base policy passes {base_regression['summary']['passed']} of {len(regression)} regression "
+        f"actions; an adapted student must keep {state.regression_needed}"
+    )
     _copy_atomic(checkpoints["teacher"], work / "teacher" / "latest.pt")
     _copy_atomic(checkpoints["student"], work / "base_student.pt")
     state.teacher_base_samples = int(teacher["samples"])
@@ -544,9 +646,12 @@ def _finish(output: Path, state: LearnState, gate: Gate, console: Console) -> di
             shutil.copytree(output / last["verification"], after, dirs_exist_ok=True)
             for name in state.clips:
                 evaluation = json.loads((after / "report.json").read_text())["actions"][name]
-                write_run_plots(RunLog.load(after / f"{name}_drake_log.npz"), after / f"{name}_plots.png",
-                                title=f"{name} in Drake after vpa learn: {evaluation['verdict']}",
-                                evaluation=evaluation["drake"])
+                write_run_plots(
+                    RunLog.load(after / f"{name}_drake_log.npz"),
+                    after / f"{name}_plots.png",
+                    title=f"{name} in Drake after vpa learn: {evaluation['verdict']}",
+                    evaluation=evaluation["drake"],
+                )
         with staged_dir(output / POLICY.parent) as stage:  # the policy and its checkpoints appear at once
             (stage / CHECKPOINTS).mkdir()
             shutil.copyfile(output / "learn" / "teacher" / "latest.pt", stage / CHECKPOINTS / "teacher_latest.pt")
@@ -582,6 +687,7 @@ def learn_metadata(state: LearnState, entry: dict, gate: Gate) -> dict:
         "gate_passed": entry["passed"],
         "gate": dataclasses.asdict(gate),
         "clip_verdicts": {n: c["verdict"] for n, c in entry["clip"].items()},
-        "regression": None if entry["regression"] is None else
-        {k: entry["regression"][k] for k in ("passed", "of", "needed")},
+        "regression": None
+        if entry["regression"] is None
+        else {k: entry["regression"][k] for k in ("passed", "of", "needed")},
     }

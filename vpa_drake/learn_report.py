@@ -47,14 +47,23 @@ def learn_report(state, gate: Gate, *, policy: str | None) -> dict:
         "library": state.library,
         "gate": dataclasses.asdict(gate),
         "clips": {n: {"before": state.before[n], "after": after.get(n)} for n in state.clips},
-        "regression": {"needed": state.regression_needed, "before": state.regression_before or None,
-                       "after": None if last is None else last["regression"]},
-        "recordings": {"before": [f"before/{n}_drake.html" for n in state.clips],
-                       "after": [f"after/{n}_drake.html" for n in state.clips] if last is not None else []},
-        "history": [{k: e[k] for k in ("round", "elapsed_s", "samples", "clip_passed", "passed")}
-                    | {"clip": {n: {k: c[k] for k in ("verdict", "failures", "mpjpe_mm")} for n, c in e["clip"].items()},
-                       "regression": None if e["regression"] is None else
-                       {k: e["regression"][k] for k in ("passed", "of")}} for e in state.history],
+        "regression": {
+            "needed": state.regression_needed,
+            "before": state.regression_before or None,
+            "after": None if last is None else last["regression"],
+        },
+        "recordings": {
+            "before": [f"before/{n}_drake.html" for n in state.clips],
+            "after": [f"after/{n}_drake.html" for n in state.clips] if last is not None else [],
+        },
+        "history": [
+            {k: e[k] for k in ("round", "elapsed_s", "samples", "clip_passed", "passed")}
+            | {
+                "clip": {n: {k: c[k] for k in ("verdict", "failures", "mpjpe_mm")} for n, c in e["clip"].items()},
+                "regression": None if e["regression"] is None else {k: e["regression"][k] for k in ("passed", "of")},
+            }
+            for e in state.history
+        ],
         "progress_plot": "progress.png",
     }
     report["summary"] = summary_line(report)
@@ -72,8 +81,10 @@ def summary_line(report: dict) -> str:
         return f"The base policy already passes {name} in Drake; nothing was learned."
     before = {n: c["before"] for n, c in report["clips"].items()}
     if not report["rounds"]:
-        return (f"The budget of {report['budget_s'] / 60:.1f} min left no time for a training round; {name} still "
-                f"fails in Drake (MPJPE {_mpjpe(before)} mm).")
+        return (
+            f"The budget of {report['budget_s'] / 60:.1f} min left no time for a training round; {name} still "
+            f"fails in Drake (MPJPE {_mpjpe(before)} mm)."
+        )
     after = {n: c["after"] for n, c in report["clips"].items()}
     reg = report["regression"]["after"]
     regression = "" if reg is None else f"; regression set {reg['passed']} of {reg['of']} (needed {reg['needed']})"
@@ -104,12 +115,20 @@ def _action_cell(r: dict | None) -> str:
 
 def report_markdown(report: dict) -> str:
     """The report as a page a person reads: the outcome, the clip and the regression set before vs after, the rounds."""
-    lines = [f"# {report['title']}", "", report["summary"], "",
-             f"Input `{report['input']}` (SHA-256 {report['clip_sha256'][:12]}…); base policy `{report['base_policy']}`"
-             + (f"; adapted student `{report['policy']}`" if report["policy"] else "") + f". {report['created']}.", "",
-             "## The clip in Drake, before and after", "",
-             "| stretch | policy | verdict | " + " | ".join(c[0] for c in CLIP_COLUMNS) + " |",
-             "|---|---|---|" + "---|" * len(CLIP_COLUMNS)]
+    lines = [
+        f"# {report['title']}",
+        "",
+        report["summary"],
+        "",
+        f"Input `{report['input']}` (SHA-256 {report['clip_sha256'][:12]}…); base policy `{report['base_policy']}`"
+        + (f"; adapted student `{report['policy']}`" if report["policy"] else "")
+        + f". {report['created']}.",
+        "",
+        "## The clip in Drake, before and after",
+        "",
+        "| stretch | policy | verdict | " + " | ".join(c[0] for c in CLIP_COLUMNS) + " |",
+        "|---|---|---|" + "---|" * len(CLIP_COLUMNS),
+    ]
     for name, c in report["clips"].items():
         for when in ("before", "after"):
             if c[when] is not None:
@@ -117,29 +136,47 @@ def report_markdown(report: dict) -> str:
                 lines.append(f"| {name} | {when} | {_verdict(c[when])} | " + " | ".join(cells) + " |")
     reg = report["regression"]
     if reg["before"] is not None:
-        lines += ["", f"## The regression set (needed: {reg['needed']} passes)", "",
-                  "| action | before | after |", "|---|---|---|"]
+        lines += [
+            "",
+            f"## The regression set (needed: {reg['needed']} passes)",
+            "",
+            "| action | before | after |",
+            "|---|---|---|",
+        ]
         for name, b in reg["before"]["actions"].items():
             a = None if reg["after"] is None else reg["after"]["actions"][name]
             lines.append(f"| {name} | {_action_cell(b)} | {_action_cell(a)} |")
         after = "–" if reg["after"] is None else f"{reg['after']['passed']} of {reg['after']['of']}"
         lines.append(f"| **passes** | {reg['before']['passed']} of {reg['before']['of']} | {after} |")
     if report["history"]:
-        lines += ["", "## Rounds (every round's student verified in Drake)", "",
-                  "| round | adaptation min | samples M | clip verdict | MPJPE mm | regression passes |",
-                  "|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "## Rounds (every round's student verified in Drake)",
+            "",
+            "| round | adaptation min | samples M | clip verdict | MPJPE mm | regression passes |",
+            "|---|---|---|---|---|---|",
+        ]
         for e in report["history"]:
-            verdicts = "; ".join(f"{n}: {'pass' if c['verdict'] == 'pass' else ', '.join(c['failures'])}"
-                                 for n, c in e["clip"].items())
+            verdicts = "; ".join(
+                f"{n}: {'pass' if c['verdict'] == 'pass' else ', '.join(c['failures'])}" for n, c in e["clip"].items()
+            )
             regression = "–" if e["regression"] is None else f"{e['regression']['passed']} of {e['regression']['of']}"
-            lines.append(f"| {e['round']} | {e['elapsed_s'] / 60:.1f} | {e['samples'] / 1e6:.2f} | {verdicts} | "
-                         f"{_mpjpe(e['clip'])} | {regression} |")
-    lines += ["", f"Budget {report['budget_s'] / 60:.1f} min (this run used {report['spent_s'] / 60:.1f}); "
-              f"samples: teacher {report['teacher_samples'] / 1e6:.2f} M, student {report['student_samples'] / 1e6:.2f} M"
-              + (f"; replay with the motion library `{report['library']}`" if report["library"] else "") + ".",
-              "", "Recordings (open offline in a browser): "
-              + ", ".join(f"`{p}`" for p in report["recordings"]["before"] + report["recordings"]["after"])
-              + f"; progress over time: `{report['progress_plot']}`.", ""]
+            lines.append(
+                f"| {e['round']} | {e['elapsed_s'] / 60:.1f} | {e['samples'] / 1e6:.2f} | {verdicts} | "
+                f"{_mpjpe(e['clip'])} | {regression} |"
+            )
+    lines += [
+        "",
+        f"Budget {report['budget_s'] / 60:.1f} min (this run used {report['spent_s'] / 60:.1f}); "
+        f"samples: teacher {report['teacher_samples'] / 1e6:.2f} M, student {report['student_samples'] / 1e6:.2f} M"
+        + (f"; replay with the motion library `{report['library']}`" if report["library"] else "")
+        + ".",
+        "",
+        "Recordings (open offline in a browser): "
+        + ", ".join(f"`{p}`" for p in report["recordings"]["before"] + report["recordings"]["after"])
+        + f"; progress over time: `{report['progress_plot']}`.",
+        "",
+    ]
     return "\n".join(lines)
 
 
@@ -158,16 +195,18 @@ def plot_progress(report: dict, path: str | os.PathLike) -> None:
         top.plot(t, [p[1]["mpjpe_mm"] for p in points], "-", label=name)
         for x, figures in points:
             passed = figures["verdict"] == "pass"
-            top.plot(x, figures["mpjpe_mm"], "o" if passed else "x", color="tab:green" if passed else "tab:red",
-                     markersize=8)
+            top.plot(
+                x, figures["mpjpe_mm"], "o" if passed else "x", color="tab:green" if passed else "tab:red", markersize=8
+            )
     top.axhline(report["gate"]["max_mpjpe_mm"], color="grey", linestyle="--", label="gate: max MPJPE")
     top.set_ylabel("MPJPE in Drake (mm)")
     top.set_title(f"{report['title']}: {report['result']} (o pass, x fail)")
     top.legend(loc="best", fontsize=8)
     reg = report["regression"]
     if reg["before"] is not None:
-        measured = [(0.0, reg["before"]["passed"])] + [(e["elapsed_s"] / 60, e["regression"]["passed"])
-                                                       for e in report["history"] if e["regression"] is not None]
+        measured = [(0.0, reg["before"]["passed"])] + [
+            (e["elapsed_s"] / 60, e["regression"]["passed"]) for e in report["history"] if e["regression"] is not None
+        ]
         bottom.plot([m[0] for m in measured], [m[1] for m in measured], "s-", color="tab:blue")
         bottom.axhline(reg["needed"], color="grey", linestyle="--", label="needed")
         bottom.set_ylim(-0.5, reg["before"]["of"] + 0.5)

@@ -73,8 +73,15 @@ def _retarget_function(kind: str, robot: RobotSpec = G1) -> Callable[[HumanMotio
 
 
 def verify_humans(
-    humans: dict[str, HumanMotion], output_dir: Path, *, title: str, policy: Path,
-    simulators: tuple[str, ...], console: Console, humans_saved: bool = False, retargeter: str = "network",
+    humans: dict[str, HumanMotion],
+    output_dir: Path,
+    *,
+    title: str,
+    policy: Path,
+    simulators: tuple[str, ...],
+    console: Console,
+    humans_saved: bool = False,
+    retargeter: str = "network",
     gate: Gate | None = None,
 ) -> dict:
     """Retarget each human motion (`retargeter`: the network with its limb stage, or the IK ground truth), verify
@@ -91,12 +98,22 @@ def verify_humans(
             robots[name] = retarget(human)
             robots[name].save(output_dir / f"{name}_robot_motion.npz")
     console.print(f"[green]retargeted[/green] {len(robots)} motion(s) to the G1 at 50 fps ({RETARGETERS[retargeter]})")
-    report = verify_motions(policy, robots, title=title, simulators=simulators, output_dir=output_dir,
-                            decorate=skeleton_decorator(humans), gate=gate)
+    report = verify_motions(
+        policy,
+        robots,
+        title=title,
+        simulators=simulators,
+        output_dir=output_dir,
+        decorate=skeleton_decorator(humans),
+        gate=gate,
+    )
     for name in robots:
-        write_run_plots(RunLog.load(output_dir / f"{name}_drake_log.npz"), output_dir / f"{name}_plots.png",
-                        title=f"{name} in Drake: {report['actions'][name]['verdict']}",
-                        evaluation=report["actions"][name]["drake"])
+        write_run_plots(
+            RunLog.load(output_dir / f"{name}_drake_log.npz"),
+            output_dir / f"{name}_plots.png",
+            title=f"{name} in Drake: {report['actions'][name]['verdict']}",
+            evaluation=report["actions"][name]["drake"],
+        )
     return report
 
 
@@ -108,8 +125,10 @@ def person_stretches(name: str, human: HumanMotion, console: Console) -> dict[st
     if spans == [(0, human.num_frames)]:
         return {name: human}
     shown = ", ".join(f"{a / human.fps:.2f}-{b / human.fps:.2f} s" for a, b in spans)
-    console.print(f"a person is visible in {len(spans)} stretch(es) ({shown}); the frames outside them only "
-                  "hold a pose, so each stretch is retargeted and verified on its own")
+    console.print(
+        f"a person is visible in {len(spans)} stretch(es) ({shown}); the frames outside them only "
+        "hold a pose, so each stretch is retargeted and verified on its own"
+    )
     return {f"{name}_part{k}": human.frames(a, b) for k, (a, b) in enumerate(spans, start=1)}
 
 
@@ -118,8 +137,10 @@ def verdict_line(report: dict) -> str:
     lines = []
     for name, r in report["actions"].items():
         d = r["drake"]
-        figures = (f"MPJPE {d['mpjpe_mm']:.1f} mm, stance slip p95 {_fmt(d['stance_slip_mm_p95'], 0)} mm, "
-                   f"touchdown p99 {_fmt(d['touchdown_peak_body_weights_p99'], 2)} BW")
+        figures = (
+            f"MPJPE {d['mpjpe_mm']:.1f} mm, stance slip p95 {_fmt(d['stance_slip_mm_p95'], 0)} mm, "
+            f"touchdown p99 {_fmt(d['touchdown_peak_body_weights_p99'], 2)} BW"
+        )
         if r["verdict"] == "pass":
             lines.append(f"{name}: passes in Drake ({figures})")
         else:
@@ -132,8 +153,15 @@ def _fmt(value, digits: int) -> str:
     return "–" if value is None else f"{value:.{digits}f}"
 
 
-def retarget_and_show(humans: dict[str, HumanMotion], output_dir: Path, *, robot: RobotSpec, retargeter: str,
-                      console: Console, humans_saved: bool = False) -> dict:
+def retarget_and_show(
+    humans: dict[str, HumanMotion],
+    output_dir: Path,
+    *,
+    robot: RobotSpec,
+    retargeter: str,
+    console: Console,
+    humans_saved: bool = False,
+) -> dict:
     """Retarget each human motion to `robot` and write its motion and a Meshcat preview (robot beside the human);
     no tracking (the path for robots without policies). Writes report.json; returns it."""
     from vpa_drake.fileio import write_json_atomic
@@ -148,21 +176,36 @@ def retarget_and_show(humans: dict[str, HumanMotion], output_dir: Path, *, robot
             motion = retarget(human)
             motion.save(output_dir / f"{name}_robot_motion.npz")
             write_preview(motion, human, output_dir / f"{name}_meshcat.html")
-            actions[name] = {"robot_motion": f"{name}_robot_motion.npz", "meshcat_html": f"{name}_meshcat.html",
-                             "frames": motion.num_frames}
+            actions[name] = {
+                "robot_motion": f"{name}_robot_motion.npz",
+                "meshcat_html": f"{name}_meshcat.html",
+                "frames": motion.num_frames,
+            }
     report = {"robot": robot.name, "retargeter": retargeter, "tracked": False, "actions": actions}
     write_json_atomic(output_dir / "report.json", report)
-    console.print(f"[green]retargeted[/green] {len(actions)} motion(s) to the {robot.name} at 50 fps "
-                  f"({RETARGETERS[retargeter]}); Meshcat: " + ", ".join(a["meshcat_html"] for a in actions.values()))
-    console.print(f"tracking on the {robot.name} is not part of this version (no policy drives it yet): "
-                  "its motion is retargeted and shown, not verified")
+    console.print(
+        f"[green]retargeted[/green] {len(actions)} motion(s) to the {robot.name} at 50 fps "
+        f"({RETARGETERS[retargeter]}); Meshcat: " + ", ".join(a["meshcat_html"] for a in actions.values())
+    )
+    console.print(
+        f"tracking on the {robot.name} is not part of this version (no policy drives it yet): "
+        "its motion is retargeted and shown, not verified"
+    )
     return report
 
 
 def run_pipeline(
-    input_path: str | Path, output_dir: str | Path, *, policy: str | Path | None = None,
-    simulators: tuple[str, ...] = ("drake",), kind: str | None = None, fov_deg: float | None = None,
-    retargeter: str | None = None, console: Console | None = None, gate: Gate | None = None, robot: RobotSpec = G1,
+    input_path: str | Path,
+    output_dir: str | Path,
+    *,
+    policy: str | Path | None = None,
+    simulators: tuple[str, ...] = ("drake",),
+    kind: str | None = None,
+    fov_deg: float | None = None,
+    retargeter: str | None = None,
+    console: Console | None = None,
+    gate: Gate | None = None,
+    robot: RobotSpec = G1,
 ) -> dict:
     """Video / image / BVH / C3D / npz -> verified report in output_dir (another robot than the G1: retargeted and
     shown, `retarget_and_show`; a `policy` given for it must be that robot's)."""
@@ -190,18 +233,33 @@ def run_pipeline(
     humans = person_stretches(name, human, console)
     if robot is not G1:
         console.print(f"[bold]2/3 retarget[/bold] to the {robot.name}")
-        return retarget_and_show(humans, output_dir, robot=robot, retargeter=retargeter, console=console,
-                                 humans_saved=list(humans) == [name])
+        return retarget_and_show(
+            humans, output_dir, robot=robot, retargeter=retargeter, console=console, humans_saved=list(humans) == [name]
+        )
     console.print("[bold]2/3 retarget[/bold] and [bold]3/3 verify[/bold] in Drake")
-    report = verify_humans(humans, output_dir, title=input_path.name, policy=policy, simulators=simulators,
-                           console=console, humans_saved=list(humans) == [name], retargeter=retargeter, gate=gate)
+    report = verify_humans(
+        humans,
+        output_dir,
+        title=input_path.name,
+        policy=policy,
+        simulators=simulators,
+        console=console,
+        humans_saved=list(humans) == [name],
+        retargeter=retargeter,
+        gate=gate,
+    )
     console.print(verdict_line(report))
     return report
 
 
 def run_demo(
-    output_dir: str | Path, *, policy: str | Path | None = None, simulators: tuple[str, ...] = ("drake",),
-    seed: int = 0, console: Console | None = None, gate: Gate | None = None,
+    output_dir: str | Path,
+    *,
+    policy: str | Path | None = None,
+    simulators: tuple[str, ...] = ("drake",),
+    seed: int = 0,
+    console: Console | None = None,
+    gate: Gate | None = None,
 ) -> dict:
     """The eight construction actions, generated here (no shared data), retargeted and verified in Drake."""
     from vpa_drake.actions import suite
@@ -213,8 +271,15 @@ def run_demo(
     with console.status("generating the eight actions"):
         humans = suite("eight", seed=seed, real=False)
     console.print(f"[green]generated[/green] {len(humans)} human motions")
-    report = verify_humans(humans, output_dir, title="demo: eight construction actions", policy=policy,
-                           simulators=simulators, console=console, gate=gate)
+    report = verify_humans(
+        humans,
+        output_dir,
+        title="demo: eight construction actions",
+        policy=policy,
+        simulators=simulators,
+        console=console,
+        gate=gate,
+    )
     console.print(verdict_line(report))
     s = report["summary"]
     console.print(f"[bold]{s['passed']}/{s['actions']} actions pass in Drake[/bold]")

@@ -13,39 +13,62 @@ from vpa_drake.validation import COUNT, FOV_DEG, SEED
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the `run`, `batch` and `demo` commands."""
-    run = sub.add_parser("run", help="video/BVH/C3D/npz -> human motion -> G1 -> policy verified in Drake -> report",
-                         description="The whole pipeline on one input; writes motions, report, Meshcat and plots. "
-                                     "Exit status 0 when every action passes in Drake, 1 when one fails, 2 bad input.")
+    run = sub.add_parser(
+        "run",
+        help="video/BVH/C3D/npz -> human motion -> G1 -> policy verified in Drake -> report",
+        description="The whole pipeline on one input; writes motions, report, Meshcat and plots. "
+        "Exit status 0 when every action passes in Drake, 1 when one fails, 2 bad input.",
+    )
     run.add_argument("input", help="video (.mp4 ...), image or image folder, .bvh, .c3d or .npz")
     run.add_argument("--kind", default=None, help="input type (bvh, c3d, npz, video) when the extension misleads")
     run.add_argument("--fov-deg", type=FOV_DEG, default=None, help="camera field of view across the long side (video)")
-    run.add_argument("--retargeter", choices=("network", "ik"), default=None,  # pipeline.RETARGETERS (a test keeps them equal)
-                     help="human -> robot: the learned network with its limb stage (default where the robot has "
-                          "one committed: the G1) or the Drake IK ground truth (the default for the H1)")
-    run.add_argument("--robot", choices=sorted(ROBOTS), default="g1",
-                     help="the robot (default g1); another is retargeted and shown in Meshcat, not tracked")
+    run.add_argument(
+        "--retargeter",
+        choices=("network", "ik"),
+        default=None,  # pipeline.RETARGETERS (a test keeps them equal)
+        help="human -> robot: the learned network with its limb stage (default where the robot has "
+        "one committed: the G1) or the Drake IK ground truth (the default for the H1)",
+    )
+    run.add_argument(
+        "--robot",
+        choices=sorted(ROBOTS),
+        default="g1",
+        help="the robot (default g1); another is retargeted and shown in Meshcat, not tracked",
+    )
     _common(run)
     run.add_argument("--learn", action="store_true", help="if the policy fails the clip, learn it (`vpa learn`)")
     add_learn_arguments(run)
     run.set_defaults(func=_run)
-    batch = sub.add_parser("batch", help="`vpa run` on every file of a folder as Ray tasks (local Ray or a cluster)",
-                           description="Run the pipeline on each input file of INPUT_DIR in its own Ray task; a bad "
-                                       "file is a failed row, finished files are skipped on a rerun; writes "
-                                       "OUTPUT/summary.md and OUTPUT/summary.json, and each file's outputs in "
-                                       "OUTPUT/<file>/. Needs the batch extra (pip install -e .[batch]). Exit status "
-                                       "0 when every file passes in Drake, 1 when one fails or errors, 2 bad input.")
+    batch = sub.add_parser(
+        "batch",
+        help="`vpa run` on every file of a folder as Ray tasks (local Ray or a cluster)",
+        description="Run the pipeline on each input file of INPUT_DIR in its own Ray task; a bad "
+        "file is a failed row, finished files are skipped on a rerun; writes "
+        "OUTPUT/summary.md and OUTPUT/summary.json, and each file's outputs in "
+        "OUTPUT/<file>/. Needs the batch extra (pip install -e .[batch]). Exit status "
+        "0 when every file passes in Drake, 1 when one fails or errors, 2 bad input.",
+    )
     batch.add_argument("input_dir", help="folder of inputs (.bvh, .c3d, .npz, DeepMimic .txt, videos, images)")
-    batch.add_argument("--address", default=None,
-                       help="a running Ray cluster (auto, HOST:PORT or ray://HOST:PORT); default: a local Ray on "
-                            "127.0.0.1")
+    batch.add_argument(
+        "--address",
+        default=None,
+        help="a running Ray cluster (auto, HOST:PORT or ray://HOST:PORT); default: a local Ray on 127.0.0.1",
+    )
     batch.add_argument("--num-cpus", type=COUNT, default=None, help="CPUs of the local Ray (default: all)")
-    batch.add_argument("--retargeter", choices=("network", "ik"), default="network",  # pipeline.RETARGETERS
-                       help="human -> G1: the network with its limb stage (default) or the Drake IK ground truth")
+    batch.add_argument(
+        "--retargeter",
+        choices=("network", "ik"),
+        default="network",  # pipeline.RETARGETERS
+        help="human -> G1: the network with its limb stage (default) or the Drake IK ground truth",
+    )
     _common(batch)
     batch.set_defaults(func=_batch)
-    demo = sub.add_parser("demo", help="the eight construction actions end to end, on a fresh machine (no data needed)",
-                          description="Generate the eight evaluated construction actions, retarget them with the "
-                                      "network and verify the committed student policy on each in Drake.")
+    demo = sub.add_parser(
+        "demo",
+        help="the eight construction actions end to end, on a fresh machine (no data needed)",
+        description="Generate the eight evaluated construction actions, retarget them with the "
+        "network and verify the committed student policy on each in Drake.",
+    )
     demo.add_argument("--seed", type=SEED, default=0, help="seed of the generated human motions")
     _common(demo)
     demo.set_defaults(func=_demo)
@@ -94,8 +117,17 @@ def _run(args: argparse.Namespace) -> int:
         if args.robot != "g1":
             raise InputError(f"--learn trains G1 policies only; --robot {args.robot} is retargeted, not tracked")
         return run_learn(args)
-    given = [o for o, v in (("--budget-min", args.budget_min), ("--resume", args.resume), ("--library", args.library),
-                            ("--no-library", args.no_library), ("--learn-config", args.learn_config)) if v]
+    given = [
+        o
+        for o, v in (
+            ("--budget-min", args.budget_min),
+            ("--resume", args.resume),
+            ("--library", args.library),
+            ("--no-library", args.no_library),
+            ("--learn-config", args.learn_config),
+        )
+        if v
+    ]
     if given:
         raise InputError(f"{', '.join(given)} only go with --learn")
     if not Path(args.input).exists():
@@ -107,8 +139,17 @@ def _run(args: argparse.Namespace) -> int:
         load_net(robot=robot)  # before any work: the robot has a network
     policy, simulators, gate = _checked(args, (args.input,), robot)
     with staged_dir(args.output) as out:
-        report = run_pipeline(args.input, out, policy=policy, simulators=simulators, kind=args.kind,
-                              fov_deg=args.fov_deg, retargeter=retargeter, gate=gate, robot=robot)
+        report = run_pipeline(
+            args.input,
+            out,
+            policy=policy,
+            simulators=simulators,
+            kind=args.kind,
+            fov_deg=args.fov_deg,
+            retargeter=retargeter,
+            gate=gate,
+            robot=robot,
+        )
     if robot is not G1:  # retargeted and shown, not tracked: no verdict
         print(f"output: {args.output}/report.json")
         return 0
@@ -138,10 +179,13 @@ def _batch(args: argparse.Namespace) -> int:
         print(f"{row.file}: {row.verdict or 'error'}{extra}{when}", flush=True)
 
     options = BatchOptions(policy=args.policy, simulators=args.simulators, retargeter=args.retargeter, gate=args.gate)
-    rows = run_batch(args.input_dir, args.output, options=options, address=args.address, num_cpus=args.num_cpus,
-                     on_row=show)
+    rows = run_batch(
+        args.input_dir, args.output, options=options, address=args.address, num_cpus=args.num_cpus, on_row=show
+    )
     passed = sum(r.verdict == "pass" for r in rows)
     errors = sum(r.status == "error" for r in rows)
-    print(f"{len(rows)} files: {passed} pass, {len(rows) - passed - errors} fail, {errors} errors; "
-          f"summary: {args.output}/summary.md")
+    print(
+        f"{len(rows)} files: {passed} pass, {len(rows) - passed - errors} fail, {errors} errors; "
+        f"summary: {args.output}/summary.md"
+    )
     return verdict_exit(passed, len(rows))

@@ -18,8 +18,16 @@ from vpa_drake.feasibility import ZMP_SMOOTH_SAMPLES, zmp_xy  # noqa: E402
 from vpa_drake.fileio import atomic_path  # noqa: E402
 
 # Joints shown in the tracking panel: the ones that carry a construction action.
-TRACKED_JOINTS = ("left_hip_pitch_joint", "left_knee_joint", "right_hip_pitch_joint", "right_knee_joint",
-                  "waist_yaw_joint", "left_shoulder_pitch_joint", "right_shoulder_pitch_joint", "left_elbow_joint")
+TRACKED_JOINTS = (
+    "left_hip_pitch_joint",
+    "left_knee_joint",
+    "right_hip_pitch_joint",
+    "right_knee_joint",
+    "waist_yaw_joint",
+    "left_shoulder_pitch_joint",
+    "right_shoulder_pitch_joint",
+    "left_elbow_joint",
+)
 
 
 def write_run_plots(log: RunLog, path: str | os.PathLike, *, title: str, evaluation: dict | None = None) -> None:
@@ -52,11 +60,19 @@ def write_run_plots(log: RunLog, path: str | os.PathLike, *, title: str, evaluat
     ax.plot(t, 1000 * log.support_margin_m, color="tab:purple", lw=1.0, label="CoP")
     if log.com is not None and log.support_polygon_xy is not None and len(t) >= 3:
         zmp = zmp_xy(t, log.com, smooth_samples=ZMP_SMOOTH_SAMPLES)
-        ax.plot(t, 1000 * polygon_margins(zmp, log.support_polygon_xy), color="tab:orange", lw=0.8,
-                label="ZMP (cart-table model: CoM only, no angular momentum; noisy at 50 Hz)")
+        ax.plot(
+            t,
+            1000 * polygon_margins(zmp, log.support_polygon_xy),
+            color="tab:orange",
+            lw=0.8,
+            label="ZMP (cart-table model: CoM only, no angular momentum; noisy at 50 Hz)",
+        )
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.set(xlabel="time (s)", ylabel="margin (mm)",
-           title="CoP and ZMP to the edge of the loaded contacts' polygon (+ inside; 0 on an edge or point support)")
+    ax.set(
+        xlabel="time (s)",
+        ylabel="margin (mm)",
+        title="CoP and ZMP to the edge of the loaded contacts' polygon (+ inside; 0 on an edge or point support)",
+    )
     ax.legend(fontsize=8)
     ax = fig.add_subplot(grid[:3, 1])
     _cop_in_polygon(ax, log)
@@ -77,14 +93,24 @@ def _stance_panel(ax, log: RunLog, evaluation: dict | None) -> None:
     if evaluation is None or evaluation.get("stance_slip_mm") is None:
         ax.text(0.5, 0.5, "no foot poses logged", ha="center", transform=ax.transAxes)
         return
-    ax.bar(evaluation["stance_start_s"], evaluation["stance_slip_mm"], width=0.08, color="tab:blue",
-           label="stance slip (mm)")
-    ax.axhline(_limit(evaluation, "stance_slip_mm_p95"), color="tab:blue", ls="--", lw=0.8,
-               label="gate: slip p95")
+    ax.bar(
+        evaluation["stance_start_s"],
+        evaluation["stance_slip_mm"],
+        width=0.08,
+        color="tab:blue",
+        label="stance slip (mm)",
+    )
+    ax.axhline(_limit(evaluation, "stance_slip_mm_p95"), color="tab:blue", ls="--", lw=0.8, label="gate: slip p95")
     ax.set(ylabel="slip per stance (mm)", title="contact integrity: slip per stance and touchdown impacts")
     twin = ax.twinx()
-    twin.plot(evaluation["touchdown_s"], evaluation["touchdown_peak_body_weights"], "o", color="tab:red", ms=4,
-              label="touchdown peak (BW)")
+    twin.plot(
+        evaluation["touchdown_s"],
+        evaluation["touchdown_peak_body_weights"],
+        "o",
+        color="tab:red",
+        ms=4,
+        label="touchdown peak (BW)",
+    )
     twin.axhline(_limit(evaluation, "touchdown_peak_body_weights_p99"), color="tab:red", ls="--", lw=0.8)
     twin.set_ylabel("touchdown peak (body weights)")
     ax.legend(fontsize=8, loc="upper left")
@@ -96,8 +122,15 @@ def _gate_table(ax, evaluation: dict | None) -> None:
     ax.axis("off")
     if evaluation is None:
         return
-    rows = [[r["figure"], "–" if r["value"] is None else f"{r['value']:.3g}", f"{r['limit']:g}",
-             "–" if r["passed"] is None else ("pass" if r["passed"] else "FAIL")] for r in evaluation["gate_checks"]]
+    rows = [
+        [
+            r["figure"],
+            "–" if r["value"] is None else f"{r['value']:.3g}",
+            f"{r['limit']:g}",
+            "–" if r["passed"] is None else ("pass" if r["passed"] else "FAIL"),
+        ]
+        for r in evaluation["gate_checks"]
+    ]
     table = ax.table(cellText=rows, colLabels=["figure", "value", "limit", ""], loc="center", cellLoc="left")
     table.auto_set_font_size(False)
     table.set_fontsize(7)

@@ -41,11 +41,17 @@ def non_finite(arrays: Iterable[np.ndarray | None]) -> str | None:
     return NON_FINITE_STATE if bad else None
 
 
-def run_failure(*, simulated_s: float, clip_s: float, tolerance_s: float, times: np.ndarray,
-                state: Iterable[np.ndarray | None], warnings: int = 0) -> str | None:
+def run_failure(
+    *,
+    simulated_s: float,
+    clip_s: float,
+    tolerance_s: float,
+    times: np.ndarray,
+    state: Iterable[np.ndarray | None],
+    warnings: int = 0,
+) -> str | None:
     """The first failure of `non_finite`, `warned`, `reset` and `incomplete`, or None."""
-    return (non_finite(state) or warned(warnings) or reset(times)
-            or incomplete(simulated_s, clip_s, tolerance_s))
+    return non_finite(state) or warned(warnings) or reset(times) or incomplete(simulated_s, clip_s, tolerance_s)
 
 
 def apply_run_failure(evaluation: dict, failure: str | None) -> dict:

@@ -65,11 +65,20 @@ RESULT_MARKERS = ("report.json", "metrics.json", "summary.json", "sweep.json")
 # ---------------------------------------------------------------- numbers
 
 
-def check_number(value: Any, what: str, lo: float | None = None, hi: float | None = None, *,
-                 integer: bool = False, lo_open: bool = False) -> float | int:
+def check_number(
+    value: Any,
+    what: str,
+    lo: float | None = None,
+    hi: float | None = None,
+    *,
+    integer: bool = False,
+    lo_open: bool = False,
+) -> float | int:
     """`value` as a finite number (int when `integer`) within [lo, hi] ((lo, hi] when `lo_open`); else InputError."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise InputError(f"{what}: must be {'an integer' if integer else 'a number'}, got {type(value).__name__} {value!r}")
+        raise InputError(
+            f"{what}: must be {'an integer' if integer else 'a number'}, got {type(value).__name__} {value!r}"
+        )
     if integer and not float(value).is_integer():
         raise InputError(f"{what}: must be an integer, got {value!r}")
     if not math.isfinite(float(value)):
@@ -77,8 +86,9 @@ def check_number(value: Any, what: str, lo: float | None = None, hi: float | Non
     too_low = lo is not None and (value <= lo if lo_open else value < lo)
     if too_low or (hi is not None and value > hi):
         left = "(" if lo_open else "["
-        raise InputError(f"{what}: must be within {left}{'-inf' if lo is None else _fmt(lo)}, {_fmt(hi)}], "
-                         f"got {_fmt(value)}")
+        raise InputError(
+            f"{what}: must be within {left}{'-inf' if lo is None else _fmt(lo)}, {_fmt(hi)}], got {_fmt(value)}"
+        )
     return int(value) if integer else float(value)
 
 
@@ -88,8 +98,14 @@ def _fmt(bound: float | None) -> str:
     return str(int(bound)) if float(bound).is_integer() and abs(bound) < 1e12 else f"{bound:g}"
 
 
-def number(lo: float | None = None, hi: float | None = None, *, integer: bool = False, lo_open: bool = False,
-           zero: bool = False) -> Callable[[str], float | int]:
+def number(
+    lo: float | None = None,
+    hi: float | None = None,
+    *,
+    integer: bool = False,
+    lo_open: bool = False,
+    zero: bool = False,
+) -> Callable[[str], float | int]:
     """An argparse `type`: a finite number within the bounds (`zero`: 0 is also allowed, e.g. "0 = as is")."""
 
     def parse(text: str) -> float | int:
@@ -126,15 +142,19 @@ def check_frames(frames: int, fps: float, what: str) -> None:
     if frames < 1:
         raise InputError(f"{what}: the motion has no frames")
     if frames > MAX_FRAMES or frames / fps > MAX_CLIP_S:
-        raise InputError(f"{what}: {frames} frames at {fps:g} fps ({frames / fps:.0f} s) is longer than a clip may be "
-                         f"({MAX_FRAMES} frames, {MAX_CLIP_S:.0f} s)")
+        raise InputError(
+            f"{what}: {frames} frames at {fps:g} fps ({frames / fps:.0f} s) is longer than a clip may be "
+            f"({MAX_FRAMES} frames, {MAX_CLIP_S:.0f} s)"
+        )
 
 
 def check_simulated_clip(duration_s: float, frames: int, what: str) -> None:
     """A clip long enough to simulate and judge (MIN_SIMULATED_CLIP_S, two frames)."""
     if frames < 2 or duration_s < MIN_SIMULATED_CLIP_S:
-        raise InputError(f"{what}: lasts {duration_s:.2f} s ({frames} frame(s)); a simulated clip needs at least "
-                         f"{MIN_SIMULATED_CLIP_S:g} s")
+        raise InputError(
+            f"{what}: lasts {duration_s:.2f} s ({frames} frame(s)); a simulated clip needs at least "
+            f"{MIN_SIMULATED_CLIP_S:g} s"
+        )
 
 
 # ---------------------------------------------------------------- typed config values
@@ -144,16 +164,32 @@ MAX_ACTION_SCALE = 10.0
 # Bounds (low, high, low excluded) of the training config's counts and rates, by key (any section); every other
 # number need only be finite. A count or rate a file sets is always bounded: nothing it sets can hang a run.
 CONFIG_BOUNDS: dict[str, tuple[float, float, bool]] = {
-    "num_envs": (1, 65536, False), "nthread": (1, 256, False), "torch_threads": (1, 256, False),
-    "episode_length_s": (0.0, MAX_CLIP_S, True), "action_scale": (0.0, MAX_ACTION_SCALE, True),
-    "action_clip": (0.0, 1000.0, True), "num_steps_per_env": (1, 100_000, False),
-    "num_learning_epochs": (1, 10_000, False), "num_mini_batches": (1, 100_000, False),
-    "gradient_length": (1, 100_000, False), "learning_rate": (0.0, 1.0, True), "gamma": (0.0, 1.0, False),
-    "lam": (0.0, 1.0, False), "max_iterations": (0, 10**9, False), "checkpoint_every_s": (1.0, 1e10, False),
-    "seed": (0, MAX_SEED, False), "latent_dim": (1, 4096, False), "push_interval_s": (0.0, 1e6, True),
-    "init_noise_std": (0.0, 100.0, True), "friction": (0.0, 10.0, True), "link_mass_scale": (0.0, 10.0, True),
-    "kp_scale": (0.0, 10.0, True), "kd_scale": (0.0, 10.0, True),
+    "num_envs": (1, 65536, False),
+    "nthread": (1, 256, False),
+    "torch_threads": (1, 256, False),
+    "episode_length_s": (0.0, MAX_CLIP_S, True),
+    "action_scale": (0.0, MAX_ACTION_SCALE, True),
+    "action_clip": (0.0, 1000.0, True),
+    "num_steps_per_env": (1, 100_000, False),
+    "num_learning_epochs": (1, 10_000, False),
+    "num_mini_batches": (1, 100_000, False),
+    "gradient_length": (1, 100_000, False),
+    "learning_rate": (0.0, 1.0, True),
+    "gamma": (0.0, 1.0, False),
+    "lam": (0.0, 1.0, False),
+    "max_iterations": (0, 10**9, False),
+    "checkpoint_every_s": (1.0, 1e10, False),
+    "seed": (0, MAX_SEED, False),
+    "latent_dim": (1, 4096, False),
+    "push_interval_s": (0.0, 1e6, True),
+    "init_noise_std": (0.0, 100.0, True),
+    "friction": (0.0, 10.0, True),
+    "link_mass_scale": (0.0, 10.0, True),
+    "kp_scale": (0.0, 10.0, True),
+    "kd_scale": (0.0, 10.0, True),
 }
+
+
 def check_config_bounds(config: Any, where: str) -> None:
     """Every number of a typed config (a dataclass, nested ones included) whose key is in CONFIG_BOUNDS within its
     bounds; a two-number tuple is a (low, high) range with low <= high. Types are the loader's (vpa_drake.config)."""
@@ -168,9 +204,20 @@ def check_config_bounds(config: Any, where: str) -> None:
         if field.name in CONFIG_BOUNDS and all(isinstance(v, (int, float)) for v in values):
             lo, hi, lo_open = CONFIG_BOUNDS[field.name]
             for i, v in enumerate(values):
-                check_number(v, f"{name}[{i}]" if isinstance(value, tuple) else name, lo, hi, lo_open=lo_open,
-                             integer=isinstance(v, int) and not isinstance(v, bool))
-        if isinstance(value, tuple) and len(value) == 2 and all(isinstance(v, float) for v in value) and value[0] > value[1]:
+                check_number(
+                    v,
+                    f"{name}[{i}]" if isinstance(value, tuple) else name,
+                    lo,
+                    hi,
+                    lo_open=lo_open,
+                    integer=isinstance(v, int) and not isinstance(v, bool),
+                )
+        if (
+            isinstance(value, tuple)
+            and len(value) == 2
+            and all(isinstance(v, float) for v in value)
+            and value[0] > value[1]
+        ):
             raise InputError(f"{name}: a (low, high) range needs low <= high, got {list(value)}")
 
 
@@ -215,23 +262,33 @@ def check_human_plausible(joints: np.ndarray, what: str) -> None:
     hips = joints[:, JOINT_INDEX["hips"]]
     height = body_height(joints)
     if not MIN_BODY_HEIGHT_M <= height <= MAX_BODY_HEIGHT_M:
-        raise InputError(f"{what}: the person is {height:.3g} m from ankle to head (plausible: {MIN_BODY_HEIGHT_M:g}-"
-                         f"{MAX_BODY_HEIGHT_M:g} m); wrong length units? (pass --units)")
+        raise InputError(
+            f"{what}: the person is {height:.3g} m from ankle to head (plausible: {MIN_BODY_HEIGHT_M:g}-"
+            f"{MAX_BODY_HEIGHT_M:g} m); wrong length units? (pass --units)"
+        )
     reach = np.linalg.norm(joints - hips[:, None], axis=-1)
     if reach.max() > MAX_JOINT_FROM_HIPS_M:
         frame, joint = np.unravel_index(int(np.argmax(reach)), reach.shape)
-        raise InputError(f"{what}: joint {HUMAN_JOINTS[joint]!r} is {reach[frame, joint]:.3g} m from the hips at frame "
-                         f"{frame} (a person reaches at most {MAX_JOINT_FROM_HIPS_M:g} m); wrong units or a corrupt joint")
-    if np.abs(hips[:, :2]).max() > MAX_HORIZONTAL_M or not (MIN_HIPS_Z_M <= hips[:, 2].min() and hips[:, 2].max() <= MAX_HIPS_Z_M):
-        raise InputError(f"{what}: the hips leave the plausible space (|x|, |y| <= {MAX_HORIZONTAL_M:g} m, "
-                         f"{MIN_HIPS_Z_M:g} <= z <= {MAX_HIPS_Z_M:g} m)")
+        raise InputError(
+            f"{what}: joint {HUMAN_JOINTS[joint]!r} is {reach[frame, joint]:.3g} m from the hips at frame "
+            f"{frame} (a person reaches at most {MAX_JOINT_FROM_HIPS_M:g} m); wrong units or a corrupt joint"
+        )
+    if np.abs(hips[:, :2]).max() > MAX_HORIZONTAL_M or not (
+        MIN_HIPS_Z_M <= hips[:, 2].min() and hips[:, 2].max() <= MAX_HIPS_Z_M
+    ):
+        raise InputError(
+            f"{what}: the hips leave the plausible space (|x|, |y| <= {MAX_HORIZONTAL_M:g} m, "
+            f"{MIN_HIPS_Z_M:g} <= z <= {MAX_HIPS_Z_M:g} m)"
+        )
 
 
 def body_height(joints: np.ndarray) -> float:
     """Ankle-to-head height (m): the median length of the left ankle-knee-hip-hips-spine-thorax-neck-head chain."""
     from vpa_drake.pose.motion import JOINT_INDEX
 
-    chain = [JOINT_INDEX[n] for n in ("left_foot", "left_leg", "left_up_leg", "hips", "spine", "thorax", "neck", "head")]
+    chain = [
+        JOINT_INDEX[n] for n in ("left_foot", "left_leg", "left_up_leg", "hips", "spine", "thorax", "neck", "head")
+    ]
     segments = np.linalg.norm(np.diff(np.asarray(joints, dtype=np.float64)[:, chain], axis=1), axis=-1)
     return float(np.sum(np.median(segments, axis=0)))
 
@@ -244,15 +301,23 @@ def check_robot_plausible(qpos: np.ndarray, what: str, robot: RobotSpec | None =
 
     robot = robot or G1
     root = qpos[:, QPOS_ROOT_POS]
-    if np.abs(root[:, :2]).max() > MAX_HORIZONTAL_M or root[:, 2].min() < MIN_PELVIS_Z_M or root[:, 2].max() > MAX_PELVIS_Z_M:
-        raise InputError(f"{what}: the pelvis leaves the plausible space (|x|, |y| <= {MAX_HORIZONTAL_M:g} m, "
-                         f"{MIN_PELVIS_Z_M:g} <= z <= {MAX_PELVIS_Z_M:g} m)")
+    if (
+        np.abs(root[:, :2]).max() > MAX_HORIZONTAL_M
+        or root[:, 2].min() < MIN_PELVIS_Z_M
+        or root[:, 2].max() > MAX_PELVIS_Z_M
+    ):
+        raise InputError(
+            f"{what}: the pelvis leaves the plausible space (|x|, |y| <= {MAX_HORIZONTAL_M:g} m, "
+            f"{MIN_PELVIS_Z_M:g} <= z <= {MAX_PELVIS_Z_M:g} m)"
+        )
     joints = qpos[:, robot.qpos_joints]
     outside = np.maximum(robot.position_lower - joints, joints - robot.position_upper)
     if outside.max() > JOINT_LIMIT_SLACK_RAD:
         frame, joint = np.unravel_index(int(np.argmax(outside)), outside.shape)
-        raise InputError(f"{what}: {robot.joint_names[joint]} is {outside[frame, joint]:.3g} rad outside the "
-                         f"{robot.name}'s limits at frame {frame}")
+        raise InputError(
+            f"{what}: {robot.joint_names[joint]} is {outside[frame, joint]:.3g} rad outside the "
+            f"{robot.name}'s limits at frame {frame}"
+        )
 
 
 # ---------------------------------------------------------------- input files
@@ -289,17 +354,31 @@ def load_npz(path: str | os.PathLike) -> dict[str, np.ndarray]:
                     shape, dtype = _npy_header(member, f"{path}: array {name!r}")
                     nbytes = math.prod(shape) * dtype.itemsize
                     if nbytes != info.file_size - member.tell():
-                        raise InputError(f"{path}: array {name!r} declares shape {shape} ({nbytes} bytes) but holds "
-                                         f"{info.file_size - member.tell()} bytes (corrupt or truncated)")
+                        raise InputError(
+                            f"{path}: array {name!r} declares shape {shape} ({nbytes} bytes) but holds "
+                            f"{info.file_size - member.tell()} bytes (corrupt or truncated)"
+                        )
                     total += nbytes
                     if total > MAX_ARRAY_BYTES:
-                        raise InputError(f"{path}: its arrays would need {total} bytes of memory (at most {MAX_ARRAY_BYTES})")
+                        raise InputError(
+                            f"{path}: its arrays would need {total} bytes of memory (at most {MAX_ARRAY_BYTES})"
+                        )
                     member.seek(0)
                     arrays[name] = np.lib.format.read_array(member, allow_pickle=False)
     except InputError:
         raise
-    except (zipfile.BadZipFile, zlib.error, EOFError, OSError, ValueError, KeyError, NotImplementedError,
-            RuntimeError, OverflowError, UnicodeDecodeError) as err:
+    except (
+        zipfile.BadZipFile,
+        zlib.error,
+        EOFError,
+        OSError,
+        ValueError,
+        KeyError,
+        NotImplementedError,
+        RuntimeError,
+        OverflowError,
+        UnicodeDecodeError,
+    ) as err:
         raise InputError(f"{path}: cannot read as .npz ({short_error(err)})") from None
     return arrays
 
@@ -323,8 +402,11 @@ def short_error(err: BaseException, *, last_line: bool = False) -> str:
     text = " ".join(" ".join(lines[-1:] if last_line else lines).split()) or type(err).__name__
     if any(word in text for word in ("weights_only", "allow_pickle", "unsafe", "trust the source", "Traceback")):
         first = text.split(".")[0]
-        text = first if first != text and not any(w in first for w in ("weights_only", "allow_pickle", "unsafe",
-                                                                        "Traceback")) else type(err).__name__
+        text = (
+            first
+            if first != text and not any(w in first for w in ("weights_only", "allow_pickle", "unsafe", "Traceback"))
+            else type(err).__name__
+        )
     return text[:200]
 
 
@@ -338,10 +420,23 @@ def load_torch(path: str | os.PathLike, what: str) -> Any:
     try:
         return torch.load(path, map_location="cpu", weights_only=True)
     except pickle.UnpicklingError:
-        raise InputError(f"{path}: not a {what}: it holds objects other than tensors and plain types, "
-                         "which are never loaded") from None
-    except (RuntimeError, OSError, EOFError, ValueError, KeyError, TypeError, AttributeError, IndexError,
-            zipfile.BadZipFile, UnicodeDecodeError, MemoryError, OverflowError) as err:
+        raise InputError(
+            f"{path}: not a {what}: it holds objects other than tensors and plain types, which are never loaded"
+        ) from None
+    except (
+        RuntimeError,
+        OSError,
+        EOFError,
+        ValueError,
+        KeyError,
+        TypeError,
+        AttributeError,
+        IndexError,
+        zipfile.BadZipFile,
+        UnicodeDecodeError,
+        MemoryError,
+        OverflowError,
+    ) as err:
         raise InputError(f"{path}: not a readable {what} ({short_error(err)})") from None
 
 
@@ -405,7 +500,9 @@ def check_image_size(path: str | os.PathLike) -> tuple[int, int]:
 def check_frame_size(width: float, height: float, what: str) -> None:
     """An image or video frame size: at least 16 pixels a side, at most MAX_IMAGE_PIXELS."""
     if not (16 <= width and 16 <= height and width * height <= MAX_IMAGE_PIXELS):
-        raise InputError(f"{what}: {width:g} x {height:g} pixels (at least 16 a side, at most {MAX_IMAGE_PIXELS} in all)")
+        raise InputError(
+            f"{what}: {width:g} x {height:g} pixels (at least 16 a side, at most {MAX_IMAGE_PIXELS} in all)"
+        )
 
 
 # ---------------------------------------------------------------- parsing in a child process
@@ -426,7 +523,9 @@ def call_isolated(function: Callable, *args, what: str, timeout_s: float = 120.0
             ok, value = receive.recv()
         except (EOFError, OSError):
             child.join(5)
-            raise InputError(f"{what}: the parser crashed on it (exit status {child.exitcode}); the file is corrupt") from None
+            raise InputError(
+                f"{what}: the parser crashed on it (exit status {child.exitcode}); the file is corrupt"
+            ) from None
     finally:
         receive.close()
         if child.is_alive():
@@ -484,8 +583,13 @@ def _same(a: Path, b: Path) -> bool:
         return False
 
 
-def check_output_file(path: str | os.PathLike, *, inputs: Iterable[str | os.PathLike | None] = (),
-                      suffixes: Sequence[str] | None = None, what: str = "output") -> Path:
+def check_output_file(
+    path: str | os.PathLike,
+    *,
+    inputs: Iterable[str | os.PathLike | None] = (),
+    suffixes: Sequence[str] | None = None,
+    what: str = "output",
+) -> Path:
     """An output file path that can be written: not a folder, device or kernel file, not one of `inputs`, in a
     writable folder (checked before any work)."""
     path = Path(path)
@@ -528,7 +632,9 @@ def check_output_dir(path: str | os.PathLike, *, inputs: Iterable[str | os.PathL
     resolved = path.resolve()
     for inside in [*(Path(p) for p in inputs if p is not None), Path.cwd()]:
         if inside.exists() and inside.resolve().is_relative_to(resolved):
-            raise InputError(f"output folder {path}: holds {inside}, which a new result would replace; choose another folder")
+            raise InputError(
+                f"output folder {path}: holds {inside}, which a new result would replace; choose another folder"
+            )
     if path.is_dir() and any(path.iterdir()) and not any((path / m).is_file() for m in RESULT_MARKERS):
         raise InputError(f"output folder {path}: holds files that are not a vpa result; choose a new or empty folder")
     return path

@@ -15,8 +15,16 @@ from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
 
 SHARED = Path(__file__).resolve().parents[2] / "../shared/data"
-EIGHT = ("flagger_signaling", "wheelbarrow_pushing", "over_shoulder_carry", "steel_rod_carry",
-         "concrete_block_carry", "wheelbarrow_dragging", "wood_panel_carry", "pipe_carry")
+EIGHT = (
+    "flagger_signaling",
+    "wheelbarrow_pushing",
+    "over_shoulder_carry",
+    "steel_rod_carry",
+    "concrete_block_carry",
+    "wheelbarrow_dragging",
+    "wood_panel_carry",
+    "pipe_carry",
+)
 CATALOGUE_YAML = Path(__file__).resolve().parents[2] / "vpa_drake/actions/catalogue.yaml"
 
 

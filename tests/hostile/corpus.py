@@ -70,18 +70,30 @@ def peer_reference(path: Path, motion: RobotMotion) -> Path:
 
 # Plug-in-Gait markers placed around the joint centres (m): joint, offset along (forward, left, up).
 _MARKERS = {
-    "LASI": ("left_up_leg", (0.07, 0.03, 0.08)), "RASI": ("right_up_leg", (0.07, -0.03, 0.08)),
-    "LPSI": ("left_up_leg", (-0.10, -0.03, 0.10)), "RPSI": ("right_up_leg", (-0.10, 0.03, 0.10)),
-    "LKNE": ("left_leg", (0.0, 0.057, 0.0)), "RKNE": ("right_leg", (0.0, -0.057, 0.0)),
-    "LANK": ("left_foot", (0.0, 0.042, 0.0)), "RANK": ("right_foot", (0.0, -0.042, 0.0)),
-    "LTOE": ("left_toe_base", (0.0, 0.0, 0.0)), "RTOE": ("right_toe_base", (0.0, 0.0, 0.0)),
-    "LSHO": ("left_arm", (0.0, 0.0, 0.05)), "RSHO": ("right_arm", (0.0, 0.0, 0.05)),
-    "C7": ("neck", (-0.06, 0.0, 0.0)), "CLAV": ("neck", (0.06, 0.0, -0.05)),
-    "LFHD": ("head", (0.08, 0.05, 0.05)), "RFHD": ("head", (0.08, -0.05, 0.05)),
-    "LBHD": ("head", (-0.08, 0.05, 0.05)), "RBHD": ("head", (-0.08, -0.05, 0.05)),
-    "LELB": ("left_forearm", (0.0, 0.03, 0.0)), "RELB": ("right_forearm", (0.0, -0.03, 0.0)),
-    "LWRA": ("left_hand", (0.0, 0.02, 0.0)), "LWRB": ("left_hand", (0.0, -0.02, 0.0)),
-    "RWRA": ("right_hand", (0.0, -0.02, 0.0)), "RWRB": ("right_hand", (0.0, 0.02, 0.0)),
+    "LASI": ("left_up_leg", (0.07, 0.03, 0.08)),
+    "RASI": ("right_up_leg", (0.07, -0.03, 0.08)),
+    "LPSI": ("left_up_leg", (-0.10, -0.03, 0.10)),
+    "RPSI": ("right_up_leg", (-0.10, 0.03, 0.10)),
+    "LKNE": ("left_leg", (0.0, 0.057, 0.0)),
+    "RKNE": ("right_leg", (0.0, -0.057, 0.0)),
+    "LANK": ("left_foot", (0.0, 0.042, 0.0)),
+    "RANK": ("right_foot", (0.0, -0.042, 0.0)),
+    "LTOE": ("left_toe_base", (0.0, 0.0, 0.0)),
+    "RTOE": ("right_toe_base", (0.0, 0.0, 0.0)),
+    "LSHO": ("left_arm", (0.0, 0.0, 0.05)),
+    "RSHO": ("right_arm", (0.0, 0.0, 0.05)),
+    "C7": ("neck", (-0.06, 0.0, 0.0)),
+    "CLAV": ("neck", (0.06, 0.0, -0.05)),
+    "LFHD": ("head", (0.08, 0.05, 0.05)),
+    "RFHD": ("head", (0.08, -0.05, 0.05)),
+    "LBHD": ("head", (-0.08, 0.05, 0.05)),
+    "RBHD": ("head", (-0.08, -0.05, 0.05)),
+    "LELB": ("left_forearm", (0.0, 0.03, 0.0)),
+    "RELB": ("right_forearm", (0.0, -0.03, 0.0)),
+    "LWRA": ("left_hand", (0.0, 0.02, 0.0)),
+    "LWRB": ("left_hand", (0.0, -0.02, 0.0)),
+    "RWRA": ("right_hand", (0.0, -0.02, 0.0)),
+    "RWRB": ("right_hand", (0.0, 0.02, 0.0)),
 }
 
 
@@ -112,8 +124,12 @@ def png_bytes(width: int, height: int, *, idat: bytes | None = None) -> bytes:
 
     if idat is None:
         idat = zlib.compress(b"".join(b"\x00" + b"\x80" * 3 * width for _ in range(height)))
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0))
-            + chunk(b"IDAT", idat) + chunk(b"IEND", b""))
+    return (
+        b"\x89PNG\r\n\x1a\n"
+        + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0))
+        + chunk(b"IDAT", idat)
+        + chunk(b"IEND", b"")
+    )
 
 
 def npz_with_header(path: Path, arrays: dict[str, np.ndarray], lie: dict[str, tuple]) -> Path:
@@ -129,7 +145,7 @@ def npz_with_header(path: Path, arrays: dict[str, np.ndarray], lie: dict[str, tu
                 header = np.lib.format.header_data_from_array_1_0(array) | {"shape": lie[name]}
                 out = io.BytesIO()
                 np.lib.format.write_array_header_1_0(out, header)
-                data = out.getvalue() + data[len(data) - array.nbytes:]
+                data = out.getvalue() + data[len(data) - array.nbytes :]
             archive.writestr(f"{name}.npy", data)
     return path
 

@@ -150,10 +150,23 @@ def test_unknown_skeleton_is_named(tmp_path):
 
 # TINY_JOINTS renamed to the Biovision layout with an abdomen joint and toes (assimp's Boxing_Toes.bvh).
 BIOVISION_AB_NAMES = {
-    "Hip": "Hips", "LShoulder": "LeftCollar", "LUArm": "LeftShoulder", "LFArm": "LeftElbow", "LHand": "LeftWrist",
-    "RShoulder": "RightCollar", "RUArm": "RightShoulder", "RFArm": "RightElbow", "RHand": "RightWrist",
-    "LThigh": "LeftHip", "LShin": "LeftKnee", "LFoot": "LeftAnkle", "LToe": "LeftToes",
-    "RThigh": "RightHip", "RShin": "RightKnee", "RFoot": "RightAnkle", "RToe": "RightToes",
+    "Hip": "Hips",
+    "LShoulder": "LeftCollar",
+    "LUArm": "LeftShoulder",
+    "LFArm": "LeftElbow",
+    "LHand": "LeftWrist",
+    "RShoulder": "RightCollar",
+    "RUArm": "RightShoulder",
+    "RFArm": "RightElbow",
+    "RHand": "RightWrist",
+    "LThigh": "LeftHip",
+    "LShin": "LeftKnee",
+    "LFoot": "LeftAnkle",
+    "LToe": "LeftToes",
+    "RThigh": "RightHip",
+    "RShin": "RightKnee",
+    "RFoot": "RightAnkle",
+    "RToe": "RightToes",
 }
 
 

@@ -11,8 +11,9 @@ HIPS = JOINT_INDEX["hips"]
 
 def _stance_slip(joints: np.ndarray, contact: np.ndarray) -> float:
     """Metres the feet move horizontally while on the ground, summed over both feet."""
-    feet = np.stack([joints[:, [JOINT_INDEX[n] for n in names], :2].mean(axis=1)
-                     for names in FOOT_POINTS.values()], axis=1)
+    feet = np.stack(
+        [joints[:, [JOINT_INDEX[n] for n in names], :2].mean(axis=1) for names in FOOT_POINTS.values()], axis=1
+    )
     held = contact[1:] & contact[:-1]
     return float((np.linalg.norm(np.diff(feet, axis=0), axis=-1) * held).sum())
 
@@ -25,8 +26,8 @@ def test_planting_removes_a_root_drift_that_slides_the_stance_feet():
     assert 0.3 < contact.mean() < 0.9  # the stance foot of a walk, not every foot always
     planted = plant_feet(drifting, walk.fps)
     assert _stance_slip(planted, contact) < 0.1 * _stance_slip(drifting, contact)
-    relative = planted - planted[:, HIPS:HIPS + 1]
-    assert np.allclose(relative, drifting - drifting[:, HIPS:HIPS + 1], atol=1e-5)  # a translation only
+    relative = planted - planted[:, HIPS : HIPS + 1]
+    assert np.allclose(relative, drifting - drifting[:, HIPS : HIPS + 1], atol=1e-5)  # a translation only
     assert np.array_equal(planted[..., 2], drifting[..., 2])
 
 
@@ -35,7 +36,7 @@ def test_flight_keeps_its_horizontal_motion_and_off_leaves_the_motion_as_is():
     jump = walk.joints.copy()
     flight = slice(40, 60)
     jump[flight, :, 2] += 0.3  # both feet well above the ground
-    jump[flight.start:, :, 0] += 0.02 * np.arange(len(jump) - flight.start)[:, None]  # moving forward
+    jump[flight.start :, :, 0] += 0.02 * np.arange(len(jump) - flight.start)[:, None]  # moving forward
     planted = plant_feet(jump, walk.fps)
     assert not foot_contacts(jump, walk.fps)[flight].any()
     assert np.allclose(np.diff(planted[flight, HIPS, 0]), np.diff(jump[flight, HIPS, 0]), atol=1e-6)

@@ -70,7 +70,11 @@ def test_bad_files_name_the_problem(tmp_path, text, message):
 
 
 MOTIONS = deepmimic_motions_dir()
-HUMANOID_CLIPS = sorted(p.relative_to(MOTIONS).as_posix() for p in MOTIONS.rglob("*.txt") if "laikago" not in p.name) if MOTIONS else []
+HUMANOID_CLIPS = (
+    sorted(p.relative_to(MOTIONS).as_posix() for p in MOTIONS.rglob("*.txt") if "laikago" not in p.name)
+    if MOTIONS
+    else []
+)
 
 
 @pytest.mark.skipif(MOTIONS is None, reason="pybullet (pybullet_data's DeepMimic clips) is not installed")

@@ -33,8 +33,13 @@ class ProjectingDetector:
         camera_frame = np.stack([joints[..., 0], 1.0 - joints[..., 2], joints[..., 1] + 4.0], axis=-1)
         pixels = PinholeCamera.from_fov(*image_size, 60.0).project(camera_frame).astype(np.float32)
         count = len(pixels)
-        return LandmarkTrack(pixels, np.full((count, len(HUMAN_JOINTS), 3), np.nan, np.float32),
-                             np.ones((count, len(HUMAN_JOINTS)), np.float32), np.ones(count, bool), image_size)
+        return LandmarkTrack(
+            pixels,
+            np.full((count, len(HUMAN_JOINTS), 3), np.nan, np.float32),
+            np.ones((count, len(HUMAN_JOINTS)), np.float32),
+            np.ones(count, bool),
+            image_size,
+        )
 
 
 def image_folder(folder: Path, count: int) -> Path:
@@ -50,8 +55,9 @@ def test_a_detector_without_world_landmarks_gives_a_lifted_motion(tmp_path: Path
     monkeypatch.setattr(video, "make_detector", lambda config: detector)
     motion = video.read_video(image_folder(tmp_path / "frames", 45), method="lifted", progress=False)
     assert detector.frames_seen == 45 and motion.num_frames == 45 and np.isfinite(motion.joints).all()
-    height = motion.joints[:, JOINT_INDEX["head"], 2] - motion.joints[:, [JOINT_INDEX["left_foot"],
-                                                                          JOINT_INDEX["right_foot"]], 2].min(1)
+    height = motion.joints[:, JOINT_INDEX["head"], 2] - motion.joints[
+        :, [JOINT_INDEX["left_foot"], JOINT_INDEX["right_foot"]], 2
+    ].min(1)
     assert 1.2 < np.median(height) < 2.0  # a standing person, metric, ground at z = 0
     with pytest.raises(InputError, match="needs 3D world landmarks"):
         video.read_video(tmp_path / "frames", method="blend", progress=False)

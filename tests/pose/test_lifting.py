@@ -168,7 +168,9 @@ def test_checkpoints_written_with_the_visibility_option_load_only_without_it(tmp
     save_lifter(model, tmp_path / "plain.pt", {})
     checkpoint = torch.load(tmp_path / "plain.pt", weights_only=True)
     for flag in (False, True):
-        torch.save({**checkpoint, "config": {**checkpoint["config"], "visibility_input": flag}}, tmp_path / f"{flag}.pt")
+        torch.save(
+            {**checkpoint, "config": {**checkpoint["config"], "visibility_input": flag}}, tmp_path / f"{flag}.pt"
+        )
     loaded = load_lifter(tmp_path / "False.pt")
     assert loaded.config == model.config
     for name, value in model.state_dict().items():
@@ -276,7 +278,15 @@ def test_train_and_combine_commands_hold_clips_out(tmp_path, capsys) -> None:
                 "-o", str(tmp_path / f"l{seed}.pt"), "--log-dir", str(tmp_path / f"log{seed}"), "--no-progress"]  # fmt: skip
         assert main(args + hold) == 0 and "held-out clips" in capsys.readouterr().out
     assert read_checkpoint(tmp_path / "l0.pt")["meta"]["config"]["held_out_clips"] == "('jog*',)"
-    combine = ["combine-lifters", str(tmp_path / "l0.pt"), str(tmp_path / "l1.pt"), "--mocap", str(tmp_path), "-o", str(tmp_path / "e.pt")]
+    combine = [
+        "combine-lifters",
+        str(tmp_path / "l0.pt"),
+        str(tmp_path / "l1.pt"),
+        "--mocap",
+        str(tmp_path),
+        "-o",
+        str(tmp_path / "e.pt"),
+    ]
     assert main(combine + hold) == 0 and "ensemble: held-out mocap" in capsys.readouterr().out
     assert main(combine + ["--hold-out", "run*", "-o", str(tmp_path / "bad.pt")]) == 2
     assert "'run*' matches none of the 2 mocap clips" in capsys.readouterr().err and not (tmp_path / "bad.pt").exists()
@@ -301,7 +311,9 @@ def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, 
     )  # fmt: skip
     train_lifter(base, progress=False)
     train_lifter(replace(base, out=tmp_path / "l1.pt", log_dir=tmp_path / "log1", seed=1), progress=False)
-    tuned = replace(base, own_dirs=(own,), mix=replace(base.mix, own_fraction=0.4), init=tmp_path / "l0.pt", lifter=LifterConfig())
+    tuned = replace(
+        base, own_dirs=(own,), mix=replace(base.mix, own_fraction=0.4), init=tmp_path / "l0.pt", lifter=LifterConfig()
+    )
     # The own clip gets its share of the clip draws (all of them but the mocap's: no actions here), its tail held out.
     poses, held, used, _ = training_poses(replace(tuned, lifter=LifterConfig(channels=16)), np.random.default_rng(0))
     assert poses.weights[-1] == pytest.approx(0.4) and [len(c) for c in held["own"]] == [43]
@@ -331,7 +343,15 @@ def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, 
     with pytest.raises(InputError, match="leave no real mocap"):
         no_mocap = replace(tuned.mix, own_fraction=0.5, synthetic_fraction=0.5)
         training_poses(replace(tuned, mix=no_mocap, lifter=LifterConfig(channels=16)), np.random.default_rng(0))
-    too_much = ["--own-fraction", "1.5", "-o", str(tmp_path / "x.pt"), "--log-dir", str(tmp_path / "logx"), "--no-progress"]
+    too_much = [
+        "--own-fraction",
+        "1.5",
+        "-o",
+        str(tmp_path / "x.pt"),
+        "--log-dir",
+        str(tmp_path / "logx"),
+        "--no-progress",
+    ]
     assert main(args[:-5] + too_much) == 2
     assert "--own-fraction: must be within [0, 1], got 1.5" in capsys.readouterr().err
     assert not (tmp_path / "x.pt").exists()

@@ -133,9 +133,19 @@ def test_calibrated_views_that_do_not_fit_are_clear_errors(shared_data: Path, tm
     with pytest.raises(InputError, match=r"cam09.mp4 not calibrated"):
         read_views([videos[0], _blank_video(tmp_path / "cam09.mp4", (1080, 1920), 60.0)], calibration, progress=False)
     with pytest.raises(InputError, match=r"cam02.mp4: 540x960 frames, but camera cam02 is calibrated for 1088x1920"):
-        read_views([videos[0], _blank_video(tmp_path / "cam02.mp4", (540, 960), 60.0)], calibration, progress=False, max_frames=3)
+        read_views(
+            [videos[0], _blank_video(tmp_path / "cam02.mp4", (540, 960), 60.0)],
+            calibration,
+            progress=False,
+            max_frames=3,
+        )
     with pytest.raises(InputError, match=r"not at one frame rate \(cam01.mp4 60 fps, cam02.mp4 30 fps\)"):
-        read_views([videos[0], _blank_video(tmp_path / "cam02.mp4", (1080, 1920), 30.0)], calibration, progress=False, max_frames=3)
+        read_views(
+            [videos[0], _blank_video(tmp_path / "cam02.mp4", (1080, 1920), 30.0)],
+            calibration,
+            progress=False,
+            max_frames=3,
+        )
     blank = [_blank_video(tmp_path / f"cam0{k}.mp4", (1080, 1920), 60.0) for k in (1, 2)]
     with pytest.raises(InputError, match=r"hips, .* never seen in 2 views at once \(of 3 frames\)"):
         read_views(blank, calibration, progress=False)
@@ -148,7 +158,10 @@ def test_pose_cli_with_calibration(shared_data: Path, tmp_path: Path) -> None:
     out = tmp_path / "views.npz"
     assert vpa(["pose", *map(str, videos[:2]), "-o", str(out), "--no-progress"]) == 2  # no calibration
     assert vpa(["pose", str(videos[0]), "--calibration", str(calibration), "-o", str(out)]) == 2  # one view
-    assert vpa(["pose", *map(str, videos[:2]), "--calibration", str(calibration), "--method", "lifted", "-o", str(out)]) == 2
+    assert (
+        vpa(["pose", *map(str, videos[:2]), "--calibration", str(calibration), "--method", "lifted", "-o", str(out)])
+        == 2
+    )
     assert not out.exists()
     assert vpa(["pose", *map(str, videos[:2]), "--calibration", str(calibration), "-o", str(out), "--no-progress"]) == 0
     motion = HumanMotion.load(out)
@@ -193,10 +206,12 @@ def _toml_file(path: Path, cameras: dict) -> None:
     tables = []
     for name, cam in cameras.items():
         k, r, t = cam.intrinsics, cv2.Rodrigues(cam.rotation)[0].ravel(), cam.translation
-        tables.append(f'[{name}]\nname = "{name}"\nsize = [ {float(cam.size[0])}, {float(cam.size[1])}]\n'
-                      f"matrix = [ [ {k[0, 0]}, 0.0, {k[0, 2]}], [ 0.0, {k[1, 1]}, {k[1, 2]}], [ 0.0, 0.0, 1.0]]\n"
-                      f"distortions = [ 0.0, 0.0, 0.0, 0.0]\nrotation = [ {r[0]}, {r[1]}, {r[2]}]\n"
-                      f"translation = [ {t[0]}, {t[1]}, {t[2]}]\nfisheye = false\n")
+        tables.append(
+            f'[{name}]\nname = "{name}"\nsize = [ {float(cam.size[0])}, {float(cam.size[1])}]\n'
+            f"matrix = [ [ {k[0, 0]}, 0.0, {k[0, 2]}], [ 0.0, {k[1, 1]}, {k[1, 2]}], [ 0.0, 0.0, 1.0]]\n"
+            f"distortions = [ 0.0, 0.0, 0.0, 0.0]\nrotation = [ {r[0]}, {r[1]}, {r[2]}]\n"
+            f"translation = [ {t[0]}, {t[1]}, {t[2]}]\nfisheye = false\n"
+        )
     path.write_text("\n".join(tables) + "\n[metadata]\nadjusted = false\nerror = 0.0\n")
 
 

@@ -53,7 +53,11 @@ def bent_over_clip() -> np.ndarray:
 
     upright = np.array([STANDING[n] for n in HUMAN_JOINTS], dtype=float)
     hips = upright[HUMAN_JOINTS.index("hips")]
-    upper = [i for i, n in enumerate(HUMAN_JOINTS) if not n.endswith(("up_leg", "_leg", "_foot", "_toe_base")) and n != "hips"]
+    upper = [
+        i
+        for i, n in enumerate(HUMAN_JOINTS)
+        if not n.endswith(("up_leg", "_leg", "_foot", "_toe_base")) and n != "hips"
+    ]
     c, s = np.cos(np.radians(130.0)), np.sin(np.radians(130.0))
     bent = upright.copy()
     bent[upper] = hips + (upright[upper] - hips) @ np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
@@ -70,7 +74,9 @@ def test_up_axis_of_a_body_bent_to_the_floor(tmp_path):
     for name, source, axis in (("z", z_up, "up=z"), ("y", y_up, "up=y")):
         motion = read_motion(_named(tmp_path, source, list(HUMAN_JOINTS)), fps=30.0)
         assert axis in motion.source
-        np.testing.assert_allclose(motion.joints[-1, :, 2] - motion.joints[-1, :, 2].min(), z_up[-1, :, 2] - z_up[-1, :, 2].min(), atol=1e-6)
+        np.testing.assert_allclose(
+            motion.joints[-1, :, 2] - motion.joints[-1, :, 2].min(), z_up[-1, :, 2] - z_up[-1, :, 2].min(), atol=1e-6
+        )
 
 
 def test_humanmotion_npz_loads(tmp_path):
@@ -90,7 +96,9 @@ def test_resample_is_linear_in_joints_and_confidence():
     np.testing.assert_allclose(half.joints[:, 0, 0], 1.0 + np.arange(6) / 50.0, atol=1e-6)
     np.testing.assert_allclose(half.confidence[:, 0], np.linspace(0, 1, 6), atol=1e-6)
     assert motion.resample(100.0) is motion
-    assert motion.resample(99.9999).num_frames == 10  # a nearly equal rate is resampled (the lifter's recipe relies on it)
+    assert (
+        motion.resample(99.9999).num_frames == 10
+    )  # a nearly equal rate is resampled (the lifter's recipe relies on it)
     held = motion.at_times(np.array([-1.0, 0.05, 1.0]), 30.0, "cropped")
     np.testing.assert_allclose(held.joints[:, 3, 2], [1.0, 1.05, 1.1], atol=1e-6)
     assert held.source == "cropped"
@@ -119,8 +127,13 @@ def test_bad_named_arrays(tmp_path):
 def test_bad_humanmotion_npz(tmp_path):
     good = read_motion(write_tiny_bvh(tmp_path / "tiny.bvh"))
     path = tmp_path / "bad.npz"
-    np.savez(path, joints=good.joints[:, :20], joint_names=np.array(HUMAN_JOINTS), fps=np.array(30.0),
-             confidence=good.confidence)
+    np.savez(
+        path,
+        joints=good.joints[:, :20],
+        joint_names=np.array(HUMAN_JOINTS),
+        fps=np.array(30.0),
+        confidence=good.confidence,
+    )
     with pytest.raises(InputError, match="joints must have shape"):
         read_motion(path)
 

@@ -10,8 +10,9 @@ from .test_bvh import tiny_bvh_text, tiny_frames, write_tiny_bvh
 
 def test_pose_bvh_with_preview(tmp_path, capsys):
     out, png = tmp_path / "out.npz", tmp_path / "preview.png"
-    rc = main(["pose", str(write_tiny_bvh(tmp_path / "tiny.bvh")), "-o", str(out), "--preview", str(png),
-               "--no-progress"])
+    rc = main(
+        ["pose", str(write_tiny_bvh(tmp_path / "tiny.bvh")), "-o", str(out), "--preview", str(png), "--no-progress"]
+    )
     assert rc == 0
     motion = HumanMotion.load(out)
     assert motion.num_frames == 2 and motion.fps == 30.0
@@ -21,8 +22,24 @@ def test_pose_bvh_with_preview(tmp_path, capsys):
 
 def test_pose_overrides(tmp_path, capsys):
     out = tmp_path / "out.npz"
-    assert main(["pose", str(write_tiny_bvh(tmp_path / "tiny.bvh")), "-o", str(out), "--units", "cm",
-                 "--fps", "60", "--skeleton", "motive_native", "--no-progress"]) == 0
+    assert (
+        main(
+            [
+                "pose",
+                str(write_tiny_bvh(tmp_path / "tiny.bvh")),
+                "-o",
+                str(out),
+                "--units",
+                "cm",
+                "--fps",
+                "60",
+                "--skeleton",
+                "motive_native",
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
     motion = HumanMotion.load(out)
     assert motion.fps == 60.0 and 1.4 < np.ptp(motion.joints[0, :, 2]) < 2.0
     assert main(["pose", str(tmp_path / "tiny.bvh"), "-o", str(tmp_path / "mm.npz"), "--units", "mm"]) == 2
@@ -32,8 +49,20 @@ def test_pose_overrides(tmp_path, capsys):
 
 def test_pose_shared_c3d(shared_data, tmp_path):
     out = tmp_path / "walk.npz"
-    assert main(["pose", str(shared_data / "mocap" / "c3d" / "MAC_Walk1.c3d"), "-o", str(out),
-                 "--preview", str(tmp_path / "walk.png"), "--no-progress"]) == 0
+    assert (
+        main(
+            [
+                "pose",
+                str(shared_data / "mocap" / "c3d" / "MAC_Walk1.c3d"),
+                "-o",
+                str(out),
+                "--preview",
+                str(tmp_path / "walk.png"),
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
     assert HumanMotion.load(out).num_frames == 151 and (tmp_path / "walk.png").exists()
 
 

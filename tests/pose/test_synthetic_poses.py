@@ -20,7 +20,10 @@ def _angles(count: int, **degrees: float) -> dict[str, np.ndarray]:
     keys = ["trunk.pitch", "trunk.side", "trunk.twist"] + [
         f"{side}_{limb}.{k}"
         for side, _ in SIDES
-        for limb, names in (("leg", ("hip", "abduct", "rot", "knee", "ankle")), ("arm", ("elev", "azim", "rot", "elbow")))
+        for limb, names in (
+            ("leg", ("hip", "abduct", "rot", "knee", "ankle")),
+            ("arm", ("elev", "azim", "rot", "elbow")),
+        )
         for k in names
     ]
     return {k: np.full(count, np.radians(degrees.get(k.replace(".", "__"), 0.0))) for k in keys}
@@ -37,7 +40,15 @@ def test_donors_are_upright_canonical_torsos() -> None:
 
 def test_sitting_pose_geometry() -> None:
     donors = _donors()
-    sit = _angles(1, left_leg__hip=90, left_leg__knee=90, right_leg__hip=90, right_leg__knee=90, left_arm__elev=90, left_arm__azim=90)
+    sit = _angles(
+        1,
+        left_leg__hip=90,
+        left_leg__knee=90,
+        right_leg__hip=90,
+        right_leg__knee=90,
+        left_arm__elev=90,
+        left_arm__azim=90,
+    )
     pose = compose(donors.torsos[:1], donors.limbs[:1], sit)[0]
     hip, knee, ankle = (pose[JOINT_INDEX[f"left_{j}"]] for j in ("up_leg", "leg", "foot"))
     thigh, shank = donors.limbs[0, :2]
@@ -56,7 +67,9 @@ def test_windows_keep_bone_lengths_and_hold_still_poses() -> None:
     moving = synthetic_windows(donors, 64, 9, 1.0, rng)
     assert moving.shape == (64, 9, len(HUMAN_JOINTS), 3) and np.isfinite(moving).all()
     for parent, child in LIMB_LENGTHS:
-        length = np.linalg.norm(moving[:, :, JOINT_INDEX[f"left_{child}"]] - moving[:, :, JOINT_INDEX[f"left_{parent}"]], axis=-1)
+        length = np.linalg.norm(
+            moving[:, :, JOINT_INDEX[f"left_{child}"]] - moving[:, :, JOINT_INDEX[f"left_{parent}"]], axis=-1
+        )
         assert length.std(axis=1).max() < 1e-9
     assert np.abs(np.diff(moving, axis=1)).max() > 0.01
     still = synthetic_windows(donors, 16, 9, 0.0, rng)

@@ -22,7 +22,9 @@ def test_an_unseen_stretch_gets_standing_legs_with_the_clips_bone_lengths():
         toe, ankle = stance[:, JOINT_INDEX[f"{side}_toe_base"]], stance[:, JOINT_INDEX[f"{side}_foot"]]
         assert np.abs(toe[:, 2]).max() < 1e-6  # on the floor
         assert np.ptp(ankle[:, :2], axis=0).max() < 1e-6  # and still: the pelvis is held over the feet
-        seen_shank = np.median(np.linalg.norm(joints[:60, JOINT_INDEX[f"{side}_foot"]] - joints[:60, JOINT_INDEX[f"{side}_leg"]], axis=-1))
+        seen_shank = np.median(
+            np.linalg.norm(joints[:60, JOINT_INDEX[f"{side}_foot"]] - joints[:60, JOINT_INDEX[f"{side}_leg"]], axis=-1)
+        )
         shank = np.linalg.norm(ankle - stance[:, JOINT_INDEX[f"{side}_leg"]], axis=-1)
         assert shank == pytest.approx(seen_shank, rel=0.05)
 

@@ -36,7 +36,9 @@ def test_shared_videos_convert_with_stable_bones_and_grounded_feet(shared_data: 
 
 
 def test_mediapipe_baseline_runs(shared_data: Path) -> None:
-    motion = read_video(shared_data / "video" / "walk_side_whitebg.mp4", method="mediapipe", progress=False, max_frames=FRAMES)
+    motion = read_video(
+        shared_data / "video" / "walk_side_whitebg.mp4", method="mediapipe", progress=False, max_frames=FRAMES
+    )
     assert motion.num_frames == FRAMES and "mediapipe" in motion.source
     assert np.median(motion.joint("head")[:, 2]) > 1.0
 
@@ -82,7 +84,9 @@ def test_pose_takes_another_lifter(shared_data: Path, tmp_path: Path, capsys) ->
     args = ["pose", str(image), "--method", "lifted", "--no-progress", "-o"]
     assert vpa(args + [str(tmp_path / "default.npz")]) == 0
     assert vpa(args + [str(tmp_path / "given.npz"), "--lifter", str(models_dir() / "pose" / "lifter.pt")]) == 0
-    np.testing.assert_array_equal(HumanMotion.load(tmp_path / "default.npz").joints, HumanMotion.load(tmp_path / "given.npz").joints)
+    np.testing.assert_array_equal(
+        HumanMotion.load(tmp_path / "default.npz").joints, HumanMotion.load(tmp_path / "given.npz").joints
+    )
     assert vpa(args + [str(tmp_path / "bad.npz"), "--lifter", str(tmp_path / "none.pt")]) == 2
     assert "none.pt: lifter weights not found" in capsys.readouterr().err and not (tmp_path / "bad.npz").exists()
 
@@ -187,7 +191,9 @@ def test_left_right_mislabels_of_one_half_are_undone() -> None:
     np.testing.assert_allclose(fixed.pixels[found], track.pixels[found])
     leg_joints = [JOINT_INDEX[f"{s}_{p}"] for s in ("left", "right") for p in SIDE_GROUPS["up_leg"]]
     np.testing.assert_allclose(fixed.world[bad][:, leg_joints, :2], track.world[bad][:, leg_joints, :2])
-    np.testing.assert_allclose(fixed.world[bad][:, leg_joints, 2], -track.world[bad][:, leg_joints, 2])  # depth mirrored
+    np.testing.assert_allclose(
+        fixed.world[bad][:, leg_joints, 2], -track.world[bad][:, leg_joints, 2]
+    )  # depth mirrored
     np.testing.assert_allclose(fixed.world[:5], track.world[:5])
     whole = replace(track, pixels=track.pixels[:, legs])  # mislabelled from the first frame on: one view cannot tell
     np.testing.assert_array_equal(consistent_sides(whole).pixels, whole.pixels)

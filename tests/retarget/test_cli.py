@@ -13,8 +13,21 @@ from vpa_drake.retarget.network import NetConfig, RetargetNet, save_checkpoint
 def test_retarget_command_writes_a_robot_motion(walk, tmp_path):
     short = HumanMotion(walk.joints[:6], walk.fps, walk.confidence[:6], "cli walk")
     short.save(tmp_path / "h.npz")
-    assert main(["retarget", str(tmp_path / "h.npz"), "-o", str(tmp_path / "r.npz"), "--method", "ik",
-                 "--report", str(tmp_path / "rep.json")]) == 0
+    assert (
+        main(
+            [
+                "retarget",
+                str(tmp_path / "h.npz"),
+                "-o",
+                str(tmp_path / "r.npz"),
+                "--method",
+                "ik",
+                "--report",
+                str(tmp_path / "rep.json"),
+            ]
+        )
+        == 0
+    )
     motion = RobotMotion.load(tmp_path / "r.npz")
     assert motion.num_frames == 6 and motion.fps == 50.0
     assert (tmp_path / "rep.json").is_file()
@@ -24,15 +37,35 @@ def test_retarget_command_with_the_network_and_a_preview(walk, tmp_path):
     torch.manual_seed(0)
     save_checkpoint(tmp_path / "net.pt", RetargetNet(NetConfig(hidden=16, layers=2, latent_dim=8)))
     walk.save(tmp_path / "h.npz")
-    assert main(["retarget", str(tmp_path / "h.npz"), "-o", str(tmp_path / "r.npz"), "--method", "net",
-                 "--weights", str(tmp_path / "net.pt"), "--preview", str(tmp_path / "p.html")]) == 0
+    assert (
+        main(
+            [
+                "retarget",
+                str(tmp_path / "h.npz"),
+                "-o",
+                str(tmp_path / "r.npz"),
+                "--method",
+                "net",
+                "--weights",
+                str(tmp_path / "net.pt"),
+                "--preview",
+                str(tmp_path / "p.html"),
+            ]
+        )
+        == 0
+    )
     assert RobotMotion.load(tmp_path / "r.npz").num_frames == walk.num_frames
     assert (tmp_path / "p.html").stat().st_size > 10_000
 
 
 def _write(path, joints, names=HUMAN_JOINTS):
-    np.savez(path, joints=joints.astype(np.float32), joint_names=np.array(names), fps=np.array(50.0),
-             confidence=np.ones(joints.shape[:2], np.float32))
+    np.savez(
+        path,
+        joints=joints.astype(np.float32),
+        joint_names=np.array(names),
+        fps=np.array(50.0),
+        confidence=np.ones(joints.shape[:2], np.float32),
+    )
 
 
 @pytest.mark.parametrize(

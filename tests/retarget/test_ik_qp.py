@@ -23,8 +23,14 @@ def test_qp_optimum_matches_slsqp_and_kkt(seed):
     x, y = solve_qp(hessian, gradient, normals, bounds)
     objective = lambda v: 0.5 * v @ hessian @ v + gradient @ v  # noqa: E731
     rows = {"type": "ineq", "fun": lambda v: normals @ v - bounds, "jac": lambda v: normals}
-    reference = minimize(objective, feasible, jac=lambda v: hessian @ v + gradient, method="SLSQP",
-                         constraints=[rows], options={"ftol": 1e-14, "maxiter": 1000})
+    reference = minimize(
+        objective,
+        feasible,
+        jac=lambda v: hessian @ v + gradient,
+        method="SLSQP",
+        constraints=[rows],
+        options={"ftol": 1e-14, "maxiter": 1000},
+    )
     slack = normals @ x - bounds
     assert slack.min() > -1e-9 and (y >= 0).all() and (y > 0).any()
     assert np.abs(hessian @ x + gradient - normals.T @ y).max() < 1e-8  # stationarity

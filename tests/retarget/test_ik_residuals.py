@@ -10,9 +10,11 @@ def random_problem(seed: int, names: list[str]):
     """Residuals over four point and four direction terms on `names`, random targets and weights, and a
     random configuration near the default pose."""
     rng = np.random.default_rng(seed)
-    layout = TermLayout(np.array([body_id(n) for n in names * 2]),
-                        np.vstack([rng.normal(size=(4, 3)) * 0.1, np.eye(3), [[0.0, 0.6, 0.8]]]),
-                        np.array([False] * 4 + [True] * 4))
+    layout = TermLayout(
+        np.array([body_id(n) for n in names * 2]),
+        np.vstack([rng.normal(size=(4, 3)) * 0.1, np.eye(3), [[0.0, 0.6, 0.8]]]),
+        np.array([False] * 4 + [True] * 4),
+    )
     targets, weights = rng.normal(size=(8, 3)), rng.uniform(0.5, 2.0, 8)
     qpos = robot.default_qpos()
     qpos[robot.QPOS_ROOT_QUAT] = rng.normal(size=4)
@@ -22,15 +24,18 @@ def random_problem(seed: int, names: list[str]):
 
 
 def test_residual_jacobian_matches_finite_differences():
-    res, targets, weights, qpos = random_problem(0, ["pelvis", "left_ankle_roll_link", "right_elbow_link", "torso_link"])
+    res, targets, weights, qpos = random_problem(
+        0, ["pelvis", "left_ankle_roll_link", "right_elbow_link", "torso_link"]
+    )
     values, jac = res.evaluate(qpos, targets, weights)
     eps = 1e-6
     numeric = np.empty_like(jac)
     for j in range(len(qpos)):
         step = np.zeros(len(qpos))
         step[j] = eps
-        numeric[:, j] = (res.evaluate(qpos + step, targets, weights)[0]
-                         - res.evaluate(qpos - step, targets, weights)[0]) / (2 * eps)
+        numeric[:, j] = (
+            res.evaluate(qpos + step, targets, weights)[0] - res.evaluate(qpos - step, targets, weights)[0]
+        ) / (2 * eps)
     assert values.shape == (24,) and np.abs(values).max() > 0.1
     assert np.abs(jac - numeric).max() < 1e-5
     assert not jac[~res.pattern()].any()  # rows depend only on the root and their body's chain
@@ -51,8 +56,9 @@ def test_curvature_gives_newtons_hessian():
     """J'J + curvature(J, r) is the Hessian of 1/2 |r|^2 along mj_integratePos steps (finite differences)."""
     import mujoco
 
-    res, targets, weights, qpos = random_problem(1, ["pelvis", "left_ankle_roll_link", "right_wrist_roll_link",
-                                                     "torso_link"])
+    res, targets, weights, qpos = random_problem(
+        1, ["pelvis", "left_ankle_roll_link", "right_wrist_roll_link", "torso_link"]
+    )
 
     def gradient(q):
         values, jac = res.evaluate(q, targets, weights, velocity=True)

@@ -11,8 +11,9 @@ KP = {n: i for i, n in enumerate(robot.KEYPOINT_NAMES)}
 
 
 def standing_keypoints() -> torch.Tensor:
-    return torch.tensor(keypoints_from_qpos(robot.default_qpos())[None, 0] - robot.default_qpos()[:3],
-                        dtype=torch.float32)
+    return torch.tensor(
+        keypoints_from_qpos(robot.default_qpos())[None, 0] - robot.default_qpos()[:3], dtype=torch.float32
+    )
 
 
 def test_bae_of_identical_poses_is_zero():

@@ -146,8 +146,10 @@ def test_per_clip_breakdown_names_the_clip_that_carries_the_error(walk):
     motion = NetRetargeter(small_net()).retarget(walk)
     shifted = motion.qpos.copy()
     shifted[:, 0] += 0.05  # 50 mm off in x, same canonical pose
-    results = {"good": ClipResult(motion, motion, walk, 1.0, 1.0),
-               "off": ClipResult(RobotMotion.from_qpos(shifted, motion.fps), motion, walk, 1.0, 1.0)}
+    results = {
+        "good": ClipResult(motion, motion, walk, 1.0, 1.0),
+        "off": ClipResult(RobotMotion.from_qpos(shifted, motion.fps), motion, walk, 1.0, 1.0),
+    }
     rows = per_clip(results)
     assert rows["good"]["mpjpe_world_mm"]["overall"] == pytest.approx(0.0, abs=1e-9)
     assert rows["off"]["mpjpe_world_mm"]["overall"] == pytest.approx(50.0, abs=1e-3)
@@ -169,9 +171,13 @@ def test_limb_stage_keypoints_are_the_full_forward_kinematics_of_its_joints(walk
 
 def test_the_g1_limb_chains_are_the_stages_chains():
     chains = limb_chains(G1)
-    assert chains["leg"][0] == (("left_hip_pitch_joint", "left_hip_roll_joint", "left_hip_yaw_joint", "left_knee_joint"),
-                                (("left_hip", "left_knee", ("left_up_leg", "left_leg")),
-                                 ("left_knee", "left_ankle", ("left_leg", "left_foot"))))
+    assert chains["leg"][0] == (
+        ("left_hip_pitch_joint", "left_hip_roll_joint", "left_hip_yaw_joint", "left_knee_joint"),
+        (
+            ("left_hip", "left_knee", ("left_up_leg", "left_leg")),
+            ("left_knee", "left_ankle", ("left_leg", "left_foot")),
+        ),
+    )
     assert chains["arm"][1][1][1] == ("right_elbow", "right_wrist", ("right_forearm", "right_hand"))
 
 

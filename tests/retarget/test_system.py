@@ -19,8 +19,11 @@ def test_human_motion_plays_through_the_retargeter_into_meshcat(walk, tmp_path):
     retargeter = NetRetargeter(RetargetNet(NetConfig(hidden=32, layers=2, latent_dim=8)))
     times = np.arange(walk.num_frames) / walk.fps
     builder = DiagramBuilder()
-    human = builder.AddSystem(TrajectorySource(PiecewisePolynomial.ZeroOrderHold(
-        times, walk.joints.reshape(walk.num_frames, -1).astype(np.float64).T)))
+    human = builder.AddSystem(
+        TrajectorySource(
+            PiecewisePolynomial.ZeroOrderHold(times, walk.joints.reshape(walk.num_frames, -1).astype(np.float64).T)
+        )
+    )
     system = builder.AddSystem(RetargeterSystem(retargeter))
     builder.Connect(human.get_output_port(), system.GetInputPort("human_pose"))
     log = builder.AddSystem(VectorLogSink(robot.NUM_JOINTS, publish_period=robot.CONTROL_PERIOD_S))

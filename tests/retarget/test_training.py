@@ -10,8 +10,9 @@ from vpa_drake.retarget.dataset import add_mirrors, build_pairs, split_clips
 from vpa_drake.retarget.network import NetConfig, RetargetNet
 from vpa_drake.retarget.train import TrainConfig, cross_validate, losses, train
 
-CONFIG = TrainConfig(steps=30, batch=32, eval_every=10, checkpoint_every=10,
-                     net=NetConfig(hidden=32, layers=2, latent_dim=16))
+CONFIG = TrainConfig(
+    steps=30, batch=32, eval_every=10, checkpoint_every=10, net=NetConfig(hidden=32, layers=2, latent_dim=16)
+)
 
 
 def pairs():
@@ -34,8 +35,9 @@ def test_training_lowers_the_error_and_resumes_from_its_checkpoint(tmp_path):
 def test_every_loss_term_has_gradients_on_real_pairs():
     data = pairs()
     net = RetargetNet(CONFIG.net)
-    tensors = {k: torch.as_tensor(getattr(data, k)) for k in ("bones", "human_keypoints", "robot_keypoints",
-                                                               "joints", "tilt")}
+    tensors = {
+        k: torch.as_tensor(getattr(data, k)) for k in ("bones", "human_keypoints", "robot_keypoints", "joints", "tilt")
+    }
     for name in ("L1", "L2", "L3"):
         net.zero_grad()
         terms = losses(net, tensors, torch.arange(16), torch.Generator().manual_seed(0))
@@ -45,7 +47,12 @@ def test_every_loss_term_has_gradients_on_real_pairs():
 
 
 def test_split_holds_out_the_committed_groups_and_seeds_the_folds():
-    names = [f"trials/clip{i}" for i in range(20)] + ["mocap/131_01", "mocap/131_02", "mocap/MAC_Walk1", "deepmimic/walk"]
+    names = [f"trials/clip{i}" for i in range(20)] + [
+        "mocap/131_01",
+        "mocap/131_02",
+        "mocap/MAC_Walk1",
+        "deepmimic/walk",
+    ]
     a, b, c = split_clips(names, 0), split_clips(names, 0), split_clips(names, 1)
     assert a == b and a.test == c.test == ("mocap/131_01", "mocap/131_02")  # CMU subject 131: held out, whole
     assert not set(a.test) & set(a.train) and "mocap/MAC_Walk1" in a.train and "deepmimic/walk" in a.train

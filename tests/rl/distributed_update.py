@@ -17,8 +17,7 @@ from vpa_drake.rl import distributed
 from vpa_drake.rl.config import TrainConfig, from_dict
 from vpa_drake.rl.train import build
 
-STORAGE_FIELDS = ("actions", "rewards", "dones", "values", "actions_log_prob", "returns",
-                  "advantages")
+STORAGE_FIELDS = ("actions", "rewards", "dones", "values", "actions_log_prob", "returns", "advantages")
 
 
 def main(rollout_path: str, out_dir: str) -> None:
@@ -38,8 +37,9 @@ def main(rollout_path: str, out_dir: str) -> None:
         st.distribution_params = tuple(p[:, share].clone() for p in saved["storage"]["distribution_params"])
         st.step = st.num_transitions_per_env
         distributed.update(alg, ranks)
-        torch.save({"actor": alg.actor.state_dict(), "critic": alg.critic.state_dict()},
-                   Path(out_dir) / f"rank{ranks.rank}.pt")
+        torch.save(
+            {"actor": alg.actor.state_dict(), "critic": alg.critic.state_dict()}, Path(out_dir) / f"rank{ranks.rank}.pt"
+        )
     finally:
         distributed.shutdown(ranks)
 

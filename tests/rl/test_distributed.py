@@ -27,8 +27,20 @@ def torchrun(*args: str, timeout: float = 600) -> subprocess.CompletedProcess:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     env = {**os.environ, "GLOO_SOCKET_IFNAME": "lo", "OMP_NUM_THREADS": "1"}
-    cmd = [sys.executable, "-m", "torch.distributed.run", "--nnodes", "1", "--nproc-per-node", "2",
-           "--master-addr", "127.0.0.1", "--master-port", str(port), *args]
+    cmd = [
+        sys.executable,
+        "-m",
+        "torch.distributed.run",
+        "--nnodes",
+        "1",
+        "--nproc-per-node",
+        "2",
+        "--master-addr",
+        "127.0.0.1",
+        "--master-port",
+        str(port),
+        *args,
+    ]
     done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=timeout)
     assert done.returncode == 0, done.stderr[-3000:]
     return done
@@ -37,8 +49,12 @@ def torchrun(*args: str, timeout: float = 600) -> subprocess.CompletedProcess:
 def tiny(run_dir, iterations: int, num_envs: int, **ppo) -> TrainConfig:
     return TrainConfig(
         env=EnvConfig(motions=["models/motions/eight/pipe_carry.npz"], num_envs=num_envs, nthread=1),
-        ppo=PPOConfig(num_steps_per_env=4, **ppo), max_iterations=iterations, checkpoint_every_s=1e9,
-        run_dir=str(run_dir), seed=7, torch_threads=1,
+        ppo=PPOConfig(num_steps_per_env=4, **ppo),
+        max_iterations=iterations,
+        checkpoint_every_s=1e9,
+        run_dir=str(run_dir),
+        seed=7,
+        torch_threads=1,
     )
 
 
@@ -81,21 +97,26 @@ def test_two_ranks_update_like_one_process_with_all_their_envs(tmp_path):
     finally:
         env.close()
     st = alg.storage
-    rollout = {**{name: getattr(st, name).clone() for name in STORAGE},
-               "observations": {g: st.observations[g].clone() for g in st.observations.keys()},
-               "distribution_params": tuple(p.clone() for p in st.distribution_params)}
+    rollout = {
+        **{name: getattr(st, name).clone() for name in STORAGE},
+        "observations": {g: st.observations[g].clone() for g in st.observations.keys()},
+        "distribution_params": tuple(p.clone() for p in st.distribution_params),
+    }
     before = copy.deepcopy(alg.save())  # state_dict tensors alias the parameters
     torch.save({"alg": before, "config": json.dumps(to_dict(cfg)), "storage": rollout}, tmp_path / "rollout.pt")
     torchrun(str(HERE / "distributed_update.py"), str(tmp_path / "rollout.pt"), str(tmp_path))
     ranks = [torch.load(tmp_path / f"rank{r}.pt", weights_only=True) for r in (0, 1)]
     for normalizers in (False, True):  # the ranks stay in step
-        assert torch.equal(_model(ranks[0]["actor"], ranks[0]["critic"], normalizers),
-                           _model(ranks[1]["actor"], ranks[1]["critic"], normalizers))
+        assert torch.equal(
+            _model(ranks[0]["actor"], ranks[0]["critic"], normalizers),
+            _model(ranks[1]["actor"], ranks[1]["critic"], normalizers),
+        )
     two_ranks = (ranks[0]["actor"], ranks[0]["critic"])
 
     one_process = _update_on(alg, rollout, slice(0, 4))
-    half_env, half = build(tiny(tmp_path, 1, num_envs=2, num_mini_batches=1, num_learning_epochs=2,
-                                learning_rate=1e-3), "teacher")
+    half_env, half = build(
+        tiny(tmp_path, 1, num_envs=2, num_mini_batches=1, num_learning_epochs=2, learning_rate=1e-3), "teacher"
+    )
     half_env.close()
     half.load(before, None, strict=True)
     half_only = _update_on(half, rollout, slice(0, 2))
@@ -116,10 +137,15 @@ def test_two_ranks_update_like_one_process_with_all_their_envs(tmp_path):
 
 
 def _write_config(path: Path, run_dir: Path, iterations: int) -> Path:
-    data = {"env": {"motions": ["models/motions/eight/pipe_carry.npz"], "num_envs": 2, "nthread": 1},
-            "ppo": {"num_steps_per_env": 4, "num_learning_epochs": 1, "num_mini_batches": 2},
-            "max_iterations": iterations, "checkpoint_every_s": 1e9, "run_dir": str(run_dir), "seed": 7,
-            "torch_threads": 1}
+    data = {
+        "env": {"motions": ["models/motions/eight/pipe_carry.npz"], "num_envs": 2, "nthread": 1},
+        "ppo": {"num_steps_per_env": 4, "num_learning_epochs": 1, "num_mini_batches": 2},
+        "max_iterations": iterations,
+        "checkpoint_every_s": 1e9,
+        "run_dir": str(run_dir),
+        "seed": 7,
+        "torch_threads": 1,
+    }
     path.write_text(yaml.safe_dump(data))
     return path
 
@@ -135,8 +161,13 @@ def test_torchrun_training_writes_once_from_rank_0_and_resumes_every_rank_exactl
     lines = [json.loads(ln) for ln in (split / "progress.jsonl").read_text().splitlines()]
     assert [ln["iteration"] for ln in lines] == [1, 2]  # one writer
     assert lines[-1]["samples"] == 2 * 4 * 2 * 2  # iterations x steps x envs x ranks
-    assert sorted(p.name for p in split.iterdir()) == ["latest.pt", "progress.jsonl", "tb", "teacher_policy.json",
-                                                        "teacher_policy.onnx"]
+    assert sorted(p.name for p in split.iterdir()) == [
+        "latest.pt",
+        "progress.jsonl",
+        "tb",
+        "teacher_policy.json",
+        "teacher_policy.onnx",
+    ]
     ckpt = torch.load(split / "latest.pt", weights_only=True)
     assert len(ckpt["rank_states"]) == 1
     assert not torch.equal(ckpt["rank_states"][0]["env"]["full"], ckpt["env"]["full"])  # rank 1's own envs

@@ -50,7 +50,7 @@ def test_observation_groups_have_documented_sizes(motions):
     for group, size in O.GROUP_SIZES.items():
         assert obs[group].shape == (3, size)
     assert obs["history"].shape == (3, O.STUDENT_HISTORY * 75)
-    assert torch.equal(obs["short_history"], obs["history"][:, -O.TEACHER_HISTORY * 75:])
+    assert torch.equal(obs["short_history"], obs["history"][:, -O.TEACHER_HISTORY * 75 :])
     assert "privileged" not in O.STUDENT_GROUPS
     # Every term's slice is inside its group and the terms tile the group.
     for group in O.GROUPS:

@@ -80,8 +80,11 @@ def test_export_onnx_command_converts_a_torchscript_policy_with_its_metadata(tmp
 
 def write_linear(path) -> str:
     groups = O.STUDENT_GROUPS
-    export_policy(torch.nn.Linear(sum(O.group_size(g) for g in groups), robot.NUM_JOINTS),
-                  metadata("student", groups, 0.25, {}), path)
+    export_policy(
+        torch.nn.Linear(sum(O.group_size(g) for g in groups), robot.NUM_JOINTS),
+        metadata("student", groups, 0.25, {}),
+        path,
+    )
     return str(path)
 
 
@@ -146,7 +149,9 @@ def test_a_relabelled_policy_keeps_its_graph_and_metadata_but_its_training_recor
     meta = relabel_policy(models_dir() / "policy/student.onnx", tmp_path / "adapted.onnx", {"made_by": "a test"})
     copy = load_policy(tmp_path / "adapted.onnx")  # metadata_props and the JSON agree, or this refuses it
     assert copy.meta == meta and meta["training"] == {"made_by": "a test"}
-    assert {k: v for k, v in meta.items() if k != "training"} == {k: v for k, v in source.meta.items() if k != "training"}
+    assert {k: v for k, v in meta.items() if k != "training"} == {
+        k: v for k, v in source.meta.items() if k != "training"
+    }
     x = torch.randn(4, sum(meta["input_sizes"]), generator=torch.Generator().manual_seed(0))
     assert torch.equal(copy(x), source(x))
     with pytest.raises(InputError, match=".onnx"):

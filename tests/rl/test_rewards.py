@@ -9,20 +9,44 @@ from vpa_drake import robot
 from vpa_drake.rl.config import RewardScales, RewardWeights
 from vpa_drake.rl.rewards import RewardInputs, compute_terms, soft_limits
 
-TRACKING = ("dof_tracking", "keypoint_tracking", "root_lin_vel", "root_vel_direction", "body_rotation",
-            "upper_body_coherence")
+TRACKING = (
+    "dof_tracking",
+    "keypoint_tracking",
+    "root_lin_vel",
+    "root_vel_direction",
+    "body_rotation",
+    "upper_body_coherence",
+)
 # Penalty term -> the RewardInputs field whose error drives it.
-PENALTIES = {"feet_air_time": "contact", "feet_slip": "foot_vel", "feet_impact": "foot_force_mean",
-             "feet_landing": "foot_vel",
-             "action_rate": "action", "torque": "torque", "torque_limit": "torque", "joint_limit": "joint_pos",
-             "self_collision": "arm_distance", "termination": "terminated"}
+PENALTIES = {
+    "feet_air_time": "contact",
+    "feet_slip": "foot_vel",
+    "feet_impact": "foot_force_mean",
+    "feet_landing": "foot_vel",
+    "action_rate": "action",
+    "torque": "torque",
+    "torque_limit": "torque",
+    "joint_limit": "joint_pos",
+    "self_collision": "arm_distance",
+    "termination": "terminated",
+}
 # Penalty term -> the perturbation that drives it past its threshold (default 1.0).
-PENALTY_SIZE = {"joint_limit": 4.0, "feet_impact": 3.0 * robot.BODY_WEIGHT_N, "torque_limit": 200.0,
-                "self_collision": -0.1, "feet_landing": -1.0}
+PENALTY_SIZE = {
+    "joint_limit": 4.0,
+    "feet_impact": 3.0 * robot.BODY_WEIGHT_N,
+    "torque_limit": 200.0,
+    "self_collision": -0.1,
+    "feet_landing": -1.0,
+}
 # Tracking term -> field perturbed to create error.
-ERROR_FIELD = {"dof_tracking": "joint_pos", "keypoint_tracking": "keypoints", "root_lin_vel": "root_lin_vel",
-               "root_vel_direction": "root_lin_vel", "body_rotation": "root_quat",
-               "upper_body_coherence": "keypoints"}
+ERROR_FIELD = {
+    "dof_tracking": "joint_pos",
+    "keypoint_tracking": "keypoints",
+    "root_lin_vel": "root_lin_vel",
+    "root_vel_direction": "root_lin_vel",
+    "body_rotation": "root_quat",
+    "upper_body_coherence": "keypoints",
+}
 
 
 def perfect() -> RewardInputs:
@@ -34,13 +58,26 @@ def perfect() -> RewardInputs:
     v = torch.tensor([[0.8, 0.3, 0.0]]).repeat(n, 1)
     quat = torch.tensor([[1.0, 0.0, 0.0, 0.0]]).repeat(n, 1)
     contact = torch.tensor([[True, False]]).repeat(n, 1)
-    return RewardInputs(joint_pos=q, ref_joint_pos=q.clone(), keypoints=kp, ref_keypoints=kp.clone(),
-                        root_lin_vel=v, ref_root_lin_vel=v.clone(), root_quat=quat, ref_root_quat=quat.clone(),
-                        contact=contact, ref_contact=contact.clone(), foot_vel=torch.zeros(n, 2, 3),
-                        foot_force_mean=torch.tensor([[robot.BODY_WEIGHT_N, 0.0]]).repeat(n, 1),
-                        ankle_height=torch.tensor([[0.0, 0.1]]).repeat(n, 1),
-                        action=torch.zeros(n, j), prev_action=torch.zeros(n, j), torque=torch.zeros(n, j),
-                        arm_distance=torch.full((n, 8), 0.05), terminated=torch.zeros(n, dtype=torch.bool))
+    return RewardInputs(
+        joint_pos=q,
+        ref_joint_pos=q.clone(),
+        keypoints=kp,
+        ref_keypoints=kp.clone(),
+        root_lin_vel=v,
+        ref_root_lin_vel=v.clone(),
+        root_quat=quat,
+        ref_root_quat=quat.clone(),
+        contact=contact,
+        ref_contact=contact.clone(),
+        foot_vel=torch.zeros(n, 2, 3),
+        foot_force_mean=torch.tensor([[robot.BODY_WEIGHT_N, 0.0]]).repeat(n, 1),
+        ankle_height=torch.tensor([[0.0, 0.1]]).repeat(n, 1),
+        action=torch.zeros(n, j),
+        prev_action=torch.zeros(n, j),
+        torque=torch.zeros(n, j),
+        arm_distance=torch.full((n, 8), 0.05),
+        terminated=torch.zeros(n, dtype=torch.bool),
+    )
 
 
 def perturb(x: RewardInputs, field: str, size: float) -> RewardInputs:

@@ -17,7 +17,10 @@ def tiny(run_dir, iterations: int) -> TrainConfig:
     return TrainConfig(
         env=EnvConfig(motions=["models/motions/eight/pipe_carry.npz"], num_envs=4),
         ppo=PPOConfig(num_steps_per_env=4, num_learning_epochs=1, num_mini_batches=2),
-        max_iterations=iterations, checkpoint_every_s=1e9, run_dir=str(run_dir), seed=7,
+        max_iterations=iterations,
+        checkpoint_every_s=1e9,
+        run_dir=str(run_dir),
+        seed=7,
     )
 
 

@@ -25,8 +25,13 @@ from vpa_drake.rl.warp_backend import WarpBackend  # noqa: E402
 CLIPS = ["models/motions/eight/pipe_carry.npz", "models/motions/eight/wheelbarrow_pushing.npz"]
 # One control step from the same state (float32 against float64, two solver implementations): about 10x the
 # largest differences measured over this test's run (BENCHMARKS.md, bench/bench_warp_parity.py).
-STEP_TOLERANCE = {"root_pos_m": 1e-5, "joint_pos_rad": 1e-5, "joint_vel_radps": 2e-3, "keypoint_m": 2e-5,
-                  "foot_force_n": 0.1}
+STEP_TOLERANCE = {
+    "root_pos_m": 1e-5,
+    "joint_pos_rad": 1e-5,
+    "joint_vel_radps": 2e-3,
+    "keypoint_m": 2e-5,
+    "foot_force_n": 0.1,
+}
 
 
 @pytest.fixture(scope="module")
@@ -38,9 +43,14 @@ def test_warp_follows_c_mujoco_step_by_step_along_a_tracking_run(motions):
     """200 control steps (4 s) of the committed teacher on 3 randomised envs (friction, masses, payload, gains,
     strength, latency) replayed on MuJoCo Warp: each step from the C state lands within STEP_TOLERANCE."""
     cfg = EnvConfig(num_envs=3, nthread=1)
-    figures = compare_backends(cfg, dataclasses.replace(cfg, backend="warp", device="cpu"), motions,
-                               load_policy(models_dir() / "policy" / "teacher.onnx"), steps=200,
-                               checkpoints=(25, 50, 100))
+    figures = compare_backends(
+        cfg,
+        dataclasses.replace(cfg, backend="warp", device="cpu"),
+        motions,
+        load_policy(models_dir() / "policy" / "teacher.onnx"),
+        steps=200,
+        checkpoints=(25, 50, 100),
+    )
     for quantity, tolerance in STEP_TOLERANCE.items():
         assert figures[f"step_{quantity}"] <= tolerance, (quantity, figures)
     # The open-loop replay drifts apart (contact is chaotic: 7 cm by step 200) but not in its first 2 s.
@@ -55,8 +65,15 @@ def test_per_env_randomisation_reaches_the_warp_worlds():
     qpos = np.tile(np.r_[0.0, 0.0, 0.80, 1.0, 0.0, 0.0, 0.0, robot.as_vector(robot.DEFAULT_POSE)], (3, 1))
     ones = np.ones((3, robot.NUM_JOINTS))
     scale = np.ones((3, backend.base.nbody - 1))
-    backend.randomize(np.arange(3), np.ones(3), scale, ones * [[1], [1], [0.5]], ones * [[1], [1], [0.5]],
-                      ones * [[1], [1], [0.3]], np.array([0.0, 5.0, 0.0]))
+    backend.randomize(
+        np.arange(3),
+        np.ones(3),
+        scale,
+        ones * [[1], [1], [0.5]],
+        ones * [[1], [1], [0.5]],
+        ones * [[1], [1], [0.3]],
+        np.array([0.0, 5.0, 0.0]),
+    )
     for b in (backend, nominal):
         b.set_state(np.arange(3), qpos, np.zeros((3, 29)))
         for _ in range(10):

@@ -12,6 +12,7 @@ from vpa_drake.sim.motion_source import AddRobotMotionSource
 from vpa_drake.sim.stand import initial_positions, make_stand_controller, standing_motion
 from vpa_drake.sim.tracking import AddController
 
+
 @pytest.mark.parametrize("contact_model", ["point", "hydroelastic_feet"])
 def test_standing_robot_weight_rests_on_both_feet_with_cop_inside(contact_model):
     scenario = Scenario(contact_model=contact_model, record_meshcat=False)

@@ -66,8 +66,9 @@ def test_mismatched_gains_are_refused_at_build_time(tmp_path):
 
 # Not "privileged": the env reads keypoints from MuJoCo sensors, which mj_step evaluates before its last
 # integration (one 5 ms substep behind qpos); the Drake system computes them from the current state.
-@pytest.mark.parametrize("groups", [O.STUDENT_GROUPS, ("short_history", "proprioception", "targets")],
-                         ids=["student", "short_history"])
+@pytest.mark.parametrize(
+    "groups", [O.STUDENT_GROUPS, ("short_history", "proprioception", "targets")], ids=["student", "short_history"]
+)
 def test_observation_equals_the_mujoco_envs_for_the_same_state(tmp_path, motion, groups):
     torch.manual_seed(0)
     path = write_policy(tmp_path / "p.onnx", groups=groups)
@@ -91,8 +92,12 @@ def test_observation_equals_the_mujoco_envs_for_the_same_state(tmp_path, motion,
     set_robot_state(g1.plant, g1.plant.GetMyMutableContextFromRoot(context), g1.model, qpos, qvel)
     policy_context = policy.GetMyMutableContextFromRoot(context)
     previous = env.history.buffer[0].numpy()  # after the step: drop the newest frame, it is recomputed
-    policy.set_memory(policy_context, prev_action=env.prev_action[0].numpy(),
-                      history=np.concatenate([previous[:1], previous[:-1]]), steps=4)
+    policy.set_memory(
+        policy_context,
+        prev_action=env.prev_action[0].numpy(),
+        history=np.concatenate([previous[:1], previous[:-1]]),
+        steps=4,
+    )
     observed, _, _ = policy.observe(policy_context)
     assert set(observed) == set(groups)
     for group in groups:

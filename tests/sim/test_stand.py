@@ -24,8 +24,11 @@ def assert_stood(metrics: dict, spec) -> None:
     assert abs(metrics["pelvis_height_final_m"] - metrics["pelvis_height_start_m"]) < sag_tolerance_m(spec)
 
 
-@pytest.mark.parametrize(("spec", "contact_model"), [(G1, "point"), (G1, "hydroelastic_feet"), (H1, "point")],
-                         ids=["g1-point", "g1-hydroelastic_feet", "h1-point"])
+@pytest.mark.parametrize(
+    ("spec", "contact_model"),
+    [(G1, "point"), (G1, "hydroelastic_feet"), (H1, "point")],
+    ids=["g1-point", "g1-hydroelastic_feet", "h1-point"],
+)
 def test_drake_stands_ten_seconds(tmp_path, spec, contact_model):
     metrics = run_stand_drake(load_scenario(contact_model=contact_model, record_meshcat=False), tmp_path, spec)
     assert_stood(metrics, spec)

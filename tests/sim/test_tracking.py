@@ -20,8 +20,9 @@ def standing_motion() -> RobotMotion:
 
 
 def test_plain_pd_on_the_reference_falls_and_is_reported_as_loss_of_balance(standing_motion):
-    result, log = run_drake_tracking(standing_motion, lambda g1: ReferencePDController(),
-                                     Scenario(record_meshcat=False))
+    result, log = run_drake_tracking(
+        standing_motion, lambda g1: ReferencePDController(), Scenario(record_meshcat=False)
+    )
     assert result["fell"] and not result["success"]
     assert result["failure_mode"] == LOSS_OF_BALANCE
     assert 0.3 < result["fell_at_s"] < 3.0
@@ -29,7 +30,9 @@ def test_plain_pd_on_the_reference_falls_and_is_reported_as_loss_of_balance(stan
 
 
 def test_balancing_controller_passes_with_small_error_and_records(standing_motion, tmp_path):
-    result, _ = run_drake_tracking(standing_motion, stand.make_stand_controller, Scenario(), html_path=tmp_path / "run.html")
+    result, _ = run_drake_tracking(
+        standing_motion, stand.make_stand_controller, Scenario(), html_path=tmp_path / "run.html"
+    )
     assert result["success"] and result["failure_mode"] is None
     assert result["mpjpe_mm"] < 40.0
     assert result["min_support_margin_m"] > 0.0
@@ -46,7 +49,10 @@ def test_motion_source_interpolates_and_holds_the_last_frame(standing_motion):
     assert sample_frame(motion, 5.0)[0][0] == pytest.approx(0.2)
     source = RobotMotionSource(motion)
     assert {source.get_output_port(i).get_name() for i in range(source.num_output_ports())} == {
-        "reference_qpos", "reference_qvel", "reference_keypoints"}
+        "reference_qpos",
+        "reference_qvel",
+        "reference_keypoints",
+    }
 
 
 def test_a_hard_push_topples_the_standing_robot(standing_motion):

@@ -45,8 +45,15 @@ def _list(args: argparse.Namespace) -> int:
     for name in names:
         a = cat.actions[name]
         rec = "" if a.recording is None else f"{Path(a.recording.file).name} ({a.recording.use})"
-        table.add_row(name, a.source, f"{a.duration_s[0]:g}-{a.duration_s[1]:g}", a.lower.mode, a.posture, rec,
-                      "yes" if a.evaluated else "")
+        table.add_row(
+            name,
+            a.source,
+            f"{a.duration_s[0]:g}-{a.duration_s[1]:g}",
+            a.lower.mode,
+            a.posture,
+            rec,
+            "yes" if a.evaluated else "",
+        )
     Console().print(table)
     return 0
 

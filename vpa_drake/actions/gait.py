@@ -185,8 +185,9 @@ def lower_body(dims: BodyDims, params: LowerParams, duration_s: float, fps: floa
         hip = root + np.array([0.0, side * dims.length("hip_half_width"), hip_z])
         fk_ankle = root[:, [0, 2]] + leg["ankle"]
         ankle_target = _pinned_ankle(leg, root, fk_ankle, hb, bf, ah, bh)
-        target = np.stack([ankle_target[:, 0], np.full_like(t, side * g.half_step_width * dims.height),
-                           ankle_target[:, 1]], -1)
+        target = np.stack(
+            [ankle_target[:, 0], np.full_like(t, side * g.half_step_width * dims.height), ankle_target[:, 1]], -1
+        )
         hint = np.broadcast_to([1.0, 0.0, 0.0], target.shape)
         knee, ankle = two_link_ik(hip, target, thigh, shank, hint)
         toe = ankle.copy()

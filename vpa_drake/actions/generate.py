@@ -14,7 +14,9 @@ from vpa_drake.actions.upper import UpperParams, upper_body
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HUMAN_JOINTS, HumanMotion
 
-LEG_JOINTS = ("hips",) + tuple(f"{side}_{j}" for side in ("left", "right") for j in ("up_leg", "leg", "foot", "toe_base"))
+LEG_JOINTS = ("hips",) + tuple(
+    f"{side}_{j}" for side in ("left", "right") for j in ("up_leg", "leg", "foot", "toe_base")
+)
 # Subject heights: adult mean and spread (m), clipped to a plausible working range.
 HEIGHT_MEAN_SD_RANGE = (1.74, 0.07, 1.55, 1.95)
 
@@ -85,9 +87,11 @@ def _read_recording(action: Action, data_dir: Path, fps: float) -> HumanMotion:
 
 def _recorded_height(motion: HumanMotion) -> float:
     """Subject height estimated from the recorded leg length (thigh + shank = 0.491 H, Winter 2009)."""
-    legs = [np.linalg.norm(motion.joint(f"{s}_leg") - motion.joint(f"{s}_up_leg"), axis=-1)
-            + np.linalg.norm(motion.joint(f"{s}_foot") - motion.joint(f"{s}_leg"), axis=-1)
-            for s in ("left", "right")]
+    legs = [
+        np.linalg.norm(motion.joint(f"{s}_leg") - motion.joint(f"{s}_up_leg"), axis=-1)
+        + np.linalg.norm(motion.joint(f"{s}_foot") - motion.joint(f"{s}_leg"), axis=-1)
+        for s in ("left", "right")
+    ]
     return float(np.median(np.concatenate(legs))) / 0.491
 
 
@@ -124,7 +128,9 @@ def generate(action: Action, trial: Trial, *, real: bool | None = None, data_dir
     return _assemble(parts, fps, source)
 
 
-def make_action(name: str, seed: int = 0, *, real: bool | None = None, data_dir: str | Path | None = None) -> HumanMotion:
+def make_action(
+    name: str, seed: int = 0, *, real: bool | None = None, data_dir: str | Path | None = None
+) -> HumanMotion:
     """Generate catalogue action `name`; one seed drives every sampled parameter."""
     action = catalogue().action(name)
     rng = np.random.default_rng(seed)
@@ -132,14 +138,22 @@ def make_action(name: str, seed: int = 0, *, real: bool | None = None, data_dir:
     return generate(action, trial, real=real, data_dir=Path(data_dir) if data_dir is not None else None)
 
 
-def suite(name: str = "eight", seed: int = 0, *, real: bool | None = None,
-          data_dir: str | Path | None = None) -> dict[str, HumanMotion]:
+def suite(
+    name: str = "eight", seed: int = 0, *, real: bool | None = None, data_dir: str | Path | None = None
+) -> dict[str, HumanMotion]:
     """Every action of a named suite, generated with the same seed."""
     return {a: make_action(a, seed, real=real, data_dir=data_dir) for a in catalogue().suite(name)}
 
 
-def trials(name: str, subjects: int = 5, reps: int = 3, seed: int = 0, *, real: bool | None = None,
-           data_dir: str | Path | None = None) -> dict[tuple[int, int], HumanMotion]:
+def trials(
+    name: str,
+    subjects: int = 5,
+    reps: int = 3,
+    seed: int = 0,
+    *,
+    real: bool | None = None,
+    data_dir: str | Path | None = None,
+) -> dict[tuple[int, int], HumanMotion]:
     """The paper's design: `subjects` bodies x `reps` repetitions of one action, keyed (subject, rep)."""
     action = catalogue().action(name)
     out = {}

@@ -46,8 +46,9 @@ def _strip(motion: HumanMotion, side, front) -> None:
         pts = motion.joints[f].copy()
         pts[:, 0] += k * spread
         _draw(side, pts, 0, 2)
-        side.annotate(f"{f / motion.fps:.1f}s", (pts[JOINT_INDEX["head"], 0], pts[:, 2].max() + 0.08),
-                      fontsize=6, ha="center")
+        side.annotate(
+            f"{f / motion.fps:.1f}s", (pts[JOINT_INDEX["head"], 0], pts[:, 2].max() + 0.08), fontsize=6, ha="center"
+        )
     side.axhline(0.0, color="grey", linewidth=0.8)
     side.set_aspect("equal")
     side.set_xlabel("x (m), side view", fontsize=7)

@@ -99,8 +99,9 @@ def _swing_arm(
     """Elbow and wrist of a freely swinging arm; `drive` is the opposite thigh's flexion (radians)."""
     flex = np.deg2rad(spec.flex_deg) + spec.swing_gain * (drive - drive.mean())
     abd = np.deg2rad(spec.abduct_deg)
-    upper = np.stack([np.sin(flex) * np.cos(abd), np.full_like(flex, sign * np.sin(abd)),
-                      -np.cos(flex) * np.cos(abd)], -1)
+    upper = np.stack(
+        [np.sin(flex) * np.cos(abd), np.full_like(flex, sign * np.sin(abd)), -np.cos(flex) * np.cos(abd)], -1
+    )
     bend = np.deg2rad(spec.elbow_deg) + 0.5 * np.maximum(flex - np.deg2rad(spec.flex_deg), 0.0)
     fwd = np.array([1.0, 0.0, 0.0]) - upper[:, :1] * upper
     fwd /= np.linalg.norm(fwd, axis=-1, keepdims=True)
@@ -110,8 +111,14 @@ def _swing_arm(
 
 
 def _held_arm(
-    shoulder: np.ndarray, rot: np.ndarray, spec: ArmSpec, sign: int, cycle: np.ndarray, t: np.ndarray,
-    params: UpperParams, dims: BodyDims,
+    shoulder: np.ndarray,
+    rot: np.ndarray,
+    spec: ArmSpec,
+    sign: int,
+    cycle: np.ndarray,
+    t: np.ndarray,
+    params: UpperParams,
+    dims: BodyDims,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Elbow and wrist of an arm holding a load: IK to the (blended, waving) wrist target."""
     hand = np.asarray(spec.hand) + np.asarray(params.hand_offset)
@@ -126,7 +133,11 @@ def _held_arm(
 
 
 def upper_body(
-    lower: dict[str, np.ndarray], cycle: np.ndarray, fps: float, dims: BodyDims, posture: Posture,
+    lower: dict[str, np.ndarray],
+    cycle: np.ndarray,
+    fps: float,
+    dims: BodyDims,
+    posture: Posture,
     params: UpperParams,
 ) -> dict[str, np.ndarray]:
     """Trunk, head and arm joints (world, (T, 3) each) for a lower body given as joint trajectories."""

@@ -103,8 +103,9 @@ def _variants(name: str, motion: RobotMotion) -> dict[str, tuple[str, RobotMotio
     return out
 
 
-def build_library(output: str | Path, config: LibraryConfig = LibraryConfig(), *, split: Split | None = None,
-                  progress: bool = True) -> dict:
+def build_library(
+    output: str | Path, config: LibraryConfig = LibraryConfig(), *, split: Split | None = None, progress: bool = True
+) -> dict:
     """Build (or resume building) the library in `output`; returns the manifest."""
     from vpa_drake.library.checks import CHECKS_VERSION, check_clip
     from vpa_drake.retarget.ik import IK_VERSION, IKConfig, IKRetargeter
@@ -125,7 +126,9 @@ def build_library(output: str | Path, config: LibraryConfig = LibraryConfig(), *
     stale = [e for e in clips.values() if e.get("checks_version") != CHECKS_VERSION]
     for entry in tqdm(stale, desc="re-check", unit="clip", disable=not progress or not stale):
         clip = RobotMotion.load(output / "clips" / entry["file"])
-        checks = check_clip(clip, failed_frames=entry.get("failed_frames", 0), self_collision_m=checker.depth(clip.qpos))
+        checks = check_clip(
+            clip, failed_frames=entry.get("failed_frames", 0), self_collision_m=checker.depth(clip.qpos)
+        )
         entry.update(checks=checks.to_dict(), ok=checks.ok, checks_version=CHECKS_VERSION)
     if stale:
         write_json_atomic(output / MANIFEST, manifest)
@@ -150,11 +153,23 @@ def build_library(output: str | Path, config: LibraryConfig = LibraryConfig(), *
                 checks = check_clip(clip, failed_frames=failed, self_collision_m=checker.depth(clip.qpos))
                 clip.save(output / "clips" / clip_file(clip_name))
                 clips[clip_name] = {
-                    "source": source.name, "kind": source.kind, "group": source.group, "licence": source.licence,
-                    "file": clip_file(clip_name), "source_file": source.file, "split": clip_split,
-                    "variant": variant, "real": source.real, "frames": clip.num_frames, "fps": clip.fps,
-                    "duration_s": clip.duration_s, "content_hash": digest, "failed_frames": failed,
-                    "checks": checks.to_dict(), "ok": checks.ok, "checks_version": CHECKS_VERSION,
+                    "source": source.name,
+                    "kind": source.kind,
+                    "group": source.group,
+                    "licence": source.licence,
+                    "file": clip_file(clip_name),
+                    "source_file": source.file,
+                    "split": clip_split,
+                    "variant": variant,
+                    "real": source.real,
+                    "frames": clip.num_frames,
+                    "fps": clip.fps,
+                    "duration_s": clip.duration_s,
+                    "content_hash": digest,
+                    "failed_frames": failed,
+                    "checks": checks.to_dict(),
+                    "ok": checks.ok,
+                    "checks_version": CHECKS_VERSION,
                 }
         skipped.pop(source.name, None)
         write_json_atomic(output / MANIFEST, manifest)
@@ -170,5 +185,8 @@ def library_clips(folder: str | Path, split: str, *, only_ok: bool = True, origi
     entries = read_manifest(folder)["clips"]
     if not entries:
         raise InputError(f"{folder}: no library here; build one with `vpa library build --output {folder}`")
-    return [folder / "clips" / e["file"] for e in entries.values()
-            if e["split"] == split and (e["ok"] or not only_ok) and (e["variant"] == "original" or not originals)]
+    return [
+        folder / "clips" / e["file"]
+        for e in entries.values()
+        if e["split"] == split and (e["ok"] or not only_ok) and (e["variant"] == "original" or not originals)
+    ]

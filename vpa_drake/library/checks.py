@@ -61,7 +61,9 @@ class ClipChecks:
         return {**asdict(self), "reasons": list(self.reasons), "ok": self.ok}
 
 
-def check_clip(motion: RobotMotion, *, failed_frames: int = 0, self_collision_m: np.ndarray | None = None) -> ClipChecks:
+def check_clip(
+    motion: RobotMotion, *, failed_frames: int = 0, self_collision_m: np.ndarray | None = None
+) -> ClipChecks:
     """Check a retargeted clip; `self_collision_m` (T,) is its arm-into-body depth (sim/self_collision.py)."""
     qpos, dt = motion.qpos, 1.0 / motion.fps
     joints = qpos[:, robot.QPOS_JOINTS]

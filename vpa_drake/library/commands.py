@@ -12,7 +12,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     verbs = p.add_subparsers(dest="verb", metavar="VERB", required=True)
     b = verbs.add_parser("build", help="build or resume the library (deterministic from the seed)")
     b.add_argument("--output", type=Path, required=True, help="library folder (clips/ and manifest.json)")
-    b.add_argument("--data", type=Path, default=Path("../shared/data"), help="shared data folder (default ../shared/data)")
+    b.add_argument(
+        "--data", type=Path, default=Path("../shared/data"), help="shared data folder (default ../shared/data)"
+    )
     b.add_argument("--seed", type=int, default=0, help="first seed of the catalogue trials")
     b.add_argument("--catalogue-seeds", type=int, default=4, help="trials per catalogue action")
     b.add_argument("--no-videos", action="store_true", help="leave the shared videos out")
@@ -26,8 +28,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _build(args: argparse.Namespace) -> int:
     from vpa_drake.library.build import LibraryConfig, build_library
 
-    config = LibraryConfig(data_dir=args.data, catalogue_seeds=args.catalogue_seeds, seed=args.seed,
-                           videos=not args.no_videos)
+    config = LibraryConfig(
+        data_dir=args.data, catalogue_seeds=args.catalogue_seeds, seed=args.seed, videos=not args.no_videos
+    )
     manifest = build_library(args.output, config, progress=not args.no_progress)
     _print_summary(manifest)
     print(f"wrote {args.output}/manifest.json")

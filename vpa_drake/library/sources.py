@@ -38,7 +38,10 @@ NOT_HUMAN = ("sub3_largebox_003_g1_reference",)
 # DeepMimic clips a G1 cannot or should not do (flips, rolling on the ground, crawling, getting up from lying).
 DEEPMIMIC_LEFT_OUT = ("backflip", "cartwheel", "crawl", "roll", "getup_facedown", "getup_faceup")
 DEEPMIMIC_LICENCE = "pybullet_data (zlib); DeepMimic's humanoid3d motions"
-VIDEO_LICENCES = {"sports2d_walk_jump": "BSD-3 (Sports2D demo)", "walk_side_whitebg": "no licence stated; test use only"}
+VIDEO_LICENCES = {
+    "sports2d_walk_jump": "BSD-3 (Sports2D demo)",
+    "walk_side_whitebg": "no licence stated; test use only",
+}
 
 
 @dataclass(frozen=True)
@@ -89,8 +92,16 @@ def shared_sources(data_dir: Path) -> list[Source]:
         out.append(Source(f"mocap/{path.stem}", "mocap", group, licence, str(path), lambda p=path: read_motion(p)))
     video = data_dir / "video"
     for path in sorted(video.glob("*.mp4")) if video.is_dir() else []:
-        out.append(Source(f"video/{path.stem}", "video", "video", VIDEO_LICENCES.get(path.stem, "test use only"),
-                          str(path), lambda p=path: read_motion(p, progress=False)))
+        out.append(
+            Source(
+                f"video/{path.stem}",
+                "video",
+                "video",
+                VIDEO_LICENCES.get(path.stem, "test use only"),
+                str(path),
+                lambda p=path: read_motion(p, progress=False),
+            )
+        )
     return out
 
 
@@ -107,8 +118,16 @@ def deepmimic_sources() -> list[Source]:
         stem = path.stem.removeprefix("humanoid3d_")
         if stem in DEEPMIMIC_LEFT_OUT:
             continue
-        out.append(Source(f"deepmimic/{stem}", "deepmimic", "deepmimic", DEEPMIMIC_LICENCE, str(path),
-                          lambda p=path: read_motion(p, kind="deepmimic")))
+        out.append(
+            Source(
+                f"deepmimic/{stem}",
+                "deepmimic",
+                "deepmimic",
+                DEEPMIMIC_LICENCE,
+                str(path),
+                lambda p=path: read_motion(p, kind="deepmimic"),
+            )
+        )
     return out
 
 
@@ -118,6 +137,15 @@ def catalogue_sources(seeds: int, first_seed: int = 0) -> list[Source]:
     from vpa_drake.actions import catalogue, make_action
 
     names = sorted(catalogue().actions)
-    return [Source(f"catalogue/{action}_seed{seed}", "catalogue", "catalogue", "project-authored (parametric)", "",
-                   lambda a=action, s=seed: make_action(a, s, real=False))
-            for action in names for seed in range(first_seed, first_seed + seeds)]
+    return [
+        Source(
+            f"catalogue/{action}_seed{seed}",
+            "catalogue",
+            "catalogue",
+            "project-authored (parametric)",
+            "",
+            lambda a=action, s=seed: make_action(a, s, real=False),
+        )
+        for action in names
+        for seed in range(first_seed, first_seed + seeds)
+    ]

@@ -23,7 +23,7 @@ class Split:
     heldout_groups: tuple[str, ...] = ()
 
     def of(self, group: str) -> str:
-        """"heldout" or "train" for a source group."""
+        """ "heldout" or "train" for a source group."""
         return HELDOUT if group in self.heldout_groups else TRAIN
 
 

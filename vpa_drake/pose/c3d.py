@@ -157,8 +157,10 @@ def check_c3d_header(path: Path) -> int | None:
     word = 4 if scale < 0 else 2  # a negative scale factor: float samples
     needed = (data_start - 1) * 512 + frames * (4 * points * word + analog * word)
     if needed > size:
-        raise InputError(f"{path}: truncated: the header declares {frames} frames of {points} markers ({needed} bytes) "
-                         f"but the file holds {size} bytes")
+        raise InputError(
+            f"{path}: truncated: the header declares {frames} frames of {points} markers ({needed} bytes) "
+            f"but the file holds {size} bytes"
+        )
     return frames
 
 
@@ -176,18 +178,27 @@ def _parse_c3d(path: str) -> tuple[list[str], list[str], np.ndarray, str | None,
     descriptions = [str(v) for v in point.get("DESCRIPTIONS", {}).get("value", [])]
     units = str(point.get("UNITS", {}).get("value", [""])[0]).strip().lower() or None
     rates = point["RATE"]["value"]
-    return labels, descriptions, np.asarray(c3d["data"]["points"], dtype=float), units, float(rates[0]) if len(rates) else 0.0
+    return (
+        labels,
+        descriptions,
+        np.asarray(c3d["data"]["points"], dtype=float),
+        units,
+        float(rates[0]) if len(rates) else 0.0,
+    )
 
 
 def _load_points(path: Path) -> tuple[dict[str, np.ndarray], float, str | None]:
     """Raw canonical markers (T, 3) with NaN where unseen, the point rate and the declared unit."""
     declared = check_c3d_header(path)
     labels, descriptions, raw, units, rate = call_isolated(
-        _parse_c3d, str(path), what=str(path), timeout_s=PARSE_TIMEOUT_S + path.stat().st_size / PARSE_BYTES_PER_S)
+        _parse_c3d, str(path), what=str(path), timeout_s=PARSE_TIMEOUT_S + path.stat().st_size / PARSE_BYTES_PER_S
+    )
     if raw.ndim != 3 or raw.shape[0] < 3 or raw.shape[1] < len(labels):
         raise InputError(f"{path}: C3D points ({raw.shape}) do not match its {len(labels)} POINT:LABELS")
     if declared is not None and raw.shape[2] != declared:
-        raise InputError(f"{path}: truncated or damaged: the header declares {declared} frames, {raw.shape[2]} were read")
+        raise InputError(
+            f"{path}: truncated or damaged: the header declares {declared} frames, {raw.shape[2]} were read"
+        )
     check_fps(rate, f"{path}: POINT:RATE")
     points = raw[:3].transpose(2, 1, 0)  # (T, M, 3)
     if points.shape[0] == 0 or points.shape[1] == 0:
@@ -228,7 +239,8 @@ def check_markers(available: set[str], *, what: str) -> None:
             problems.append(f"{joint} (missing {options})")
     if problems:
         raise InputError(
-            f"{what}: marker set not enough for a full-body skeleton: " + "; ".join(problems)
+            f"{what}: marker set not enough for a full-body skeleton: "
+            + "; ".join(problems)
             + f". Markers found: {sorted(available) or 'none'}"
         )
 
@@ -336,8 +348,10 @@ def read_c3d(
     if not all_seen.any():
         raise InputError(f"{path}: the required markers {sorted(required)} are never all seen in one frame")
     first, last = int(np.argmax(all_seen)), len(all_seen) - int(np.argmax(all_seen[::-1]))
-    markers = fill_gaps({k: v[first:last] for k, v in raw.items() if np.isfinite(v[first:last]).any()},
-                        max_gap=int(round(options.max_gap_s * rate)))
+    markers = fill_gaps(
+        {k: v[first:last] for k, v in raw.items() if np.isfinite(v[first:last]).any()},
+        max_gap=int(round(options.max_gap_s * rate)),
+    )
     joints, conf = joint_centres(markers, config, scale_mm)
     source = f"{path} [c3d, frames {first}-{last - 1} of {len(all_seen)}]"
     return finish_motion(joints, fps=fps, source=source, options=options, file_units=units, confidence=conf)

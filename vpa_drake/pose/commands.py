@@ -24,8 +24,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "Several videos with --calibration are synchronized views of one recording: each joint is triangulated.",
     )
     p.add_argument("input", nargs="+", help="input file or image folder; or, with --calibration, one video per camera")
-    p.add_argument("--calibration", help="calibration of the cameras whose videos are the inputs, each named after its "
-                   "camera (cam01.mp4, ...): Qualisys .qca.txt or Pose2Sim / Anipose .toml")
+    p.add_argument(
+        "--calibration",
+        help="calibration of the cameras whose videos are the inputs, each named after its "
+        "camera (cam01.mp4, ...): Qualisys .qca.txt or Pose2Sim / Anipose .toml",
+    )
     p.add_argument("-o", "--output", required=True, help="output HumanMotion .npz")
     p.add_argument("--kind", help="input type: bvh, c3d, npz, deepmimic or video (default: from the extension)")
     mocap = p.add_argument_group("mocap options (bvh, c3d, npz, deepmimic)")
@@ -35,11 +38,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     mocap.add_argument("--fps", type=FPS, help="frame rate (default: from file, else the skeleton's default)")
     video = p.add_argument_group("video options")
     video.add_argument("--fov-deg", dest="fov_deg", type=FOV_DEG, help="camera horizontal field of view (default 60)")
-    video.add_argument("--method", help="3D method: blend (default: our lifter averaged with MediaPipe's 3D), lifted (our lifter alone) or mediapipe (baseline)")
-    video.add_argument("--lifter", help="lifter checkpoint for blend and lifted, e.g. one fine-tuned by `vpa train-lifter --init "
-                       "--own` (default: the committed models/pose/lifter.pt)")
-    p.add_argument("--preview", help="also write a preview: PNG of 3D stick figures (mocap) or overlay (video; on the last "
-                   "view with --calibration)")
+    video.add_argument(
+        "--method",
+        help="3D method: blend (default: our lifter averaged with MediaPipe's 3D), lifted (our lifter alone) or mediapipe (baseline)",
+    )
+    video.add_argument(
+        "--lifter",
+        help="lifter checkpoint for blend and lifted, e.g. one fine-tuned by `vpa train-lifter --init "
+        "--own` (default: the committed models/pose/lifter.pt)",
+    )
+    p.add_argument(
+        "--preview",
+        help="also write a preview: PNG of 3D stick figures (mocap) or overlay (video; on the last "
+        "view with --calibration)",
+    )
     p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     p.set_defaults(func=run_pose)
 
@@ -86,7 +98,9 @@ def _read_views(args: argparse.Namespace) -> HumanMotion:
     from vpa_drake.pose.readers import motion_kind
 
     if not args.calibration:
-        raise InputError(f"{len(args.input)} inputs: several inputs are the views of one recording and need --calibration FILE")
+        raise InputError(
+            f"{len(args.input)} inputs: several inputs are the views of one recording and need --calibration FILE"
+        )
     wrong = [f"--{k.replace('_', '-')}" for k in ("kind", *MOCAP_FLAGS, *VIDEO_FLAGS) if getattr(args, k) is not None]
     if wrong:
         raise InputError(f"{wrong} do not apply to calibrated views (each joint is triangulated)")

@@ -17,8 +17,10 @@ import numpy as np
 from vpa_drake.pose.motion import JOINT_INDEX
 
 # Per side, the joints whose lowest one decides contact and whose mean is the foot's position.
-FOOT_POINTS: dict[str, tuple[str, str]] = {"left": ("left_foot", "left_toe_base"),
-                                           "right": ("right_foot", "right_toe_base")}
+FOOT_POINTS: dict[str, tuple[str, str]] = {
+    "left": ("left_foot", "left_toe_base"),
+    "right": ("right_foot", "right_toe_base"),
+}
 
 
 @dataclass(frozen=True)
@@ -41,14 +43,16 @@ class FootPlantConfig:
 
 def _feet_xy(joints: np.ndarray) -> np.ndarray:
     """(T, 2, 2): horizontal position of the left and right foot (mean of ankle and toe)."""
-    return np.stack([joints[:, [JOINT_INDEX[n] for n in names], :2].mean(axis=1)
-                     for names in FOOT_POINTS.values()], axis=1)
+    return np.stack(
+        [joints[:, [JOINT_INDEX[n] for n in names], :2].mean(axis=1) for names in FOOT_POINTS.values()], axis=1
+    )
 
 
 def foot_contacts(joints: np.ndarray, fps: float, config: FootPlantConfig = FootPlantConfig()) -> np.ndarray:
     """(T, 2) bool, left and right foot on the ground: low, and the slower foot or standing still."""
-    lowest = np.stack([joints[:, [JOINT_INDEX[n] for n in names], 2].min(axis=1)
-                       for names in FOOT_POINTS.values()], axis=1)
+    lowest = np.stack(
+        [joints[:, [JOINT_INDEX[n] for n in names], 2].min(axis=1) for names in FOOT_POINTS.values()], axis=1
+    )
     feet = _feet_xy(joints)
     speed = np.linalg.norm(np.gradient(feet, axis=0), axis=-1) * fps if len(feet) > 1 else np.zeros((1, 2))
     slower = speed <= speed.min(axis=1, keepdims=True)

@@ -102,7 +102,9 @@ def _frames(path: Path) -> np.ndarray:
     return frames
 
 
-def read_deepmimic(path: str | os.PathLike, options: MocapOptions = MocapOptions(), *, progress: bool = False) -> HumanMotion:
+def read_deepmimic(
+    path: str | os.PathLike, options: MocapOptions = MocapOptions(), *, progress: bool = False
+) -> HumanMotion:
     """Read a DeepMimic humanoid3d motion (.txt) into a `HumanMotion` (y up, metres unless overridden)."""
     path = Path(path)
     frames = _frames(path)

@@ -34,25 +34,58 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--mocap (BVH, C3D, named-joint npz, DeepMimic .txt), the action catalogue's generated trials and composed poses "
         "(sitting, kneeling, ...) on mocap torsos. Logs to TensorBoard, writes a checkpoint atomically.",
     )
-    t.add_argument("--mocap", nargs="+", default=None, help="folders of mocap files, searched recursively (default: "
-                   f"{SHARED_DATA}/mocap and pybullet's DeepMimic clips, pybullet_data/data/motions, where present)")
+    t.add_argument(
+        "--mocap",
+        nargs="+",
+        default=None,
+        help="folders of mocap files, searched recursively (default: "
+        f"{SHARED_DATA}/mocap and pybullet's DeepMimic clips, pybullet_data/data/motions, where present)",
+    )
     t.add_argument("-o", "--output", default="models/pose/lifter.pt", help="checkpoint path")
     t.add_argument("--log-dir", default="runs/lifter", help="TensorBoard log folder")
     t.add_argument("--steps", type=COUNT, default=3000, help="optimizer steps")
-    t.add_argument("--learning-rate", dest="learning_rate", type=number(0.0, 1.0, lo_open=True), default=None,
-                   help="peak of the one-cycle schedule (default: TrainLifterConfig.learning_rate; lower, e.g. 1e-4, to "
-                        "fine-tune)")
-    t.add_argument("--init", default=None, metavar="CHECKPOINT", help="start from this lifter (one network or an ensemble, "
-                   "e.g. the committed models/pose/lifter.pt) instead of random weights: to fine-tune")
-    t.add_argument("--own", nargs="+", default=(), metavar="DIR", help="folders of your own recordings (any mocap format, e.g. "
-                   "`vpa pose --calibration` outputs) that get --own-fraction of every batch; their tails are scored apart")
-    t.add_argument("--own-fraction", dest="own_fraction", type=number(0.0, 1.0), default=PoseMixConfig.own_fraction,
-                   help="share of every batch drawn from --own (default %(default)s)")
+    t.add_argument(
+        "--learning-rate",
+        dest="learning_rate",
+        type=number(0.0, 1.0, lo_open=True),
+        default=None,
+        help="peak of the one-cycle schedule (default: TrainLifterConfig.learning_rate; lower, e.g. 1e-4, to "
+        "fine-tune)",
+    )
+    t.add_argument(
+        "--init",
+        default=None,
+        metavar="CHECKPOINT",
+        help="start from this lifter (one network or an ensemble, "
+        "e.g. the committed models/pose/lifter.pt) instead of random weights: to fine-tune",
+    )
+    t.add_argument(
+        "--own",
+        nargs="+",
+        default=(),
+        metavar="DIR",
+        help="folders of your own recordings (any mocap format, e.g. "
+        "`vpa pose --calibration` outputs) that get --own-fraction of every batch; their tails are scored apart",
+    )
+    t.add_argument(
+        "--own-fraction",
+        dest="own_fraction",
+        type=number(0.0, 1.0),
+        default=PoseMixConfig.own_fraction,
+        help="share of every batch drawn from --own (default %(default)s)",
+    )
     t.add_argument("--batch-size", type=number(1, 65536, integer=True), default=256)
     t.add_argument("--seed", type=SEED, default=0, help="one seed for sampling, init and dropout")
     t.add_argument("--threads", type=THREADS, default=1, help="torch CPU threads (the machine is shared)")
-    t.add_argument("--hold-out", dest="hold_out", nargs="+", default=(), metavar="PATTERN", help="file-name patterns "
-                   "(e.g. 'humanoid3d_*') of whole mocap clips never trained on and scored apart, to judge a data source blind")
+    t.add_argument(
+        "--hold-out",
+        dest="hold_out",
+        nargs="+",
+        default=(),
+        metavar="PATTERN",
+        help="file-name patterns "
+        "(e.g. 'humanoid3d_*') of whole mocap clips never trained on and scored apart, to judge a data source blind",
+    )
     t.add_argument("--resume", action="store_true", help="continue the run whose state is in --log-dir/latest.pt")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     t.set_defaults(func=run_train_lifter)
@@ -65,9 +98,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "every member and of the ensemble on the same held-out mocap windows.",
     )
     c.add_argument("lifters", nargs="+", help="lifter checkpoints (at least two)")
-    c.add_argument("--mocap", nargs="+", default=None, help="the training mocap folders, for the held-out tails "
-                   "(default: as train-lifter's)")
-    c.add_argument("--hold-out", dest="hold_out", nargs="+", default=(), metavar="PATTERN", help="the members' --hold-out")
+    c.add_argument(
+        "--mocap",
+        nargs="+",
+        default=None,
+        help="the training mocap folders, for the held-out tails (default: as train-lifter's)",
+    )
+    c.add_argument(
+        "--hold-out", dest="hold_out", nargs="+", default=(), metavar="PATTERN", help="the members' --hold-out"
+    )
     c.add_argument("-o", "--output", default="models/pose/lifter.pt", help="ensemble checkpoint path")
     c.set_defaults(func=run_combine_lifters)
 
@@ -78,15 +117,29 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "in mm on the H36M frames (13 shared joints, root-aligned), and each bone's coefficient of "
         "variation over every video in --videos.",
     )
-    e.add_argument("--h36m", default=f"{SHARED_DATA}/images/h36m", help="folder with test_h36m_body3d.npz and cameras.json")
-    e.add_argument("--videos", default=f"{SHARED_DATA}/video", help="folder of .mp4 videos for bone stability ('' to skip)")
-    e.add_argument("--pose2sim", default="", help="Pose2Sim folder (calibration/*.qca.txt or *.toml, videos/camNN.mp4): score the "
-                   f"monocular estimate of --reference-view against the multi-view triangulation, e.g. {SHARED_DATA}/video/pose2sim_single_person")
-    e.add_argument("--reference-view", dest="reference_view", default="cam01", help="the Pose2Sim view scored monocularly")
+    e.add_argument(
+        "--h36m", default=f"{SHARED_DATA}/images/h36m", help="folder with test_h36m_body3d.npz and cameras.json"
+    )
+    e.add_argument(
+        "--videos", default=f"{SHARED_DATA}/video", help="folder of .mp4 videos for bone stability ('' to skip)"
+    )
+    e.add_argument(
+        "--pose2sim",
+        default="",
+        help="Pose2Sim folder (calibration/*.qca.txt or *.toml, videos/camNN.mp4): score the "
+        f"monocular estimate of --reference-view against the multi-view triangulation, e.g. {SHARED_DATA}/video/pose2sim_single_person",
+    )
+    e.add_argument(
+        "--reference-view", dest="reference_view", default="cam01", help="the Pose2Sim view scored monocularly"
+    )
     e.add_argument("--lifter", help="lifter checkpoint (default: the committed models/pose/lifter.pt)")
     e.add_argument("--fov-deg", dest="fov_deg", type=FOV_DEG, default=60.0, help="camera field of view for the videos")
-    e.add_argument("-o", "--output", default="eval_pose.json", help="JSON report (written atomically); the H36M "
-                   "frames' skeletons go to the same name with .png")
+    e.add_argument(
+        "-o",
+        "--output",
+        default="eval_pose.json",
+        help="JSON report (written atomically); the H36M frames' skeletons go to the same name with .png",
+    )
     e.set_defaults(func=run_eval_pose)
 
 
@@ -116,7 +169,9 @@ def run_train_lifter(args: argparse.Namespace) -> int:
     whole = f", held-out clips {summary['held_out_clips_mpjpe_mm']} mm" if args.hold_out else ""
     own = summary["held_out_own_mpjpe_mm"]
     if args.own:
-        whole += ", own recordings too short to hold a tail out" if math.isnan(own) else f", own recordings' tails {own} mm"
+        whole += (
+            ", own recordings too short to hold a tail out" if math.isnan(own) else f", own recordings' tails {own} mm"
+        )
     print(
         f"wrote {args.output}: {len(summary['clips'])} clips, held-out MPJPE {summary['held_out_mpjpe_mm']} mm "
         f"(synthetic 2D){whole}, skipped {len(summary['skipped'])}"
@@ -132,8 +187,9 @@ def run_combine_lifters(args: argparse.Namespace) -> int:
     from vpa_drake.validation import check_output_file
 
     check_output_file(args.output, inputs=args.lifters, suffixes=(".pt",))
-    scores = combine_lifters([Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap),
-                             held_out_clips=tuple(args.hold_out))
+    scores = combine_lifters(
+        [Path(p) for p in args.lifters], Path(args.output), mocap_dirs(args.mocap), held_out_clips=tuple(args.hold_out)
+    )
     for name, per_set in scores.items():
         print(f"{name}: " + ", ".join(f"held-out {k} {v:.1f} mm" for k, v in per_set.items()))
     print(f"wrote {args.output}")
@@ -163,7 +219,9 @@ def run_eval_pose(args: argparse.Namespace) -> int:
     titles = {"h36m": f"Human3.6M, {len(report['h36m']['frames'])} frames"}
     if "pose2sim" in report:
         p2s = report["pose2sim"]
-        titles["pose2sim"] = f"Pose2Sim {p2s['reference_view']} vs {len(p2s['views'])}-view triangulation, {p2s['scored_frames']} frames"
+        titles["pose2sim"] = (
+            f"Pose2Sim {p2s['reference_view']} vs {len(p2s['views'])}-view triangulation, {p2s['scored_frames']} frames"
+        )
     for section, title in titles.items():
         methods = report[section]["methods"]
         console.print(_error_table(methods, f"{title} (mm; MPJPE root-aligned | PA-MPJPE)"))
@@ -194,8 +252,10 @@ def _depth_order_line(methods: dict) -> str:
         order = result["limb_depth_order"]
         share = "n/a" if order["agreement"] is None else f"{order['agreement']:.0%}"
         parts.append(f"{method} {share} of {order['bones']}")
-    return (f"limb depth order as in the reference (limbs whose ends are > {100 * MIN_DEPTH_ORDER_M:.0f} cm apart in "
-            "depth): " + ", ".join(parts))
+    return (
+        f"limb depth order as in the reference (limbs whose ends are > {100 * MIN_DEPTH_ORDER_M:.0f} cm apart in "
+        "depth): " + ", ".join(parts)
+    )
 
 
 def _error_table(methods: dict, title: str):
@@ -208,6 +268,9 @@ def _error_table(methods: dict, title: str):
         table.add_column(f"{method} MPJPE", justify="right")
         table.add_column(f"{method} PA", justify="right")
     for joint in next(iter(methods.values()))["per_joint_mpjpe_mm"]:
-        table.add_row(joint, *[f"{m[k][joint]:.1f}" for m in methods.values() for k in ("per_joint_mpjpe_mm", "per_joint_pa_mpjpe_mm")])
+        table.add_row(
+            joint,
+            *[f"{m[k][joint]:.1f}" for m in methods.values() for k in ("per_joint_mpjpe_mm", "per_joint_pa_mpjpe_mm")],
+        )
     table.add_row("[b]all", *[f"[b]{m[k]:.1f}" for m in methods.values() for k in ("mpjpe_mm", "pa_mpjpe_mm")])
     return table

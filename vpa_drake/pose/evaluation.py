@@ -96,7 +96,11 @@ def depth_order(prediction: np.ndarray, truth: np.ndarray) -> dict:
         agree.append(same)
         per_bone[f"{parent}->{child}"] = round(float(same.mean()), 3) if counted.any() else None
     agreed = np.concatenate(agree)
-    return {"agreement": round(float(agreed.mean()), 3) if agreed.size else None, "bones": int(agreed.size), "per_bone": per_bone}
+    return {
+        "agreement": round(float(agreed.mean()), 3) if agreed.size else None,
+        "bones": int(agreed.size),
+        "per_bone": per_bone,
+    }
 
 
 def _camera(cameras: dict, image_name: str) -> PinholeCamera:
@@ -113,7 +117,9 @@ def predict(
     return hip_relative_joints(methods, track.pixels, track.world, track.visibility, camera, lifter, fps)
 
 
-def h36m_predictions(h36m_dir: Path, lifter_path: Path | None, methods: tuple[str, ...]) -> tuple[dict[str, np.ndarray], np.ndarray, list[str]]:
+def h36m_predictions(
+    h36m_dir: Path, lifter_path: Path | None, methods: tuple[str, ...]
+) -> tuple[dict[str, np.ndarray], np.ndarray, list[str]]:
     """Hip-relative camera-frame predictions (N, 21, 3) per method, ground truth (N, 13, 3) in metres
     over `H36M_TO_HUMAN` joints, and the image names."""
     from vpa_drake.pose.video import VideoPoseConfig, landmark_track
@@ -202,7 +208,12 @@ def write_h36m_figure(section: dict, path: str | Path) -> None:
         ]
         for label, joints, colour in skeletons:
             for i, (a, b) in enumerate(lines):
-                ax.plot(*joints[[a, b]].T, color=colour, linewidth=2.2 if colour == "black" else 1.4, label=label if i == 0 else None)
+                ax.plot(
+                    *joints[[a, b]].T,
+                    color=colour,
+                    linewidth=2.2 if colour == "black" else 1.4,
+                    label=label if i == 0 else None,
+                )
         centre, half = truth.mean(0), 0.5 * float(np.ptp(truth, axis=0).max()) + 0.1
         for axis, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
             axis(c - half, c + half)
@@ -228,7 +239,9 @@ def evaluate_pose2sim(config: EvalConfig) -> dict:
         raise InputError(f"{folder}: no calibration/*.qca.txt or calibration/*.toml")
     cameras = read_calibration(calibrations[0])
     if config.reference_view not in cameras:
-        raise InputError(f"{folder}: reference view {config.reference_view!r} not in the calibration ({', '.join(cameras)})")
+        raise InputError(
+            f"{folder}: reference view {config.reference_view!r} not in the calibration ({', '.join(cameras)})"
+        )
     videos = {name: folder / "videos" / f"{name}.mp4" for name in cameras}
     for name, video in videos.items():
         if not video.is_file():
@@ -263,7 +276,9 @@ def _frames(track: LandmarkTrack, frames: int) -> LandmarkTrack:
         raise InputError("the reference view shows no person")
     pixels, _ = fill_gaps(track.pixels[:frames], found, frames)
     world, _ = fill_gaps(track.world[:frames], found, frames)
-    return replace(track, pixels=pixels, world=world, visibility=track.visibility[:frames] * found[:, None], found=found)
+    return replace(
+        track, pixels=pixels, world=world, visibility=track.visibility[:frames] * found[:, None], found=found
+    )
 
 
 def bone_stability(videos: list[Path], config: EvalConfig, max_frames: int | None = None) -> dict:
@@ -274,7 +289,14 @@ def bone_stability(videos: list[Path], config: EvalConfig, max_frames: int | Non
     for video in videos:
         per_method = {}
         for method in config.methods:
-            motion = read_video(video, fov_deg=config.fov_deg, method=method, progress=False, max_frames=max_frames, lifter_path=config.lifter_path)
+            motion = read_video(
+                video,
+                fov_deg=config.fov_deg,
+                method=method,
+                progress=False,
+                max_frames=max_frames,
+                lifter_path=config.lifter_path,
+            )
             seen = motion.confidence.mean(axis=1) > 0.5
             lengths = motion.bone_lengths()[seen if seen.any() else slice(None)]
             cv = lengths.std(0) / np.maximum(lengths.mean(0), 1e-9)
@@ -299,4 +321,3 @@ def evaluate(config: EvalConfig) -> dict:
             raise InputError(f"{config.video_dir}: no .mp4 videos")
         report["bone_length_cv"] = bone_stability(videos, config)
     return report
-

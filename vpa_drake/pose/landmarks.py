@@ -38,7 +38,9 @@ _MID_SHOULDERS = (("left_shoulder", 0.5), ("right_shoulder", 0.5))
 _MID_EARS = (("left_ear", 0.5), ("right_ear", 0.5))
 
 
-def _blend(a: tuple[tuple[str, float], ...], b: tuple[tuple[str, float], ...], t: float) -> tuple[tuple[str, float], ...]:
+def _blend(
+    a: tuple[tuple[str, float], ...], b: tuple[tuple[str, float], ...], t: float
+) -> tuple[tuple[str, float], ...]:
     """Weights of the point (1 - t) * a + t * b."""
     return tuple((n, (1 - t) * w) for n, w in a) + tuple((n, t * w) for n, w in b)
 
@@ -163,8 +165,13 @@ def relabelled(track: LandmarkTrack, order: np.ndarray, depth: np.ndarray | None
     world = track.world[:frames][rows, order]
     if depth is not None:
         world[..., 2] *= depth
-    return replace(track, pixels=track.pixels[:frames][rows, order], world=world,
-                   visibility=track.visibility[:frames][rows, order], found=track.found[:frames])
+    return replace(
+        track,
+        pixels=track.pixels[:frames][rows, order],
+        world=world,
+        visibility=track.visibility[:frames][rows, order],
+        found=track.found[:frames],
+    )
 
 
 SIDE_SWAP_COST = 0.01  # per frame a half is swapped, in body radii: a tie-breaker in favour of BlazePose's labels

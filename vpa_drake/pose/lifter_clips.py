@@ -52,7 +52,9 @@ class TrainingPoses:
     moving_fraction: float = 0.5
 
 
-def load_clips(mocap_dirs: tuple[Path, ...], fps: float, min_frames: int) -> tuple[list[np.ndarray], list[str], list[str]]:
+def load_clips(
+    mocap_dirs: tuple[Path, ...], fps: float, min_frames: int
+) -> tuple[list[np.ndarray], list[str], list[str]]:
     """Every readable human mocap file under each of `mocap_dirs` with at least `min_frames` frames once
     resampled to `fps`, but those of the motion library's held-out groups (models/library/split.yaml: no learned
     stage trains on them). Returns (clips, used, skipped)."""
@@ -83,8 +85,10 @@ def load_clips(mocap_dirs: tuple[Path, ...], fps: float, min_frames: int) -> tup
         clips.append(clip)
         used.append(str(path))
     if not clips:
-        raise InputError(f"{', '.join(map(str, mocap_dirs)) or 'no mocap folder'}: no readable mocap clips ({', '.join(suffixes)}) "
-                         f"of at least {min_frames} frames found")
+        raise InputError(
+            f"{', '.join(map(str, mocap_dirs)) or 'no mocap folder'}: no readable mocap clips ({', '.join(suffixes)}) "
+            f"of at least {min_frames} frames found"
+        )
     return clips, used, skipped
 
 
@@ -121,7 +125,9 @@ def split_tails(clips: list[np.ndarray], fraction: float, window: int) -> tuple[
     return heads, tails
 
 
-def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple[TrainingPoses, dict[str, list[np.ndarray]], list[str], list[str]]:
+def training_poses(
+    config: TrainLifterConfig, rng: np.random.Generator
+) -> tuple[TrainingPoses, dict[str, list[np.ndarray]], list[str], list[str]]:
     """The training poses (mocap heads, action trials, own recordings' heads, donors), the held-out clips
     ("mocap": every training clip's tail; "clips": the whole clips of `held_out_clips`, if any; "own": the own
     recordings' tails, if long enough), used, skipped."""
@@ -135,11 +141,17 @@ def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple
         own_train, own_held = split_tails(own, config.validation_fraction, window)
         used, skipped = used + [f"{u} (own)" for u in own_used], skipped + own_skipped
     mix = config.mix
-    actions = [c for c in action_clips(mix.action_subjects, config.seed) if len(c) >= window] if mix.action_fraction > 0 else []
+    actions = (
+        [c for c in action_clips(mix.action_subjects, config.seed) if len(c) >= window]
+        if mix.action_fraction > 0
+        else []
+    )
     action_share = mix.action_fraction / (1.0 - mix.synthetic_fraction) if actions else 0.0
     own_share = mix.own_fraction / (1.0 - mix.synthetic_fraction) if own_train else 0.0
     if action_share + own_share >= 1.0:
-        raise InputError(f"lifter training mix: actions {mix.action_fraction} + own recordings {mix.own_fraction} leave no real mocap")
+        raise InputError(
+            f"lifter training mix: actions {mix.action_fraction} + own recordings {mix.own_fraction} leave no real mocap"
+        )
     mocap_weights = np.sqrt([len(c) for c in train])
     own_weights = np.sqrt([len(c) for c in own_train])
     weights = np.concatenate([
@@ -149,7 +161,11 @@ def training_poses(config: TrainLifterConfig, rng: np.random.Generator) -> tuple
     ])  # fmt: skip
     donors = make_donors(train, mix.donors_per_clip, rng) if mix.synthetic_fraction > 0 else None
     poses = TrainingPoses(train + actions + own_train, weights, donors, mix.synthetic_fraction, mix.moving_fraction)
-    held_out = {"mocap": held or train, **({"clips": whole} if whole else {}), **({"own": own_held} if own_held else {})}
+    held_out = {
+        "mocap": held or train,
+        **({"clips": whole} if whole else {}),
+        **({"own": own_held} if own_held else {}),
+    }
     return poses, held_out, used + [f"vpa_drake.actions: {len(actions)} generated trials"], skipped
 
 
@@ -157,7 +173,9 @@ def pose_windows(poses: TrainingPoses, batch: int, window: int, rng: np.random.G
     """World windows (batch, window, 21, 3): random clip windows, and composed poses for a fraction."""
     synthetic = rng.random(batch) < (poses.synthetic_fraction if poses.donors is not None else 0.0)
     windows = np.empty((batch, window, len(HUMAN_JOINTS), 3))
-    for b, k in zip(np.flatnonzero(~synthetic), rng.choice(len(poses.clips), size=int((~synthetic).sum()), p=poses.weights)):
+    for b, k in zip(
+        np.flatnonzero(~synthetic), rng.choice(len(poses.clips), size=int((~synthetic).sum()), p=poses.weights)
+    ):
         clip = poses.clips[k]
         start = rng.integers(0, len(clip) - window + 1)
         windows[b] = clip[start : start + window]

@@ -20,7 +20,15 @@ import torch
 from vpa_drake.errors import InputError
 from vpa_drake.pose.lifter_clips import PoseMixConfig, TrainingPoses, training_poses
 from vpa_drake.pose.lifter_views import KeypointNoiseConfig, VirtualCameraConfig, sample_batch
-from vpa_drake.pose.lifting import Lifter, LifterConfig, TemporalLifter, lifter_from_checkpoint, networks, read_checkpoint, save_lifter
+from vpa_drake.pose.lifting import (
+    Lifter,
+    LifterConfig,
+    TemporalLifter,
+    lifter_from_checkpoint,
+    networks,
+    read_checkpoint,
+    save_lifter,
+)
 from vpa_drake.validation import load_torch
 
 
@@ -92,7 +100,10 @@ def held_out_mm(model: Lifter, batches: dict[str, tuple[np.ndarray, np.ndarray]]
     """MPJPE (mm) of `model` on each validation batch, in eval mode."""
     model.eval()
     with torch.no_grad():
-        return {name: 1000 * mpjpe_loss(model(torch.from_numpy(x)), torch.from_numpy(y)).item() for name, (x, y) in batches.items()}
+        return {
+            name: 1000 * mpjpe_loss(model(torch.from_numpy(x)), torch.from_numpy(y)).item()
+            for name, (x, y) in batches.items()
+        }
 
 
 class BatchStream(torch.utils.data.IterableDataset):
@@ -139,7 +150,9 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
         torch.set_rng_state(state["torch_rng"])  # dropout continues where it stopped
         start = state["step"]
     writer = SummaryWriter(str(config.log_dir))
-    stream = torch.utils.data.DataLoader(BatchStream(poses, config, (config.seed, start)), batch_size=None, num_workers=1, prefetch_factor=4)
+    stream = torch.utils.data.DataLoader(
+        BatchStream(poses, config, (config.seed, start)), batch_size=None, num_workers=1, prefetch_factor=4
+    )
     val_mm = {name: float("nan") for name in validation}
     train_mm = float("nan")
     bar = tqdm(range(start, config.steps), desc="train-lifter", disable=not progress, initial=start, total=config.steps)

@@ -146,7 +146,12 @@ def view_windows(
 
 
 def sample_batch(
-    poses: TrainingPoses, batch: int, window: int, cams: VirtualCameraConfig, noise: KeypointNoiseConfig, rng: np.random.Generator
+    poses: TrainingPoses,
+    batch: int,
+    window: int,
+    cams: VirtualCameraConfig,
+    noise: KeypointNoiseConfig,
+    rng: np.random.Generator,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Inputs (B, window, 14, 2) and targets (B, 21, 3): random poses seen by random cameras."""
     return view_windows(pose_windows(poses, batch, window, rng), cams, noise, rng)

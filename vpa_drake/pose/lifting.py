@@ -34,9 +34,7 @@ _HIP_PAIR = (LIFTER_INPUT_JOINTS.index("left_up_leg"), LIFTER_INPUT_JOINTS.index
 
 
 # Index permutations that swap left and right (for mirroring and symmetric bone lengths; joints: MIRROR_JOINTS).
-MIRROR_BONES: tuple[int, ...] = tuple(
-    HUMAN_BONES.index((mirror_name(p), mirror_name(c))) for p, c in HUMAN_BONES
-)
+MIRROR_BONES: tuple[int, ...] = tuple(HUMAN_BONES.index((mirror_name(p), mirror_name(c))) for p, c in HUMAN_BONES)
 MIRROR_INPUT: tuple[int, ...] = tuple(LIFTER_INPUT_JOINTS.index(mirror_name(n)) for n in LIFTER_INPUT_JOINTS)
 DEFAULT_WEIGHTS = "pose/lifter.pt"
 LIFT_BATCH = 2048  # windows per forward pass in `lift_sequence`
@@ -72,8 +70,14 @@ class TemporalLifter(nn.Module):
         )  # fmt: skip
         self.blocks = nn.ModuleList(
             nn.Sequential(
-                nn.Conv1d(c, c, width, stride=width, bias=False), nn.BatchNorm1d(c), nn.ReLU(), nn.Dropout(config.dropout),
-                nn.Conv1d(c, c, 1, bias=False), nn.BatchNorm1d(c), nn.ReLU(), nn.Dropout(config.dropout),
+                nn.Conv1d(c, c, width, stride=width, bias=False),
+                nn.BatchNorm1d(c),
+                nn.ReLU(),
+                nn.Dropout(config.dropout),
+                nn.Conv1d(c, c, 1, bias=False),
+                nn.BatchNorm1d(c),
+                nn.ReLU(),
+                nn.Dropout(config.dropout),
             )  # fmt: skip
             for width in widths[1:]
         )
@@ -128,7 +132,10 @@ def save_lifter(model: Lifter, path: str | os.PathLike, meta: dict) -> None:
     from vpa_drake.fileio import atomic_path
 
     with atomic_path(path) as tmp:
-        torch.save({"config": asdict(model.config), "state_dicts": [m.state_dict() for m in networks(model)], "meta": meta}, tmp)
+        torch.save(
+            {"config": asdict(model.config), "state_dicts": [m.state_dict() for m in networks(model)], "meta": meta},
+            tmp,
+        )
 
 
 def load_lifter(path: str | os.PathLike | None = None) -> Lifter:
@@ -156,17 +163,22 @@ def lifter_from_checkpoint(checkpoint: dict, what: str = "lifter checkpoint") ->
     InputError naming `what` (its file)."""
     try:
         config = dict(checkpoint["config"])
-        if config.pop("visibility_input", False):  # lifters trained while the option existed say False: the same network
-            raise InputError(f"{what}: the lifter takes joint visibility as input, an option no longer supported "
-                             "(docs/history/rejected-variants.md)")
+        if config.pop(
+            "visibility_input", False
+        ):  # lifters trained while the option existed say False: the same network
+            raise InputError(
+                f"{what}: the lifter takes joint visibility as input, an option no longer supported "
+                "(docs/history/rejected-variants.md)"
+            )
         config = LifterConfig(**{**config, "filter_widths": tuple(config["filter_widths"])})
         members = []
         for state in checkpoint["state_dicts"]:
             members.append(TemporalLifter(config))
             members[-1].load_state_dict(state)
     except (KeyError, TypeError, ValueError, RuntimeError, AttributeError) as err:
-        raise InputError(f"{what}: not a lifter checkpoint (from `vpa train-lifter`): "
-                         f"{' '.join(str(err).split())[:160]}") from None
+        raise InputError(
+            f"{what}: not a lifter checkpoint (from `vpa train-lifter`): {' '.join(str(err).split())[:160]}"
+        ) from None
     if not members:
         raise InputError(f"{what}: the lifter checkpoint holds no networks")
     return (members[0] if len(members) == 1 else LifterEnsemble(members)).eval()
@@ -202,7 +214,9 @@ def lift_sequence(
     views = [windows, windows[:, :, list(MIRROR_INPUT)] * mirror] if flip else [windows]
     with torch.no_grad():
         out = [
-            np.concatenate([model(torch.from_numpy(v[i : i + LIFT_BATCH])).numpy() for i in range(0, len(v), LIFT_BATCH)])
+            np.concatenate(
+                [model(torch.from_numpy(v[i : i + LIFT_BATCH])).numpy() for i in range(0, len(v), LIFT_BATCH)]
+            )
             for v in views
         ]
     joints = 0.5 * (out[0] + out[1][:, list(MIRROR_JOINTS)] * np.array([-1.0, 1.0, 1.0])) if flip else out[0]
@@ -216,7 +230,9 @@ def mid_hips(joints: np.ndarray) -> np.ndarray:
     OMOMO roots sit ~10 cm above that midpoint, the other sources at it), so a network trained on them as they
     are outputs a mix of both, which `lift_sequence` replaces."""
     out = joints.copy()
-    out[..., JOINT_INDEX["hips"], :] = 0.5 * (joints[..., JOINT_INDEX["left_up_leg"], :] + joints[..., JOINT_INDEX["right_up_leg"], :])
+    out[..., JOINT_INDEX["hips"], :] = 0.5 * (
+        joints[..., JOINT_INDEX["left_up_leg"], :] + joints[..., JOINT_INDEX["right_up_leg"], :]
+    )
     return out
 
 

@@ -61,8 +61,13 @@ def blend_world_landmarks(lifted: np.ndarray, world: np.ndarray, weight: float =
 
 
 def hip_relative_joints(
-    methods: tuple[str, ...], pixels: np.ndarray, world: np.ndarray, visibility: np.ndarray, camera: PinholeCamera,
-    lifter: Lifter | None, fps: float,
+    methods: tuple[str, ...],
+    pixels: np.ndarray,
+    world: np.ndarray,
+    visibility: np.ndarray,
+    camera: PinholeCamera,
+    lifter: Lifter | None,
+    fps: float,
 ) -> dict[str, np.ndarray]:
     """Hip-relative joints per method. pixels (T, 21, 2) and world (T, 21, 3) gap-free, at `fps`; visibility
     (T, 21) BlazePose's (0 where no person was found), whose frame means weight the bone lengths; `lifter` may be

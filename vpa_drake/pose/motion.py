@@ -14,10 +14,18 @@ import numpy as np
 from vpa_drake.errors import InputError
 from vpa_drake.fileio import save_npz_atomic
 from vpa_drake.validation import (
-    check_fps, check_frames, check_human_plausible, check_real_array, check_scalar, check_text, load_npz,
+    check_fps,
+    check_frames,
+    check_human_plausible,
+    check_real_array,
+    check_scalar,
+    check_text,
+    load_npz,
 )
 
-MAX_PERSON_GAP_S = 0.5  # video: shorter stretches without a person are interpolated and belong to the stretch around them
+MAX_PERSON_GAP_S = (
+    0.5  # video: shorter stretches without a person are interpolated and belong to the stretch around them
+)
 
 # The paper's 21-joint human skeleton, in this order.
 HUMAN_JOINTS: tuple[str, ...] = (
@@ -64,7 +72,9 @@ SIDE_GROUPS: dict[str, tuple[str, ...]] = {
 
 def half_mirror(parts: tuple[str, ...]) -> np.ndarray:
     """The joint permutation (21,) that swaps left and right for the joints named `{side}_{part}` only."""
-    return np.array([JOINT_INDEX[mirror_name(n)] if n.split("_", 1)[-1] in parts else j for j, n in enumerate(HUMAN_JOINTS)])
+    return np.array(
+        [JOINT_INDEX[mirror_name(n)] if n.split("_", 1)[-1] in parts else j for j, n in enumerate(HUMAN_JOINTS)]
+    )
 
 
 # Bones as (parent, child) joint names: the skeleton's tree, used for bone lengths and drawing.
@@ -165,13 +175,15 @@ class HumanMotion:
         flat = np.concatenate([self.joints.reshape(self.num_frames, -1), self.confidence], axis=1)
         out = np.stack([np.interp(times, own, col) for col in flat.T], axis=1)
         joints, conf = np.split(out, [self.joints[0].size], axis=1)
-        return HumanMotion(joints.reshape(len(times), *self.joints.shape[1:]), fps, conf,
-                           self.source if source is None else source)
+        return HumanMotion(
+            joints.reshape(len(times), *self.joints.shape[1:]), fps, conf, self.source if source is None else source
+        )
 
     def frames(self, start: int, stop: int) -> "HumanMotion":
         """The sub-clip of frames [start, stop)."""
-        return HumanMotion(self.joints[start:stop], self.fps, self.confidence[start:stop],
-                           f"{self.source} [frames {start}-{stop}]")
+        return HumanMotion(
+            self.joints[start:stop], self.fps, self.confidence[start:stop], f"{self.source} [frames {start}-{stop}]"
+        )
 
     def save(self, path: str | os.PathLike) -> None:
         """Write the `.npz` atomically."""

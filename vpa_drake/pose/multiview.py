@@ -174,7 +174,10 @@ def reprojection_errors(projections: np.ndarray, points: np.ndarray, pixels: np.
 
 
 def triangulate(
-    projections: np.ndarray, pixels: np.ndarray, visibility: np.ndarray, config: TriangulationConfig = TriangulationConfig()
+    projections: np.ndarray,
+    pixels: np.ndarray,
+    visibility: np.ndarray,
+    config: TriangulationConfig = TriangulationConfig(),
 ) -> tuple[np.ndarray, np.ndarray]:
     """3D points (..., 3) from V views' pixels (V, ..., 2) and visibility (V, ...), and a validity mask.
 
@@ -211,7 +214,9 @@ def triangulate(
 
 
 def triangulate_tracks(
-    cameras: dict[str, CalibratedCamera], tracks: dict[str, LandmarkTrack], joints: list[int] | None = None,
+    cameras: dict[str, CalibratedCamera],
+    tracks: dict[str, LandmarkTrack],
+    joints: list[int] | None = None,
     config: TriangulationConfig = TriangulationConfig(),
 ) -> tuple[np.ndarray, np.ndarray]:
     """The views' BlazePose tracks (keyed by camera) triangulated over their common frames, all 21 joints or
@@ -227,12 +232,16 @@ def triangulate_tracks(
 def _pair_error(camera: CalibratedCamera, points: np.ndarray, pixels: np.ndarray) -> np.ndarray:
     """Per frame, the mean pixel distance between a left/right pair of points (T, 2, 3) projected by `camera`
     and pixels (T, 2, 2) (infinite where the view has no pixels)."""
-    errors = reprojection_errors(camera.projection[None], points.reshape(-1, 3), np.nan_to_num(pixels, nan=1e9).reshape(1, -1, 2))
+    errors = reprojection_errors(
+        camera.projection[None], points.reshape(-1, 3), np.nan_to_num(pixels, nan=1e9).reshape(1, -1, 2)
+    )
     return errors.reshape(pixels.shape[:2]).mean(axis=1)
 
 
 def consistent_tracks(
-    cameras: dict[str, CalibratedCamera], tracks: dict[str, LandmarkTrack], config: TriangulationConfig = TriangulationConfig()
+    cameras: dict[str, CalibratedCamera],
+    tracks: dict[str, LandmarkTrack],
+    config: TriangulationConfig = TriangulationConfig(),
 ) -> dict[str, LandmarkTrack]:
     """The tracks made to agree, frame by frame, with the person the views agree on: the shoulder and hip joints
     triangulated from all views (where they agree on all four). In each view the arms, then the legs, are kept
@@ -272,17 +281,26 @@ def view_tracks(
         source, tracks[name] = landmark_track(path, VideoPoseConfig(), max_frames, progress)
         size, calibrated = np.array(source.size), np.array(cameras[name].size)
         if np.any(np.abs(size - calibrated) > MAX_SIZE_MISMATCH * calibrated):
-            raise InputError(f"{path}: {size[0]}x{size[1]} frames, but camera {name} is calibrated for "
-                             f"{calibrated[0]}x{calibrated[1]} (resized or cropped?)")
+            raise InputError(
+                f"{path}: {size[0]}x{size[1]} frames, but camera {name} is calibrated for "
+                f"{calibrated[0]}x{calibrated[1]} (resized or cropped?)"
+            )
         rates.append(source.fps)
     if max(rates) > 1.01 * min(rates):
-        raise InputError("the videos are not at one frame rate ("
-                         + ", ".join(f"{Path(p).name} {r:g} fps" for p, r in zip(videos.values(), rates)) + ")")
+        raise InputError(
+            "the videos are not at one frame rate ("
+            + ", ".join(f"{Path(p).name} {r:g} fps" for p, r in zip(videos.values(), rates))
+            + ")"
+        )
     return tracks, float(np.mean(rates))
 
 
 def read_views(
-    videos: list[str | os.PathLike], calibration: str | os.PathLike, *, progress: bool = True, max_frames: int | None = None,
+    videos: list[str | os.PathLike],
+    calibration: str | os.PathLike,
+    *,
+    progress: bool = True,
+    max_frames: int | None = None,
     triangulation: TriangulationConfig = TriangulationConfig(),
 ) -> HumanMotion:
     """Human motion from synchronized videos of calibrated cameras, one file per camera named after it in
@@ -299,20 +317,30 @@ def read_views(
     paths = [Path(v) for v in videos]
     unknown = [p.name for p in paths if p.stem not in cameras]
     if unknown or len(paths) < 2 or len({p.stem for p in paths}) < len(paths):
-        raise InputError(f"{calibration}: needs two or more videos named after its cameras ({', '.join(cameras)}); "
-                         f"got {', '.join(p.name for p in paths)}" + (f" ({', '.join(unknown)} not calibrated)" if unknown else ""))
+        raise InputError(
+            f"{calibration}: needs two or more videos named after its cameras ({', '.join(cameras)}); "
+            f"got {', '.join(p.name for p in paths)}" + (f" ({', '.join(unknown)} not calibrated)" if unknown else "")
+        )
     tracks, fps = view_tracks(cameras, {p.stem: p for p in paths}, max_frames, progress)
     tracks = consistent_tracks(cameras, tracks, triangulation)
     points, valid = triangulate_tracks(cameras, tracks, config=triangulation)
     unseen = [HUMAN_JOINTS[j] for j in np.flatnonzero(~valid.any(axis=0))]
     if unseen:
-        raise InputError(f"{', '.join(p.name for p in paths)}: {', '.join(unseen)} never seen in {triangulation.min_views} views "
-                         f"at once (of {len(points)} frames)")
+        raise InputError(
+            f"{', '.join(p.name for p in paths)}: {', '.join(unseen)} never seen in {triangulation.min_views} views "
+            f"at once (of {len(points)} frames)"
+        )
     max_gap = int(round(MAX_PERSON_GAP_S * fps))
     for j in range(len(HUMAN_JOINTS)):
         points[:, j], _ = fill_gaps(points[:, j], valid[:, j], max_gap)
     visibility = np.mean([t.visibility * t.found[:, None] for t in tracks.values()], axis=0)
     confidence = (visibility * valid).astype(np.float32)
     source = f"{len(paths)} calibrated views ({', '.join(p.name for p in paths)}; {calibration})"
-    return finish_motion(one_euro(points, fps), fps=fps, source=source, options=MocapOptions(units="m"),
-                         confidence=confidence, right_handed=True)
+    return finish_motion(
+        one_euro(points, fps),
+        fps=fps,
+        source=source,
+        options=MocapOptions(units="m"),
+        confidence=confidence,
+        right_handed=True,
+    )

@@ -52,7 +52,7 @@ def read_npz(path: str | os.PathLike, options: MocapOptions = MocapOptions(), *,
             f"(first: frame {int(frames[0])}, joint {names[int(joints[0])]!r})"
         )
     human, skeleton = map_skeleton(positions, names, options.skeleton, what=str(path))
-    fps = options.fps or (check_scalar(arrays["fps"], f"{path}: fps") if "fps" in arrays else SKELETONS[skeleton]["fps"])
-    return finish_motion(
-        human, fps=fps, source=f"{path} [npz, skeleton={skeleton}]", options=options, file_units="m"
+    fps = options.fps or (
+        check_scalar(arrays["fps"], f"{path}: fps") if "fps" in arrays else SKELETONS[skeleton]["fps"]
     )
+    return finish_motion(human, fps=fps, source=f"{path} [npz, skeleton={skeleton}]", options=options, file_units="m")

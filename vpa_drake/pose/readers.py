@@ -201,7 +201,10 @@ def _up_direction(joints: np.ndarray) -> np.ndarray:
     """Where the body's vertical segments point: the feet-to-head direction plus the knee-to-hip one. The trunk
     stays upright when the thighs do not (squatting, sitting), the thighs when the trunk does not (bending down
     to the floor, climbing onto a box with the hands)."""
-    j = {n: joints[:, JOINT_INDEX[n]] for n in ("head", "left_foot", "right_foot", "left_up_leg", "right_up_leg", "left_leg", "right_leg")}
+    j = {
+        n: joints[:, JOINT_INDEX[n]]
+        for n in ("head", "left_foot", "right_foot", "left_up_leg", "right_up_leg", "left_leg", "right_leg")
+    }
     trunk = _median_direction(j["head"] - 0.5 * (j["left_foot"] + j["right_foot"]))
     thighs = _median_direction(np.concatenate([j["left_up_leg"] - j["left_leg"], j["right_up_leg"] - j["right_leg"]]))
     return trunk + thighs
@@ -219,8 +222,10 @@ def is_mirrored(joints: np.ndarray) -> bool:
 
     With z up and the toes pointing forward, up x forward points to the body's left in a right-handed frame.
     """
-    j = {n: joints[:, JOINT_INDEX[n]] for n in ("left_up_leg", "right_up_leg", "left_foot", "right_foot",
-                                                 "left_toe_base", "right_toe_base")}
+    j = {
+        n: joints[:, JOINT_INDEX[n]]
+        for n in ("left_up_leg", "right_up_leg", "left_foot", "right_foot", "left_toe_base", "right_toe_base")
+    }
     forward = (j["left_toe_base"] - j["left_foot"]) + (j["right_toe_base"] - j["right_foot"])
     forward[:, 2] = 0.0
     left = j["left_up_leg"] - j["right_up_leg"]

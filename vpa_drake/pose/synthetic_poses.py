@@ -67,7 +67,13 @@ UPPER: tuple[str, ...] = (
     "spine", "thorax", "neck", "head", "left_shoulder", "left_arm", "right_shoulder", "right_arm",
 )  # fmt: skip
 # Limb bones (parent, child) whose lengths come from the donor's clip, averaged left/right.
-LIMB_LENGTHS: tuple[tuple[str, str], ...] = (("up_leg", "leg"), ("leg", "foot"), ("foot", "toe_base"), ("arm", "forearm"), ("forearm", "hand"))
+LIMB_LENGTHS: tuple[tuple[str, str], ...] = (
+    ("up_leg", "leg"),
+    ("leg", "foot"),
+    ("foot", "toe_base"),
+    ("arm", "forearm"),
+    ("forearm", "hand"),
+)
 SIDES: tuple[tuple[str, float], ...] = (("left", 1.0), ("right", -1.0))
 FORWARD, LEFT, UP = np.eye(3)
 MAX_DONOR_LEAN_DEG = 20.0  # donor frames whose neck leans further from the vertical are not used
@@ -135,7 +141,11 @@ def _params(bodies: np.ndarray, rng: np.random.Generator) -> dict[str, np.ndarra
     """One set of angles per sample (radians), keyed 'trunk.pitch', 'left_leg.hip', 'right_arm.elbow', ...;
     `bodies` indexes BODY_POSES."""
     count = len(bodies)
-    body_poses, leg_names, arm_weights = list(BODY_POSES.values()), list(LEG_POSES), np.array(list(ARM_WEIGHTS.values()))
+    body_poses, leg_names, arm_weights = (
+        list(BODY_POSES.values()),
+        list(LEG_POSES),
+        np.array(list(ARM_WEIGHTS.values())),
+    )
     legs = np.array([[leg_names.index(leg) for leg in body.legs] for body in body_poses])[bodies]
     swap = rng.random(count) < 0.5
     legs[swap] = legs[swap, ::-1]
@@ -148,7 +158,9 @@ def _params(bodies: np.ndarray, rng: np.random.Generator) -> dict[str, np.ndarra
         "left_arm": (list(ARM_POSES.values()), arms[:, 0]),
         "right_arm": (list(ARM_POSES.values()), arms[:, 1]),
     }
-    return {f"{group}.{k}": v for group, (table, family) in groups.items() for k, v in _draw(table, family, rng).items()}
+    return {
+        f"{group}.{k}": v for group, (table, family) in groups.items() for k, v in _draw(table, family, rng).items()
+    }
 
 
 def _leg(hip: np.ndarray, lengths: np.ndarray, p: dict[str, np.ndarray], side: float) -> tuple[np.ndarray, ...]:
@@ -187,7 +199,9 @@ def trunk_rotation(p: dict[str, np.ndarray]) -> np.ndarray:
     n = len(p["pitch"])
 
     def about(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
-        return np.stack([rotate(np.broadcast_to(axis, (n, 3)), angle, np.broadcast_to(e, (n, 3))) for e in np.eye(3)], -1)
+        return np.stack(
+            [rotate(np.broadcast_to(axis, (n, 3)), angle, np.broadcast_to(e, (n, 3))) for e in np.eye(3)], -1
+        )
 
     return about(LEFT, p["pitch"]) @ about(FORWARD, p["side"]) @ about(UP, p["twist"])
 
@@ -202,7 +216,11 @@ def compose(torsos: np.ndarray, limbs: np.ndarray, params: dict[str, np.ndarray]
     out[:, upper] = np.einsum("nij,nkj->nki", rotation, torsos[:, upper])
     for side, sign in SIDES:
         knee, ankle, toe = _leg(out[:, JOINT_INDEX[f"{side}_up_leg"]], limbs[:, :3], group[f"{side}_leg"], sign)
-        out[:, JOINT_INDEX[f"{side}_leg"]], out[:, JOINT_INDEX[f"{side}_foot"]], out[:, JOINT_INDEX[f"{side}_toe_base"]] = knee, ankle, toe
+        (
+            out[:, JOINT_INDEX[f"{side}_leg"]],
+            out[:, JOINT_INDEX[f"{side}_foot"]],
+            out[:, JOINT_INDEX[f"{side}_toe_base"]],
+        ) = knee, ankle, toe
         elbow, wrist = _arm(limbs[:, 3:], group[f"{side}_arm"], sign)
         shoulder = out[:, JOINT_INDEX[f"{side}_arm"]]
         out[:, JOINT_INDEX[f"{side}_forearm"]] = shoulder + np.einsum("nij,nj->ni", rotation, elbow)
@@ -210,7 +228,9 @@ def compose(torsos: np.ndarray, limbs: np.ndarray, params: dict[str, np.ndarray]
     return out
 
 
-def synthetic_windows(donors: Donors, batch: int, window: int, moving_fraction: float, rng: np.random.Generator) -> np.ndarray:
+def synthetic_windows(
+    donors: Donors, batch: int, window: int, moving_fraction: float, rng: np.random.Generator
+) -> np.ndarray:
     """Windows (batch, window, 21, 3) of composed poses: still, or (`moving_fraction`) a smooth move
     between two poses of one family, covering a random part of the move within the window."""
     bodies = _families(np.array([b.weight for b in BODY_POSES.values()]), batch, rng)

@@ -23,7 +23,7 @@ LEG_VISIBILITY = 0.5
 MIN_STRETCH_S = 0.5
 # Typical proportions, of the hip-to-neck length, where a clip never shows its legs (Winter 2009: thigh 0.245 H,
 # shank 0.246 H, ankle height 0.039 H, foot length 0.152 H, hips to neck about 0.30 H).
-THIGH, SHANK, ANKLE_HEIGHT, FOOT = (np.array([0.245, 0.246, 0.039, 0.12]) / 0.30)
+THIGH, SHANK, ANKLE_HEIGHT, FOOT = np.array([0.245, 0.246, 0.039, 0.12]) / 0.30
 
 
 def legs_unseen(confidence: np.ndarray, fps: float) -> np.ndarray:
@@ -67,9 +67,21 @@ def stand_unseen_legs(joints: np.ndarray, confidence: np.ndarray, fps: float) ->
         forward = np.cross(left, [0.0, 0.0, 1.0])
         ankles = {s: np.append(np.median(body[:, JOINT_INDEX[f"{s}_up_leg"], :2], axis=0), ankle_height) for s in SIDES}
         # the whole body up or down so the farther hip's leg is straight: every leg then reaches its still foot
-        lift = np.min([ankle_height + np.sqrt(np.clip(reach**2 - np.sum((body[:, JOINT_INDEX[f"{s}_up_leg"], :2]
-                                                                          - ankles[s][:2]) ** 2, axis=-1), 0, None))
-                       - body[:, JOINT_INDEX[f"{s}_up_leg"], 2] for s in SIDES], axis=0)
+        lift = np.min(
+            [
+                ankle_height
+                + np.sqrt(
+                    np.clip(
+                        reach**2 - np.sum((body[:, JOINT_INDEX[f"{s}_up_leg"], :2] - ankles[s][:2]) ** 2, axis=-1),
+                        0,
+                        None,
+                    )
+                )
+                - body[:, JOINT_INDEX[f"{s}_up_leg"], 2]
+                for s in SIDES
+            ],
+            axis=0,
+        )
         body[..., 2] += lift[:, None]
         for s in SIDES:
             hip = body[:, JOINT_INDEX[f"{s}_up_leg"]]
@@ -79,7 +91,9 @@ def stand_unseen_legs(joints: np.ndarray, confidence: np.ndarray, fps: float) ->
             bend = forward - (axis @ forward)[:, None] * axis  # the knee bends forward
             bend /= np.maximum(np.linalg.norm(bend, axis=-1, keepdims=True), 1e-9)
             along = (length**2 + thigh**2 - shank**2) / (2 * length)
-            body[:, JOINT_INDEX[f"{s}_leg"]] = hip + along[:, None] * axis + np.sqrt(np.clip(thigh**2 - along**2, 0, None))[:, None] * bend
+            body[:, JOINT_INDEX[f"{s}_leg"]] = (
+                hip + along[:, None] * axis + np.sqrt(np.clip(thigh**2 - along**2, 0, None))[:, None] * bend
+            )
             body[:, JOINT_INDEX[f"{s}_foot"]] = ankles[s]
             body[:, JOINT_INDEX[f"{s}_toe_base"]] = ankles[s] + foot * forward - [0.0, 0.0, ankle_height]
     return out.astype(joints.dtype)

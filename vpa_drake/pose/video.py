@@ -114,13 +114,17 @@ def open_source(path: str | os.PathLike, image_fps: float = 30.0) -> FrameSource
     return FrameSource(path, (), fps, (frame.shape[1], frame.shape[0]))
 
 
-def iter_frames(source: FrameSource, max_frames: int | None = None, max_side: int | None = None) -> Iterator[np.ndarray]:
+def iter_frames(
+    source: FrameSource, max_frames: int | None = None, max_side: int | None = None
+) -> Iterator[np.ndarray]:
     """RGB frames (H, W, 3 uint8), downscaled to `max_side` if given; stops after `max_frames`."""
     import cv2
 
     def rgb(frame: np.ndarray) -> np.ndarray:
         if frame.shape[1] != source.size[0] or frame.shape[0] != source.size[1]:
-            raise InputError(f"{source.path}: frames differ in size ({frame.shape[1]}x{frame.shape[0]} vs {source.size})")
+            raise InputError(
+                f"{source.path}: frames differ in size ({frame.shape[1]}x{frame.shape[0]} vs {source.size})"
+            )
         scale = min(1.0, max_side / max(frame.shape[:2])) if max_side else 1.0
         if scale < 1.0:
             frame = cv2.resize(frame, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
@@ -169,8 +173,12 @@ def landmark_track(
         if cached_max == max_frames or len(track.found) == max_frames:
             return source, track
     source = open_source(path, config.image_fps)
-    frames = tqdm(iter_frames(source, max_frames, config.inference_max_side), desc=f"pose {path.name}", unit="frame",
-                  disable=not progress)
+    frames = tqdm(
+        iter_frames(source, max_frames, config.inference_max_side),
+        desc=f"pose {path.name}",
+        unit="frame",
+        disable=not progress,
+    )
     track = make_detector(config).track(frames, source.size, static_images=not source.is_video)
     if len(track.found) == 0:
         raise InputError(f"{path}: no frames to read")
@@ -220,8 +228,10 @@ def read_video(
     if not track.found.any():
         raise InputError(f"{path}: no person detected in any of the {len(track.found)} frame(s)")
     if needs_world((method,)) and np.isnan(track.world[track.found]).all():
-        raise InputError(f"{path}: pose method {method!r} needs 3D world landmarks, which the detector gives none of; "
-                         "use method 'lifted'")
+        raise InputError(
+            f"{path}: pose method {method!r} needs 3D world landmarks, which the detector gives none of; "
+            "use method 'lifted'"
+        )
     max_gap = int(round(config.max_gap_s * source.fps))
     pixels, _ = fill_gaps(track.pixels, track.found, max_gap)
     confidence = track.visibility * track.found[:, None]
@@ -229,7 +239,9 @@ def read_video(
     world, _ = fill_gaps(track.world, track.found, max_gap)
     relative = hip_relative_joints((method,), pixels, world, confidence, camera, lifter, source.fps)[method]
     observed = [JOINT_INDEX[n] for n in ROOT_JOINTS]
-    translation = solve_root_translation(relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera)
+    translation = solve_root_translation(
+        relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera
+    )
     joints_cam = one_euro(relative + translation[:, None], source.fps, config.smoothing)
     joints, _ = camera_to_world(joints_cam, config.ground)
     joints = plant_feet(stand_unseen_legs(joints, confidence, source.fps), source.fps, config.feet)
@@ -277,7 +289,9 @@ def _draw_2d(frame_bgr: np.ndarray, pixels: np.ndarray) -> np.ndarray:
     if np.isfinite(pixels).all():
         for parent, child in HUMAN_BONES:
             a, b = pixels[JOINT_INDEX[parent]], pixels[JOINT_INDEX[child]]
-            cv2.line(out, tuple(int(v) for v in a), tuple(int(v) for v in b), _bone_colour(child), thickness, cv2.LINE_AA)
+            cv2.line(
+                out, tuple(int(v) for v in a), tuple(int(v) for v in b), _bone_colour(child), thickness, cv2.LINE_AA
+            )
     return out
 
 
@@ -322,7 +336,10 @@ def _panel(frame_rgb: np.ndarray, pixels: np.ndarray, joints: np.ndarray, label:
 
 
 def write_overlay_preview(
-    input_path: str | os.PathLike, motion: HumanMotion, preview_path: str | os.PathLike, config: VideoPoseConfig = VideoPoseConfig()
+    input_path: str | os.PathLike,
+    motion: HumanMotion,
+    preview_path: str | os.PathLike,
+    config: VideoPoseConfig = VideoPoseConfig(),
 ) -> None:
     """Write `preview_path` (.mp4: every frame; .png: a contact sheet of six frames): the 2D skeleton
     BlazePose found drawn over the frames, beside a 3D view of `motion` on the ground grid."""
@@ -343,7 +360,9 @@ def write_overlay_preview(
             for t, frame in enumerate(frames):
                 panel = _panel(frame, track.pixels[t], motion.joints[t], f"frame {t}")
                 if writer is None:
-                    writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), motion.fps, (panel.shape[1], panel.shape[0]))
+                    writer = cv2.VideoWriter(
+                        str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), motion.fps, (panel.shape[1], panel.shape[0])
+                    )
                 writer.write(panel)
             writer.release()
         else:

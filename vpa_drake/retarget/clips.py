@@ -21,8 +21,9 @@ def action_clips(suite_name: str = "eight", seed: int = 0) -> dict[str, Callable
     return {f"{suite_name}/{a}": (lambda a=a: make_action(a, seed)) for a in catalogue().suite(suite_name)}
 
 
-def trial_clips(suite_name: str = "eight", subjects: int = 3, reps: int = 1, seed: int = 0
-                ) -> dict[str, Callable[[], HumanMotion]]:
+def trial_clips(
+    suite_name: str = "eight", subjects: int = 3, reps: int = 1, seed: int = 0
+) -> dict[str, Callable[[], HumanMotion]]:
     """Clip name ("trials/<action>_s<subject>r<rep>") -> loader for extra sampled bodies/repetitions of each
     action (vpa_drake.actions.trials; more varied training pairs than the suite's one clip per action)."""
     from vpa_drake.actions import catalogue, trials

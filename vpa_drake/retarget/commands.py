@@ -18,24 +18,36 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", type=Path, required=True, help="RobotMotion .npz to write")
     _add_robot_arg(p)
     p.add_argument("--method", choices=("ik", "net"), default="ik")
-    p.add_argument("--fps", type=RETARGET_FPS, default=50.0, help="output rate (the human motion is resampled); 0 = as is")
-    p.add_argument("--weights", type=Path, default=None,
-                   help="network checkpoint (default: the robot's committed one under models/retarget/)")
-    p.add_argument("--limb-stage", action="store_true",
-                   help="net: align the legs and arms to the human bone directions after the network (slower)")
+    p.add_argument(
+        "--fps", type=RETARGET_FPS, default=50.0, help="output rate (the human motion is resampled); 0 = as is"
+    )
+    p.add_argument(
+        "--weights",
+        type=Path,
+        default=None,
+        help="network checkpoint (default: the robot's committed one under models/retarget/)",
+    )
+    p.add_argument(
+        "--limb-stage",
+        action="store_true",
+        help="net: align the legs and arms to the human bone directions after the network (slower)",
+    )
     p.add_argument("--preview", type=Path, default=None, help="write a Meshcat HTML of robot beside human")
     p.add_argument("--report", type=Path, default=None, help="write the run's report as JSON")
     p.set_defaults(func=_retarget)
 
     p = subparsers.add_parser("retarget-all", help="IK-retarget every available clip into RobotMotion files")
-    p.add_argument("-o", "--output", type=Path, required=True, help="folder; files go to <suite>/<action>.npz, "
-                   "mocap/<stem>.npz")
+    p.add_argument(
+        "-o", "--output", type=Path, required=True, help="folder; files go to <suite>/<action>.npz, mocap/<stem>.npz"
+    )
     _add_robot_arg(p)
     p.add_argument("--mocap", type=Path, default=None, help="mocap folder (default ../shared/data/mocap if present)")
     p.add_argument("--suite", default="eight", help="action suite of vpa_drake.actions ('' = none)")
     p.add_argument("--no-mocap", action="store_true", help="only the action suite")
     p.add_argument("--seed", type=SEED, default=0, help="seed of the action suite")
-    p.add_argument("--trial-subjects", type=NONNEGATIVE_COUNT, default=0, help="also this many sampled bodies per action")
+    p.add_argument(
+        "--trial-subjects", type=NONNEGATIVE_COUNT, default=0, help="also this many sampled bodies per action"
+    )
     p.add_argument("--fps", type=RETARGET_FPS, default=50.0)
     p.add_argument("--skip-existing", action="store_true", help="keep clips whose output file exists")
     p.set_defaults(func=_retarget_all)
@@ -43,22 +55,40 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("train-retargeter", help="train the paper's retargeting network on IK pairs")
     _add_data_args(p)
     p.add_argument("--steps", type=COUNT, default=4000)
-    p.add_argument("--run", type=Path, default=None,
-                   help="TensorBoard logs and checkpoints (default runs/retarget, runs/retarget_<robot> for another)")
-    p.add_argument("--output", type=Path, default=None,
-                   help="weights (default: the robot's, models/retarget/retarget_net.pt for the G1)")
+    p.add_argument(
+        "--run",
+        type=Path,
+        default=None,
+        help="TensorBoard logs and checkpoints (default runs/retarget, runs/retarget_<robot> for another)",
+    )
+    p.add_argument(
+        "--output",
+        type=Path,
+        default=None,
+        help="weights (default: the robot's, models/retarget/retarget_net.pt for the G1)",
+    )
     p.add_argument("--resume", action="store_true", help="continue from the run's checkpoint")
-    p.add_argument("--cv-steps", type=NONNEGATIVE_COUNT, default=0, help="5-fold cross-validation with this many steps per fold")
-    p.add_argument("--ablation-steps", type=NONNEGATIVE_COUNT, default=0, help="train the L1/L2/L3-removed variants this long")
+    p.add_argument(
+        "--cv-steps", type=NONNEGATIVE_COUNT, default=0, help="5-fold cross-validation with this many steps per fold"
+    )
+    p.add_argument(
+        "--ablation-steps", type=NONNEGATIVE_COUNT, default=0, help="train the L1/L2/L3-removed variants this long"
+    )
     p.set_defaults(func=_train)
 
     p = subparsers.add_parser("eval-retarget", help="network vs IK on the held-out clips: MPJPE, ablation, speed")
     _add_data_args(p)
     p.add_argument("--weights", type=Path, default=None, help="network checkpoint (default: the robot's committed one)")
-    p.add_argument("--run", type=Path, default=None, help="run folder with the ablation variants (default as "
-                   "train-retargeter's)")
-    p.add_argument("-o", "--output", type=Path, default=None,
-                   help="report (default out/eval_retarget.json, out/eval_retarget_<robot>.json for another)")
+    p.add_argument(
+        "--run", type=Path, default=None, help="run folder with the ablation variants (default as train-retargeter's)"
+    )
+    p.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=None,
+        help="report (default out/eval_retarget.json, out/eval_retarget_<robot>.json for another)",
+    )
     p.set_defaults(func=_eval)
 
 
@@ -75,12 +105,18 @@ def _robot_path(args: argparse.Namespace, given: Path | None, g1_default: str, s
 
 def _add_data_args(p: argparse.ArgumentParser) -> None:
     _add_robot_arg(p)
-    p.add_argument("--motions", type=Path, default=None,
-                   help="IK ground-truth cache (RobotMotion per clip, from retarget-all; missing ones are solved); "
-                        "default out/robot_motions, out/robot_motions_<robot> for another robot")
+    p.add_argument(
+        "--motions",
+        type=Path,
+        default=None,
+        help="IK ground-truth cache (RobotMotion per clip, from retarget-all; missing ones are solved); "
+        "default out/robot_motions, out/robot_motions_<robot> for another robot",
+    )
     p.add_argument("--mocap", type=Path, default=None, help="mocap folder (default ../shared/data/mocap if present)")
     p.add_argument("--suite", default="eight", help="action suite ('' = none)")
-    p.add_argument("--trial-subjects", type=NONNEGATIVE_COUNT, default=3, help="sampled bodies per action as extra clips")
+    p.add_argument(
+        "--trial-subjects", type=NONNEGATIVE_COUNT, default=3, help="sampled bodies per action as extra clips"
+    )
     p.add_argument("--seed", type=SEED, default=0, help="seeds the clip split, the suite and training")
 
 
@@ -127,8 +163,13 @@ def _retarget(args: argparse.Namespace) -> int:
 
         net = load_retargeter(args.weights, limb_stage=args.limb_stage, robot=spec)
         motion = net.retarget(human, fps=fps)
-        summary = {"robot": spec.name, "frames": motion.num_frames, "fps": motion.fps, "method": "net",
-                   "limb_stage": args.limb_stage}
+        summary = {
+            "robot": spec.name,
+            "frames": motion.num_frames,
+            "fps": motion.fps,
+            "method": "net",
+            "limb_stage": args.limb_stage,
+        }
     motion.save(args.output)
     if args.report:
         write_json_atomic(args.report, summary)
@@ -169,10 +210,17 @@ def _retarget_all(args: argparse.Namespace) -> int:
         motion, report = retargeter.retarget(human, progress=True)
         motion.save(args.output / f"{name}.npz")
         reports[name] = report.to_dict()
-        table.add_row(name, str(report.frames), f"{report.solve_ms_per_frame:.1f}", str(len(report.failed_frames)),
-                      f"{report.feet.lowest_m * 1e3:.1f}", f"{report.feet.slide_mm_per_frame_mean:.2f}")
-    write_json_atomic(args.output / f"retarget_report_{time.strftime('%Y%m%d_%H%M%S')}.json",
-                      {"clips": reports, "skipped": skipped})
+        table.add_row(
+            name,
+            str(report.frames),
+            f"{report.solve_ms_per_frame:.1f}",
+            str(len(report.failed_frames)),
+            f"{report.feet.lowest_m * 1e3:.1f}",
+            f"{report.feet.slide_mm_per_frame_mean:.2f}",
+        )
+    write_json_atomic(
+        args.output / f"retarget_report_{time.strftime('%Y%m%d_%H%M%S')}.json", {"clips": reports, "skipped": skipped}
+    )
     console = Console()
     console.print(table)
     for name, why in skipped.items():
@@ -200,20 +248,30 @@ def _train(args: argparse.Namespace) -> int:
     check_output_file(output, suffixes=(".pt",))
     check_writable_dir(run, "--run folder")
     torch.set_num_threads(1)
-    humans, robots, skipped = collect_clips(_robot_path(args, args.motions, "out/robot_motions"), mocap=args.mocap,
-                                            suite=args.suite, trial_subjects=args.trial_subjects, seed=args.seed,
-                                            spec=spec)
+    humans, robots, skipped = collect_clips(
+        _robot_path(args, args.motions, "out/robot_motions"),
+        mocap=args.mocap,
+        suite=args.suite,
+        trial_subjects=args.trial_subjects,
+        seed=args.seed,
+        spec=spec,
+    )
     split = split_clips(humans, args.seed)
     add_mirrors(humans, robots)
     pairs = build_pairs(humans, robots, 50.0)
     config = TrainConfig(steps=args.steps, seed=args.seed)
     train_pairs = pairs.subset(with_mirrors(split.train))
-    summary = {"robot": spec.name, "clips": len(split.test) + len(split.train),
-               "train_pairs (with mirrors)": len(train_pairs), "test_clips": list(split.test), "skipped": skipped}
+    summary = {
+        "robot": spec.name,
+        "clips": len(split.test) + len(split.train),
+        "train_pairs (with mirrors)": len(train_pairs),
+        "test_clips": list(split.test),
+        "skipped": skipped,
+    }
     if args.cv_steps:
-        summary["cross_validation"] = cross_validate(train_pairs, split.folds,
-                                                     dataclasses.replace(config, steps=args.cv_steps), run / "cv",
-                                                     spec=spec)
+        summary["cross_validation"] = cross_validate(
+            train_pairs, split.folds, dataclasses.replace(config, steps=args.cv_steps), run / "cv", spec=spec
+        )
     net, history = train(train_pairs, None, config, run / "full", resume=args.resume, spec=spec)
     extra = {"split_test": list(split.test), "split_train": list(split.train), "seed": args.seed, "steps": args.steps}
     save_checkpoint(output, net, extra)
@@ -266,12 +324,16 @@ def _eval(args: argparse.Namespace) -> int:
     write_json_atomic(output, report)
 
     console = Console()
-    table = Table("MPJPE (mm)", *GROUPS, "overall",
-                  title=f"{spec.name}, held-out: {len(test)} clips, {report['frames']} frames")
+    table = Table(
+        "MPJPE (mm)", *GROUPS, "overall", title=f"{spec.name}, held-out: {len(test)} clips, {report['frames']} frames"
+    )
     stage = "limb stage " + "+".join(report["limb_stage"]) if report["limb_stage"] else "raw network"
-    for frame, label in (("world", f"world ({stage})"), ("canonical", f"canonical ({stage})"),
-                         ("world_limb_stage", "world, with LIMB_STAGE"),
-                         ("canonical_limb_stage", "canonical, with LIMB_STAGE")):
+    for frame, label in (
+        ("world", f"world ({stage})"),
+        ("canonical", f"canonical ({stage})"),
+        ("world_limb_stage", "world, with LIMB_STAGE"),
+        ("canonical_limb_stage", "canonical, with LIMB_STAGE"),
+    ):
         row = report[f"mpjpe_{frame}_mm"]
         table.add_row(label, *(f"{row[g]:.1f}" for g in (*GROUPS, "overall")))
     console.print(table)
@@ -279,8 +341,13 @@ def _eval(args: argparse.Namespace) -> int:
     for name, row in report["per_clip"].items():
         world = row["mpjpe_world_mm"]
         worst = max(GROUPS, key=world.get)
-        clips.add_row(name, str(row["frames"]), f"{world['overall']:.1f}",
-                      f"{row['mpjpe_canonical_mm']['overall']:.1f}", f"{worst} {world[worst]:.1f}")
+        clips.add_row(
+            name,
+            str(row["frames"]),
+            f"{world['overall']:.1f}",
+            f"{row['mpjpe_canonical_mm']['overall']:.1f}",
+            f"{worst} {world[worst]:.1f}",
+        )
     console.print(clips)
     if variants:
         ab = Table("ablation (canonical MPJPE mm)", *report["ablation_canonical_mpjpe_mm"])

@@ -40,15 +40,23 @@ class PairSet:
     def subset(self, names) -> "PairSet":
         """The pairs of the named clips (clip indices kept)."""
         keep = np.isin(self.clip, [self.clips.index(n) for n in names])
-        return PairSet(self.bones[keep], self.human_keypoints[keep], self.robot_keypoints[keep], self.joints[keep],
-                       self.tilt[keep], self.clip[keep], self.clips)
+        return PairSet(
+            self.bones[keep],
+            self.human_keypoints[keep],
+            self.robot_keypoints[keep],
+            self.joints[keep],
+            self.tilt[keep],
+            self.clip[keep],
+            self.clips,
+        )
 
     def __len__(self) -> int:
         return len(self.clip)
 
 
-def ground_truth(name: str, human: HumanMotion, folder: Path, fps: float, retargeter=None, spec: RobotSpec = G1
-                 ) -> RobotMotion:
+def ground_truth(
+    name: str, human: HumanMotion, folder: Path, fps: float, retargeter=None, spec: RobotSpec = G1
+) -> RobotMotion:
     """The robot's IK RobotMotion of a clip from `folder/<name>.npz`, solved (and saved there) if absent or stale."""
     path = folder / f"{name}.npz"
     expected = human.resample(fps).num_frames
@@ -146,8 +154,15 @@ def clip_loaders(*, mocap: Path | None, suite: str, trial_subjects: int, seed: i
 
 
 def collect_clips(
-    motions: Path, *, mocap: Path | None = None, suite: str = "eight", trial_subjects: int = 3, seed: int = 0,
-    fps: float = G1.control_rate_hz, use_mocap: bool = True, spec: RobotSpec = G1,
+    motions: Path,
+    *,
+    mocap: Path | None = None,
+    suite: str = "eight",
+    trial_subjects: int = 3,
+    seed: int = 0,
+    fps: float = G1.control_rate_hz,
+    use_mocap: bool = True,
+    spec: RobotSpec = G1,
 ) -> tuple[dict[str, HumanMotion], dict[str, RobotMotion], dict[str, str]]:
     """Every readable clip (suite actions, their sampled trials, shared mocap) with its IK ground truth for the
     robot `spec` from `motions/<name>.npz` (solved and cached there where missing). Returns humans, robots,

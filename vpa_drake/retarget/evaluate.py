@@ -76,17 +76,24 @@ def per_clip(results: dict[str, ClipResult]) -> dict[str, dict]:
     """Per held-out clip: frames and the world / canonical MPJPE (mm) per group, to show which clips carry the error."""
     out = {}
     for name, r in sorted(results.items()):
-        out[name] = {"frames": r.net.num_frames, "mpjpe_world_mm": mpjpe_groups(r.net.keypoints, r.ik.keypoints),
-                     "mpjpe_canonical_mm": mpjpe_groups(canonical_robot(r.net.qpos, r.net.keypoints)[0],
-                                                        canonical_robot(r.ik.qpos, r.ik.keypoints)[0])}
+        out[name] = {
+            "frames": r.net.num_frames,
+            "mpjpe_world_mm": mpjpe_groups(r.net.keypoints, r.ik.keypoints),
+            "mpjpe_canonical_mm": mpjpe_groups(
+                canonical_robot(r.net.qpos, r.net.keypoints)[0], canonical_robot(r.ik.qpos, r.ik.keypoints)[0]
+            ),
+        }
     return out
 
 
 def _mpjpe(motions: list[RobotMotion], truth_world: np.ndarray, truth_canonical: np.ndarray) -> dict[str, dict]:
     """World and canonical (pelvis-relative, heading removed) MPJPE per group of motions vs the IK's keypoints."""
-    return {"world": mpjpe_groups(np.concatenate([m.keypoints for m in motions]), truth_world),
-            "canonical": mpjpe_groups(np.concatenate([canonical_robot(m.qpos, m.keypoints)[0] for m in motions]),
-                                      truth_canonical)}
+    return {
+        "world": mpjpe_groups(np.concatenate([m.keypoints for m in motions]), truth_world),
+        "canonical": mpjpe_groups(
+            np.concatenate([canonical_robot(m.qpos, m.keypoints)[0] for m in motions]), truth_canonical
+        ),
+    }
 
 
 def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict[str, NetRetargeter]) -> dict:
@@ -103,8 +110,9 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
     ablation, ablation_staged = {}, {}
     for name, variant in variants.items():
         ablation[name] = mpjpe_groups(raw_keypoints(variant, bones), canon_ik)["overall"]
-        ablation_staged[name] = mpjpe_groups(NetRetargeter(with_limb_stage(variant.net)).predict(bones)[2],
-                                             canon_ik)["overall"]
+        ablation_staged[name] = mpjpe_groups(NetRetargeter(with_limb_stage(variant.net)).predict(bones)[2], canon_ik)[
+            "overall"
+        ]
     report = {
         "clips": sorted(results),
         "frames": len(bones),
@@ -129,10 +137,13 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
         },
     }
     for method in ("net", "ik"):
-        heights = np.concatenate([sole_heights(getattr(r, method).qpos, getattr(r, method).robot).min(axis=(1, 2))
-                                  for r in results.values()])
-        report["feet"][method] = {"lowest_mm": float(heights.min() * 1e3),
-                                  "frames_below_1cm": int((heights < -0.01).sum())}
+        heights = np.concatenate(
+            [sole_heights(getattr(r, method).qpos, getattr(r, method).robot).min(axis=(1, 2)) for r in results.values()]
+        )
+        report["feet"][method] = {
+            "lowest_mm": float(heights.min() * 1e3),
+            "frames_below_1cm": int((heights < -0.01).sum()),
+        }
     tp = report["throughput_fps"]
     tp["net_over_ik"] = tp["net_batched_forward"] / tp["ik"]
     tp["net_limb_stage_over_ik"] = tp["net_batched_forward_limb_stage"] / tp["ik"]

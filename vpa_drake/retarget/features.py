@@ -17,11 +17,16 @@ from vpa_drake.rotations import quat_to_matrix
 # Keypoint bones compared by BAE (Eq. 1): the eight limb bones and the hip and shoulder lines. Both skeletons
 # have them with the same meaning (the spine and pelvis->hip offsets differ between skeletons by design).
 BAE_BONES: tuple[tuple[str, str], ...] = (
-    ("left_hip", "left_knee"), ("left_knee", "left_ankle"),
-    ("right_hip", "right_knee"), ("right_knee", "right_ankle"),
-    ("left_shoulder", "left_elbow"), ("left_elbow", "left_wrist"),
-    ("right_shoulder", "right_elbow"), ("right_elbow", "right_wrist"),
-    ("right_hip", "left_hip"), ("right_shoulder", "left_shoulder"),
+    ("left_hip", "left_knee"),
+    ("left_knee", "left_ankle"),
+    ("right_hip", "right_knee"),
+    ("right_knee", "right_ankle"),
+    ("left_shoulder", "left_elbow"),
+    ("left_elbow", "left_wrist"),
+    ("right_shoulder", "right_elbow"),
+    ("right_elbow", "right_wrist"),
+    ("right_hip", "left_hip"),
+    ("right_shoulder", "left_shoulder"),
 )
 _KP = {n: i for i, n in enumerate(KEYPOINT_NAMES)}
 BAE_BONE_INDEX = np.array([[_KP[a], _KP[b]] for a, b in BAE_BONES])

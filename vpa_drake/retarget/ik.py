@@ -40,7 +40,11 @@ from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id, quat_ve
 from vpa_drake.retarget.targets import TargetConfig, Targets, make_targets
 from vpa_drake.robots import G1, RobotSpec
 from vpa_drake.robots.spec import (
-    LIMB_BONES, QPOS_ROOT_POS, QPOS_ROOT_QUAT, QVEL_ROOT_ANGULAR_BODY, QVEL_ROOT_LINEAR,
+    LIMB_BONES,
+    QPOS_ROOT_POS,
+    QPOS_ROOT_QUAT,
+    QVEL_ROOT_ANGULAR_BODY,
+    QVEL_ROOT_LINEAR,
 )
 from vpa_drake.sim.plant import parse_robot, qpos_to_drake_order
 
@@ -182,8 +186,10 @@ class IKRetargeter:
             return u / np.linalg.norm(u)
 
         feet = [spec.foot_bodies[s] for s in SIDES]
-        directions = [(spec.limb_bodies[child], in_body(spec.limb_bodies[child], rest_kp[child] - rest_kp[parent]))
-                      for child, parent in LIMB_BONES.items()]
+        directions = [
+            (spec.limb_bodies[child], in_body(spec.limb_bodies[child], rest_kp[child] - rest_kp[parent]))
+            for child, parent in LIMB_BONES.items()
+        ]
         directions += [(b, in_body(b, np.eye(3)[i])) for b in spec.oriented_bodies.values() for i in range(3)]
         directions += [(b, in_body(b, axis)) for b in feet for axis in ([1.0, 0, 0], [0, 0, 1.0])]
         points = [(b, np.zeros(3)) for b in spec.keypoint_bodies.values()]
@@ -191,8 +197,9 @@ class IKRetargeter:
         foot_points += [(b, spheres.centres[s].mean(axis=0)) for b, s in zip(feet, SIDES)]
         terms = points + directions + foot_points
         rotational = [False] * len(points) + [True] * len(directions) + [False] * len(foot_points)
-        layout = TermLayout(np.array([body_id(b, spec) for b, _ in terms]), np.array([a for _, a in terms]),
-                            np.array(rotational))
+        layout = TermLayout(
+            np.array([body_id(b, spec) for b, _ in terms]), np.array([a for _, a in terms]), np.array(rotational)
+        )
         return layout, len(points) + len(directions)
 
     def frame_terms(self, targets: Targets, t: int) -> tuple[np.ndarray, np.ndarray]:
@@ -203,13 +210,21 @@ class IKRetargeter:
         feet = [v for k in range(2) for v in (targets.foot_forward[t, k], np.array([0.0, 0.0, 1.0]))]
         goal = np.concatenate([targets.keypoints[t], targets.bone_dirs[t], *orient, feet])
         nk, nl = targets.keypoints.shape[1], targets.bone_dirs.shape[1]
-        weights = np.concatenate([
-            np.sqrt(2 * (c.position_weight + np.eye(nk)[0] * c.pelvis_weight)),
-            np.full(nl, np.sqrt(c.direction_weight)),
-            np.full(3 * len(self.spec.oriented_bodies), np.sqrt(c.orientation_weight / 2)),
-            np.sqrt([c.foot_heading_weight, c.foot_flat_weight * stance[0],  # flat: stance feet only
-                     c.foot_heading_weight, c.foot_flat_weight * stance[1]]),
-        ])
+        weights = np.concatenate(
+            [
+                np.sqrt(2 * (c.position_weight + np.eye(nk)[0] * c.pelvis_weight)),
+                np.full(nl, np.sqrt(c.direction_weight)),
+                np.full(3 * len(self.spec.oriented_bodies), np.sqrt(c.orientation_weight / 2)),
+                np.sqrt(
+                    [
+                        c.foot_heading_weight,
+                        c.foot_flat_weight * stance[0],  # flat: stance feet only
+                        c.foot_heading_weight,
+                        c.foot_flat_weight * stance[1],
+                    ]
+                ),
+            ]
+        )
         return goal, weights
 
     def _build_program(self) -> None:
@@ -222,13 +237,18 @@ class IKRetargeter:
         n, tracking = len(self._perm), 3 * self._num_tracking
         self._q = ik.q()
         self._slack = prog.NewContinuousVariables(tracking, "s")
-        binding = prog.AddConstraint(self._constraint, np.concatenate([np.zeros(tracking), self._foot_lower]),
-                                     np.concatenate([np.zeros(tracking), self._foot_upper]),
-                                     np.concatenate([self._q, self._slack]), description="tracking and feet")
+        binding = prog.AddConstraint(
+            self._constraint,
+            np.concatenate([np.zeros(tracking), self._foot_lower]),
+            np.concatenate([np.zeros(tracking), self._foot_upper]),
+            np.concatenate([self._q, self._slack]),
+            description="tracking and feet",
+        )
         self._feet = binding.evaluator()
         q_pattern = self._residuals.pattern()[self._rows][:, self._perm]
-        self._feet.SetGradientSparsityPattern([(int(i), int(j)) for i, j in zip(*np.nonzero(q_pattern))]
-                                              + [(i, n + i) for i in range(tracking)])
+        self._feet.SetGradientSparsityPattern(
+            [(int(i), int(j)) for i, j in zip(*np.nonzero(q_pattern))] + [(i, n + i) for i in range(tracking)]
+        )
         self._grad = np.zeros((len(self._rows), n + tracking))  # d(rows)/d(q, s): -I in s, the q block per call
         self._grad[:tracking, n:] = -np.eye(tracking)
         prog.AddQuadraticCost(np.eye(tracking), np.zeros(tracking), self._slack, is_convex=True)
@@ -236,9 +256,11 @@ class IKRetargeter:
         self._prog = prog
         self._snopt = SnoptSolver()
         self._options = SolverOptions()
-        for name, value in (("Major optimality tolerance", self.config.optimality_tolerance),
-                            ("Major feasibility tolerance", self.config.feasibility_tolerance),
-                            ("Verify level", -1)):  # -1: no finite-difference gradient check
+        for name, value in (
+            ("Major optimality tolerance", self.config.optimality_tolerance),
+            ("Major feasibility tolerance", self.config.feasibility_tolerance),
+            ("Verify level", -1),
+        ):  # -1: no finite-difference gradient check
             self._options.SetOption(self._snopt.id(), name, value)
 
     def _residual(self, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -262,20 +284,22 @@ class IKRetargeter:
         values[:m] -= value[n:]
         return InitializeAutoDiff(values, self._grad).ravel()
 
-    def _solve_snopt(self, guess: np.ndarray, start: np.ndarray, lower: np.ndarray, upper: np.ndarray
-                     ) -> tuple[np.ndarray, bool]:
+    def _solve_snopt(
+        self, guess: np.ndarray, start: np.ndarray, lower: np.ndarray, upper: np.ndarray
+    ) -> tuple[np.ndarray, bool]:
         """One SNOPT solve of the program (qpos in and out)."""
         w, q_guess = self.to_drake(self._frame_weights), self.to_drake(guess)
         # (q - g)' W (q - g) = 1/2 q'(2W)q - 2(Wg)'q + g'Wg
         self._temporal.UpdateCoefficients(2 * np.diag(w), -2 * w * q_guess, q_guess @ (w * q_guess))
         zeros = np.zeros(len(self._slack))
         self._feet.set_bounds(np.concatenate([zeros, lower]), np.concatenate([zeros, upper]))
-        initial = np.concatenate([self.to_drake(start), self._residual(start)[0][:len(self._slack)]])
+        initial = np.concatenate([self.to_drake(start), self._residual(start)[0][: len(self._slack)]])
         result = self._snopt.Solve(self._prog, initial, self._options)
         return self.from_drake(result.GetSolution(self._q)), bool(result.is_success())
 
-    def _solve_newton(self, guess: np.ndarray, start: np.ndarray, lower: np.ndarray, upper: np.ndarray
-                      ) -> tuple[np.ndarray, bool]:
+    def _solve_newton(
+        self, guess: np.ndarray, start: np.ndarray, lower: np.ndarray, upper: np.ndarray
+    ) -> tuple[np.ndarray, bool]:
         """SQP on 1/2 |r(q)|^2 + w |q - guess|^2 with the foot rows linearised as inequalities and the joint
         limits as bounds: each step is the exact solution of that QP in the tangent space, with the exact
         Hessian of the Lagrangian (the Gauss-Newton J'J plus the residuals' and active foot rows' curvature)
@@ -321,8 +345,9 @@ class IKRetargeter:
                 hessian = newton + (1e-6 - np.linalg.eigvalsh(newton)[0]) * np.eye(model.nv)
             gradient = jr.T @ values[:m] + 2 * tangent.T @ (w * (q - guess))
             normals = np.vstack([joint_normals, jf[finite_lo], -jf[finite_hi]])
-            bounds = np.concatenate([lo - q[joints], q[joints] - hi, (lower - feet)[finite_lo],
-                                     (feet - upper)[finite_hi]])
+            bounds = np.concatenate(
+                [lo - q[joints], q[joints] - hi, (lower - feet)[finite_lo], (feet - upper)[finite_hi]]
+            )
             solution = solve_qp(hessian + damping * np.diag(np.diag(hessian)), gradient, normals, bounds)
             if solution is None:
                 return q, False
@@ -339,10 +364,10 @@ class IKRetargeter:
                 q, values, jac, feet = trial, trial_values, trial_jac, trial_feet
                 cost, violation = trial_cost, trial_violation
                 # Lagrangian weights of the foot rows: -y on lower-bound rows, +y on upper-bound rows
-                y = multipliers[len(joint_normals):]
+                y = multipliers[len(joint_normals) :]
                 foot_multipliers[:] = 0.0
-                foot_multipliers[finite_lo] -= y[:finite_lo.sum()]
-                foot_multipliers[finite_hi] += y[finite_lo.sum():]
+                foot_multipliers[finite_lo] -= y[: finite_lo.sum()]
+                foot_multipliers[finite_hi] += y[finite_lo.sum() :]
             if converged:
                 return q, violation <= c.feasibility_tolerance
             damping = (damping / 10.0 if damping > 1e-6 else 0.0) if better else max(10.0 * damping, 1e-3)
@@ -359,7 +384,11 @@ class IKRetargeter:
         return out
 
     def solve_frame(
-        self, targets: Targets, t: int, q_guess: np.ndarray, pins: dict[int, np.ndarray],
+        self,
+        targets: Targets,
+        t: int,
+        q_guess: np.ndarray,
+        pins: dict[int, np.ndarray],
         start: np.ndarray | None = None,
     ) -> tuple[np.ndarray, bool]:
         """Solve frame `t` near `q_guess` (qpos; the temporal cost's centre), starting from `start` (default
@@ -377,7 +406,7 @@ class IKRetargeter:
     def sole_xy(self, qpos: np.ndarray, k: int) -> np.ndarray:
         """World xy of foot k's sole centre at qpos."""
         values = self._residual(qpos)[0]
-        return values[len(values) - 4 + 2 * k: len(values) - 2 + 2 * k]
+        return values[len(values) - 4 + 2 * k : len(values) - 2 + 2 * k]
 
     def initial_guess(self, targets: Targets) -> np.ndarray:
         """Default pose at the first frame's pelvis target and heading (qpos)."""
@@ -406,7 +435,7 @@ class IKRetargeter:
                     anchors.pop(k, None)
             guess = q
             # constant-velocity start from the last two solved frames: fewer iterations, same optimum
-            q_start = 2 * q - solved[t - 2] if t >= 2 and ok[t - 2:t].all() else q
+            q_start = 2 * q - solved[t - 2] if t >= 2 and ok[t - 2 : t].all() else q
             q, ok[t] = self.solve_frame(targets, t, guess, anchors, q_start)
             if not ok[t]:  # one retry from a fresh guess before calling the frame failed
                 q, ok[t] = self.solve_frame(targets, t, self.initial_guess(targets) if t == 0 else guess, {})
@@ -422,8 +451,7 @@ class IKRetargeter:
         failed = tuple(int(i) for i in np.flatnonzero(~ok))
         note = f" ({len(failed)} failed frames interpolated)" if failed else ""
         out = RobotMotion.from_qpos(qpos, motion.fps, source=f"ik retarget of {motion.source}{note}", robot=self.spec)
-        report = IKReport(T, motion.fps, failed, ms, targets.scale,
-                          foot_metrics(out.qpos, targets.stance, self.spec))
+        report = IKReport(T, motion.fps, failed, ms, targets.scale, foot_metrics(out.qpos, targets.stance, self.spec))
         return out, report
 
 

@@ -21,11 +21,15 @@ from vpa_drake.robots import G1, RobotSpec
 from vpa_drake.robots.spec import KEYPOINT_NAMES, SIDES
 
 # limb -> the three keypoints (root, middle, end) whose two bones its chain aligns.
-LIMB_KEYPOINTS: dict[str, tuple[str, str, str]] = {"leg": ("hip", "knee", "ankle"), "arm": ("shoulder", "elbow", "wrist")}
+LIMB_KEYPOINTS: dict[str, tuple[str, str, str]] = {
+    "leg": ("hip", "knee", "ankle"),
+    "arm": ("shoulder", "elbow", "wrist"),
+}
 
 
-def limb_chains(spec: RobotSpec = G1) -> dict[str, tuple[tuple[tuple[str, ...], tuple[tuple[str, str, tuple[str, str]],
-                                                                                     ...]], ...]]:
+def limb_chains(
+    spec: RobotSpec = G1,
+) -> dict[str, tuple[tuple[tuple[str, ...], tuple[tuple[str, str, tuple[str, str]], ...]], ...]]:
     """limb -> per side (the four joints it moves (spec.limb_chains), the two bones it aligns as (parent keypoint,
     child keypoint, human bone (spec.human_keypoints))). The chains share no joint and no aligned keypoint."""
     out = {}
@@ -71,8 +75,14 @@ LIMB_STAGE = LimbStageConfig(limbs=("leg", "arm"))
 class LimbStage(torch.nn.Module):
     """The stage's tables (non-persistent buffers: checkpoints hold only the network) and its forward pass."""
 
-    def __init__(self, config: LimbStageConfig, fk: RobotForwardKinematics, joint_mid: torch.Tensor,
-                 joint_half: torch.Tensor, spec: RobotSpec = G1):
+    def __init__(
+        self,
+        config: LimbStageConfig,
+        fk: RobotForwardKinematics,
+        joint_mid: torch.Tensor,
+        joint_half: torch.Tensor,
+        spec: RobotSpec = G1,
+    ):
         """`joint_mid`, `joint_half` (J,): the joint limits as the network holds them (mid +- half)."""
         super().__init__()
         from vpa_drake.retarget.targets import robot_rest
@@ -103,17 +113,22 @@ class LimbStage(torch.nn.Module):
         rest, bone_index = robot_rest(spec).keypoints, {b: i for i, b in enumerate(HUMAN_BONES)}
         child = [[kp_index[b] for _, b, _ in aligned] for _, aligned in chains]
         tables = {
-            "joint_index": torch.tensor(joints), "parent": torch.tensor([tree.parents[row[0]] for row in bodies]),
+            "joint_index": torch.tensor(joints),
+            "parent": torch.tensor([tree.parents[row[0]] for row in bodies]),
             "root": torch.tensor([kp_index[aligned[0][0]] for _, aligned in chains]),
             "bone": torch.tensor([[bone_index[h] for _, _, h in aligned] for _, aligned in chains]),
-            "length": torch.tensor([[float(np.linalg.norm(rest[b] - rest[a])) for a, b, _ in aligned]
-                                    for _, aligned in chains], dtype=torch.float32),
-            "moved_kp": torch.tensor([k for k, _, _ in moved]), "moved_chain": torch.tensor([c for _, c, _ in moved]),
+            "length": torch.tensor(
+                [[float(np.linalg.norm(rest[b] - rest[a])) for a, b, _ in aligned] for _, aligned in chains],
+                dtype=torch.float32,
+            ),
+            "moved_kp": torch.tensor([k for k, _, _ in moved]),
+            "moved_chain": torch.tensor([c for _, c, _ in moved]),
             "moved_slot": torch.tensor([s for _, _, s in moved]),
             # position in `moved` of each chain's two aligned keypoints, and the joint slots that move them
             "child_moved": torch.tensor([[[k for k, _, _ in moved].index(kp) for kp in row] for row in child]),
-            "child_mask": torch.tensor([[[float(s <= slot_of[kp][1]) for s in range(4)] for kp in row]
-                                        for row in child]),
+            "child_mask": torch.tensor(
+                [[[float(s <= slot_of[kp][1]) for s in range(4)] for kp in row] for row in child]
+            ),
         }
         bodies_t = torch.tensor(bodies)
         tables |= {name: getattr(fk, name)[bodies_t] for name in ("rest", "rest_k", "rest_k2", "offsets")}
@@ -125,37 +140,49 @@ class LimbStage(torch.nn.Module):
         for name, value in tables.items():
             self.register_buffer(name, value, persistent=False)
 
-    def _chain_frames(self, q: torch.Tensor, rot: torch.Tensor, pos: torch.Tensor
-                      ) -> tuple[torch.Tensor, torch.Tensor]:
+    def _chain_frames(self, q: torch.Tensor, rot: torch.Tensor, pos: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Chain joint angles (B, C, 4) from parent frames (B, C, 3, 3), (B, C, 3) -> body frames (B, C, 4, ...)."""
         sin, one_minus_cos = torch.sin(q)[..., None, None], 1.0 - torch.cos(q)[..., None, None]
         rots, poss = [], []
         for s in range(q.shape[-1]):
             pos = pos + (rot @ self.offsets[:, s, :, None])[..., 0]
-            rot = rot @ hinge_rotation(self.rest[:, s], self.rest_k[:, s], self.rest_k2[:, s], sin[:, :, s],
-                                       one_minus_cos[:, :, s])
+            rot = rot @ hinge_rotation(
+                self.rest[:, s], self.rest_k[:, s], self.rest_k2[:, s], sin[:, :, s], one_minus_cos[:, :, s]
+            )
             rots.append(rot)
             poss.append(pos)
         return torch.stack(rots, dim=2), torch.stack(poss, dim=2)
 
-    def forward(self, bones: torch.Tensor, joints: torch.Tensor, pelvis_rotation: torch.Tensor,
-                rots: torch.Tensor, poss: torch.Tensor, keypoints: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def forward(
+        self,
+        bones: torch.Tensor,
+        joints: torch.Tensor,
+        pelvis_rotation: torch.Tensor,
+        rots: torch.Tensor,
+        poss: torch.Tensor,
+        keypoints: torch.Tensor,
+    ) -> tuple[torch.Tensor, torch.Tensor]:
         """Canonical bone directions (B, 20, 3), the network's joints (B, J), pelvis rotation (B, 3, 3), its FK
         frames (B, nbody, 3, 3), (B, nbody, 3) and keypoints (B, 14, 3) -> aligned joints and keypoints."""
         batch, chains = len(joints), len(self.joint_index)
         target = keypoints[:, self.root, None] + torch.cumsum(
-            bones.reshape(batch, -1, 3)[:, self.bone] * self.length[:, :, None], dim=2)  # (B, C, 2, 3)
+            bones.reshape(batch, -1, 3)[:, self.bone] * self.length[:, :, None], dim=2
+        )  # (B, C, 2, 3)
         all_rots = torch.cat([rots, pelvis_rotation[:, None]], dim=1)  # parent index -1: the pelvis
         all_poss = torch.cat([poss, torch.zeros_like(poss[:, :1])], dim=1)
         anchor_body = self.bodies[self.moved_chain, self.moved_slot]
-        offset = (all_rots[:, anchor_body].transpose(-1, -2)
-                  @ (keypoints[:, self.moved_kp] - all_poss[:, anchor_body])[..., None])[..., 0]  # (B, M, 3)
+        offset = (
+            all_rots[:, anchor_body].transpose(-1, -2)
+            @ (keypoints[:, self.moved_kp] - all_poss[:, anchor_body])[..., None]
+        )[..., 0]  # (B, M, 3)
         q = joints[:, self.joint_index]
         damping = self.config.damping * torch.eye(q.shape[-1], dtype=joints.dtype)
         for step in range(self.config.iterations + 1):
             chain_rots, chain_poss = self._chain_frames(q, all_rots[:, self.parent], all_poss[:, self.parent])
-            moved = chain_poss[:, self.moved_chain, self.moved_slot] + (
-                chain_rots[:, self.moved_chain, self.moved_slot] @ offset[..., None])[..., 0]  # (B, M, 3)
+            moved = (
+                chain_poss[:, self.moved_chain, self.moved_slot]
+                + (chain_rots[:, self.moved_chain, self.moved_slot] @ offset[..., None])[..., 0]
+            )  # (B, M, 3)
             if step == self.config.iterations:
                 break
             x = moved[:, self.child_moved]  # (B, C, 2, 3)

@@ -28,8 +28,10 @@ def joint_mirror(spec: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
     """(index of each joint's mirror joint, sign) in spec.joint_names order: the kinds in spec.mirror_negated
     (rotations about the x or z axis) change sign, the rest keep it."""
     index = spec.joint_index
-    return (np.array([index[_swap(n)] for n in spec.joint_names]),
-            np.array([-1.0 if joint_kind(n) in spec.mirror_negated else 1.0 for n in spec.joint_names]))
+    return (
+        np.array([index[_swap(n)] for n in spec.joint_names]),
+        np.array([-1.0 if joint_kind(n) in spec.mirror_negated else 1.0 for n in spec.joint_names]),
+    )
 
 
 def mirror_human(motion: HumanMotion) -> HumanMotion:

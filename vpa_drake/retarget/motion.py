@@ -18,7 +18,13 @@ from vpa_drake.fileio import save_npz_atomic
 from vpa_drake.robots import G1, ROBOTS, RobotSpec
 from vpa_drake.robots.spec import KEYPOINT_NAMES, QPOS_ROOT_QUAT
 from vpa_drake.validation import (
-    check_fps, check_frames, check_real_array, check_robot_plausible, check_scalar, check_text, load_npz,
+    check_fps,
+    check_frames,
+    check_real_array,
+    check_robot_plausible,
+    check_scalar,
+    check_text,
+    load_npz,
 )
 
 
@@ -82,8 +88,9 @@ class RobotMotion:
         if self.qvel.shape != (t, 6 + joints):
             raise InputError(f"{what}: qvel must have shape ({t}, {6 + joints}), got {self.qvel.shape}")
         if self.keypoints.shape != (t, len(KEYPOINT_NAMES), 3):
-            raise InputError(f"{what}: keypoints must have shape ({t}, {len(KEYPOINT_NAMES)}, 3), "
-                             f"got {self.keypoints.shape}")
+            raise InputError(
+                f"{what}: keypoints must have shape ({t}, {len(KEYPOINT_NAMES)}, 3), got {self.keypoints.shape}"
+            )
         for name in ("qvel", "keypoints"):
             if not np.isfinite(getattr(self, name)).all():
                 raise InputError(f"{what}: {name} holds NaN or inf")
@@ -114,8 +121,11 @@ class RobotMotion:
         names = check_text(data["joint_names"], f"{path}: joint_names")
         if names != robot.joint_names:
             other = next((s.name for s in ROBOTS.values() if s.joint_names == names), None)
-            raise InputError(f"{path}: a motion of the {other}, not the {robot.name}" if other else
-                             f"{path}: joint_names differ from the {robot.name}'s (another robot or order)")
+            raise InputError(
+                f"{path}: a motion of the {other}, not the {robot.name}"
+                if other
+                else f"{path}: joint_names differ from the {robot.name}'s (another robot or order)"
+            )
         if check_text(data["keypoint_names"], f"{path}: keypoint_names") != KEYPOINT_NAMES:
             raise InputError(f"{path}: keypoint_names differ from the 14 retargeting keypoints")
         arrays = {k: check_real_array(data[k], f"{path}: {k}") for k in ("qpos", "qvel", "keypoints")}
@@ -128,8 +138,9 @@ class RobotMotion:
 def _check_qpos(qpos: np.ndarray, what: str, robot: RobotSpec) -> None:
     """Raise InputError naming the problem if qpos is not (T>0, 7 + J) and finite with unit-ish quaternions."""
     if qpos.ndim != 2 or qpos.shape[1] != len(robot.qpos_names):
-        raise InputError(f"{what}: qpos must have shape (T, {len(robot.qpos_names)}) for the {robot.name}, "
-                         f"got {qpos.shape}")
+        raise InputError(
+            f"{what}: qpos must have shape (T, {len(robot.qpos_names)}) for the {robot.name}, got {qpos.shape}"
+        )
     if qpos.shape[0] == 0:
         raise InputError(f"{what}: the motion has no frames")
     if not np.isfinite(qpos).all():

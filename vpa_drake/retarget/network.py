@@ -41,6 +41,7 @@ from vpa_drake.validation import load_torch
 
 DEFAULT_WEIGHTS = G1.retarget_weights  # relative to vpa_drake.paths.models_dir(); a robot's: spec.retarget_weights
 
+
 @dataclass(frozen=True)
 class NetConfig:
     """Architecture and loss choices; where the paper is ambiguous the choice is stated here.
@@ -99,10 +100,12 @@ def _tilt_matrix_torch(tilt: torch.Tensor) -> torch.Tensor:
     roll, pitch = tilt[:, 0], tilt[:, 1]
     cr, sr, cp, sp = torch.cos(roll), torch.sin(roll), torch.cos(pitch), torch.sin(pitch)
     zero, one = torch.zeros_like(roll), torch.ones_like(roll)
-    rx = torch.stack([torch.stack([one, zero, zero], -1), torch.stack([zero, cr, -sr], -1),
-                      torch.stack([zero, sr, cr], -1)], -2)
-    ry = torch.stack([torch.stack([cp, zero, sp], -1), torch.stack([zero, one, zero], -1),
-                      torch.stack([-sp, zero, cp], -1)], -2)
+    rx = torch.stack(
+        [torch.stack([one, zero, zero], -1), torch.stack([zero, cr, -sr], -1), torch.stack([zero, sr, cr], -1)], -2
+    )
+    ry = torch.stack(
+        [torch.stack([cp, zero, sp], -1), torch.stack([zero, one, zero], -1), torch.stack([-sp, zero, cp], -1)], -2
+    )
     return ry @ rx
 
 
@@ -126,8 +129,11 @@ class RetargetNet(nn.Module):
         for name, size in (("human", HUMAN_FEATURES), ("robot", ROBOT_FEATURES)):
             self.register_buffer(f"{name}_mean", torch.zeros(size))
             self.register_buffer(f"{name}_std", torch.ones(size))
-        self.stage = (LimbStage(config.limb_stage, self.fk, self.joint_mid, self.joint_half, spec)
-                      if config.limb_stage.limbs else None)
+        self.stage = (
+            LimbStage(config.limb_stage, self.fk, self.joint_mid, self.joint_half, spec)
+            if config.limb_stage.limbs
+            else None
+        )
 
     def set_normalisation(self, bones: torch.Tensor, keypoints: torch.Tensor) -> None:
         """Standardise the encoders' inputs with the training set's per-feature mean and std."""
@@ -189,8 +195,10 @@ def load_net(path: str | os.PathLike | None = None, robot: RobotSpec | None = No
 
     path = Path(path) if path is not None else models_dir() / (robot or G1).retarget_weights
     if not path.is_file():
-        raise InputError(f"{path}: no retargeting network checkpoint for the {(robot or G1).name} (train one with "
-                         "`vpa train-retargeter`, or retarget by IK)")
+        raise InputError(
+            f"{path}: no retargeting network checkpoint for the {(robot or G1).name} (train one with "
+            "`vpa train-retargeter`, or retarget by IK)"
+        )
     payload = load_torch(path, "retargeting network checkpoint")
     try:
         spec = get_robot(str(payload.get("robot", G1.name))) if isinstance(payload, dict) else G1
@@ -249,8 +257,9 @@ def with_limb_stage(net: RetargetNet, stage: LimbStageConfig = LIMB_STAGE) -> Re
     return staged.eval()
 
 
-def load_retargeter(path: str | os.PathLike | None = None, *, limb_stage: bool = False,
-                    robot: RobotSpec | None = None) -> NetRetargeter:
+def load_retargeter(
+    path: str | os.PathLike | None = None, *, limb_stage: bool = False, robot: RobotSpec | None = None
+) -> NetRetargeter:
     """The network retargeter from a checkpoint (default: `robot`'s committed weights, the G1's
     models/retarget/retarget_net.pt if None), with `LIMB_STAGE` when `limb_stage`."""
     net = load_net(path, robot)[0]

@@ -27,8 +27,9 @@ def write_preview(motion: RobotMotion, human: HumanMotion, path: str | os.PathLi
     builder = DiagramBuilder()
     puppet = AddRobotPuppet(builder, spec=motion.robot)
     qpos = motion.qpos[:frames]
-    traj = (PiecewisePolynomial.FirstOrderHold(times, qpos.T) if frames > 1
-            else PiecewisePolynomial(qpos[0].reshape(-1, 1)))
+    traj = (
+        PiecewisePolynomial.FirstOrderHold(times, qpos.T) if frames > 1 else PiecewisePolynomial(qpos[0].reshape(-1, 1))
+    )
     source = builder.AddSystem(TrajectorySource(traj))
     builder.Connect(source.get_output_port(), puppet.qpos_input)
     meshcat = make_meshcat()

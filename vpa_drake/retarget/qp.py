@@ -13,8 +13,14 @@ from __future__ import annotations
 import numpy as np
 
 
-def solve_qp(hessian: np.ndarray, gradient: np.ndarray, normals: np.ndarray, bounds: np.ndarray,
-             tolerance: float = 1e-10, max_steps: int = 200) -> tuple[np.ndarray, np.ndarray] | None:
+def solve_qp(
+    hessian: np.ndarray,
+    gradient: np.ndarray,
+    normals: np.ndarray,
+    bounds: np.ndarray,
+    tolerance: float = 1e-10,
+    max_steps: int = 200,
+) -> tuple[np.ndarray, np.ndarray] | None:
     """(x (n,), multipliers (m,)) of min 1/2 x'Hx + g'x s.t. normals @ x >= bounds (Hx + g = normals' y,
     y >= 0, zero on inactive rows), or None if infeasible (or the step limit is reached). hessian (n, n)
     positive definite, normals (m, n), bounds (m,); rows may be linearly dependent (a dependent row only

@@ -85,8 +85,9 @@ class Residuals:
         out[:, self.spec.qpos_joints] = chain[:, self.spec.qvel_joints]
         return np.repeat(out, 3, axis=0)
 
-    def evaluate(self, qpos: np.ndarray, targets: np.ndarray, sqrt_weights: np.ndarray, *, velocity: bool = False
-                 ) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(
+        self, qpos: np.ndarray, targets: np.ndarray, sqrt_weights: np.ndarray, *, velocity: bool = False
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(values (3n,), Jacobian) at `qpos` for per-term targets (n, 3) and weights (n,). The Jacobian is with
         respect to qpos (3n, 7 + J), or with `velocity` to MuJoCo's qvel (3n, 6 + J: world-frame root velocity,
         body-frame angular velocity, joints; the tangent that mj_integratePos steps along)."""

@@ -95,8 +95,10 @@ def robot_rest(spec: RobotSpec = G1) -> RobotRest:
     qpos[0, 3] = 1.0
     kp = keypoints_from_qpos(qpos, spec)[0]
     rest = {name: kp[i] for i, name in enumerate(KEYPOINT_NAMES)}
-    legs = [np.linalg.norm(rest[f"{s}_knee"] - rest[f"{s}_hip"])
-            + np.linalg.norm(rest[f"{s}_ankle"] - rest[f"{s}_knee"]) for s in SIDES]
+    legs = [
+        np.linalg.norm(rest[f"{s}_knee"] - rest[f"{s}_hip"]) + np.linalg.norm(rest[f"{s}_ankle"] - rest[f"{s}_knee"])
+        for s in SIDES
+    ]
     ankle_height = float(rest["left_ankle"][2] - sole_heights(qpos, spec)[0, 0].min())
     return RobotRest(rest, float(np.mean(legs)), ankle_height)
 

@@ -65,8 +65,9 @@ def _cross_matrix(axis: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
-def hinge_rotation(rest: torch.Tensor, rest_k: torch.Tensor, rest_k2: torch.Tensor, sin: torch.Tensor,
-                   one_minus_cos: torch.Tensor) -> torch.Tensor:
+def hinge_rotation(
+    rest: torch.Tensor, rest_k: torch.Tensor, rest_k2: torch.Tensor, sin: torch.Tensor, one_minus_cos: torch.Tensor
+) -> torch.Tensor:
     """A body's local rotation at joint angle q: rest @ (I + sin(q) K + (1 - cos(q)) K^2) (Rodrigues, K = the
     axis cross matrix), from the precomputed rest, rest @ K and rest @ K^2."""
     return rest + sin * rest_k + one_minus_cos * rest_k2
@@ -83,32 +84,44 @@ class RobotForwardKinematics(torch.nn.Module):
         # Local rotation of body i: rest @ (I + sin(q) K + (1 - cos(q)) K^2) (Rodrigues; K = axis cross matrix),
         # stored as rest, rest @ K and rest @ K^2 so a forward pass is three broadcast terms per body.
         k = np.array([_cross_matrix(a) for a in tree.axes])
-        for name, value in (("offsets", tree.offsets), ("rest", tree.rotations), ("rest_k", tree.rotations @ k),
-                            ("rest_k2", tree.rotations @ k @ k)):
+        for name, value in (
+            ("offsets", tree.offsets),
+            ("rest", tree.rotations),
+            ("rest_k", tree.rotations @ k),
+            ("rest_k2", tree.rotations @ k @ k),
+        ):
             self.register_buffer(name, torch.tensor(value, dtype=torch.float32))
         position = {n: i for i, n in enumerate(tree.names)}
         self.keypoints = [-1 if b == spec.root_body else position[b] for b in spec.keypoint_bodies.values()]
 
-    def frames(self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None = None
-               ) -> tuple[torch.Tensor, torch.Tensor]:
+    def frames(
+        self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None = None
+    ) -> tuple[torch.Tensor, torch.Tensor]:
         """World rotations (B, nbody, 3, 3) and origins (B, nbody, 3) of the bodies below the pelvis
         (`kinematic_tree()` order); the pelvis is at the origin with `pelvis_rotation` (default identity)."""
         rots, poss = self._chain(joints, pelvis_rotation)
         return torch.stack(rots, dim=1), torch.stack(poss, dim=1)
 
-    def _chain(self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None
-               ) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
+    def _chain(
+        self, joints: torch.Tensor, pelvis_rotation: torch.Tensor | None
+    ) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
         """Per body, its world rotation (B, 3, 3) and origin (B, 3), root to leaves."""
         batch = joints.shape[0]
-        root_r = pelvis_rotation if pelvis_rotation is not None else torch.eye(3, dtype=joints.dtype).expand(
-            batch, 3, 3)
+        root_r = (
+            pelvis_rotation if pelvis_rotation is not None else torch.eye(3, dtype=joints.dtype).expand(batch, 3, 3)
+        )
         root_p = torch.zeros(batch, 3, dtype=joints.dtype)
         sin, one_minus_cos = torch.sin(joints)[:, :, None, None], 1.0 - torch.cos(joints)[:, :, None, None]
         rots, poss = [], []
         for i, (parent, joint) in enumerate(zip(self.parents, self.joints)):
             pr, pp = (root_r, root_p) if parent < 0 else (rots[parent], poss[parent])
-            local = self.rest[i] if joint < 0 else hinge_rotation(
-                self.rest[i], self.rest_k[i], self.rest_k2[i], sin[:, joint], one_minus_cos[:, joint])
+            local = (
+                self.rest[i]
+                if joint < 0
+                else hinge_rotation(
+                    self.rest[i], self.rest_k[i], self.rest_k2[i], sin[:, joint], one_minus_cos[:, joint]
+                )
+            )
             rots.append(pr @ local)
             poss.append(pp + pr @ self.offsets[i])
         return rots, poss

@@ -60,12 +60,16 @@ def losses(net: RetargetNet, data: dict[str, torch.Tensor], index: torch.Tensor,
     z_h = net.encode_human(bones)
     z_r = net.encode_robot(rkp)
     j_rec, t_rec, k_rec = net.decode(z_r)
-    l2 = reconstruction(k_rec, rkp, c.length_unit_m) + c.joint_weight * (((j_rec - joints) ** 2).mean(-1).mean()
-                                                                           + ((t_rec - tilt) ** 2).mean(-1).mean())
+    l2 = reconstruction(k_rec, rkp, c.length_unit_m) + c.joint_weight * (
+        ((j_rec - joints) ** 2).mean(-1).mean() + ((t_rec - tilt) ** 2).mean(-1).mean()
+    )
     j_ret, t_ret, k_ret = net.decode(z_h)
     if c.paired_reconstruction:
-        l2 = l2 + reconstruction(k_ret, rkp, c.length_unit_m) + c.joint_weight * (
-            ((j_ret - joints) ** 2).mean(-1).mean() + ((t_ret - tilt) ** 2).mean(-1).mean())
+        l2 = (
+            l2
+            + reconstruction(k_ret, rkp, c.length_unit_m)
+            + c.joint_weight * (((j_ret - joints) ** 2).mean(-1).mean() + ((t_ret - tilt) ** 2).mean(-1).mean())
+        )
     l3 = latent_consistency(z_h, net.encode_robot(k_ret))
 
     other = torch.randint(0, n, (len(index),), generator=gen)
@@ -122,8 +126,14 @@ def train(
         start, history = int(state["step"]), list(state["history"])
     writer = SummaryWriter(str(run_dir))
     net.train()
-    bar = tqdm(range(start, config.steps), desc=f"train {run_dir.name}", unit="step", disable=not progress,
-               initial=start, total=config.steps)
+    bar = tqdm(
+        range(start, config.steps),
+        desc=f"train {run_dir.name}",
+        unit="step",
+        disable=not progress,
+        initial=start,
+        total=config.steps,
+    )
     for step in bar:
         index = torch.randint(0, len(train_pairs), (config.batch,), generator=gen)
         terms = losses(net, data, index, gen)
@@ -140,8 +150,17 @@ def train(
             history.append({"step": done, "val_mpjpe_mm": mpjpe_mm(net, val_pairs)})
             writer.add_scalar("val/mpjpe_mm", history[-1]["val_mpjpe_mm"], done)
         if done % config.checkpoint_every == 0 or done == config.steps:
-            save_checkpoint(ckpt, net, {"optimizer": opt.state_dict(), "scheduler": sched.state_dict(),
-                                        "generator": gen.get_state(), "step": done, "history": history})
+            save_checkpoint(
+                ckpt,
+                net,
+                {
+                    "optimizer": opt.state_dict(),
+                    "scheduler": sched.state_dict(),
+                    "generator": gen.get_state(),
+                    "step": done,
+                    "history": history,
+                },
+            )
     writer.close()
     return net.eval(), history
 
@@ -149,22 +168,39 @@ def train(
 def ablations(config: TrainConfig) -> dict[str, TrainConfig]:
     """The paper's Table 7 variants: the full loss and L1, L2 or L3 removed (weight 0)."""
     w = config.net.weights
-    variants = {"full": w, "no_L1": dataclasses.replace(w, triplet=0.0),
-                "no_L2": dataclasses.replace(w, reconstruction=0.0), "no_L3": dataclasses.replace(w, latent=0.0)}
+    variants = {
+        "full": w,
+        "no_L1": dataclasses.replace(w, triplet=0.0),
+        "no_L2": dataclasses.replace(w, reconstruction=0.0),
+        "no_L3": dataclasses.replace(w, latent=0.0),
+    }
     return {k: dataclasses.replace(config, net=dataclasses.replace(config.net, weights=v)) for k, v in variants.items()}
 
 
-def cross_validate(pairs: PairSet, folds: tuple[tuple[str, ...], ...], config: TrainConfig, run_dir: str | Path,
-                   *, progress: bool = True, spec: RobotSpec = G1) -> dict:
+def cross_validate(
+    pairs: PairSet,
+    folds: tuple[tuple[str, ...], ...],
+    config: TrainConfig,
+    run_dir: str | Path,
+    *,
+    progress: bool = True,
+    spec: RobotSpec = G1,
+) -> dict:
     """k-fold CV over clip folds: train on k-1 folds (with their mirrored copies), MPJPE on the held fold's
     original clips, of the raw network and with the limb stage; mean and std over folds."""
     raw, staged = [], []
     for k, held in enumerate(folds):
         rest = with_mirrors([n for f in folds if f is not held for n in f])
-        net, hist = train(pairs.subset(rest), pairs.subset(held), config, Path(run_dir) / f"fold{k}",
-                          progress=progress, spec=spec)
+        net, hist = train(
+            pairs.subset(rest), pairs.subset(held), config, Path(run_dir) / f"fold{k}", progress=progress, spec=spec
+        )
         raw.append(hist[-1]["val_mpjpe_mm"])
         staged.append(mpjpe_mm(net, pairs.subset(held), stage=True))
-    return {"fold_mpjpe_mm": raw, "mean_mm": float(np.mean(raw)), "std_mm": float(np.std(raw)),
-            "fold_mpjpe_limb_stage_mm": staged, "limb_stage_mean_mm": float(np.mean(staged)),
-            "limb_stage_std_mm": float(np.std(staged))}
+    return {
+        "fold_mpjpe_mm": raw,
+        "mean_mm": float(np.mean(raw)),
+        "std_mm": float(np.std(raw)),
+        "fold_mpjpe_limb_stage_mm": staged,
+        "limb_stage_mean_mm": float(np.mean(staged)),
+        "limb_stage_std_mm": float(np.std(staged)),
+    }

@@ -14,8 +14,12 @@ from __future__ import annotations
 from vpa_drake.lazy import lazy_exports
 
 _EXPORTS = {
-    "EnvConfig": "config", "TrainConfig": "config", "load_config": "config",
-    "TrackingEnv": "env", "MotionLibrary": "motion_lib",
-    "load_policy": "export", "export_policy": "export",
+    "EnvConfig": "config",
+    "TrainConfig": "config",
+    "load_config": "config",
+    "TrackingEnv": "env",
+    "MotionLibrary": "motion_lib",
+    "load_policy": "export",
+    "export_policy": "export",
 }
 __getattr__, __all__ = lazy_exports(__name__, _EXPORTS)

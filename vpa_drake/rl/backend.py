@@ -65,23 +65,50 @@ class PhysicsState:
 def add_env_sensors(spec: mujoco.MjSpec) -> None:
     """Add the sensors the env reads: keypoint body positions, foot velocities, actuator torques."""
     for name, body in robot.KEYPOINT_BODIES.items():
-        spec.add_sensor(name=KEYPOINT_SENSOR + name, type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
-                        objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=body)
+        spec.add_sensor(
+            name=KEYPOINT_SENSOR + name,
+            type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
+            objtype=mujoco.mjtObj.mjOBJ_XBODY,
+            objname=body,
+        )
     for body in FEET:
-        spec.add_sensor(name=FOOT_VEL_SENSOR + body, type=mujoco.mjtSensor.mjSENS_FRAMELINVEL,
-                        objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=body)
+        spec.add_sensor(
+            name=FOOT_VEL_SENSOR + body,
+            type=mujoco.mjtSensor.mjSENS_FRAMELINVEL,
+            objtype=mujoco.mjtObj.mjOBJ_XBODY,
+            objname=body,
+        )
     for joint in robot.JOINT_NAMES:
-        spec.add_sensor(name="tau_" + joint, type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
-                        objtype=mujoco.mjtObj.mjOBJ_ACTUATOR, objname=joint.removesuffix("_joint"))
+        spec.add_sensor(
+            name="tau_" + joint,
+            type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
+            objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
+            objname=joint.removesuffix("_joint"),
+        )
     for side, body in robot.FOOT_BODIES.items():
-        spec.body(body).add_site(name=f"{side}_sole_zone", type=mujoco.mjtGeom.mjGEOM_BOX,
-                                 size=list(SOLE_ZONE_HALF_SIZE), pos=list(SOLE_ZONE_CENTRE), group=5)
-        spec.add_sensor(name=FOOT_FORCE_SENSOR + side, type=mujoco.mjtSensor.mjSENS_TOUCH,
-                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{side}_sole_zone")
+        spec.body(body).add_site(
+            name=f"{side}_sole_zone",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=list(SOLE_ZONE_HALF_SIZE),
+            pos=list(SOLE_ZONE_CENTRE),
+            group=5,
+        )
+        spec.add_sensor(
+            name=FOOT_FORCE_SENSOR + side,
+            type=mujoco.mjtSensor.mjSENS_TOUCH,
+            objtype=mujoco.mjtObj.mjOBJ_SITE,
+            objname=f"{side}_sole_zone",
+        )
     for arm, body in ARM_DISTANCE_PAIRS:
-        spec.add_sensor(name=f"dist_{arm}_{body}", type=mujoco.mjtSensor.mjSENS_GEOMDIST,
-                        objtype=mujoco.mjtObj.mjOBJ_BODY, objname=arm, reftype=mujoco.mjtObj.mjOBJ_BODY, refname=body,
-                        cutoff=ARM_DISTANCE_CUTOFF_M)
+        spec.add_sensor(
+            name=f"dist_{arm}_{body}",
+            type=mujoco.mjtSensor.mjSENS_GEOMDIST,
+            objtype=mujoco.mjtObj.mjOBJ_BODY,
+            objname=arm,
+            reftype=mujoco.mjtObj.mjOBJ_BODY,
+            refname=body,
+            cutoff=ARM_DISTANCE_CUTOFF_M,
+        )
 
 
 _NK = len(robot.KEYPOINT_NAMES)
@@ -123,8 +150,12 @@ class BatchedBackend:
         self._qpos = slice(1, 1 + self.base.nq)
         self._qvel = slice(1 + self.base.nq, 1 + self.base.nq + self.base.nv)
         self._robot_bodies = np.arange(1, self.base.nbody)  # every body but the world
-        self._palms = np.array([mujoco.mj_name2id(self.base, mujoco.mjtObj.mjOBJ_BODY, robot.KEYPOINT_BODIES[f"{s}_wrist"])
-                                for s in ("left", "right")])
+        self._palms = np.array(
+            [
+                mujoco.mj_name2id(self.base, mujoco.mjtObj.mjOBJ_BODY, robot.KEYPOINT_BODIES[f"{s}_wrist"])
+                for s in ("left", "right")
+            ]
+        )
 
     @property
     def state(self) -> PhysicsState:
@@ -165,22 +196,36 @@ class BatchedBackend:
 
     def add_root_velocity(self, env_ids: np.ndarray, delta: np.ndarray) -> None:
         """A push: add `delta` (len(env_ids), 3) m/s to the root linear velocity of envs `env_ids`."""
-        self.full[env_ids, self._qvel.start:self._qvel.start + 3] += delta
+        self.full[env_ids, self._qvel.start : self._qvel.start + 3] += delta
 
-    def _draw(self, friction: np.ndarray, mass_scale: np.ndarray, kp_scale: np.ndarray, kd_scale: np.ndarray,
-              strength: np.ndarray, payload_kg: np.ndarray) -> ModelDraw:
+    def _draw(
+        self,
+        friction: np.ndarray,
+        mass_scale: np.ndarray,
+        kp_scale: np.ndarray,
+        kd_scale: np.ndarray,
+        strength: np.ndarray,
+        payload_kg: np.ndarray,
+    ) -> ModelDraw:
         """The randomised field values (arguments as `randomize`'s): one formula for every backend."""
         n, b = len(friction), self._robot_bodies
         mass = np.repeat(self.base.body_mass[None], n, axis=0)
         inertia = np.repeat(self.base.body_inertia[None], n, axis=0)
         mass[:, b] = self.base.body_mass[b] * mass_scale
         inertia[:, b] = self.base.body_inertia[b] * mass_scale[:, :, None]
-        mass[:, self._palms] += np.asarray(payload_kg)[:, None] / 2  # a point mass at each wrist body's origin, near the palm
+        mass[:, self._palms] += (
+            np.asarray(payload_kg)[:, None] / 2
+        )  # a point mass at each wrist body's origin, near the palm
         kp0 = self.base.actuator_gainprm[:, 0]
         kd0 = -self.base.actuator_biasprm[:, 2]
-        return ModelDraw(friction=np.asarray(friction, dtype=np.float64), body_mass=mass, body_inertia=inertia,
-                         kp=kp0 * kp_scale, kd=kd0 * kd_scale,
-                         forcerange=self.base.actuator_forcerange * strength[:, :, None])
+        return ModelDraw(
+            friction=np.asarray(friction, dtype=np.float64),
+            body_mass=mass,
+            body_inertia=inertia,
+            kp=kp0 * kp_scale,
+            kd=kd0 * kd_scale,
+            forcerange=self.base.actuator_forcerange * strength[:, :, None],
+        )
 
 
 class MujocoBackend(BatchedBackend):
@@ -200,8 +245,15 @@ class MujocoBackend(BatchedBackend):
         `latency_substeps` (N,) an env keeps its previous targets for that many physics steps first."""
         self._set_targets(ctrl, latency_substeps)
         self.pool.rollout(
-            self.models, self.datas, self.full, self._control, nstep=self.substeps, initial_warmstart=self.warmstart,
-            state=self._out_state, sensordata=self._out_sensors, control_spec=mujoco.mjtState.mjSTATE_CTRL.value,
+            self.models,
+            self.datas,
+            self.full,
+            self._control,
+            nstep=self.substeps,
+            initial_warmstart=self.warmstart,
+            state=self._out_state,
+            sensordata=self._out_sensors,
+            control_spec=mujoco.mjtState.mjSTATE_CTRL.value,
             skip_checks=True,
         )
         self.full[:] = self._out_state[:, -1]
@@ -220,8 +272,16 @@ class MujocoBackend(BatchedBackend):
             self.sensors[i] = data.sensordata
             self.foot_force_mean[i] = data.sensordata[SENSOR_FOOT_FORCE]
 
-    def randomize(self, env_ids: np.ndarray, friction: np.ndarray, mass_scale: np.ndarray,
-                  kp_scale: np.ndarray, kd_scale: np.ndarray, strength: np.ndarray, payload_kg: np.ndarray) -> None:
+    def randomize(
+        self,
+        env_ids: np.ndarray,
+        friction: np.ndarray,
+        mass_scale: np.ndarray,
+        kp_scale: np.ndarray,
+        kd_scale: np.ndarray,
+        strength: np.ndarray,
+        payload_kg: np.ndarray,
+    ) -> None:
         """Per-env floor/foot friction, link-mass scale (per body), PD gain scale and motor strength (effort-limit
         scale) per joint, and a payload (kg) split between the two palms.
 

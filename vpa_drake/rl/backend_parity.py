@@ -45,8 +45,15 @@ def _mirror(candidate: BatchedBackend, env: TrackingEnv) -> None:
     candidate.hold(env.backend.ctrl)
 
 
-def compare_backends(cfg: EnvConfig, candidate_cfg: EnvConfig, motions: list[RobotMotion], policy: Policy,
-                     steps: int, seed: int = 0, checkpoints: tuple[int, ...] = ()) -> dict:
+def compare_backends(
+    cfg: EnvConfig,
+    candidate_cfg: EnvConfig,
+    motions: list[RobotMotion],
+    policy: Policy,
+    steps: int,
+    seed: int = 0,
+    checkpoints: tuple[int, ...] = (),
+) -> dict:
     """Run `policy` for `steps` control steps in the env on cfg's backend (no resets, no pushes) and replay them on
     candidate_cfg's backend; {step_<quantity>: max over steps and envs, free_<quantity>: max over envs at the
     last step, free_<quantity>_at: {step: value} for `checkpoints`}.
@@ -82,5 +89,8 @@ def compare_backends(cfg: EnvConfig, candidate_cfg: EnvConfig, motions: list[Rob
         env.close()
         stepped.close()
         free.close()
-    return {**{f"step_{q}": v for q, v in step_max.items()}, **{f"free_{q}": free_at[q][steps] for q in QUANTITIES},
-            **{f"free_{q}_at": free_at[q] for q in QUANTITIES}}
+    return {
+        **{f"step_{q}": v for q, v in step_max.items()},
+        **{f"free_{q}": free_at[q][steps] for q in QUANTITIES},
+        **{f"free_{q}_at": free_at[q] for q in QUANTITIES},
+    }

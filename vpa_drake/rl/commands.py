@@ -12,11 +12,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `train`, `track` and `export-onnx` commands."""
     train = subparsers.add_parser("train", help="train the tracking teacher (PPO) or student (DAgger)")
     kinds = train.add_subparsers(dest="kind", metavar="KIND", required=True)
-    for kind, text in (("teacher", "PPO teacher with privileged observations"),
-                       ("student", "DAgger student distilled from a teacher checkpoint")):
+    for kind, text in (
+        ("teacher", "PPO teacher with privileged observations"),
+        ("student", "DAgger student distilled from a teacher checkpoint"),
+    ):
         p = kinds.add_parser(kind, help=text)
-        p.add_argument("--config", required=True, help="training YAML (see vpa_drake/rl/config.py); several "
-                       "processes: torchrun --nproc-per-node N -m vpa_drake.cli train ...")
+        p.add_argument(
+            "--config",
+            required=True,
+            help="training YAML (see vpa_drake/rl/config.py); several "
+            "processes: torchrun --nproc-per-node N -m vpa_drake.cli train ...",
+        )
         p.add_argument("--resume", action="store_true", help="continue from RUN_DIR/latest.pt")
         p.add_argument("--max-iterations", type=NONNEGATIVE_COUNT, help="override the config's total iterations")
         p.add_argument("--run-dir", help="override the config's run_dir")
@@ -25,24 +31,37 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     curves = kinds.add_parser("curves", help="plot a run's learning curves as PNG")
     curves.add_argument("run_dir", help="a run folder holding progress.jsonl")
     curves.add_argument("--output", required=True, help="PNG path (e.g. docs/training/teacher_curves.png)")
-    curves.add_argument("--heldout", nargs="+", default=None,
-                        help="instead: `vpa verify --suite heldout` output folders of the run's policies over time; "
-                             "plots pass rate and MPJPE against samples")
+    curves.add_argument(
+        "--heldout",
+        nargs="+",
+        default=None,
+        help="instead: `vpa verify --suite heldout` output folders of the run's policies over time; "
+        "plots pass rate and MPJPE against samples",
+    )
     curves.set_defaults(func=_curves)
 
-    track = subparsers.add_parser("track", help="track a RobotMotion clip with a policy in a simulator",
-                                  description="Exit status 0 when every clip is tracked to its end, 1 when one is not, "
-                                              "2 bad input.")
+    track = subparsers.add_parser(
+        "track",
+        help="track a RobotMotion clip with a policy in a simulator",
+        description="Exit status 0 when every clip is tracked to its end, 1 when one is not, 2 bad input.",
+    )
     track.add_argument("--policy", required=True, help="policy file (.onnx, or an older .pt, with its .json metadata)")
-    track.add_argument("--motion", required=True, nargs="+",
-                       help="RobotMotion .npz (or peer G1 reference .npz); several: one folder each + summary.json")
+    track.add_argument(
+        "--motion",
+        required=True,
+        nargs="+",
+        help="RobotMotion .npz (or peer G1 reference .npz); several: one folder each + summary.json",
+    )
     track.add_argument("--simulator", choices=["mujoco"], default="mujoco")
     track.add_argument("--output", required=True, help="output folder for metrics.json (replaced as a whole when done)")
     track.set_defaults(func=_track)
 
-    convert = subparsers.add_parser("export-onnx", help="convert a TorchScript policy (.pt + .json) to ONNX",
-                                    description="Convert an older TorchScript policy to ONNX (+ .json beside it): "
-                                                "same weights, same metadata, also in the model's metadata_props.")
+    convert = subparsers.add_parser(
+        "export-onnx",
+        help="convert a TorchScript policy (.pt + .json) to ONNX",
+        description="Convert an older TorchScript policy to ONNX (+ .json beside it): "
+        "same weights, same metadata, also in the model's metadata_props.",
+    )
     convert.add_argument("--policy", required=True, help="TorchScript policy file (.pt with its .json metadata)")
     convert.add_argument("-o", "--output", required=True, help="ONNX file to write (its .json is written beside it)")
     convert.set_defaults(func=_export_onnx)
@@ -66,8 +85,10 @@ def _train(args: argparse.Namespace) -> int:
     torch.set_num_threads(cfg.torch_threads)
     progress = train(cfg, args.kind, resume=args.resume, show_progress=not args.no_progress)
     if os.environ.get("RANK", "0") == "0":  # under torchrun: one line, from the rank that wrote the checkpoint
-        print(f"{args.kind}: iteration {progress['iteration']}, {progress['samples']} samples, "
-              f"{progress['wall_s']:.0f} s; checkpoint {cfg.run_dir}/latest.pt")
+        print(
+            f"{args.kind}: iteration {progress['iteration']}, {progress['samples']} samples, "
+            f"{progress['wall_s']:.0f} s; checkpoint {cfg.run_dir}/latest.pt"
+        )
     return 0
 
 
@@ -117,7 +138,9 @@ def _track(args: argparse.Namespace) -> int:
     if len(args.motion) > 1:
         print(json.dumps(summary, indent=1))
         return verdict_exit(summary["completed"], summary["clips"])
-    print(json.dumps({k: metrics[k] for k in ("mpjpe_mm", "mpjpe_root_relative_mm", "success", "fell_at_s", "run_check")}))
+    print(
+        json.dumps({k: metrics[k] for k in ("mpjpe_mm", "mpjpe_root_relative_mm", "success", "fell_at_s", "run_check")})
+    )
     return verdict_exit(int(metrics["success"]), 1)
 
 

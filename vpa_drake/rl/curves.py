@@ -38,11 +38,17 @@ def milestones(run_dir: str | Path, window: int = 10) -> list[dict]:
     rows = [r for r in _rows(run_dir) if r.get("episode_length_s") is not None]
     out, k = [], 0
     for i in range(len(rows)):
-        recent = [r["episode_length_s"] for r in rows[max(0, i - window + 1): i + 1]]
+        recent = [r["episode_length_s"] for r in rows[max(0, i - window + 1) : i + 1]]
         mean = sum(recent) / len(recent)
         while k < len(EPISODE_LENGTH_MILESTONES_S) and mean >= EPISODE_LENGTH_MILESTONES_S[k]:
-            out.append({"episode_length_s": EPISODE_LENGTH_MILESTONES_S[k], "iteration": rows[i]["iteration"],
-                        "samples": rows[i]["samples"], "wall_min": round(rows[i]["wall_s"] / 60, 1)})
+            out.append(
+                {
+                    "episode_length_s": EPISODE_LENGTH_MILESTONES_S[k],
+                    "iteration": rows[i]["iteration"],
+                    "samples": rows[i]["samples"],
+                    "wall_min": round(rows[i]["wall_s"] / 60, 1),
+                }
+            )
             k += 1
     return out
 
@@ -81,9 +87,16 @@ def heldout_points(report_dirs: list[str | Path]) -> list[dict]:
             raise InputError(f"{folder}: no report.json (make one with vpa verify --suite heldout)")
         report = json.loads(path.read_text())
         s = report["summary"]
-        points.append({"samples": report.get("policy_training", {}).get("samples"), "pass_rate": s["passed"] / s["actions"],
-                       "mpjpe_mm": s["drake_mean_mpjpe_mm"], "mpjpe_root_relative_mm": s["drake_mean_mpjpe_root_relative_mm"],
-                       "policy": report["policy"], "folder": str(folder)})
+        points.append(
+            {
+                "samples": report.get("policy_training", {}).get("samples"),
+                "pass_rate": s["passed"] / s["actions"],
+                "mpjpe_mm": s["drake_mean_mpjpe_mm"],
+                "mpjpe_root_relative_mm": s["drake_mean_mpjpe_root_relative_mm"],
+                "policy": report["policy"],
+                "folder": str(folder),
+            }
+        )
     return sorted((p for p in points if p["samples"] is not None), key=lambda p: p["samples"])
 
 

@@ -64,8 +64,9 @@ def init(device: str) -> Ranks:
     world_size = int(os.environ.get("WORLD_SIZE", "1"))
     if world_size == 1:
         return Ranks()
-    ranks = Ranks(rank=int(os.environ["RANK"]), local_rank=int(os.environ.get("LOCAL_RANK", "0")),
-                  world_size=world_size)
+    ranks = Ranks(
+        rank=int(os.environ["RANK"]), local_rank=int(os.environ.get("LOCAL_RANK", "0")), world_size=world_size
+    )
     cuda = device.startswith("cuda")
     if cuda:
         torch.cuda.set_device(ranks.local_rank)

@@ -32,9 +32,15 @@ _FLAT_ANKLE_HEIGHT_M = -(robot.SOLE_SPHERES[0][2] - robot.SOLE_SPHERE_RADIUS)
 class TrackingEnv:
     """N G1s tracking reference clips. `step(actions)` -> (obs, rewards, dones, extras) as rsl_rl expects."""
 
-    def __init__(self, cfg: EnvConfig, motions: list[RobotMotion], seed: int = 0,
-                 backend: BatchedBackend | None = None, groups: tuple[str, ...] = O.ALL_GROUPS,
-                 clip_groups: list[int] | None = None) -> None:
+    def __init__(
+        self,
+        cfg: EnvConfig,
+        motions: list[RobotMotion],
+        seed: int = 0,
+        backend: BatchedBackend | None = None,
+        groups: tuple[str, ...] = O.ALL_GROUPS,
+        clip_groups: list[int] | None = None,
+    ) -> None:
         """`clip_groups`: each motion's index into `cfg.shares` (-1: the rest; default: all), as
         `clips.load_training_clips` gives them."""
         self.cfg = cfg
@@ -59,14 +65,20 @@ class TrackingEnv:
         if unknown:
             raise ValueError(f"unknown observation groups {unknown} (known: {list(O.ALL_GROUPS)})")
         self.groups = tuple(groups)  # the observation groups step() returns (fewer: less work per step)
-        self.history = O.ProprioHistory(n, max((O.HISTORY_FRAMES[g] for g in groups if g in O.HISTORY_FRAMES),
-                                               default=1))
+        self.history = O.ProprioHistory(
+            n, max((O.HISTORY_FRAMES[g] for g in groups if g in O.HISTORY_FRAMES), default=1)
+        )
         # Evaluation turns this off to see the final state of an episode instead of the next one's start.
         self.auto_reset = True
-        self.dr = {"friction": torch.ones(n), "mass_scale": torch.ones(n, nb),
-                   "kp_scale": torch.ones(n, self.num_actions), "kd_scale": torch.ones(n, self.num_actions),
-                   "strength": torch.ones(n, self.num_actions), "payload_kg": torch.zeros(n),
-                   "latency_substeps": torch.zeros(n)}
+        self.dr = {
+            "friction": torch.ones(n),
+            "mass_scale": torch.ones(n, nb),
+            "kp_scale": torch.ones(n, self.num_actions),
+            "kd_scale": torch.ones(n, self.num_actions),
+            "strength": torch.ones(n, self.num_actions),
+            "payload_kg": torch.zeros(n),
+            "latency_substeps": torch.zeros(n),
+        }
         self._noise = O.proprio_noise_scale() * cfg.randomization.obs_noise * float(cfg.randomization.enabled)
         self.sampler = StartSampler(self.lib, cfg.sampling, clip_groups, tuple(cfg.shares.values()))
         self._reset(torch.arange(n))
@@ -92,8 +104,14 @@ class TrackingEnv:
         if push:
             self.history.push(proprio)
         self.history.reset(reset_ids, proprio[reset_ids])
-        out = {g: self.history.flat(O.HISTORY_FRAMES[g]) if g in O.HISTORY_FRAMES
-               else proprio if g == "proprioception" else O.observe(g, x) for g in self.groups}
+        out = {
+            g: self.history.flat(O.HISTORY_FRAMES[g])
+            if g in O.HISTORY_FRAMES
+            else proprio
+            if g == "proprioception"
+            else O.observe(g, x)
+            for g in self.groups
+        }
         return TensorDict(out, batch_size=[self.num_envs])
 
     def get_observations(self) -> TensorDict:
@@ -120,20 +138,26 @@ class TrackingEnv:
         rc = self.cfg.randomization
         if rc.enabled:
             self.dr["friction"][ids] = self._rand(k, low=rc.friction[0], high=rc.friction[1])
-            for key, rng in (("mass_scale", rc.link_mass_scale), ("kp_scale", rc.kp_scale), ("kd_scale", rc.kd_scale),
-                             ("strength", rc.motor_strength)):
+            for key, rng in (
+                ("mass_scale", rc.link_mass_scale),
+                ("kp_scale", rc.kp_scale),
+                ("kd_scale", rc.kd_scale),
+                ("strength", rc.motor_strength),
+            ):
                 self.dr[key][ids] = self._rand(k, self.dr[key].shape[1], low=rng[0], high=rng[1])
             self.dr["payload_kg"][ids] = self._rand(k, low=rc.hand_payload_kg[0], high=rc.hand_payload_kg[1])
             physics_dt = self.dt / self.backend.substeps
             self.dr["latency_substeps"][ids] = torch.floor(
-                self._rand(k, low=rc.latency_s[0], high=rc.latency_s[1]) / physics_dt + 0.5)
+                self._rand(k, low=rc.latency_s[0], high=rc.latency_s[1]) / physics_dt + 0.5
+            )
             self._apply_randomization(ids)
         self.backend.set_state(ids.numpy(), ref.qpos.double().numpy(), ref.qvel.double().numpy())
 
     def _apply_randomization(self, ids: torch.Tensor) -> None:
         d = {key: v[ids].double().numpy() for key, v in self.dr.items()}
-        self.backend.randomize(ids.numpy(), d["friction"], d["mass_scale"], d["kp_scale"], d["kd_scale"],
-                               d["strength"], d["payload_kg"])
+        self.backend.randomize(
+            ids.numpy(), d["friction"], d["mass_scale"], d["kp_scale"], d["kd_scale"], d["strength"], d["payload_kg"]
+        )
 
     def _push(self) -> None:
         rc = self.cfg.randomization
@@ -156,29 +180,54 @@ class TrackingEnv:
         self.episode_length_buf += 1
         r = self._robot()
         qpos, qvel, kp = r.qpos, r.qvel, r.keypoints
-        fails = failures(qpos[:, robot.QPOS_ROOT_POS], qpos[:, robot.QPOS_ROOT_QUAT], kp, ref.root_pos,
-                         ref.root_quat, ref.keypoints, self.cfg.terminations)
+        fails = failures(
+            qpos[:, robot.QPOS_ROOT_POS],
+            qpos[:, robot.QPOS_ROOT_QUAT],
+            kp,
+            ref.root_pos,
+            ref.root_quat,
+            ref.keypoints,
+            self.cfg.terminations,
+        )
         terminated = torch.stack(list(fails.values())).any(0)
         time_out = (self.time >= self.lib.duration[self.clip] - 0.5 * self.dt) | (
-            self.episode_length_buf >= self.max_episode_length)
+            self.episode_length_buf >= self.max_episode_length
+        )
         time_out &= ~terminated
-        terms = compute_terms(RewardInputs(
-            joint_pos=qpos[:, robot.QPOS_JOINTS], ref_joint_pos=ref.joint_pos, keypoints=kp,
-            ref_keypoints=ref.keypoints, root_lin_vel=qvel[:, robot.QVEL_ROOT_LINEAR],
-            ref_root_lin_vel=ref.root_lin_vel, root_quat=qpos[:, robot.QPOS_ROOT_QUAT], ref_root_quat=ref.root_quat,
-            contact=loaded_now(r.foot_force, robot.BODY_WEIGHT_N),
-            ref_contact=ref.stance, foot_vel=r.foot_vel, foot_force_mean=r.foot_force_mean,
-            ankle_height=kp[:, _ANKLES, 2] - _FLAT_ANKLE_HEIGHT_M, action=action,
-            prev_action=self.prev_action, torque=r.torque, arm_distance=r.arm_distance, terminated=terminated,
-        ), self.cfg.reward_scales, self.limits)
+        terms = compute_terms(
+            RewardInputs(
+                joint_pos=qpos[:, robot.QPOS_JOINTS],
+                ref_joint_pos=ref.joint_pos,
+                keypoints=kp,
+                ref_keypoints=ref.keypoints,
+                root_lin_vel=qvel[:, robot.QVEL_ROOT_LINEAR],
+                ref_root_lin_vel=ref.root_lin_vel,
+                root_quat=qpos[:, robot.QPOS_ROOT_QUAT],
+                ref_root_quat=ref.root_quat,
+                contact=loaded_now(r.foot_force, robot.BODY_WEIGHT_N),
+                ref_contact=ref.stance,
+                foot_vel=r.foot_vel,
+                foot_force_mean=r.foot_force_mean,
+                ankle_height=kp[:, _ANKLES, 2] - _FLAT_ANKLE_HEIGHT_M,
+                action=action,
+                prev_action=self.prev_action,
+                torque=r.torque,
+                arm_distance=r.arm_distance,
+                terminated=terminated,
+            ),
+            self.cfg.reward_scales,
+            self.limits,
+        )
         reward = total_reward(terms, self.cfg.reward_weights, self.dt)
         self.prev_action = action
         dones = terminated | time_out
         self.sampler.record(self.clip, self.time, terminated)
-        logged = {**{f"/reward/{k}": v for k, v in terms.items()},
-                  **{f"/termination/{k}": v for k, v in fails.items()},
-                  "/metrics/keypoint_error_m": (kp - ref.keypoints).norm(dim=-1).mean(-1),
-                  "/metrics/joint_error_rad": (qpos[:, robot.QPOS_JOINTS] - ref.joint_pos).abs().mean(-1)}
+        logged = {
+            **{f"/reward/{k}": v for k, v in terms.items()},
+            **{f"/termination/{k}": v for k, v in fails.items()},
+            "/metrics/keypoint_error_m": (kp - ref.keypoints).norm(dim=-1).mean(-1),
+            "/metrics/joint_error_rad": (qpos[:, robot.QPOS_JOINTS] - ref.joint_pos).abs().mean(-1),
+        }
         log = dict(zip(logged, torch.stack([v.float() for v in logged.values()]).mean(1).tolist()))
         self._push()
         reset_ids = torch.nonzero(dones).flatten() if self.auto_reset else torch.zeros(0, dtype=torch.long)
@@ -189,13 +238,21 @@ class TrackingEnv:
     # ----- exact resume -----
     def state_dict(self) -> dict:
         """Everything needed to continue bit-for-bit: physics state, buffers, randomisation, generator."""
-        return {"full": self._full.clone(), "sensors": self._sensors.clone(), "clip": self.clip.clone(),
-                "time": self.time.clone(), "episode_length": self.episode_length_buf.clone(),
-                "prev_action": self.prev_action.clone(), "history": self.history.buffer.clone(),
-                "dr": {k: v.clone() for k, v in self.dr.items()}, "generator": self.gen.get_state(),
-                "sampler": self.sampler.state_dict(), "ctrl": torch.from_numpy(self.backend.ctrl.copy()),
-                "clip_frames": self.lib.num_frames.clone(),
-                "obs": {k: v.clone() for k, v in self._obs.items()}}
+        return {
+            "full": self._full.clone(),
+            "sensors": self._sensors.clone(),
+            "clip": self.clip.clone(),
+            "time": self.time.clone(),
+            "episode_length": self.episode_length_buf.clone(),
+            "prev_action": self.prev_action.clone(),
+            "history": self.history.buffer.clone(),
+            "dr": {k: v.clone() for k, v in self.dr.items()},
+            "generator": self.gen.get_state(),
+            "sampler": self.sampler.state_dict(),
+            "ctrl": torch.from_numpy(self.backend.ctrl.copy()),
+            "clip_frames": self.lib.num_frames.clone(),
+            "obs": {k: v.clone() for k, v in self._obs.items()},
+        }
 
     def same_clips(self, state: dict) -> bool:
         """Whether `state` (a `state_dict()`) was saved over the same clips (count and lengths) as this env's."""

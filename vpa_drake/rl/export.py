@@ -34,8 +34,14 @@ from vpa_drake.validation import MAX_ACTION_SCALE, check_input_file, check_numbe
 
 FORMAT = "vpa-drake-policy/1"
 INPUT_NAME, OUTPUT_NAME = "obs", "actions"  # the ONNX graph's input and output
-_ORT_LOAD_ERRORS = (ort_errors.InvalidProtobuf, ort_errors.InvalidGraph, ort_errors.InvalidArgument,
-                    ort_errors.NoSuchFile, ort_errors.NotImplemented, ort_errors.Fail)
+_ORT_LOAD_ERRORS = (
+    ort_errors.InvalidProtobuf,
+    ort_errors.InvalidGraph,
+    ort_errors.InvalidArgument,
+    ort_errors.NoSuchFile,
+    ort_errors.NotImplemented,
+    ort_errors.Fail,
+)
 
 
 def metadata(kind: str, input_groups: tuple[str, ...], action_scale: float, training: dict) -> dict:
@@ -67,9 +73,15 @@ def export_policy(module: torch.nn.Module, meta: dict, path: str | Path) -> None
     if path.suffix != ".onnx":
         raise InputError(f"{path}: a policy is exported as .onnx")
     example = torch.zeros(2, sum(meta["input_sizes"]))  # batch 2: torch.export would specialise a batch of 1
-    program = torch.onnx.export(module.cpu().eval(), (example,), dynamo=True, verbose=False,
-                                input_names=[INPUT_NAME], output_names=[OUTPUT_NAME],
-                                dynamic_shapes=({0: torch.export.Dim("batch")},))
+    program = torch.onnx.export(
+        module.cpu().eval(),
+        (example,),
+        dynamo=True,
+        verbose=False,
+        input_names=[INPUT_NAME],
+        output_names=[OUTPUT_NAME],
+        dynamic_shapes=({0: torch.export.Dim("batch")},),
+    )
     _write(program.model_proto, meta, path)
 
 
@@ -194,10 +206,16 @@ def _load_onnx(path: Path, meta: dict, threads: int) -> OnnxPolicy:
         if not same:
             raise InputError(f"{path}: metadata_props {key!r} disagrees with {path.with_suffix('.json').name}")
     inputs, outputs = session.get_inputs(), session.get_outputs()
-    if [i.name for i in inputs] != [INPUT_NAME] or inputs[0].shape[1:] != [sum(meta["input_sizes"])] \
-            or [o.name for o in outputs] != [OUTPUT_NAME] or outputs[0].shape[1:] != [robot.NUM_JOINTS]:
-        raise InputError(f"{path}: the graph is not {INPUT_NAME} (N, {sum(meta['input_sizes'])}) -> "
-                         f"{OUTPUT_NAME} (N, {robot.NUM_JOINTS})")
+    if (
+        [i.name for i in inputs] != [INPUT_NAME]
+        or inputs[0].shape[1:] != [sum(meta["input_sizes"])]
+        or [o.name for o in outputs] != [OUTPUT_NAME]
+        or outputs[0].shape[1:] != [robot.NUM_JOINTS]
+    ):
+        raise InputError(
+            f"{path}: the graph is not {INPUT_NAME} (N, {sum(meta['input_sizes'])}) -> "
+            f"{OUTPUT_NAME} (N, {robot.NUM_JOINTS})"
+        )
     return OnnxPolicy(session, meta)
 
 
@@ -217,8 +235,10 @@ def _check_network(policy: Policy, path: Path) -> None:
     try:
         out = policy(torch.zeros(1, size))
     except Exception as err:  # noqa: BLE001 - TorchScript and onnxruntime raise their own error types
-        raise InputError(f"{path}: the network does not take the metadata's {size} observation values "
-                         f"({short_error(err, last_line=True)})") from None
+        raise InputError(
+            f"{path}: the network does not take the metadata's {size} observation values "
+            f"({short_error(err, last_line=True)})"
+        ) from None
     if not isinstance(out, torch.Tensor) or tuple(out.shape) != (1, robot.NUM_JOINTS):
         shape = tuple(out.shape) if isinstance(out, torch.Tensor) else type(out).__name__
         raise InputError(f"{path}: the network gives {shape} per observation, not {robot.NUM_JOINTS} joint outputs")

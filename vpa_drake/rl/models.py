@@ -35,7 +35,7 @@ class ShortHistoryEncoder(nn.Module):
 
     def forward(self, history: torch.Tensor) -> torch.Tensor:
         """history (N, H, d) with H >= frames, oldest first."""
-        return self.merge(self.per_frame(history[:, -self.frames:]).flatten(1))
+        return self.merge(self.per_frame(history[:, -self.frames :]).flatten(1))
 
 
 class HistoryEncoder(nn.Module):
@@ -60,8 +60,9 @@ class Latent(nn.Module):
     Input column order is the model's group order (TEACHER_GROUPS or STUDENT_GROUPS).
     """
 
-    def __init__(self, normalizer: nn.Module, sizes: list[int], history: nn.Module,
-                 privileged: nn.Module | None) -> None:
+    def __init__(
+        self, normalizer: nn.Module, sizes: list[int], history: nn.Module, privileged: nn.Module | None
+    ) -> None:
         super().__init__()
         self.normalizer = normalizer
         self.sizes = sizes
@@ -84,14 +85,24 @@ class _EncodedModel(MLPModel):
 
     groups: tuple[str, ...] = ()
 
-    def __init__(self, obs, obs_groups, obs_set, output_dim, latent_dim: int = 32,
-                 hidden_dims=(256, 256, 256), activation: str = "elu", obs_normalization: bool = True,
-                 distribution_cfg: dict | None = None) -> None:
+    def __init__(
+        self,
+        obs,
+        obs_groups,
+        obs_set,
+        output_dim,
+        latent_dim: int = 32,
+        hidden_dims=(256, 256, 256),
+        activation: str = "elu",
+        obs_normalization: bool = True,
+        distribution_cfg: dict | None = None,
+    ) -> None:
         if tuple(obs_groups[obs_set]) != self.groups:
             raise ValueError(f"{type(self).__name__} needs obs_groups[{obs_set!r}] = {list(self.groups)}")
         self._latent_width = self.head_width(latent_dim)
-        super().__init__(obs, obs_groups, obs_set, output_dim, hidden_dims, activation, obs_normalization,
-                         distribution_cfg)
+        super().__init__(
+            obs, obs_groups, obs_set, output_dim, hidden_dims, activation, obs_normalization, distribution_cfg
+        )
         sizes = [obs[g].shape[-1] for g in self.groups]
         self.latent = Latent(self.obs_normalizer, sizes, *self._encoders(latent_dim))
 
@@ -129,8 +140,10 @@ class TeacherActor(_EncodedModel):
 
     def _encoders(self, latent_dim: int) -> tuple[nn.Module, nn.Module | None]:
         d = O.GROUP_SIZES["privileged"]
-        return (ShortHistoryEncoder(O.GROUP_SIZES["proprioception"]),
-                nn.Sequential(nn.Linear(d, 64), nn.ELU(), nn.Linear(64, latent_dim)))
+        return (
+            ShortHistoryEncoder(O.GROUP_SIZES["proprioception"]),
+            nn.Sequential(nn.Linear(d, 64), nn.ELU(), nn.Linear(64, latent_dim)),
+        )
 
 
 class Student(_EncodedModel):
@@ -153,8 +166,9 @@ class ExportedPolicy(nn.Module):
         super().__init__()
         self.latent = copy.deepcopy(model.latent)
         self.mlp = copy.deepcopy(model.mlp)
-        self.out = (model.distribution.as_deterministic_output_module() if model.distribution is not None
-                    else nn.Identity())
+        self.out = (
+            model.distribution.as_deterministic_output_module() if model.distribution is not None else nn.Identity()
+        )
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """x (N, obs_dim) -> actions (N, 23)."""
@@ -175,8 +189,13 @@ def exported_policy(kind: str, state: dict[str, torch.Tensor], source) -> Export
     model_class = MODELS[kind]
     head_width = state["mlp.0.weight"].shape[1] if "mlp.0.weight" in state else 0
     obs = TensorDict({g: torch.zeros(1, O.group_size(g)) for g in model_class.groups}, batch_size=[1])
-    model = model_class(obs, {"policy": list(model_class.groups)}, "policy", robot.NUM_JOINTS,
-                        latent_dim=max(head_width - model_class.head_width(0), 1))
+    model = model_class(
+        obs,
+        {"policy": list(model_class.groups)},
+        "policy",
+        robot.NUM_JOINTS,
+        latent_dim=max(head_width - model_class.head_width(0), 1),
+    )
     module = model.export_module()
     try:
         module.load_state_dict(state, strict=True)

@@ -48,9 +48,15 @@ class MotionLibrary:
         self.sources = [m.source for m in motions]
         f32 = lambda a: torch.as_tensor(np.concatenate(a), dtype=torch.float32)  # noqa: E731
         # One row per frame: qpos (30), qvel (29), keypoints (42), stance (2): two gathers serve a whole frame.
-        self.table = torch.cat((f32([m.qpos for m in motions]), f32([m.qvel for m in motions]),
-                                f32([m.keypoints.reshape(m.num_frames, -1) for m in motions]),
-                                f32([reference_stance(m.qpos, m.fps) for m in motions])), dim=1)
+        self.table = torch.cat(
+            (
+                f32([m.qpos for m in motions]),
+                f32([m.qvel for m in motions]),
+                f32([m.keypoints.reshape(m.num_frames, -1) for m in motions]),
+                f32([reference_stance(m.qpos, m.fps) for m in motions]),
+            ),
+            dim=1,
+        )
         self.num_frames = torch.tensor([m.num_frames for m in motions])
         self.start = torch.cumsum(self.num_frames, 0) - self.num_frames
         self.fps = torch.tensor([m.fps for m in motions], dtype=torch.float32)
@@ -72,8 +78,11 @@ class MotionLibrary:
         root_quat = quat.nlerp(row_a[:, robot.QPOS_ROOT_QUAT], row_b[:, robot.QPOS_ROOT_QUAT], frac)
         qvel = row[:, 30:59]
         return MotionFrame(
-            root_pos=row[:, robot.QPOS_ROOT_POS], root_quat=root_quat, joint_pos=row[:, robot.QPOS_JOINTS],
-            root_lin_vel=qvel[:, robot.QVEL_ROOT_LINEAR], root_ang_vel=qvel[:, robot.QVEL_ROOT_ANGULAR_BODY],
+            root_pos=row[:, robot.QPOS_ROOT_POS],
+            root_quat=root_quat,
+            joint_pos=row[:, robot.QPOS_JOINTS],
+            root_lin_vel=qvel[:, robot.QVEL_ROOT_LINEAR],
+            root_ang_vel=qvel[:, robot.QVEL_ROOT_ANGULAR_BODY],
             joint_vel=qvel[:, robot.QVEL_JOINTS],
             keypoints=row[:, 59:101].reshape(-1, len(robot.KEYPOINT_NAMES), 3),
             stance=torch.where((frac < 0.5)[:, None], row_a[:, _STANCE], row_b[:, _STANCE]) > 0.5,

@@ -17,13 +17,20 @@ def control_substeps(physics: MujocoPhysics, spec: RobotSpec = G1) -> int:
     ratio = spec.control_period_s / physics.time_step
     substeps = int(round(ratio))
     if substeps < 1 or abs(ratio - substeps) > 1e-9:
-        raise ValueError(f"time_step {physics.time_step} s does not divide the control period {spec.control_period_s} s")
+        raise ValueError(
+            f"time_step {physics.time_step} s does not divide the control period {spec.control_period_s} s"
+        )
     return substeps
 
 
 def load_model(
-    physics: MujocoPhysics, *, friction: float = 1.0, kp_scale: float = 1.0, kd_scale: float = 1.0,
-    edit: Callable[[mujoco.MjSpec], None] | None = None, spec: RobotSpec = G1,
+    physics: MujocoPhysics,
+    *,
+    friction: float = 1.0,
+    kp_scale: float = 1.0,
+    kd_scale: float = 1.0,
+    edit: Callable[[mujoco.MjSpec], None] | None = None,
+    spec: RobotSpec = G1,
 ) -> mujoco.MjModel:
     """Load the robot's scene (models/<robot>/scene.xml) with the configured time step, friction and PD gain scales.
 

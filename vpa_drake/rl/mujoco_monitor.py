@@ -40,14 +40,39 @@ class MujocoRecorder:
         self._pelvis_index = robot.KEYPOINT_NAMES.index("pelvis")
         self._fell_at: int | None = None  # first fallen sample, as far as samples_since_fall has looked
         self._checked = 0
-        self._samples = {k: [] for k in ("times", "keypoints", "reference", "quat", "force", "margin", "foot_v",
-                                         "com", "cop", "polygon", "joints", "reference_joints", "foot_pos",
-                                         "foot_quat", "mean_force", "torque", "reference_stance",
-                                         "reference_quat")}
+        self._samples = {
+            k: []
+            for k in (
+                "times",
+                "keypoints",
+                "reference",
+                "quat",
+                "force",
+                "margin",
+                "foot_v",
+                "com",
+                "cop",
+                "polygon",
+                "joints",
+                "reference_joints",
+                "foot_pos",
+                "foot_quat",
+                "mean_force",
+                "torque",
+                "reference_stance",
+                "reference_quat",
+            )
+        }
 
-    def record(self, data: mujoco.MjData, reference_keypoints: np.ndarray, reference_joint_pos=None,
-               foot_force_mean: np.ndarray | None = None, reference_stance: np.ndarray | None = None,
-               reference_root_quat: np.ndarray | None = None) -> None:
+    def record(
+        self,
+        data: mujoco.MjData,
+        reference_keypoints: np.ndarray,
+        reference_joint_pos=None,
+        foot_force_mean: np.ndarray | None = None,
+        reference_stance: np.ndarray | None = None,
+        reference_root_quat: np.ndarray | None = None,
+    ) -> None:
         """Sample the current state (after mj_step; contacts and xpos are those of the last step).
 
         The data's ctrl must be what was applied: contact forces come from the constraint solve.

@@ -42,14 +42,25 @@ class ObsInputs:
     @classmethod
     def from_state(cls, qpos, qvel, prev_action, ref: MotionFrame, keypoints=None) -> "ObsInputs":
         """From qpos (N, 30), qvel (N, 29) (MuJoCo convention), numpy or torch."""
-        t = lambda a: None if a is None else torch.as_tensor(np.asarray(a) if not torch.is_tensor(a) else a,  # noqa: E731
-                                                             dtype=torch.float32)
+        t = lambda a: (
+            None
+            if a is None
+            else torch.as_tensor(
+                np.asarray(a) if not torch.is_tensor(a) else a,  # noqa: E731
+                dtype=torch.float32,
+            )
+        )
         qpos, qvel = t(qpos), t(qvel)
         return cls(
-            root_pos=qpos[:, robot.QPOS_ROOT_POS], root_quat=qpos[:, robot.QPOS_ROOT_QUAT],
-            root_lin_vel=qvel[:, robot.QVEL_ROOT_LINEAR], root_ang_vel=qvel[:, robot.QVEL_ROOT_ANGULAR_BODY],
-            joint_pos=qpos[:, robot.QPOS_JOINTS], joint_vel=qvel[:, robot.QVEL_JOINTS], prev_action=t(prev_action),
-            ref=ref, keypoints=t(keypoints),
+            root_pos=qpos[:, robot.QPOS_ROOT_POS],
+            root_quat=qpos[:, robot.QPOS_ROOT_QUAT],
+            root_lin_vel=qvel[:, robot.QVEL_ROOT_LINEAR],
+            root_ang_vel=qvel[:, robot.QVEL_ROOT_ANGULAR_BODY],
+            joint_pos=qpos[:, robot.QPOS_JOINTS],
+            joint_vel=qvel[:, robot.QVEL_JOINTS],
+            prev_action=t(prev_action),
+            ref=ref,
+            keypoints=t(keypoints),
         )
 
 
@@ -95,8 +106,7 @@ OBS_TERMS: tuple[ObsTerm, ...] = (
     # motion targets
     ObsTerm("target_joint_pos", "targets", _J, lambda x: x.ref.joint_pos - DEFAULT_JOINT_POS),
     ObsTerm("target_keypoints_from_robot", "targets", _K, _target_keypoints_from_robot),
-    ObsTerm("target_root_lin_vel", "targets", 3,
-            lambda x: quat.rotate_inverse(x.ref.root_quat, x.ref.root_lin_vel)),
+    ObsTerm("target_root_lin_vel", "targets", 3, lambda x: quat.rotate_inverse(x.ref.root_quat, x.ref.root_lin_vel)),
     ObsTerm("target_root_ang_vel", "targets", 3, lambda x: x.ref.root_ang_vel),
     ObsTerm("target_roll_pitch_yaw_height", "targets", 4, _target_rpy_height),
 )
@@ -112,8 +122,13 @@ TEACHER_GROUPS: tuple[str, ...] = ("short_history", "privileged", "proprioceptio
 
 # Observation noise of the proprioception (uniform +-, per unit of Randomization.obs_noise): encoder noise on joint
 # angles, differentiated encoder noise on joint speeds, gyro noise, IMU attitude error; the previous action is exact.
-PROPRIO_NOISE: dict[str, float] = {"joint_pos": 0.01, "joint_vel": 0.5, "prev_action": 0.0, "root_ang_vel": 0.1,
-                                   "roll_pitch_yaw": 0.03}
+PROPRIO_NOISE: dict[str, float] = {
+    "joint_pos": 0.01,
+    "joint_vel": 0.5,
+    "prev_action": 0.0,
+    "root_ang_vel": 0.1,
+    "roll_pitch_yaw": 0.03,
+}
 
 
 def proprio_noise_scale() -> torch.Tensor:

@@ -16,8 +16,10 @@ from vpa_drake import robot
 from vpa_drake.rl import quat
 from vpa_drake.rl.config import RewardScales, RewardWeights
 
-_UPPER = [robot.KEYPOINT_NAMES.index(n) for n in
-          ("torso", "left_shoulder", "left_elbow", "left_wrist", "right_shoulder", "right_elbow", "right_wrist")]
+_UPPER = [
+    robot.KEYPOINT_NAMES.index(n)
+    for n in ("torso", "left_shoulder", "left_elbow", "left_wrist", "right_shoulder", "right_elbow", "right_wrist")
+]
 _PELVIS = robot.KEYPOINT_NAMES.index("pelvis")
 _EFFORT_LIMIT = torch.tensor(robot.as_vector(robot.EFFORT_LIMIT), dtype=torch.float32)
 
@@ -47,13 +49,13 @@ def root_vel_direction(v: torch.Tensor, ref_v: torch.Tensor, min_speed: float) -
 
 def body_rotation(q: torch.Tensor, ref_q: torch.Tensor, sigma: float) -> torch.Tensor:
     """Root orientation tracking: exp(-angle(q, ref)^2 / sigma^2)."""
-    return torch.exp(-quat.angle_between(q, ref_q) ** 2 / sigma**2)
+    return torch.exp(-(quat.angle_between(q, ref_q) ** 2) / sigma**2)
 
 
 def upper_body_coherence(kp: torch.Tensor, ref_kp: torch.Tensor, sigma: float) -> torch.Tensor:
     """Upper-body shape: pelvis-relative torso/arm keypoints vs the reference's, exp kernel."""
-    rel = kp[:, _UPPER] - kp[:, _PELVIS:_PELVIS + 1]
-    ref_rel = ref_kp[:, _UPPER] - ref_kp[:, _PELVIS:_PELVIS + 1]
+    rel = kp[:, _UPPER] - kp[:, _PELVIS : _PELVIS + 1]
+    ref_rel = ref_kp[:, _UPPER] - ref_kp[:, _PELVIS : _PELVIS + 1]
     return torch.exp(-((ref_rel - rel) ** 2).sum(-1).mean(-1) / sigma**2)
 
 
@@ -143,7 +145,9 @@ def soft_limits(fraction: float) -> tuple[torch.Tensor, torch.Tensor]:
     return mid - half, mid + half
 
 
-def compute_terms(x: RewardInputs, s: RewardScales, limits: tuple[torch.Tensor, torch.Tensor]) -> dict[str, torch.Tensor]:
+def compute_terms(
+    x: RewardInputs, s: RewardScales, limits: tuple[torch.Tensor, torch.Tensor]
+) -> dict[str, torch.Tensor]:
     """Every reward term by name (the names of RewardWeights), each (N,)."""
     return {
         "dof_tracking": dof_tracking(x.joint_pos, x.ref_joint_pos, s.dof_sigma_rad),

@@ -21,8 +21,9 @@ from vpa_drake.rl.motion_lib import MotionLibrary
 class StartSampler:
     """Start (clip, time) draws over a motion library's time bins."""
 
-    def __init__(self, lib: MotionLibrary, cfg: Sampling, clip_groups: list[int] | None = None,
-                 shares: tuple[float, ...] = ()) -> None:
+    def __init__(
+        self, lib: MotionLibrary, cfg: Sampling, clip_groups: list[int] | None = None, shares: tuple[float, ...] = ()
+    ) -> None:
         """`clip_groups`: each clip's index into `shares`, or -1 (default: all) for the rest, which gets 1 - their sum
         (with no ungrouped clips, the shares are relative)."""
         self.cfg = cfg

@@ -19,8 +19,9 @@ from vpa_drake.sim.scenario import Scenario
 
 def run_stand_mujoco(scenario: Scenario, output_dir: str | Path, spec: RobotSpec = G1) -> dict:
     """Simulate the stand scenario with the robot `spec` in MuJoCo; write metrics.json; return the metrics."""
-    model = load_model(scenario.mujoco, friction=scenario.friction, kp_scale=scenario.kp_scale,
-                       kd_scale=scenario.kd_scale, spec=spec)
+    model = load_model(
+        scenario.mujoco, friction=scenario.friction, kp_scale=scenario.kp_scale, kd_scale=scenario.kd_scale, spec=spec
+    )
     data = mujoco.MjData(model)
     data.qpos[:] = spec.default_qpos()
     data.qpos[QPOS_ROOT_POS][2] += scenario.drop_height_m
@@ -36,19 +37,31 @@ def run_stand_mujoco(scenario: Scenario, output_dir: str | Path, spec: RobotSpec
     for _ in range(steps):
         if spec.balance_lean == "pelvis":
             data.ctrl[:], tilt_integral = stand_targets(
-                data.qpos[QPOS_ROOT_QUAT], data.qvel[QVEL_ROOT_ANGULAR_BODY], tilt_integral, spec.control_period_s,
-                gains, spec)
+                data.qpos[QPOS_ROOT_QUAT],
+                data.qvel[QVEL_ROOT_ANGULAR_BODY],
+                tilt_integral,
+                spec.control_period_s,
+                gains,
+                spec,
+            )
         else:
             lean, rate = _com_lean(model, data, feet)
-            data.ctrl[:], tilt_integral = lean_targets(lean - default_lean, rate, tilt_integral,
-                                                       spec.control_period_s, gains, spec)
+            data.ctrl[:], tilt_integral = lean_targets(
+                lean - default_lean, rate, tilt_integral, spec.control_period_s, gains, spec
+            )
         mujoco.mj_step(model, data, nstep=substeps)
         times.append(data.time)
         heights.append(data.qpos[2])
         quats.append(data.qpos[QPOS_ROOT_QUAT].copy())
     wall_s = time.perf_counter() - start
-    metrics = stand_metrics(np.array(times), np.array(heights), np.array(quats), wall_s=wall_s, simulator="mujoco",
-                            standing_height_m=spec.default_base_height)
+    metrics = stand_metrics(
+        np.array(times),
+        np.array(heights),
+        np.array(quats),
+        wall_s=wall_s,
+        simulator="mujoco",
+        standing_height_m=spec.default_base_height,
+    )
     metrics.update(robot=spec.name, time_step_s=scenario.mujoco.time_step, substeps=substeps)
     write_json_atomic(Path(output_dir) / "metrics.json", metrics)
     return metrics

@@ -23,9 +23,15 @@ def keypoint_deviation(kp: torch.Tensor, ref_kp: torch.Tensor, limit: float) -> 
     return (kp - ref_kp).norm(dim=-1).mean(-1) > limit
 
 
-def failures(root_pos: torch.Tensor, root_quat: torch.Tensor, keypoints: torch.Tensor,
-             ref_root_pos: torch.Tensor, ref_root_quat: torch.Tensor, ref_keypoints: torch.Tensor,
-             cfg: Terminations) -> dict[str, torch.Tensor]:
+def failures(
+    root_pos: torch.Tensor,
+    root_quat: torch.Tensor,
+    keypoints: torch.Tensor,
+    ref_root_pos: torch.Tensor,
+    ref_root_quat: torch.Tensor,
+    ref_keypoints: torch.Tensor,
+    cfg: Terminations,
+) -> dict[str, torch.Tensor]:
     """Each named failure (N,) bool."""
     return {
         "pelvis_height": pelvis_height(root_pos[:, 2], ref_root_pos[:, 2], cfg.pelvis_height_error_m),

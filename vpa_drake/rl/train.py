@@ -39,10 +39,18 @@ CRITIC_GROUPS = ["privileged", "proprioception", "targets"]
 
 
 def _actor_cfg(cfg: TrainConfig) -> dict:
-    return {"class_name": TeacherActor, "latent_dim": cfg.model.latent_dim, "hidden_dims": [256, 256, 256],
-            "activation": "elu", "obs_normalization": True,
-            "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": cfg.ppo.init_noise_std,
-                                 "std_type": "scalar"}}
+    return {
+        "class_name": TeacherActor,
+        "latent_dim": cfg.model.latent_dim,
+        "hidden_dims": [256, 256, 256],
+        "activation": "elu",
+        "obs_normalization": True,
+        "distribution_cfg": {
+            "class_name": "GaussianDistribution",
+            "init_std": cfg.ppo.init_noise_std,
+            "std_type": "scalar",
+        },
+    }
 
 
 def rsl_config(cfg: TrainConfig, kind: str, ranks: Ranks = Ranks()) -> dict:
@@ -50,28 +58,53 @@ def rsl_config(cfg: TrainConfig, kind: str, ranks: Ranks = Ranks()) -> dict:
     p, d = cfg.ppo, cfg.distill
     if kind == "teacher":
         return {
-            "algorithm": {"class_name": "PPO", "num_learning_epochs": p.num_learning_epochs,
-                          "num_mini_batches": p.num_mini_batches, "clip_param": p.clip_param, "gamma": p.gamma,
-                          "lam": p.lam, "learning_rate": p.learning_rate, "schedule": p.schedule,
-                          "desired_kl": p.desired_kl, "entropy_coef": p.entropy_coef,
-                          "value_loss_coef": p.value_loss_coef, "max_grad_norm": p.max_grad_norm,
-                          "normalize_advantage_per_mini_batch": False},
+            "algorithm": {
+                "class_name": "PPO",
+                "num_learning_epochs": p.num_learning_epochs,
+                "num_mini_batches": p.num_mini_batches,
+                "clip_param": p.clip_param,
+                "gamma": p.gamma,
+                "lam": p.lam,
+                "learning_rate": p.learning_rate,
+                "schedule": p.schedule,
+                "desired_kl": p.desired_kl,
+                "entropy_coef": p.entropy_coef,
+                "value_loss_coef": p.value_loss_coef,
+                "max_grad_norm": p.max_grad_norm,
+                "normalize_advantage_per_mini_batch": False,
+            },
             "actor": _actor_cfg(cfg),
-            "critic": {"class_name": MLPModel, "hidden_dims": [256, 256, 256], "activation": "elu",
-                       "obs_normalization": True},
+            "critic": {
+                "class_name": MLPModel,
+                "hidden_dims": [256, 256, 256],
+                "activation": "elu",
+                "obs_normalization": True,
+            },
             "obs_groups": {"actor": list(O.TEACHER_GROUPS), "critic": CRITIC_GROUPS},
-            "num_steps_per_env": p.num_steps_per_env, "multi_gpu": ranks.multi_gpu_cfg(),
+            "num_steps_per_env": p.num_steps_per_env,
+            "multi_gpu": ranks.multi_gpu_cfg(),
         }
     if kind == "student":
         return {
-            "algorithm": {"class_name": "Distillation", "num_learning_epochs": d.num_learning_epochs,
-                          "gradient_length": d.gradient_length, "learning_rate": d.learning_rate,
-                          "max_grad_norm": d.max_grad_norm, "loss_type": "mse"},
-            "student": {"class_name": Student, "latent_dim": cfg.model.latent_dim, "hidden_dims": [256, 256, 256],
-                        "activation": "elu", "obs_normalization": True},
+            "algorithm": {
+                "class_name": "Distillation",
+                "num_learning_epochs": d.num_learning_epochs,
+                "gradient_length": d.gradient_length,
+                "learning_rate": d.learning_rate,
+                "max_grad_norm": d.max_grad_norm,
+                "loss_type": "mse",
+            },
+            "student": {
+                "class_name": Student,
+                "latent_dim": cfg.model.latent_dim,
+                "hidden_dims": [256, 256, 256],
+                "activation": "elu",
+                "obs_normalization": True,
+            },
             "teacher": _actor_cfg(cfg),
             "obs_groups": {"student": list(O.STUDENT_GROUPS), "teacher": list(O.TEACHER_GROUPS)},
-            "num_steps_per_env": d.num_steps_per_env, "multi_gpu": ranks.multi_gpu_cfg(),
+            "num_steps_per_env": d.num_steps_per_env,
+            "multi_gpu": ranks.multi_gpu_cfg(),
         }
     raise InputError(f"unknown training kind {kind!r} (teacher or student)")
 
@@ -126,10 +159,18 @@ def _save(path: Path, kind: str, cfg: TrainConfig, env: TrackingEnv, alg, progre
         torch.save(state, tmp)
     policy = alg.get_policy()
     groups = O.TEACHER_GROUPS if kind == "teacher" else O.STUDENT_GROUPS
-    meta = metadata(kind, groups, cfg.env.action_scale,
-                    {"iteration": progress["iteration"], "samples": progress["samples"],
-                     "wall_s": round(progress["wall_s"], 1), "motions": cfg.env.motions,
-                     "env": to_dict(cfg.env)})  # the env and reward config it trained with (analysis reads it)
+    meta = metadata(
+        kind,
+        groups,
+        cfg.env.action_scale,
+        {
+            "iteration": progress["iteration"],
+            "samples": progress["samples"],
+            "wall_s": round(progress["wall_s"], 1),
+            "motions": cfg.env.motions,
+            "env": to_dict(cfg.env),
+        },
+    )  # the env and reward config it trained with (analysis reads it)
     export_policy(policy.export_module(), meta, path.parent / f"{kind}_policy.onnx")
 
 
@@ -156,8 +197,9 @@ def _read_resume(path: Path, kind: str, ranks: Ranks) -> dict:
 
 def _resume(ckpt: dict, kind: str, cfg: TrainConfig, env: TrackingEnv, alg, ranks: Ranks) -> dict:
     """Load algorithm, env and RNG state of this rank from `ckpt`; its progress record."""
-    alg.load(ckpt["alg"], None if kind == "teacher" else {"student": True, "teacher": True, "optimizer": True},
-             strict=True)
+    alg.load(
+        ckpt["alg"], None if kind == "teacher" else {"student": True, "teacher": True, "optimizer": True}, strict=True
+    )
     others = ckpt.get("rank_states", [])  # ranks 1.. of the run that wrote it
     own = ckpt if ranks.is_main else others[ranks.rank - 1] if ranks.rank <= len(others) else None
     if own is not None:  # None: a rank the saved run did not have starts afresh from its seed
@@ -167,8 +209,14 @@ def _resume(ckpt: dict, kind: str, cfg: TrainConfig, env: TrackingEnv, alg, rank
     return {k: ckpt[k] for k in ("iteration", "samples", "wall_s")}
 
 
-def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool = True,
-          stop_after_s: float | None = None, on_iteration: Callable[[dict], None] | None = None) -> dict:
+def train(
+    cfg: TrainConfig,
+    kind: str,
+    resume: bool = False,
+    show_progress: bool = True,
+    stop_after_s: float | None = None,
+    on_iteration: Callable[[dict], None] | None = None,
+) -> dict:
     """Train until cfg.max_iterations (total, across resumes), or for `stop_after_s` seconds of wall time, or until
     SIGINT/SIGTERM; checkpoint; return the progress record (iteration, samples, wall_s) and `interrupted` (the number
     of the signal that stopped it, or None). `stop_after_s` counts from the call, building the env included, and
@@ -182,8 +230,15 @@ def train(cfg: TrainConfig, kind: str, resume: bool = False, show_progress: bool
         distributed.shutdown(ranks)
 
 
-def _train(cfg: TrainConfig, kind: str, resume: bool, show_progress: bool, stop_after_s: float | None,
-           on_iteration: Callable[[dict], None] | None, ranks: Ranks) -> dict:
+def _train(
+    cfg: TrainConfig,
+    kind: str,
+    resume: bool,
+    show_progress: bool,
+    stop_after_s: float | None,
+    on_iteration: Callable[[dict], None] | None,
+    ranks: Ranks,
+) -> dict:
     started = time.monotonic()  # the time limit counts building and resuming too
     run_dir = Path(cfg.run_dir)
     ckpt_path = run_dir / "latest.pt"
@@ -209,15 +264,24 @@ def _train(cfg: TrainConfig, kind: str, resume: bool, show_progress: bool, stop_
     obs = env.get_observations()
     ep_return, ep_len = torch.zeros(env.num_envs), torch.zeros(env.num_envs)
     last_save = time.monotonic()
-    bar = tqdm(total=cfg.max_iterations, initial=progress["iteration"], disable=not (show_progress and main),
-               desc=f"train {kind}", unit="it", dynamic_ncols=True)
+    bar = tqdm(
+        total=cfg.max_iterations,
+        initial=progress["iteration"],
+        disable=not (show_progress and main),
+        desc=f"train {kind}",
+        unit="it",
+        dynamic_ncols=True,
+    )
     try:
         alg.train_mode()
         first = progress["iteration"]
         while progress["iteration"] < cfg.max_iterations:
             # Every rank stops together (a signal may reach one rank only); a timed call always trains once.
-            out_of_time = stop_after_s is not None and progress["iteration"] != first and \
-                time.monotonic() - started >= stop_after_s
+            out_of_time = (
+                stop_after_s is not None
+                and progress["iteration"] != first
+                and time.monotonic() - started >= stop_after_s
+            )
             if distributed.any_rank([stop.requested or out_of_time], ranks)[0]:
                 break
             t0 = time.monotonic()
@@ -242,17 +306,24 @@ def _train(cfg: TrainConfig, kind: str, resume: bool, show_progress: bool, stop_
             t2 = time.monotonic()
             # Metrics over all ranks: episode sums and counts, failures, and the per-rank means of the env's logs.
             totals = distributed.sum_over_ranks(
-                [sum(finished_len), sum(finished_ret), len(finished_len), failed, *logs.values()], ranks)
+                [sum(finished_len), sum(finished_ret), len(finished_len), failed, *logs.values()], ranks
+            )
             len_sum, ret_sum, episodes, failed = totals[:4]
             logs = {k: v / ranks.world_size for k, v in zip(logs, totals[4:])}
             progress["iteration"] += 1
             progress["samples"] += batch
             progress["wall_s"] += t2 - t0
-            record = {**progress, "collect_s": t1 - t0, "update_s": t2 - t1, "samples_per_s": batch / (t2 - t0),
-                      "episode_length_s": len_sum / episodes * env.dt if episodes else None,
-                      "episode_return": ret_sum / episodes if episodes else None,
-                      "failures_per_env_step": failed / batch,
-                      **{f"loss/{k}": v for k, v in losses.items()}, **logs}
+            record = {
+                **progress,
+                "collect_s": t1 - t0,
+                "update_s": t2 - t1,
+                "samples_per_s": batch / (t2 - t0),
+                "episode_length_s": len_sum / episodes * env.dt if episodes else None,
+                "episode_return": ret_sum / episodes if episodes else None,
+                "failures_per_env_step": failed / batch,
+                **{f"loss/{k}": v for k, v in losses.items()},
+                **logs,
+            }
             if kind == "teacher":
                 record["action_std"] = alg.get_policy().output_std.mean().item()
             it = progress["iteration"]
@@ -266,9 +337,12 @@ def _train(cfg: TrainConfig, kind: str, resume: bool, show_progress: bool, stop_
                 if on_iteration is not None:
                     on_iteration(record)
             bar.update(1)
-            bar.set_postfix(samples=f"{progress['samples'] / 1e6:.2f}M", sps=f"{record['samples_per_s']:.0f}",
-                            kp_mm=f"{1000 * logs['/metrics/keypoint_error_m']:.0f}",
-                            fail=f"{record['failures_per_env_step']:.4f}")
+            bar.set_postfix(
+                samples=f"{progress['samples'] / 1e6:.2f}M",
+                sps=f"{record['samples_per_s']:.0f}",
+                kp_mm=f"{1000 * logs['/metrics/keypoint_error_m']:.0f}",
+                fail=f"{record['failures_per_env_step']:.4f}",
+            )
             if distributed.any_rank([main and time.monotonic() - last_save >= cfg.checkpoint_every_s], ranks)[0]:
                 _save(ckpt_path, kind, cfg, env, alg, progress, ranks)
                 last_save = time.monotonic()
@@ -290,8 +364,11 @@ def _same_env(saved: dict, env: EnvConfig) -> bool:
         saved = to_dict(from_dict(EnvConfig, saved, "checkpoint env"))
     except (InputError, TypeError):
         return False  # written with keys this version no longer has
-    as_json = lambda d: {k: v for k, v in json.loads(json.dumps(d)).items()  # noqa: E731 - tuples and lists alike
-                         if k not in ("backend", "device")}
+    as_json = lambda d: {
+        k: v
+        for k, v in json.loads(json.dumps(d)).items()  # noqa: E731 - tuples and lists alike
+        if k not in ("backend", "device")
+    }
     return as_json(saved) == as_json(to_dict(env))
 
 

@@ -35,8 +35,14 @@ from vpa_drake.sim.scenario import MujocoPhysics
 wp.config.quiet = True  # no banner or per-module lines on stdout (vpa's output is its own)
 
 # Model fields that differ per env (a leading world axis in the Warp model).
-RANDOMIZED_FIELDS = ("geom_friction", "body_mass", "body_inertia", "actuator_gainprm", "actuator_biasprm",
-                     "actuator_forcerange")
+RANDOMIZED_FIELDS = (
+    "geom_friction",
+    "body_mass",
+    "body_inertia",
+    "actuator_gainprm",
+    "actuator_biasprm",
+    "actuator_forcerange",
+)
 # Most contacts one collision geom makes with the floor plane (MuJoCo's plane colliders), by geom type.
 _PLANE_CONTACTS = {mujoco.mjtGeom.mjGEOM_SPHERE: 1, mujoco.mjtGeom.mjGEOM_CAPSULE: 2, mujoco.mjtGeom.mjGEOM_BOX: 4}
 
@@ -52,8 +58,10 @@ def contact_capacity(model: mujoco.MjModel) -> tuple[int, int]:
     floor = sum(_PLANE_CONTACTS.get(model.geom_type[g], 4) for g in robot_geoms)
     pairs = set()
     for s in np.flatnonzero(model.sensor_type == mujoco.mjtSensor.mjSENS_GEOMDIST):
-        geoms = [range(model.body_geomadr[b], model.body_geomadr[b] + model.body_geomnum[b])
-                 for b in (model.sensor_objid[s], model.sensor_refid[s])]
+        geoms = [
+            range(model.body_geomadr[b], model.body_geomadr[b] + model.body_geomnum[b])
+            for b in (model.sensor_objid[s], model.sensor_refid[s])
+        ]
         pairs |= {(min(a, b), max(a, b)) for a in geoms[0] for b in geoms[1]}
     box = mujoco.mjtGeom.mjGEOM_BOX
     sensed = sum(8 if model.geom_type[a] == box and model.geom_type[b] == box else 4 for a, b in pairs)
@@ -79,8 +87,10 @@ class WarpBackend(BatchedBackend):
             self._ctrl_seq = wp.zeros((self.substeps, num_envs, self.base.nu), dtype=float)
             self._sensor_seq = wp.zeros((self.substeps, num_envs, self.base.nsensordata), dtype=float)
         d, m = self.data, self.model
-        self._d = {name: wp.to_torch(getattr(d, name)) for name in
-                   ("time", "qpos", "qvel", "ctrl", "qacc_warmstart", "sensordata", "overflow")}
+        self._d = {
+            name: wp.to_torch(getattr(d, name))
+            for name in ("time", "qpos", "qvel", "ctrl", "qacc_warmstart", "sensordata", "overflow")
+        }
         self._m = {name: wp.to_torch(getattr(m, name)) for name in RANDOMIZED_FIELDS}
         self._ctrl_seq_t, self._sensor_seq_t = wp.to_torch(self._ctrl_seq), wp.to_torch(self._sensor_seq)
         self._graph = None  # the substeps as a CUDA graph, captured at the first step
@@ -162,8 +172,16 @@ class WarpBackend(BatchedBackend):
         self.sensors[env_ids] = self._d["sensordata"][ids].cpu().numpy()
         self.foot_force_mean[env_ids] = self.sensors[env_ids][:, SENSOR_FOOT_FORCE]
 
-    def randomize(self, env_ids: np.ndarray, friction: np.ndarray, mass_scale: np.ndarray,
-                  kp_scale: np.ndarray, kd_scale: np.ndarray, strength: np.ndarray, payload_kg: np.ndarray) -> None:
+    def randomize(
+        self,
+        env_ids: np.ndarray,
+        friction: np.ndarray,
+        mass_scale: np.ndarray,
+        kp_scale: np.ndarray,
+        kd_scale: np.ndarray,
+        strength: np.ndarray,
+        payload_kg: np.ndarray,
+    ) -> None:
         """Per-env floor/foot friction, link-mass scale (per body), PD gain scale and motor strength (effort-limit
         scale) per joint, and a payload (kg) split between the two palms (arguments as MujocoBackend.randomize)."""
         if len(env_ids) == 0:

@@ -44,40 +44,104 @@ POSITION_LIMITS: dict[str, tuple[float, float]] = {
 }
 
 # Effort limits (N*m), from the reference description.
-EFFORT_LIMIT = by_kind(JOINT_NAMES, {
-    "hip_pitch": 88.0, "hip_roll": 88.0, "hip_yaw": 88.0, "knee": 139.0, "ankle_pitch": 50.0, "ankle_roll": 50.0,
-    "waist_yaw": 88.0, "waist_roll": 50.0, "waist_pitch": 50.0,
-    "shoulder_pitch": 25.0, "shoulder_roll": 25.0, "shoulder_yaw": 25.0, "elbow": 25.0,
-})
+EFFORT_LIMIT = by_kind(
+    JOINT_NAMES,
+    {
+        "hip_pitch": 88.0,
+        "hip_roll": 88.0,
+        "hip_yaw": 88.0,
+        "knee": 139.0,
+        "ankle_pitch": 50.0,
+        "ankle_roll": 50.0,
+        "waist_yaw": 88.0,
+        "waist_roll": 50.0,
+        "waist_pitch": 50.0,
+        "shoulder_pitch": 25.0,
+        "shoulder_roll": 25.0,
+        "shoulder_yaw": 25.0,
+        "elbow": 25.0,
+    },
+)
 
 # Velocity limits (rad/s), from the reference description.
-VELOCITY_LIMIT = by_kind(JOINT_NAMES, {
-    "hip_pitch": 32.0, "hip_roll": 32.0, "hip_yaw": 32.0, "knee": 20.0, "ankle_pitch": 37.0, "ankle_roll": 37.0,
-    "waist_yaw": 32.0, "waist_roll": 37.0, "waist_pitch": 37.0,
-    "shoulder_pitch": 37.0, "shoulder_roll": 37.0, "shoulder_yaw": 37.0, "elbow": 37.0,
-})
+VELOCITY_LIMIT = by_kind(
+    JOINT_NAMES,
+    {
+        "hip_pitch": 32.0,
+        "hip_roll": 32.0,
+        "hip_yaw": 32.0,
+        "knee": 20.0,
+        "ankle_pitch": 37.0,
+        "ankle_roll": 37.0,
+        "waist_yaw": 32.0,
+        "waist_roll": 37.0,
+        "waist_pitch": 37.0,
+        "shoulder_pitch": 37.0,
+        "shoulder_roll": 37.0,
+        "shoulder_yaw": 37.0,
+        "elbow": 37.0,
+    },
+)
 
 # The paper's PD gains: Kp 200 hip/knee, 300 torso (waist), 40 ankle/shoulder/elbow (N*m/rad);
 # Kd 5 hip, 10 knee, 6 torso, 2 ankle/shoulder/elbow (N*m*s/rad). tau = Kp (a - q) - Kd qdot.
-KP = by_kind(JOINT_NAMES, {
-    "hip_pitch": 200.0, "hip_roll": 200.0, "hip_yaw": 200.0, "knee": 200.0, "ankle_pitch": 40.0, "ankle_roll": 40.0,
-    "waist_yaw": 300.0, "waist_roll": 300.0, "waist_pitch": 300.0,
-    "shoulder_pitch": 40.0, "shoulder_roll": 40.0, "shoulder_yaw": 40.0, "elbow": 40.0,
-})
-KD = by_kind(JOINT_NAMES, {
-    "hip_pitch": 5.0, "hip_roll": 5.0, "hip_yaw": 5.0, "knee": 10.0, "ankle_pitch": 2.0, "ankle_roll": 2.0,
-    "waist_yaw": 6.0, "waist_roll": 6.0, "waist_pitch": 6.0,
-    "shoulder_pitch": 2.0, "shoulder_roll": 2.0, "shoulder_yaw": 2.0, "elbow": 2.0,
-})
+KP = by_kind(
+    JOINT_NAMES,
+    {
+        "hip_pitch": 200.0,
+        "hip_roll": 200.0,
+        "hip_yaw": 200.0,
+        "knee": 200.0,
+        "ankle_pitch": 40.0,
+        "ankle_roll": 40.0,
+        "waist_yaw": 300.0,
+        "waist_roll": 300.0,
+        "waist_pitch": 300.0,
+        "shoulder_pitch": 40.0,
+        "shoulder_roll": 40.0,
+        "shoulder_yaw": 40.0,
+        "elbow": 40.0,
+    },
+)
+KD = by_kind(
+    JOINT_NAMES,
+    {
+        "hip_pitch": 5.0,
+        "hip_roll": 5.0,
+        "hip_yaw": 5.0,
+        "knee": 10.0,
+        "ankle_pitch": 2.0,
+        "ankle_roll": 2.0,
+        "waist_yaw": 6.0,
+        "waist_roll": 6.0,
+        "waist_pitch": 6.0,
+        "shoulder_pitch": 2.0,
+        "shoulder_roll": 2.0,
+        "shoulder_yaw": 2.0,
+        "elbow": 2.0,
+    },
+)
 
 # Reflected rotor inertia (kg*m^2) by motor: 7520-14, 7520-22, 5020, and two 5020 on the parallel ankle/waist.
 _A7520_14, _A7520_22, _A5020 = 0.010177520, 0.025101925, 0.003609725
-ARMATURE = by_kind(JOINT_NAMES, {
-    "hip_pitch": _A7520_14, "hip_roll": _A7520_22, "hip_yaw": _A7520_14, "knee": _A7520_22,
-    "ankle_pitch": 2 * _A5020, "ankle_roll": 2 * _A5020,
-    "waist_yaw": _A7520_14, "waist_roll": 2 * _A5020, "waist_pitch": 2 * _A5020,
-    "shoulder_pitch": _A5020, "shoulder_roll": _A5020, "shoulder_yaw": _A5020, "elbow": _A5020,
-})
+ARMATURE = by_kind(
+    JOINT_NAMES,
+    {
+        "hip_pitch": _A7520_14,
+        "hip_roll": _A7520_22,
+        "hip_yaw": _A7520_14,
+        "knee": _A7520_22,
+        "ankle_pitch": 2 * _A5020,
+        "ankle_roll": 2 * _A5020,
+        "waist_yaw": _A7520_14,
+        "waist_roll": 2 * _A5020,
+        "waist_pitch": 2 * _A5020,
+        "shoulder_pitch": _A5020,
+        "shoulder_roll": _A5020,
+        "shoulder_yaw": _A5020,
+        "elbow": _A5020,
+    },
+)
 
 # Default standing pose (rad): knees slightly bent, arms relaxed; unlisted joints are 0.
 DEFAULT_POSE = {
@@ -110,18 +174,31 @@ KEYPOINT_BODIES: dict[str, str] = {
 }
 # Human keypoint joint for each keypoint (for MPJPE-style comparisons and the network's inputs).
 HUMAN_KEYPOINTS: dict[str, str] = {
-    "pelvis": "hips", "torso": "spine",
-    "left_hip": "left_up_leg", "left_knee": "left_leg", "left_ankle": "left_foot",
-    "right_hip": "right_up_leg", "right_knee": "right_leg", "right_ankle": "right_foot",
-    "left_shoulder": "left_arm", "left_elbow": "left_forearm", "left_wrist": "left_hand",
-    "right_shoulder": "right_arm", "right_elbow": "right_forearm", "right_wrist": "right_hand",
+    "pelvis": "hips",
+    "torso": "spine",
+    "left_hip": "left_up_leg",
+    "left_knee": "left_leg",
+    "left_ankle": "left_foot",
+    "right_hip": "right_up_leg",
+    "right_knee": "right_leg",
+    "right_ankle": "right_foot",
+    "left_shoulder": "left_arm",
+    "left_elbow": "left_forearm",
+    "left_wrist": "left_hand",
+    "right_shoulder": "right_arm",
+    "right_elbow": "right_forearm",
+    "right_wrist": "right_hand",
 }
 # The body each limb bone (child keypoint) is fixed in: the last body of the chain above it.
 LIMB_BODIES: dict[str, str] = {
-    "left_knee": "left_hip_yaw_link", "left_ankle": "left_knee_link",
-    "right_knee": "right_hip_yaw_link", "right_ankle": "right_knee_link",
-    "left_elbow": "left_shoulder_yaw_link", "left_wrist": "left_elbow_link",
-    "right_elbow": "right_shoulder_yaw_link", "right_wrist": "right_elbow_link",
+    "left_knee": "left_hip_yaw_link",
+    "left_ankle": "left_knee_link",
+    "right_knee": "right_hip_yaw_link",
+    "right_ankle": "right_knee_link",
+    "left_elbow": "left_shoulder_yaw_link",
+    "left_wrist": "left_elbow_link",
+    "right_elbow": "right_shoulder_yaw_link",
+    "right_wrist": "right_elbow_link",
 }
 LIMB_CHAINS = {
     "leg": tuple(tuple(f"{s}_{j}_joint" for j in ("hip_pitch", "hip_roll", "hip_yaw", "knee")) for s in SIDES),
@@ -163,8 +240,11 @@ G1 = RobotSpec(
     palm_offset=(0.08, 0.0, 0.0),
     mass_kg=35.525142,
     self_collision_arms=tuple(f"{s}_{link}" for s in SIDES for link in ("shoulder_yaw_link", "elbow_link")),
-    self_collision_body=("pelvis", "torso_link", *(f"{s}_{link}" for s in SIDES
-                                                   for link in ("hip_yaw_link", "knee_link"))),
+    self_collision_body=(
+        "pelvis",
+        "torso_link",
+        *(f"{s}_{link}" for s in SIDES for link in ("hip_yaw_link", "knee_link")),
+    ),
     control_rate_hz=50.0,
     retarget_weights="retarget/retarget_net.pt",
 )

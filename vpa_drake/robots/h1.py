@@ -50,23 +50,67 @@ POSITION_LIMITS: dict[str, tuple[float, float]] = {
     **{f"{s}_elbow_joint": (-1.25, 2.61) for s in SIDES},
 }
 # Effort limits (N*m) and velocity limits (rad/s), from the reference description.
-EFFORT_LIMIT = by_kind(JOINT_NAMES, {
-    "hip_yaw": 200.0, "hip_roll": 200.0, "hip_pitch": 200.0, "knee": 300.0, "ankle": 40.0, "torso": 200.0,
-    "shoulder_pitch": 40.0, "shoulder_roll": 40.0, "shoulder_yaw": 18.0, "elbow": 18.0,
-})
-VELOCITY_LIMIT = by_kind(JOINT_NAMES, {
-    "hip_yaw": 23.0, "hip_roll": 23.0, "hip_pitch": 23.0, "knee": 14.0, "ankle": 9.0, "torso": 23.0,
-    "shoulder_pitch": 9.0, "shoulder_roll": 9.0, "shoulder_yaw": 20.0, "elbow": 20.0,
-})
+EFFORT_LIMIT = by_kind(
+    JOINT_NAMES,
+    {
+        "hip_yaw": 200.0,
+        "hip_roll": 200.0,
+        "hip_pitch": 200.0,
+        "knee": 300.0,
+        "ankle": 40.0,
+        "torso": 200.0,
+        "shoulder_pitch": 40.0,
+        "shoulder_roll": 40.0,
+        "shoulder_yaw": 18.0,
+        "elbow": 18.0,
+    },
+)
+VELOCITY_LIMIT = by_kind(
+    JOINT_NAMES,
+    {
+        "hip_yaw": 23.0,
+        "hip_roll": 23.0,
+        "hip_pitch": 23.0,
+        "knee": 14.0,
+        "ankle": 9.0,
+        "torso": 23.0,
+        "shoulder_pitch": 9.0,
+        "shoulder_roll": 9.0,
+        "shoulder_yaw": 20.0,
+        "elbow": 20.0,
+    },
+)
 # Unitree's H1 gains (unitree_rl_gym h1_config.py). tau = Kp (a - q) - Kd qdot.
-KP = by_kind(JOINT_NAMES, {
-    "hip_yaw": 150.0, "hip_roll": 150.0, "hip_pitch": 150.0, "knee": 200.0, "ankle": 40.0, "torso": 300.0,
-    "shoulder_pitch": 150.0, "shoulder_roll": 150.0, "shoulder_yaw": 150.0, "elbow": 100.0,
-})
-KD = by_kind(JOINT_NAMES, {
-    "hip_yaw": 2.0, "hip_roll": 2.0, "hip_pitch": 2.0, "knee": 4.0, "ankle": 2.0, "torso": 6.0,
-    "shoulder_pitch": 2.0, "shoulder_roll": 2.0, "shoulder_yaw": 2.0, "elbow": 2.0,
-})
+KP = by_kind(
+    JOINT_NAMES,
+    {
+        "hip_yaw": 150.0,
+        "hip_roll": 150.0,
+        "hip_pitch": 150.0,
+        "knee": 200.0,
+        "ankle": 40.0,
+        "torso": 300.0,
+        "shoulder_pitch": 150.0,
+        "shoulder_roll": 150.0,
+        "shoulder_yaw": 150.0,
+        "elbow": 100.0,
+    },
+)
+KD = by_kind(
+    JOINT_NAMES,
+    {
+        "hip_yaw": 2.0,
+        "hip_roll": 2.0,
+        "hip_pitch": 2.0,
+        "knee": 4.0,
+        "ankle": 2.0,
+        "torso": 6.0,
+        "shoulder_pitch": 2.0,
+        "shoulder_roll": 2.0,
+        "shoulder_yaw": 2.0,
+        "elbow": 2.0,
+    },
+)
 ARMATURE = {name: 0.1 for name in JOINT_NAMES}  # MuJoCo Menagerie's H1
 # Unitree's default standing pose (rad); unlisted joints are 0.
 DEFAULT_POSE = {
@@ -78,25 +122,51 @@ DEFAULT_POSE = {
 KEYPOINT_BODIES: dict[str, str] = {
     "pelvis": "pelvis",
     "torso": "torso_link",
-    **{k: v for s in SIDES for k, v in ((f"{s}_hip", f"{s}_hip_pitch_link"), (f"{s}_knee", f"{s}_knee_link"),
-                                          (f"{s}_ankle", f"{s}_ankle_link"))},
-    **{k: v for s in SIDES for k, v in ((f"{s}_shoulder", f"{s}_shoulder_roll_link"),
-                                          (f"{s}_elbow", f"{s}_elbow_link"),
-                                          (f"{s}_wrist", f"{s}_hand_sphere_link"))},
+    **{
+        k: v
+        for s in SIDES
+        for k, v in (
+            (f"{s}_hip", f"{s}_hip_pitch_link"),
+            (f"{s}_knee", f"{s}_knee_link"),
+            (f"{s}_ankle", f"{s}_ankle_link"),
+        )
+    },
+    **{
+        k: v
+        for s in SIDES
+        for k, v in (
+            (f"{s}_shoulder", f"{s}_shoulder_roll_link"),
+            (f"{s}_elbow", f"{s}_elbow_link"),
+            (f"{s}_wrist", f"{s}_hand_sphere_link"),
+        )
+    },
 }
 # The same human joints as the G1's keypoints follow.
 HUMAN_KEYPOINTS: dict[str, str] = {
-    "pelvis": "hips", "torso": "spine",
-    "left_hip": "left_up_leg", "left_knee": "left_leg", "left_ankle": "left_foot",
-    "right_hip": "right_up_leg", "right_knee": "right_leg", "right_ankle": "right_foot",
-    "left_shoulder": "left_arm", "left_elbow": "left_forearm", "left_wrist": "left_hand",
-    "right_shoulder": "right_arm", "right_elbow": "right_forearm", "right_wrist": "right_hand",
+    "pelvis": "hips",
+    "torso": "spine",
+    "left_hip": "left_up_leg",
+    "left_knee": "left_leg",
+    "left_ankle": "left_foot",
+    "right_hip": "right_up_leg",
+    "right_knee": "right_leg",
+    "right_ankle": "right_foot",
+    "left_shoulder": "left_arm",
+    "left_elbow": "left_forearm",
+    "left_wrist": "left_hand",
+    "right_shoulder": "right_arm",
+    "right_elbow": "right_forearm",
+    "right_wrist": "right_hand",
 }
 LIMB_BODIES: dict[str, str] = {
-    "left_knee": "left_hip_pitch_link", "left_ankle": "left_knee_link",
-    "right_knee": "right_hip_pitch_link", "right_ankle": "right_knee_link",
-    "left_elbow": "left_shoulder_yaw_link", "left_wrist": "left_elbow_link",
-    "right_elbow": "right_shoulder_yaw_link", "right_wrist": "right_elbow_link",
+    "left_knee": "left_hip_pitch_link",
+    "left_ankle": "left_knee_link",
+    "right_knee": "right_hip_pitch_link",
+    "right_ankle": "right_knee_link",
+    "left_elbow": "left_shoulder_yaw_link",
+    "left_wrist": "left_elbow_link",
+    "right_elbow": "right_shoulder_yaw_link",
+    "right_wrist": "right_elbow_link",
 }
 
 H1 = RobotSpec(
@@ -137,8 +207,11 @@ H1 = RobotSpec(
     palm_offset=(0.0, 0.0, 0.0),  # the hand point is the wrist keypoint itself
     mass_kg=51.615,
     self_collision_arms=tuple(f"{s}_{link}" for s in SIDES for link in ("shoulder_yaw_link", "elbow_link")),
-    self_collision_body=("pelvis", "torso_link", *(f"{s}_{link}" for s in SIDES
-                                                   for link in ("hip_pitch_link", "knee_link"))),
+    self_collision_body=(
+        "pelvis",
+        "torso_link",
+        *(f"{s}_{link}" for s in SIDES for link in ("hip_pitch_link", "knee_link")),
+    ),
     control_rate_hz=50.0,
     retarget_weights="retarget/h1/retarget_net.pt",
 )

@@ -19,9 +19,20 @@ import numpy as np
 # The 14 humanoid keypoints used by retargeting and MPJPE, the same for every robot (the network's features and the
 # paper's Table 3 groups are defined on them); a spec says which body of its robot each one is.
 KEYPOINT_NAMES: tuple[str, ...] = (
-    "pelvis", "torso",
-    "left_hip", "left_knee", "left_ankle", "right_hip", "right_knee", "right_ankle",
-    "left_shoulder", "left_elbow", "left_wrist", "right_shoulder", "right_elbow", "right_wrist",
+    "pelvis",
+    "torso",
+    "left_hip",
+    "left_knee",
+    "left_ankle",
+    "right_hip",
+    "right_knee",
+    "right_ankle",
+    "left_shoulder",
+    "left_elbow",
+    "left_wrist",
+    "right_shoulder",
+    "right_elbow",
+    "right_wrist",
 )
 # The paper's per-group MPJPE columns (Tables 3 and 4), named after the human skeleton's segments, and the
 # keypoints each averages (left and right together).
@@ -37,9 +48,14 @@ KEYPOINT_GROUPS: dict[str, tuple[str, ...]] = {
 }
 # The limb bones the retargeter aligns with the human's: child keypoint -> parent keypoint (parents first).
 LIMB_BONES: dict[str, str] = {
-    "left_knee": "left_hip", "left_ankle": "left_knee", "right_knee": "right_hip", "right_ankle": "right_knee",
-    "left_elbow": "left_shoulder", "left_wrist": "left_elbow",
-    "right_elbow": "right_shoulder", "right_wrist": "right_elbow",
+    "left_knee": "left_hip",
+    "left_ankle": "left_knee",
+    "right_knee": "right_hip",
+    "right_ankle": "right_knee",
+    "left_elbow": "left_shoulder",
+    "left_wrist": "left_elbow",
+    "right_elbow": "right_shoulder",
+    "right_wrist": "right_elbow",
 }
 # The human body frames whose orientation a robot body follows (a spec's `oriented_bodies` keys).
 ORIENTED_FRAMES = ("pelvis", "chest")
@@ -144,18 +160,25 @@ class RobotSpec:
         for table in tables:
             if set(getattr(self, table)) != joints:
                 raise ValueError(f"{self.name}: {table} must cover exactly the joints of joint_names")
-        named = {"default_pose": set(self.default_pose), "leg_joints": set(self.leg_joints),
-                 "ankle_joints": set(self.ankle_joints), "balance joints": {*self.balance_pitch_joints,
-                                                                           *self.balance_roll_joints},
-                 "limb_chains": {j for chains in self.limb_chains.values() for chain in chains for j in chain}}
+        named = {
+            "default_pose": set(self.default_pose),
+            "leg_joints": set(self.leg_joints),
+            "ankle_joints": set(self.ankle_joints),
+            "balance joints": {*self.balance_pitch_joints, *self.balance_roll_joints},
+            "limb_chains": {j for chains in self.limb_chains.values() for chain in chains for j in chain},
+        }
         for what, names in named.items():
             if not names <= joints:
                 raise ValueError(f"{self.name}: {what} names joints not in joint_names: {sorted(names - joints)}")
         if self.balance_lean not in BALANCE_LEANS:
             raise ValueError(f"{self.name}: balance_lean must be one of {BALANCE_LEANS}, got {self.balance_lean!r}")
-        for what, keys in (("keypoint_bodies", KEYPOINT_NAMES), ("human_keypoints", KEYPOINT_NAMES),
-                           ("limb_bodies", tuple(LIMB_BONES)), ("oriented_bodies", ORIENTED_FRAMES),
-                           ("foot_bodies", SIDES)):
+        for what, keys in (
+            ("keypoint_bodies", KEYPOINT_NAMES),
+            ("human_keypoints", KEYPOINT_NAMES),
+            ("limb_bodies", tuple(LIMB_BONES)),
+            ("oriented_bodies", ORIENTED_FRAMES),
+            ("foot_bodies", SIDES),
+        ):
             if tuple(getattr(self, what)) != keys:
                 raise ValueError(f"{self.name}: {what} must have the keys {keys} in that order")
 
@@ -215,8 +238,9 @@ class RobotSpec:
 
     def default_qpos(self) -> np.ndarray:
         """Floating-base configuration of the default pose, in qpos_names order. Shape (7 + num_joints,)."""
-        return np.concatenate([[0.0, 0.0, self.default_base_height, 1.0, 0.0, 0.0, 0.0],
-                               self.as_vector(self.default_pose)])
+        return np.concatenate(
+            [[0.0, 0.0, self.default_base_height, 1.0, 0.0, 0.0, 0.0], self.as_vector(self.default_pose)]
+        )
 
 
 def by_kind(joint_names: tuple[str, ...], values: Mapping[str, float]) -> dict[str, float]:

@@ -16,10 +16,12 @@ from __future__ import annotations
 from vpa_drake.lazy import lazy_exports
 
 _EXPORTS = {
-    "Scenario": "scenario", "load_scenario": "scenario",
+    "Scenario": "scenario",
+    "load_scenario": "scenario",
     "AddRobot": "plant",
     "StudentPolicySystem": "policy_system",
-    "build_tracking_diagram": "tracking", "run_drake_tracking": "tracking",
+    "build_tracking_diagram": "tracking",
+    "run_drake_tracking": "tracking",
     "verify_motions": "verify",
 }
 __getattr__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -22,8 +22,9 @@ class StandBalanceSystem(LeafSystem):
     targets and zero velocities for the plant's PD desired-state input, in spec.joint_names order.
     """
 
-    def __init__(self, plant: MultibodyPlant, model: ModelInstanceIndex, gains: BalanceGains | None = None,
-                 spec: RobotSpec = G1):
+    def __init__(
+        self, plant: MultibodyPlant, model: ModelInstanceIndex, gains: BalanceGains | None = None, spec: RobotSpec = G1
+    ):
         super().__init__()
         self._gains = gains if gains is not None else BalanceGains.of(spec)
         self._spec = spec
@@ -55,8 +56,7 @@ class StandBalanceSystem(LeafSystem):
             targets, integral = stand_targets(quat, angvel_body, integral, period, self._gains, spec)
         else:
             lean, rate = self._com_lean(state)
-            targets, integral = lean_targets(lean - self._default_lean, rate, integral, period,
-                                             self._gains, spec)
+            targets, integral = lean_targets(lean - self._default_lean, rate, integral, period, self._gains, spec)
         discrete_state.set_value(self._desired, np.concatenate([targets, np.zeros(spec.num_joints)]))
         discrete_state.set_value(self._tilt_integral, integral)
         return EventStatus.Succeeded()

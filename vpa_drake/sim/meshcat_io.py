@@ -86,11 +86,20 @@ def screenshot_html(
     for attempt in range(RENDER_ATTEMPTS):
         with tempfile.TemporaryDirectory() as profile:
             command = [
-                browser, "--headless", "--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader",
-                "--disable-background-networking", "--disable-component-update", "--no-first-run",
-                "--run-all-compositor-stages-before-draw", f"--user-data-dir={profile}",
-                f"--window-size={size[0]},{size[1]}", f"--virtual-time-budget={after_ms}",
-                f"--screenshot={Path(png).resolve()}", Path(html).resolve().as_uri(),
+                browser,
+                "--headless",
+                "--no-sandbox",
+                "--use-gl=swiftshader",
+                "--enable-unsafe-swiftshader",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--no-first-run",
+                "--run-all-compositor-stages-before-draw",
+                f"--user-data-dir={profile}",
+                f"--window-size={size[0]},{size[1]}",
+                f"--virtual-time-budget={after_ms}",
+                f"--screenshot={Path(png).resolve()}",
+                Path(html).resolve().as_uri(),
             ]
             try:
                 subprocess.run(command, check=True, capture_output=True, timeout=RENDER_TIMEOUT_S)

@@ -62,6 +62,9 @@ def animate_foot_contact(meshcat: Meshcat, log: RunLog, *, prefix: str = "contac
             meshcat.SetProperty(disc, "visible", bool(stance[i, k]) and not sliding, time_in_recording=t)
             meshcat.SetProperty(slip, "visible", sliding, time_in_recording=t)
             height = max(float(log.foot_force_n[i, k]) / weight, 1e-3)
-            meshcat.SetTransform(bar, RigidTransform(soles[i, k] + [0.0, 0.0, 0.5 * height * FORCE_BAR_M_PER_BODY_WEIGHT]),
-                                 time_in_recording=t)
+            meshcat.SetTransform(
+                bar,
+                RigidTransform(soles[i, k] + [0.0, 0.0, 0.5 * height * FORCE_BAR_M_PER_BODY_WEIGHT]),
+                time_in_recording=t,
+            )
             meshcat.SetProperty(bar, "scale", [1.0, 1.0, height], time_in_recording=t)

@@ -17,7 +17,12 @@ from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
 from vpa_drake import robot
 from vpa_drake.contact import (
-    POINT_LOAD_N, SIDES, SUPPORT_VERTICES, centre_of_pressure, padded_polygon, support_margin,
+    POINT_LOAD_N,
+    SIDES,
+    SUPPORT_VERTICES,
+    centre_of_pressure,
+    padded_polygon,
+    support_margin,
 )
 from vpa_drake.sim.plant import G1Handles, qpos_to_drake_order
 
@@ -25,7 +30,12 @@ from vpa_drake.sim.plant import G1Handles, qpos_to_drake_order
 # the support polygon's edge (m, positive inside), the number of foot contact points, and the support
 # polygon (convex hull of the contact points, counter-clockwise, world xy, NaN-padded).
 CONTACT_FIELDS = (
-    "left_force_n", "right_force_n", "cop_x", "cop_y", "support_margin_m", "num_foot_contacts",
+    "left_force_n",
+    "right_force_n",
+    "cop_x",
+    "cop_y",
+    "support_margin_m",
+    "num_foot_contacts",
     *(f"support_{i}_{c}" for i in range(SUPPORT_VERTICES) for c in "xy"),
 )
 # ContactMonitor's second output, `foot_force`: the normal force per foot (N) alone, logged at every plant step and
@@ -35,8 +45,13 @@ FOOT_FORCE_FIELDS = ("left_force_n", "right_force_n")
 # BodyMonitor output: centre of mass (m), pelvis orientation (quaternion wxyz), the 14 keypoints (m), and
 # each foot's world velocity (m/s), the joint angles (rad), each foot's position (m) and orientation (wxyz).
 BODY_FIELDS = (
-    "com_x", "com_y", "com_z",
-    "pelvis_qw", "pelvis_qx", "pelvis_qy", "pelvis_qz",
+    "com_x",
+    "com_y",
+    "com_z",
+    "pelvis_qw",
+    "pelvis_qx",
+    "pelvis_qy",
+    "pelvis_qz",
     *(f"{k}_{c}" for k in robot.KEYPOINT_NAMES for c in "xyz"),
     *(f"{s}_foot_v{c}" for s in SIDES for c in "xyz"),
     *robot.JOINT_NAMES,
@@ -129,8 +144,12 @@ class ContactMonitor(LeafSystem):
 def foot_contact_vector(forces: dict[str, float], points: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """CONTACT_FIELDS from per-foot normal forces and the foot contact points (N, 2) with their normal forces."""
     cop, hull = centre_of_pressure(points, weights)
-    return np.concatenate([[forces["left"], forces["right"], cop[0], cop[1], support_margin(cop, hull),
-                            float(len(points))], padded_polygon(hull).ravel()])
+    return np.concatenate(
+        [
+            [forces["left"], forces["right"], cop[0], cop[1], support_margin(cop, hull), float(len(points))],
+            padded_polygon(hull).ravel(),
+        ]
+    )
 
 
 class BodyMonitor(LeafSystem):

@@ -37,9 +37,11 @@ class RobotMotionSource(LeafSystem):
         super().__init__()
         self._motion = motion
         self._lookahead_s = lookahead_s
-        for name, size, part in (("reference_qpos", len(robot.QPOS_NAMES), 0),
-                                 ("reference_qvel", 6 + robot.NUM_JOINTS, 1),
-                                 ("reference_keypoints", 3 * len(robot.KEYPOINT_NAMES), 2)):
+        for name, size, part in (
+            ("reference_qpos", len(robot.QPOS_NAMES), 0),
+            ("reference_qvel", 6 + robot.NUM_JOINTS, 1),
+            ("reference_keypoints", 3 * len(robot.KEYPOINT_NAMES), 2),
+        ):
             self.DeclareVectorOutputPort(name, size, self._calc(part), prerequisites_of_calc={self.time_ticket()})
 
     @property

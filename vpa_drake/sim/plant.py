@@ -130,8 +130,7 @@ def _robot_collision_ids(plant: MultibodyPlant, scene_graph: SceneGraph, model: 
     return ids
 
 
-def _use_hydroelastic_feet(plant: MultibodyPlant, scene_graph: SceneGraph, scenario: Scenario, spec: RobotSpec
-                           ) -> None:
+def _use_hydroelastic_feet(plant: MultibodyPlant, scene_graph: SceneGraph, scenario: Scenario, spec: RobotSpec) -> None:
     """Replace each foot's contact spheres by one compliant hydroelastic sole box (the spec's foot_sole_*)."""
     inspector = scene_graph.model_inspector()
     source = plant.get_source_id()
@@ -174,8 +173,14 @@ def _filter_self_collisions(plant: MultibodyPlant, scene_graph: SceneGraph, mode
     scene_graph.collision_filter_manager().Apply(CollisionFilterDeclaration().ExcludeWithin(robot_geometry))
 
 
-def set_pd_gains(plant: MultibodyPlant, model: ModelInstanceIndex, *, kp_scale: float = 1.0, kd_scale: float = 1.0,
-                 spec: RobotSpec = G1):
+def set_pd_gains(
+    plant: MultibodyPlant,
+    model: ModelInstanceIndex,
+    *,
+    kp_scale: float = 1.0,
+    kd_scale: float = 1.0,
+    spec: RobotSpec = G1,
+):
     """Put the spec's PD gains and effort limits on every actuator of a finalized plant."""
     for name in spec.joint_names:
         actuator = plant.GetJointActuatorByName(name.removesuffix("_joint"), model)
@@ -204,7 +209,11 @@ def qpos_to_drake_order(plant: MultibodyPlant, model: ModelInstanceIndex, spec: 
 
 
 def set_robot_state(
-    plant: MultibodyPlant, context, model: ModelInstanceIndex, qpos: np.ndarray, qvel: np.ndarray | None = None,
+    plant: MultibodyPlant,
+    context,
+    model: ModelInstanceIndex,
+    qpos: np.ndarray,
+    qvel: np.ndarray | None = None,
     spec: RobotSpec = G1,
 ) -> None:
     """Set the robot's state from project-convention qpos (7 + joints) and qvel (6 + joints, MuJoCo's convention).

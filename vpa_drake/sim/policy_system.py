@@ -39,8 +39,10 @@ def check_policy_against_plant(policy: Policy, plant: MultibodyPlant, model: Mod
     for i, name in enumerate(meta["joint_names"]):
         gains = plant.GetJointActuatorByName(name.removesuffix("_joint"), model).get_controller_gains()
         if not np.isclose(gains.p, meta["kp"][i]) or not np.isclose(gains.d, meta["kd"][i]):
-            raise InputError(f"{path}: gains for {name} are Kp {meta['kp'][i]}, Kd {meta['kd'][i]} in the policy "
-                             f"but Kp {gains.p}, Kd {gains.d} in the plant")
+            raise InputError(
+                f"{path}: gains for {name} are Kp {meta['kp'][i]}, Kd {meta['kd'][i]} in the policy "
+                f"but Kp {gains.p}, Kd {gains.d} in the plant"
+            )
     if not np.allclose(meta["default_pose"], robot.as_vector(robot.DEFAULT_POSE)):
         raise InputError(f"{path}: the policy's default pose differs from robot.DEFAULT_POSE")
     if not np.isclose(meta["control_period_s"], robot.CONTROL_PERIOD_S):
@@ -51,15 +53,22 @@ def reference_frame(qpos: np.ndarray, qvel: np.ndarray, keypoints: np.ndarray) -
     """A one-env MotionFrame from the motion source's flat outputs."""
     f = lambda a: torch.as_tensor(np.asarray(a, dtype=np.float32))[None]  # noqa: E731
     return MotionFrame(
-        root_pos=f(qpos[robot.QPOS_ROOT_POS]), root_quat=f(qpos[robot.QPOS_ROOT_QUAT]),
-        joint_pos=f(qpos[robot.QPOS_JOINTS]), root_lin_vel=f(qvel[robot.QVEL_ROOT_LINEAR]),
-        root_ang_vel=f(qvel[robot.QVEL_ROOT_ANGULAR_BODY]), joint_vel=f(qvel[robot.QVEL_JOINTS]),
+        root_pos=f(qpos[robot.QPOS_ROOT_POS]),
+        root_quat=f(qpos[robot.QPOS_ROOT_QUAT]),
+        joint_pos=f(qpos[robot.QPOS_JOINTS]),
+        root_lin_vel=f(qvel[robot.QVEL_ROOT_LINEAR]),
+        root_ang_vel=f(qvel[robot.QVEL_ROOT_ANGULAR_BODY]),
+        joint_vel=f(qvel[robot.QVEL_JOINTS]),
         keypoints=f(np.asarray(keypoints).reshape(-1, 3)),
     )
 
 
 def observation_groups(
-    qpos: np.ndarray, qvel: np.ndarray, prev_action: np.ndarray, ref: MotionFrame, history: np.ndarray | None,
+    qpos: np.ndarray,
+    qvel: np.ndarray,
+    prev_action: np.ndarray,
+    ref: MotionFrame,
+    history: np.ndarray | None,
     groups: tuple[str, ...],
 ) -> tuple[dict[str, np.ndarray], np.ndarray]:
     """The requested observation groups for one robot state, and the history updated with it.
@@ -74,7 +83,7 @@ def observation_groups(
         history = np.tile(proprio, (O.STUDENT_HISTORY, 1))
     else:
         history = np.concatenate([history[1:], proprio[None]])
-    out = {g: history[-O.HISTORY_FRAMES[g]:].reshape(-1) for g in groups if g in O.HISTORY_FRAMES}
+    out = {g: history[-O.HISTORY_FRAMES[g] :].reshape(-1) for g in groups if g in O.HISTORY_FRAMES}
     out["proprioception"] = proprio
     for group in ("privileged", "targets"):
         if group in groups:
@@ -92,8 +101,9 @@ class StudentPolicySystem(LeafSystem):
     `policy_threads`: the policy's intra-op threads (onnxruntime; 1 by default).
     """
 
-    def __init__(self, policy_path: str | Path, plant: MultibodyPlant, model: ModelInstanceIndex, *,
-                 policy_threads: int = 1):
+    def __init__(
+        self, policy_path: str | Path, plant: MultibodyPlant, model: ModelInstanceIndex, *, policy_threads: int = 1
+    ):
         super().__init__()
         self._path = Path(policy_path)
         # One env at 50 Hz gains nothing from intra-op threads, and they contend with the simulator (and any
@@ -147,11 +157,15 @@ class StudentPolicySystem(LeafSystem):
     def observe(self, context: Context) -> tuple[dict[str, np.ndarray], np.ndarray, MotionFrame]:
         """The policy's observation groups for the current inputs and state, the updated history, the frame."""
         qpos, qvel = self.robot_state(self._state_input.Eval(context))
-        ref = reference_frame(self._ref_qpos.Eval(context), self._ref_qvel.Eval(context),
-                              self._ref_keypoints.Eval(context))
+        ref = reference_frame(
+            self._ref_qpos.Eval(context), self._ref_qvel.Eval(context), self._ref_keypoints.Eval(context)
+        )
         first = context.get_discrete_state(self._steps).get_value()[0] == 0
-        history = None if first else context.get_discrete_state(self._history).get_value().reshape(
-            O.STUDENT_HISTORY, _PROPRIO)
+        history = (
+            None
+            if first
+            else context.get_discrete_state(self._history).get_value().reshape(O.STUDENT_HISTORY, _PROPRIO)
+        )
         prev_action = np.array(context.get_discrete_state(self._prev_action).get_value())  # writable for torch
         groups, history = observation_groups(qpos, qvel, prev_action, ref, history, self._policy.input_groups)
         return groups, history, ref

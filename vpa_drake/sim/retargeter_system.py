@@ -39,13 +39,22 @@ class RetargeterSystem(LeafSystem):
         self.DeclareVectorInputPort("human_pose", HUMAN_POSE_SIZE)
         initial = np.concatenate([spec.as_vector(spec.default_pose), np.zeros(KEYPOINTS_SIZE)])
         self._state = self.DeclareDiscreteState(BasicVector(initial))
-        self.DeclarePeriodicDiscreteUpdateEvent(spec.control_period_s if period_s is None else period_s, 0.0,
-                                                self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(
+            spec.control_period_s if period_s is None else period_s, 0.0, self._update
+        )
         n = spec.num_joints
-        self.DeclareVectorOutputPort("joint_targets", n, lambda c, out: out.SetFromVector(self._read(c)[:n]),
-                                     prerequisites_of_calc={self.xd_ticket()})
-        self.DeclareVectorOutputPort("keypoints", KEYPOINTS_SIZE, lambda c, out: out.SetFromVector(self._read(c)[n:]),
-                                     prerequisites_of_calc={self.xd_ticket()})
+        self.DeclareVectorOutputPort(
+            "joint_targets",
+            n,
+            lambda c, out: out.SetFromVector(self._read(c)[:n]),
+            prerequisites_of_calc={self.xd_ticket()},
+        )
+        self.DeclareVectorOutputPort(
+            "keypoints",
+            KEYPOINTS_SIZE,
+            lambda c, out: out.SetFromVector(self._read(c)[n:]),
+            prerequisites_of_calc={self.xd_ticket()},
+        )
 
     def _read(self, context) -> np.ndarray:
         return context.get_discrete_state(self._state).get_value()
@@ -79,8 +88,7 @@ class RobotPuppet:
     spec: RobotSpec = G1
 
 
-def AddRobotPuppet(builder: DiagramBuilder, scene_graph: SceneGraph | None = None, spec: RobotSpec = G1
-                   ) -> RobotPuppet:
+def AddRobotPuppet(builder: DiagramBuilder, scene_graph: SceneGraph | None = None, spec: RobotSpec = G1) -> RobotPuppet:
     """A robot whose geometry follows a configuration input (no dynamics): qpos -> Drake order -> geometry poses."""
     scene_graph = scene_graph or builder.AddSystem(SceneGraph())
     plant = MultibodyPlant(0.0)
@@ -95,8 +103,9 @@ def AddRobotPuppet(builder: DiagramBuilder, scene_graph: SceneGraph | None = Non
     return RobotPuppet(plant, scene_graph, reorder.get_input_port(), spec)
 
 
-def AddJointsToPuppet(builder: DiagramBuilder, puppet: RobotPuppet, joints_port: OutputPort,
-                      root: np.ndarray | None = None) -> None:
+def AddJointsToPuppet(
+    builder: DiagramBuilder, puppet: RobotPuppet, joints_port: OutputPort, root: np.ndarray | None = None
+) -> None:
     """Drive the puppet from a J-joint port with the root held at `root` (7: xyz, wxyz; default stance)."""
     spec = puppet.spec
     n = spec.num_joints

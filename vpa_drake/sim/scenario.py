@@ -4,7 +4,6 @@ The YAML loads into the `Scenario` dataclass with `vpa_drake.config.load_typed` 
 an unknown key or a wrong type is an error at load time that names the key, not a surprise deep in a run.
 """
 
-
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -27,8 +26,9 @@ class MujocoPhysics:
         check_number(self.time_step, "mujoco.time_step", 0.0, robot.CONTROL_PERIOD_S, lo_open=True)
         ratio = robot.CONTROL_PERIOD_S / self.time_step
         if abs(ratio - round(ratio)) > 1e-9:
-            raise InputError(f"mujoco.time_step: {self.time_step} s does not divide the control period "
-                             f"{robot.CONTROL_PERIOD_S} s")
+            raise InputError(
+                f"mujoco.time_step: {self.time_step} s does not divide the control period {robot.CONTROL_PERIOD_S} s"
+            )
 
 
 @dataclass
@@ -83,8 +83,9 @@ class Scenario:
         for name, (lo, hi, lo_open) in SCENARIO_BOUNDS.items():
             part, _, field_name = name.rpartition(".")
             owner = getattr(self, part) if part else self
-            check_number(getattr(owner, field_name), f"scenario: {name}", lo, hi, lo_open=lo_open,
-                         integer=name == "random_seed")
+            check_number(
+                getattr(owner, field_name), f"scenario: {name}", lo, hi, lo_open=lo_open, integer=name == "random_seed"
+            )
         for name in ("record_meshcat",):
             if not isinstance(getattr(self, name), bool):
                 raise InputError(f"scenario: {name} must be true or false, got {getattr(self, name)!r}")

@@ -29,12 +29,16 @@ class SelfCollisionChecker:
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
         model = parse_robot(plant)
         plant.Finalize()
-        arms, body = (GeometrySet(_geometries(plant, scene_graph, model, names))
-                      for names in (robot.SELF_COLLISION_ARMS, robot.SELF_COLLISION_BODY))
-        everything = GeometrySet(_geometries(plant, scene_graph, model, [plant.get_body(b).name()
-                                                                         for b in plant.GetBodyIndices(model)]))
+        arms, body = (
+            GeometrySet(_geometries(plant, scene_graph, model, names))
+            for names in (robot.SELF_COLLISION_ARMS, robot.SELF_COLLISION_BODY)
+        )
+        everything = GeometrySet(
+            _geometries(plant, scene_graph, model, [plant.get_body(b).name() for b in plant.GetBodyIndices(model)])
+        )
         scene_graph.collision_filter_manager().Apply(
-            CollisionFilterDeclaration().ExcludeWithin(everything).AllowBetween(arms, body))
+            CollisionFilterDeclaration().ExcludeWithin(everything).AllowBetween(arms, body)
+        )
         self._diagram = builder.Build()
         self._context = self._diagram.CreateDefaultContext()
         self._plant, self._model = plant, model

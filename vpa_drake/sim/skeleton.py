@@ -26,9 +26,13 @@ def animate_skeleton(
     meshcat: Meshcat, joints: np.ndarray, times: np.ndarray, *, prefix: str = "human", colour: Rgba = HUMAN_COLOUR
 ) -> None:
     """Add a skeleton to the recording being made. joints: (T, 21, 3) world positions; times: (T,) s."""
-    lengths = np.median(np.linalg.norm(
-        joints[:, [JOINT_INDEX[b] for _, b in HUMAN_BONES]] - joints[:, [JOINT_INDEX[a] for a, _ in HUMAN_BONES]],
-        axis=-1), axis=0)
+    lengths = np.median(
+        np.linalg.norm(
+            joints[:, [JOINT_INDEX[b] for _, b in HUMAN_BONES]] - joints[:, [JOINT_INDEX[a] for a, _ in HUMAN_BONES]],
+            axis=-1,
+        ),
+        axis=0,
+    )
     for j in range(joints.shape[1]):
         meshcat.SetObject(f"{prefix}/joint{j}", Sphere(0.025), colour)
     for k, length in enumerate(lengths):
@@ -37,5 +41,8 @@ def animate_skeleton(
         for j, p in enumerate(frame):
             meshcat.SetTransform(f"{prefix}/joint{j}", RigidTransform(p), time_in_recording=float(t))
         for k, (a, b) in enumerate(HUMAN_BONES):
-            meshcat.SetTransform(f"{prefix}/bone{k}", bone_transform(frame[JOINT_INDEX[a]], frame[JOINT_INDEX[b]]),
-                                 time_in_recording=float(t))
+            meshcat.SetTransform(
+                f"{prefix}/bone{k}",
+                bone_transform(frame[JOINT_INDEX[a]], frame[JOINT_INDEX[b]]),
+                time_in_recording=float(t),
+            )

@@ -59,8 +59,9 @@ def run_stand_drake(scenario: Scenario, output_dir: str | Path, spec: RobotSpec 
         times, pelvis_z, pelvis_quat, wall_s = log.times, log.pelvis_z, log.pelvis_quat_wxyz, log.wall_time_s
     else:
         times, pelvis_z, pelvis_quat, wall_s = _run_plain_stand(scenario, spec, html)
-    metrics = stand_metrics(times, pelvis_z, pelvis_quat, wall_s=wall_s, simulator="drake",
-                            standing_height_m=spec.default_base_height)
+    metrics = stand_metrics(
+        times, pelvis_z, pelvis_quat, wall_s=wall_s, simulator="drake", standing_height_m=spec.default_base_height
+    )
     metrics.update(robot=spec.name, time_step_s=scenario.time_step, contact_model=scenario.contact_model)
     if html is not None:
         metrics["meshcat_html"] = html.name
@@ -68,8 +69,9 @@ def run_stand_drake(scenario: Scenario, output_dir: str | Path, spec: RobotSpec 
     return metrics
 
 
-def _run_plain_stand(scenario: Scenario, spec: RobotSpec, html: Path | None
-                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+def _run_plain_stand(
+    scenario: Scenario, spec: RobotSpec, html: Path | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """The stand in a diagram of the robot, its StandBalanceSystem and a state log at the control rate: returns
     times, pelvis height, pelvis quaternion (wxyz) and the wall time."""
     builder = DiagramBuilder()
@@ -78,13 +80,19 @@ def _run_plain_stand(scenario: Scenario, spec: RobotSpec, html: Path | None
     builder.Connect(robot.plant.get_state_output_port(robot.model), controller.GetInputPort("plant_state"))
     builder.Connect(controller.GetOutputPort("desired_state"), robot.plant.get_desired_state_input_port(robot.model))
     logger = LogVectorOutput(robot.plant.get_state_output_port(robot.model), builder, spec.control_period_s)
-    visualizer, meshcat = AddScenarioRecording(builder, robot.scene_graph, record=html is not None,
-                                               fps=scenario.recording_fps)
+    visualizer, meshcat = AddScenarioRecording(
+        builder, robot.scene_graph, record=html is not None, fps=scenario.recording_fps
+    )
     diagram = builder.Build()
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
-    set_robot_state(robot.plant, robot.plant.GetMyMutableContextFromRoot(context), robot.model,
-                    initial_positions(scenario, spec), spec=spec)
+    set_robot_state(
+        robot.plant,
+        robot.plant.GetMyMutableContextFromRoot(context),
+        robot.model,
+        initial_positions(scenario, spec),
+        spec=spec,
+    )
     if visualizer is not None:
         start_recording(visualizer)
     simulator.Initialize()
@@ -94,6 +102,7 @@ def _run_plain_stand(scenario: Scenario, spec: RobotSpec, html: Path | None
     if visualizer is not None:
         save_recording(visualizer, meshcat, html)
     log = logger.FindLog(context)
-    qpos = log.data()[: robot.plant.num_positions(robot.model)].T[:, np.argsort(qpos_to_drake_order(
-        robot.plant, robot.model, spec))]  # Drake order -> spec.qpos_names order
+    qpos = log.data()[: robot.plant.num_positions(robot.model)].T[
+        :, np.argsort(qpos_to_drake_order(robot.plant, robot.model, spec))
+    ]  # Drake order -> spec.qpos_names order
     return log.sample_times(), qpos[:, QPOS_ROOT_POS][:, 2], qpos[:, QPOS_ROOT_QUAT], wall_s

@@ -46,13 +46,22 @@ AXES = (
 
 
 def sweep(
-    policy_path: str | Path, *, suite: str = "eight", output_dir: str | Path, scenario: Scenario | None = None,
-    actions: list[str] | None = None, axes: tuple[SweepAxis, ...] = AXES, gate: Gate | None = None,
+    policy_path: str | Path,
+    *,
+    suite: str = "eight",
+    output_dir: str | Path,
+    scenario: Scenario | None = None,
+    actions: list[str] | None = None,
+    axes: tuple[SweepAxis, ...] = AXES,
+    gate: Gate | None = None,
 ) -> dict:
     """Run the sweep (each run judged by `gate`, default systems/verify.yaml); write sweep.json and sweep.md in
     output_dir; return the report."""
-    base = dataclasses.replace(scenario or Scenario(), record_meshcat=False,
-                               push=dataclasses.replace((scenario or Scenario()).push, start_s=2.0, duration_s=0.1))
+    base = dataclasses.replace(
+        scenario or Scenario(),
+        record_meshcat=False,
+        push=dataclasses.replace((scenario or Scenario()).push, start_s=2.0, duration_s=0.1),
+    )
     motions = suite_motions(suite)
     if actions:
         motions = {k: v for k, v in motions.items() if k in actions}
@@ -62,16 +71,29 @@ def sweep(
         runs = []
         for value in axis.values:
             evaluation, _ = run_drake(policy_path, motions[name], axis.apply(base, value), None, gate=gate)
-            runs.append({"value": value, "success": evaluation["success"], "failure": evaluation["failure_mode"],
-                         "mpjpe_mm": evaluation["mpjpe_mm"]})
+            runs.append(
+                {
+                    "value": value,
+                    "success": evaluation["success"],
+                    "failure": evaluation["failure_mode"],
+                    "mpjpe_mm": evaluation["mpjpe_mm"],
+                }
+            )
             if not evaluation["success"]:
                 break  # harder values are not run: the threshold is found
         first_fail = next((r for r in runs if not r["success"]), None)
-        results.setdefault(name, {})[axis.name] = {"unit": axis.unit, "runs": runs,
-                                                   "fails_at": None if first_fail is None else first_fail["value"],
-                                                   "failure": None if first_fail is None else first_fail["failure"]}
-    report = {"policy": str(policy_path), "suite": suite, "axes": [dataclasses.asdict(a) for a in axes],
-              "actions": results}
+        results.setdefault(name, {})[axis.name] = {
+            "unit": axis.unit,
+            "runs": runs,
+            "fails_at": None if first_fail is None else first_fail["value"],
+            "failure": None if first_fail is None else first_fail["failure"],
+        }
+    report = {
+        "policy": str(policy_path),
+        "suite": suite,
+        "axes": [dataclasses.asdict(a) for a in axes],
+        "actions": results,
+    }
     output_dir = Path(output_dir)
     write_json_atomic(output_dir / "sweep.json", report)
     write_text_atomic(output_dir / "sweep.md", sweep_markdown(report, axes))
@@ -80,10 +102,15 @@ def sweep(
 
 def sweep_markdown(report: dict, axes: tuple[SweepAxis, ...]) -> str:
     """Where each action starts to fail, one column per swept parameter."""
-    lines = [f"# Robustness sweep: {report['suite']} suite, policy `{report['policy']}`", "",
-             "Each cell: the first value (easy to hard) at which the Drake run fails, and how; *holds* if it passes "
-             "the whole range. Ranges: " + "; ".join(f"{a.name} {list(a.values)} {a.unit}" for a in axes), "",
-             "| action | " + " | ".join(a.name for a in axes) + " |", "|---|" + "---|" * len(axes)]
+    lines = [
+        f"# Robustness sweep: {report['suite']} suite, policy `{report['policy']}`",
+        "",
+        "Each cell: the first value (easy to hard) at which the Drake run fails, and how; *holds* if it passes "
+        "the whole range. Ranges: " + "; ".join(f"{a.name} {list(a.values)} {a.unit}" for a in axes),
+        "",
+        "| action | " + " | ".join(a.name for a in axes) + " |",
+        "|---|" + "---|" * len(axes),
+    ]
     for name, per_axis in report["actions"].items():
         cells = []
         for axis in axes:

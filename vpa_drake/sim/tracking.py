@@ -28,7 +28,11 @@ from vpa_drake.run_checks import apply_run_failure, run_failure
 from vpa_drake.sim.meshcat_io import AddScenarioRecording, save_recording, start_recording
 from vpa_drake.sim.meshcat_overlays import animate_foot_contact, follow_camera
 from vpa_drake.sim.monitors import (
-    BODY_FIELDS, CONTACT_FIELDS, AddMonitors, MonitorLogs, field_slice,
+    BODY_FIELDS,
+    CONTACT_FIELDS,
+    AddMonitors,
+    MonitorLogs,
+    field_slice,
 )
 from vpa_drake.sim.motion_source import AddRobotMotionSource, RobotMotionSource, sample_frame
 from vpa_drake.sim.plant import AddG1, G1Handles, set_robot_state
@@ -75,14 +79,19 @@ def build_tracking_diagram(
     AddController(builder, g1, source, make_controller(g1))
     AddPush(builder, g1, scenario.push)
     logs = AddMonitors(builder, g1)
-    visualizer, meshcat = AddScenarioRecording(builder, g1.scene_graph, record=scenario.record_meshcat,
-                                               fps=scenario.recording_fps)
+    visualizer, meshcat = AddScenarioRecording(
+        builder, g1.scene_graph, record=scenario.record_meshcat, fps=scenario.recording_fps
+    )
     return TrackingDiagram(builder.Build(), g1, source, logs, visualizer, meshcat)
 
 
 def run_drake_tracking(
-    motion: RobotMotion, make_controller: ControllerFactory, scenario: Scenario, *,
-    html_path: str | Path | None = None, decorate: Callable[[object], None] | None = None,
+    motion: RobotMotion,
+    make_controller: ControllerFactory,
+    scenario: Scenario,
+    *,
+    html_path: str | Path | None = None,
+    decorate: Callable[[object], None] | None = None,
     gate: Gate | None = None,
 ) -> tuple[dict, RunLog]:
     """Simulate tracking `motion` from its first frame; return the evaluation (against `gate`, default
@@ -111,8 +120,12 @@ def run_drake_tracking(
         checked[0] = t
         pose = plant.EvalBodyPoseInWorld(plant.GetMyContextFromRoot(root_context), pelvis)
         reference_qpos, _, reference_keypoints = sample_frame(motion, t)
-        down = fallen(pose.translation()[2], pose.rotation().ToQuaternion().wxyz(),
-                      reference_keypoints[pelvis_keypoint, 2], reference_qpos[robot.QPOS_ROOT_QUAT])
+        down = fallen(
+            pose.translation()[2],
+            pose.rotation().ToQuaternion().wxyz(),
+            reference_keypoints[pelvis_keypoint, 2],
+            reference_qpos[robot.QPOS_ROOT_QUAT],
+        )
         if down:
             fallen_since.append(t)
         return EventStatus.Succeeded()
@@ -126,9 +139,13 @@ def run_drake_tracking(
     wall_s = time.perf_counter() - start
     weight = plant.CalcTotalMass(plant_context, [model]) * robot.GRAVITY
     log = with_self_collision(_run_log(built, context, motion, wall_s, weight))
-    check = run_failure(simulated_s=context.get_time(), clip_s=(motion.num_frames - 1) / motion.fps,
-                        tolerance_s=robot.CONTROL_PERIOD_S / 2, times=log.times,
-                        state=(log.keypoints, log.joint_pos, log.pelvis_quat_wxyz))
+    check = run_failure(
+        simulated_s=context.get_time(),
+        clip_s=(motion.num_frames - 1) / motion.fps,
+        tolerance_s=robot.CONTROL_PERIOD_S / 2,
+        times=log.times,
+        state=(log.keypoints, log.joint_pos, log.pelvis_quat_wxyz),
+    )
     if built.visualizer is not None and html_path is not None:
         follow_camera(built.meshcat, log.times, log.keypoints[:, robot.KEYPOINT_NAMES.index("pelvis"), :2])
         animate_foot_contact(built.meshcat, log)
@@ -165,7 +182,8 @@ def _run_log(built: TrackingDiagram, context, motion: RobotMotion, wall_s: float
         com=bodies[:, field_slice(BODY_FIELDS, "com_x", 3)],
         cop_xy=contact[:, field_slice(CONTACT_FIELDS, "cop_x", 2)],
         support_polygon_xy=contact[:, field_slice(CONTACT_FIELDS, "support_0_x", 2 * SUPPORT_VERTICES)].reshape(
-            len(times), SUPPORT_VERTICES, 2),
+            len(times), SUPPORT_VERTICES, 2
+        ),
         joint_pos=bodies[:, field_slice(BODY_FIELDS, robot.JOINT_NAMES[0], robot.NUM_JOINTS)],
         reference_joint_pos=np.stack([frame[0][robot.QPOS_JOINTS] for frame in reference]),
         foot_pos=foot_pose[..., :3],

@@ -53,14 +53,26 @@ def suite_motions(suite: str, library: str | Path = DEFAULT_LIBRARY) -> dict[str
     return {name: RobotMotion.load(p) for name, p in paths.items()}
 
 
-def run_drake(policy_path: str | Path, motion: RobotMotion, scenario: Scenario, html_path: Path | None,
-              decorate: Callable[[object], None] | None = None, gate: Gate | None = None):
+def run_drake(
+    policy_path: str | Path,
+    motion: RobotMotion,
+    scenario: Scenario,
+    html_path: Path | None,
+    decorate: Callable[[object], None] | None = None,
+    gate: Gate | None = None,
+):
     """Drake run of the policy on one clip: (evaluation against `gate`, RunLog)."""
     from vpa_drake.sim.policy_system import StudentPolicySystem
     from vpa_drake.sim.tracking import run_drake_tracking
 
-    return run_drake_tracking(motion, lambda g1: StudentPolicySystem(policy_path, g1.plant, g1.model), scenario,
-                              html_path=html_path, decorate=decorate, gate=gate)
+    return run_drake_tracking(
+        motion,
+        lambda g1: StudentPolicySystem(policy_path, g1.plant, g1.model),
+        scenario,
+        html_path=html_path,
+        decorate=decorate,
+        gate=gate,
+    )
 
 
 def run_mujoco(policy_path: str | Path, motion: RobotMotion, gate: Gate | None = None):
@@ -83,9 +95,16 @@ def verdict(drake: dict) -> dict:
 
 
 def verify(
-    policy_path: str | Path, *, suite: str = "eight", simulators: tuple[str, ...] = SIMULATORS,
-    output_dir: str | Path, scenario: Scenario | None = None, actions: list[str] | None = None,
-    record: bool = True, gate: Gate | None = None, library: str | Path = DEFAULT_LIBRARY,
+    policy_path: str | Path,
+    *,
+    suite: str = "eight",
+    simulators: tuple[str, ...] = SIMULATORS,
+    output_dir: str | Path,
+    scenario: Scenario | None = None,
+    actions: list[str] | None = None,
+    record: bool = True,
+    gate: Gate | None = None,
+    library: str | Path = DEFAULT_LIBRARY,
 ) -> dict:
     """Run every action of the suite in the chosen simulators; write report.json/report.md; return the report."""
     motions = suite_motions(suite, library)
@@ -94,14 +113,29 @@ def verify(
         if missing:
             raise InputError(f"actions not in suite {suite!r}: {sorted(missing)}")
         motions = {k: v for k, v in motions.items() if k in actions}
-    return verify_motions(policy_path, motions, title=f"{suite} suite", simulators=simulators,
-                          output_dir=output_dir, scenario=scenario, record=record, gate=gate)
+    return verify_motions(
+        policy_path,
+        motions,
+        title=f"{suite} suite",
+        simulators=simulators,
+        output_dir=output_dir,
+        scenario=scenario,
+        record=record,
+        gate=gate,
+    )
 
 
 def verify_motions(
-    policy_path: str | Path, motions: dict[str, RobotMotion], *, title: str,
-    simulators: tuple[str, ...] = SIMULATORS, output_dir: str | Path, scenario: Scenario | None = None,
-    record: bool = True, decorate: Callable[[str, object], None] | None = None, gate: Gate | None = None,
+    policy_path: str | Path,
+    motions: dict[str, RobotMotion],
+    *,
+    title: str,
+    simulators: tuple[str, ...] = SIMULATORS,
+    output_dir: str | Path,
+    scenario: Scenario | None = None,
+    record: bool = True,
+    decorate: Callable[[str, object], None] | None = None,
+    gate: Gate | None = None,
 ) -> dict:
     """Verify named reference motions against `gate` (default systems/verify.yaml); write report.json/report.md
     in output_dir; return the report.
@@ -219,9 +253,13 @@ def report_markdown(report: dict) -> str:
         f"{report['created']}.",
         "",
         f"**{s['passed']} of {s['actions']} actions pass in Drake**"
-        + ("".join(f"; {s[f'{sim}_passed']} of {s['actions']} pass the gate in MuJoCo" for sim in sims
-                   if sim == "mujoco"))
-        + ". Mean MPJPE " + "; ".join(f"{sim} {s[f'{sim}_mean_mpjpe_mm']:.1f} mm" for sim in sims)
+        + (
+            "".join(
+                f"; {s[f'{sim}_passed']} of {s['actions']} pass the gate in MuJoCo" for sim in sims if sim == "mujoco"
+            )
+        )
+        + ". Mean MPJPE "
+        + "; ".join(f"{sim} {s[f'{sim}_mean_mpjpe_mm']:.1f} mm" for sim in sims)
         + f" (paper: 82.45 mm). Drake runs at {s['drake_realtime_factor_mean']:.1f}x real time.",
         "",
         "| action | simulator | verdict: failures (time) | " + " | ".join(c[0] for c in FIGURE_COLUMNS) + " |",
@@ -238,31 +276,50 @@ def report_markdown(report: dict) -> str:
             lines.append(f"| {_md(name)} | {sim} | {failures} | " + " | ".join(cells) + " |")
     sources = _by_source(report)
     if len(sources) > 1:
-        lines += ["", "## By source", "", "| source | clips | pass in Drake | Drake MPJPE mm (mean) |", "|---|---|---|---|"]
+        lines += [
+            "",
+            "## By source",
+            "",
+            "| source | clips | pass in Drake | Drake MPJPE mm (mean) |",
+            "|---|---|---|---|",
+        ]
         for source, runs in sources.items():
             passed = sum(r["verdict"] == "pass" for r in runs)
-            lines.append(f"| {source} | {len(runs)} | {passed} | {np.mean([r['drake']['mpjpe_mm'] for r in runs]):.1f} |")
-    lines += ["", "## The gate (`systems/verify.yaml`)", "",
-              "| failure mode | figure | limit |", "|---|---|---|"]
+            lines.append(
+                f"| {source} | {len(runs)} | {passed} | {np.mean([r['drake']['mpjpe_mm'] for r in runs]):.1f} |"
+            )
+    lines += ["", "## The gate (`systems/verify.yaml`)", "", "| failure mode | figure | limit |", "|---|---|---|"]
     from vpa_drake.gate import CHECKS
 
     for mode, figure, field in CHECKS:
         lines.append(f"| {mode} | `{figure}` | ≤ {gate[field]:g} |")
-    lines += ["", f"Besides: no fall (the pelvis {100 * FALL_DROP_M:.0f} cm below the reference's or its up axis "
-              f"{FALL_TILT_RAD:g} rad from the reference's) and no tracking breakdown (mean keypoint "
-              f"deviation over {MAX_MEAN_KEYPOINT_DEVIATION_M:g} m). Self-collision counts an arm deeper than "
-              f"{1000 * gate['self_collision_depth_m']:.0f} mm in the trunk, head or legs.", ""]
+    lines += [
+        "",
+        f"Besides: no fall (the pelvis {100 * FALL_DROP_M:.0f} cm below the reference's or its up axis "
+        f"{FALL_TILT_RAD:g} rad from the reference's) and no tracking breakdown (mean keypoint "
+        f"deviation over {MAX_MEAN_KEYPOINT_DEVIATION_M:g} m). Self-collision counts an arm deeper than "
+        f"{1000 * gate['self_collision_depth_m']:.0f} mm in the trunk, head or legs.",
+        "",
+    ]
     groups = list(robot.KEYPOINT_GROUPS)
-    lines += ["## MPJPE per joint group (mm), the paper's Table 4 columns", "",
-              "| action | simulator | " + " | ".join(groups) + " |", "|---|---|" + "---|" * len(groups)]
+    lines += [
+        "## MPJPE per joint group (mm), the paper's Table 4 columns",
+        "",
+        "| action | simulator | " + " | ".join(groups) + " |",
+        "|---|---|" + "---|" * len(groups),
+    ]
     for name, r in report["actions"].items():
         for sim in sims:
             by_group = r[sim]["mpjpe_by_group_mm"]
             lines.append(f"| {_md(name)} | {sim} | " + " | ".join(_fmt(by_group[g]) for g in groups) + " |")
-    lines += ["", "Failure modes: the paper's *loss of balance* (a fall), *unstable recovery* (a fall after the robot "
-              "was disturbed and recovered once), *tracking breakdown* (mean keypoint deviation over 0.5 m without a "
-              "fall); the gate's *poor tracking*, *foot skating*, *stomping*, *torque saturation*, *self-collision*. "
-              "CoP margin: 5th percentile over the samples whose loaded contacts span an area, with the share of "
-              "support on an edge or a point in brackets. Recordings: `<action>_drake.html` (open offline in a "
-              "browser).", ""]
+    lines += [
+        "",
+        "Failure modes: the paper's *loss of balance* (a fall), *unstable recovery* (a fall after the robot "
+        "was disturbed and recovered once), *tracking breakdown* (mean keypoint deviation over 0.5 m without a "
+        "fall); the gate's *poor tracking*, *foot skating*, *stomping*, *torque saturation*, *self-collision*. "
+        "CoP margin: 5th percentile over the samples whose loaded contacts span an area, with the share of "
+        "support on an edge or a point in brackets. Recordings: `<action>_drake.html` (open offline in a "
+        "browser).",
+        "",
+    ]
     return "\n".join(lines)
