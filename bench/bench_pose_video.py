@@ -50,7 +50,8 @@ def main() -> None:
 
     torch.set_num_threads(int(os.environ.get("OMP_NUM_THREADS", "2")))
     print(
-        f"| resolution | frames | seconds | frames/s | method |  (cores: {os.cpu_count()}, torch threads: {torch.get_num_threads()})"
+        "| resolution | frames | seconds | frames/s | method |  "
+        f"(cores: {os.cpu_count()}, torch threads: {torch.get_num_threads()})"
     )
     print("|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:

@@ -109,10 +109,10 @@ def test_verify_outputs_names_a_folder_without_a_report(tmp_path):
 @pytest.fixture(scope="module")
 def zero_policy_logs(tmp_path_factory):
     """Real Drake and MuJoCo logs of the zero policy (falls within ~1 s) on one clip."""
-    from vpa_drake.sim.verify import run_drake, run_mujoco
-    from vpa_drake.sim.scenario import Scenario
-
     from sim.test_policy_system import ZeroPolicy, write_policy  # tests/ is on sys.path (rootdir import)
+
+    from vpa_drake.sim.scenario import Scenario
+    from vpa_drake.sim.verify import run_drake, run_mujoco
 
     policy = write_policy(tmp_path_factory.mktemp("policy") / "zero.onnx", module=ZeroPolicy())
     motion = RobotMotion.load(models_dir() / "motions/eight/flagger_signaling.npz")

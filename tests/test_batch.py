@@ -15,11 +15,11 @@ pytestmark = pytest.mark.skipif(
     importlib.util.find_spec("ray") is None, reason="Ray is the optional batch extra: pip install -e .[batch]"
 )
 
-from vpa_drake.actions import make_action
-from vpa_drake.batch import BatchOptions, run_batch
+from pose.test_bvh import tiny_bvh_text  # noqa: E402 - after the skip mark (Ray is optional)
+from sim.test_policy_system import ZeroPolicy, write_policy  # noqa: E402 - after the skip mark (Ray is optional)
 
-from pose.test_bvh import tiny_bvh_text
-from sim.test_policy_system import ZeroPolicy, write_policy
+from vpa_drake.actions import make_action  # noqa: E402 - after the skip mark (Ray is optional)
+from vpa_drake.batch import BatchOptions, run_batch  # noqa: E402 - after the skip mark (Ray is optional)
 
 RAY_PROCESSES = re.compile(r'"(gcs_server|raylet|ray::[^"]*)"')
 

@@ -23,11 +23,11 @@ import numpy as np
 import pytest
 import torch
 import yaml
+from hostile import corpus as C
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-from hostile import corpus as C
 from sim.test_policy_system import ZeroPolicy, write_policy
+
 from vpa_drake import robot, run_checks, validation
 from vpa_drake.cli import LOG_DIR_ENV, main
 from vpa_drake.errors import InputError
@@ -425,7 +425,8 @@ def test_bad_policy_files_are_refused_before_any_run(good, tmp_path, capsys):
 
 
 def test_wrong_checkpoints_are_refused(good, tmp_path, capsys):
-    """`--lifter` given the retargeting network's checkpoint, or a random file; a training checkpoint that is not one."""
+    """`--lifter` given the retargeting network's checkpoint, or a random file; a training checkpoint that is not
+    one."""
     retarget_net = models_dir() / "retarget" / "retarget_net.pt"
     bad(
         capsys,
@@ -498,7 +499,8 @@ def test_malicious_payloads_never_run(good, tmp_path, capsys):
 
 
 BILLION_LAUGHS = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
-    f"{n}: &{n} [*{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}]\n" for p, n in zip("abcdefgh", "bcdefghi")
+    f"{n}: &{n} [*{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}]\n"
+    for p, n in zip("abcdefgh", "bcdefghi", strict=False)
 )
 
 

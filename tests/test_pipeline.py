@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from sim.test_policy_system import ZeroPolicy, write_policy
 
 from vpa_drake.actions import make_action
 from vpa_drake.cli import main
@@ -12,8 +13,6 @@ from vpa_drake.paths import models_dir
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget import RobotMotion
 from vpa_drake.robots import H1
-
-from sim.test_policy_system import ZeroPolicy, write_policy
 
 
 @pytest.fixture(scope="module")

@@ -8,14 +8,14 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform
 from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder
 
 from vpa_drake import robot
 from vpa_drake.paths import models_dir
-from vpa_drake.robots import G1, H1, ROBOTS
 from vpa_drake.rl.mujoco_model import body_ids, joint_names, load_model
+from vpa_drake.robots import G1, H1, ROBOTS
 from vpa_drake.sim.plant import AddRobot, actuated_joint_names, qpos_to_drake_order
 from vpa_drake.sim.scenario import MujocoPhysics, Scenario
 
@@ -61,7 +61,7 @@ def test_keypoint_forward_kinematics_agree_between_mujoco_and_drake(spec, mj_mod
         data.qpos[:] = qpos
         mujoco.mj_kinematics(mj_model, data)
         plant.SetPositions(context, model, qpos[to_drake])
-        for body_name, mj_id in zip(spec.keypoint_bodies.values(), mj_bodies):
+        for body_name, mj_id in zip(spec.keypoint_bodies.values(), mj_bodies, strict=False):
             p_drake = plant.EvalBodyPoseInWorld(context, plant.GetBodyByName(body_name, model)).translation()
             worst = max(worst, np.linalg.norm(p_drake - data.xpos[mj_id]))
     assert worst < 1e-4, f"keypoint FK differs by {worst * 1000:.4f} mm"

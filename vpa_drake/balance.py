@@ -34,7 +34,7 @@ class BalanceGains:
     tilt_integral: float = 1.0
 
     @classmethod
-    def of(cls, spec: RobotSpec) -> "BalanceGains":
+    def of(cls, spec: RobotSpec) -> BalanceGains:
         """The stand gains of a robot."""
         return cls(*spec.balance_gains)
 

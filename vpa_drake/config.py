@@ -99,7 +99,7 @@ def value_of(hint: typing.Any, value: typing.Any, where: str) -> typing.Any:
         if origin is tuple and args and args[-1] is not Ellipsis:
             if len(value) != len(args):
                 raise InputError(f"{where}: expected {len(args)} values, got {len(value)}")
-            return tuple(value_of(a, v, f"{where}[{i}]") for i, (a, v) in enumerate(zip(args, value)))
+            return tuple(value_of(a, v, f"{where}[{i}]") for i, (a, v) in enumerate(zip(args, value, strict=False)))
         item = args[0] if args else typing.Any
         items = [value_of(item, v, f"{where}[{i}]") for i, v in enumerate(value)]
         return tuple(items) if origin is tuple else items

@@ -45,7 +45,7 @@ def runs(flags: np.ndarray) -> list[tuple[int, int]]:
     """Maximal runs of True in a (T,) bool array as (first, last + 1) index pairs."""
     padded = np.concatenate([[False], np.asarray(flags, bool), [False]])
     edges = np.flatnonzero(np.diff(padded.astype(int)))
-    return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
+    return list(zip(edges[::2].tolist(), edges[1::2].tolist(), strict=False))
 
 
 def merge_short_phases(flags: np.ndarray, min_samples: int) -> np.ndarray:
@@ -61,7 +61,11 @@ def merge_short_phases(flags: np.ndarray, min_samples: int) -> np.ndarray:
     while True:
         edges = np.flatnonzero(np.diff(flags.astype(int))) + 1
         bounds = np.concatenate([[0], edges, [len(flags)]])
-        interior = [(a, b) for a, b in zip(bounds[:-1], bounds[1:]) if a > 0 and b < len(flags) and b - a < min_samples]
+        interior = [
+            (a, b)
+            for a, b in zip(bounds[:-1], bounds[1:], strict=False)
+            if a > 0 and b < len(flags) and b - a < min_samples
+        ]
         if not interior:
             return flags
         a, b = min(interior, key=lambda r: r[1] - r[0])
@@ -236,7 +240,7 @@ def polygon_vertices(polygon: np.ndarray) -> np.ndarray:
 
 def polygon_margins(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
     """Signed distance (m, positive inside) of each point (T, 2) to its support polygon (T, V, 2); NaN without one."""
-    return np.array([support_margin(p, polygon_vertices(poly)) for p, poly in zip(points, polygons)])
+    return np.array([support_margin(p, polygon_vertices(poly)) for p, poly in zip(points, polygons, strict=False)])
 
 
 def polygon_has_area(polygons: np.ndarray) -> np.ndarray:

@@ -121,7 +121,7 @@ class RunLog:
         )
 
     @classmethod
-    def load(cls, path) -> "RunLog":
+    def load(cls, path) -> RunLog:
         """Read a RunLog `.npz` (no pickles); optional arrays absent from the file are None."""
         with np.load(path, allow_pickle=False) as data:
             missing = {f.name for f in fields(cls) if f.default is MISSING} - set(data.files)

@@ -146,7 +146,9 @@ def feasibility_figures(log, stop: int | None = None, *, self_collision_depth_m:
         per_joint = saturated.mean(axis=0)
         out.update(
             torque_saturation_fraction=float(per_joint.max()) if len(per_joint) else 0.0,
-            torque_saturation_by_joint={n: float(v) for n, v in zip(robot.JOINT_NAMES, per_joint) if v > 0},
+            torque_saturation_by_joint={
+                n: float(v) for n, v in zip(robot.JOINT_NAMES, per_joint, strict=False) if v > 0
+            },
         )
     else:
         out.update(torque_saturation_fraction=None, torque_saturation_by_joint=None)
@@ -158,7 +160,9 @@ def feasibility_figures(log, stop: int | None = None, *, self_collision_depth_m:
         )
         out.update(
             joint_limit_s=float((at_limit.any(axis=1) * dt_all).sum()),
-            joint_limit_by_joint={n: float(v) for n, v in zip(robot.JOINT_NAMES, at_limit.mean(axis=0)) if v > 0},
+            joint_limit_by_joint={
+                n: float(v) for n, v in zip(robot.JOINT_NAMES, at_limit.mean(axis=0), strict=False) if v > 0
+            },
         )
     else:
         out.update(joint_limit_s=None, joint_limit_by_joint=None)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import mujoco
 import numpy as np
@@ -11,7 +11,7 @@ from vpa_drake.paths import models_dir
 from vpa_drake.robots import G1, RobotSpec
 
 
-@lru_cache(maxsize=None)
+@cache
 def _kinematics_model(spec: RobotSpec) -> tuple[mujoco.MjModel, np.ndarray]:
     model = mujoco.MjModel.from_xml_path(str(models_dir() / spec.model_file))
     ids = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in spec.keypoint_bodies.values()])

@@ -182,10 +182,9 @@ def test_checkpoints_written_with_the_visibility_option_load_only_without_it(tmp
 def test_training_checkpoints_and_resumes(tmp_path) -> None:
     from dataclasses import replace
 
+    from tests.pose.test_deepmimic import frame_row, write_motion
     from vpa_drake.pose.lifter_clips import PoseMixConfig
     from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
-
-    from tests.pose.test_deepmimic import frame_row, write_motion
 
     mocap, more = tmp_path / "mocap", tmp_path / "more"  # the second: a DeepMimic clip, and one too short
     mocap.mkdir(), more.mkdir()
@@ -193,9 +192,15 @@ def test_training_checkpoints_and_resumes(tmp_path) -> None:
     write_motion(more / "stand.txt", [frame_row()] * 60)
     HumanMotion(synthetic_clip(10), 30.0, np.ones((10, len(HUMAN_JOINTS)))).save(more / "short.npz")
     config = TrainLifterConfig(
-        mocap_dirs=(mocap, more), out=tmp_path / "lifter.pt", log_dir=tmp_path / "log", steps=4, batch_size=8,
-        checkpoint_every=2, lifter=LifterConfig(channels=16), mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0),
-    )  # fmt: skip
+        mocap_dirs=(mocap, more),
+        out=tmp_path / "lifter.pt",
+        log_dir=tmp_path / "log",
+        steps=4,
+        batch_size=8,
+        checkpoint_every=2,
+        lifter=LifterConfig(channels=16),
+        mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0),
+    )
     summary = train_lifter(config, progress=False)
     assert summary["resumed_at_step"] == 0 and np.isfinite(summary["held_out_mpjpe_mm"])
     assert [Path(c).name for c in summary["clips"][:2]] == ["walk.npz", "stand.txt"]
@@ -250,9 +255,15 @@ def test_whole_clips_held_out_by_name(tmp_path) -> None:
     for name, frames in (("walk.npz", 90), ("jog_fast.npz", 60)):
         HumanMotion(synthetic_clip(frames), 30.0, np.ones((frames, len(HUMAN_JOINTS)))).save(tmp_path / name)
     config = TrainLifterConfig(
-        mocap_dirs=(tmp_path,), out=tmp_path / "lifter.pt", log_dir=tmp_path / "log", steps=2, batch_size=8,
-        lifter=LifterConfig(channels=16), mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0), held_out_clips=("jog*",),
-    )  # fmt: skip
+        mocap_dirs=(tmp_path,),
+        out=tmp_path / "lifter.pt",
+        log_dir=tmp_path / "log",
+        steps=2,
+        batch_size=8,
+        lifter=LifterConfig(channels=16),
+        mix=PoseMixConfig(synthetic_fraction=0.0, action_fraction=0.0),
+        held_out_clips=("jog*",),
+    )
     poses, held, used, _ = training_poses(config, np.random.default_rng(0))
     assert [len(c) for c in held["clips"]] == [60] and [len(c) for c in poses.clips] == [81]  # jog: never trained on
     assert [u for u in used if u.endswith("(held out)")] == [f"{tmp_path / 'jog_fast.npz'} (held out)"]
@@ -274,8 +285,22 @@ def test_train_and_combine_commands_hold_clips_out(tmp_path, capsys) -> None:
         HumanMotion(synthetic_clip(frames), 30.0, np.ones((frames, len(HUMAN_JOINTS)))).save(tmp_path / name)
     hold = ["--hold-out", "jog*"]
     for seed in (0, 1):
-        args = ["train-lifter", "--mocap", str(tmp_path), "--steps", "2", "--batch-size", "8", "--seed", str(seed),
-                "-o", str(tmp_path / f"l{seed}.pt"), "--log-dir", str(tmp_path / f"log{seed}"), "--no-progress"]  # fmt: skip
+        args = [
+            "train-lifter",
+            "--mocap",
+            str(tmp_path),
+            "--steps",
+            "2",
+            "--batch-size",
+            "8",
+            "--seed",
+            str(seed),
+            "-o",
+            str(tmp_path / f"l{seed}.pt"),
+            "--log-dir",
+            str(tmp_path / f"log{seed}"),
+            "--no-progress",
+        ]
         assert main(args + hold) == 0 and "held-out clips" in capsys.readouterr().out
     assert read_checkpoint(tmp_path / "l0.pt")["meta"]["config"]["held_out_clips"] == "('jog*',)"
     combine = [
@@ -323,18 +348,49 @@ def test_fine_tuning_starts_from_a_lifter_and_mixes_in_own_recordings(tmp_path, 
     assert summary["initialized_from"] == str(tmp_path / "l0.pt") and np.isfinite(summary["held_out_own_mpjpe_mm"])
     start, done = load_lifter(tmp_path / "l0.pt"), load_lifter(tmp_path / "t.pt")
     assert done.config == start.config and done.config.channels == 16
-    assert any(not torch.equal(a, b) for a, b in zip(start.state_dict().values(), done.state_dict().values()))
+    assert any(
+        not torch.equal(a, b) for a, b in zip(start.state_dict().values(), done.state_dict().values(), strict=False)
+    )
     # An ensemble is fine-tuned member by member and stays an ensemble.
     combine_lifters([tmp_path / "l0.pt", tmp_path / "l1.pt"], tmp_path / "e.pt", (mocap,))
-    args = ["train-lifter", "--mocap", str(mocap), "--init", str(tmp_path / "e.pt"), "--own", str(own), "--steps", "2",
-            "--batch-size", "8", "--learning-rate", "1e-4", "-o", str(tmp_path / "te.pt"), "--log-dir", str(tmp_path / "loge"),
-            "--no-progress"]  # fmt: skip
+    args = [
+        "train-lifter",
+        "--mocap",
+        str(mocap),
+        "--init",
+        str(tmp_path / "e.pt"),
+        "--own",
+        str(own),
+        "--steps",
+        "2",
+        "--batch-size",
+        "8",
+        "--learning-rate",
+        "1e-4",
+        "-o",
+        str(tmp_path / "te.pt"),
+        "--log-dir",
+        str(tmp_path / "loge"),
+        "--no-progress",
+    ]
     assert main(args) == 0 and "own recordings' tails" in capsys.readouterr().out
     ensemble = load_lifter(tmp_path / "te.pt")
     assert isinstance(ensemble, LifterEnsemble) and len(ensemble.members) == 2
     # Clear errors, nothing written: a missing start, an own folder with nothing usable, a mix with no mocap left.
-    missing = ["train-lifter", "--mocap", str(mocap), "--init", str(tmp_path / "none.pt"), "--steps", "2", "-o", str(tmp_path / "x.pt"),
-               "--log-dir", str(tmp_path / "logx"), "--no-progress"]  # fmt: skip
+    missing = [
+        "train-lifter",
+        "--mocap",
+        str(mocap),
+        "--init",
+        str(tmp_path / "none.pt"),
+        "--steps",
+        "2",
+        "-o",
+        str(tmp_path / "x.pt"),
+        "--log-dir",
+        str(tmp_path / "logx"),
+        "--no-progress",
+    ]
     assert main(missing) == 2
     assert "none.pt: lifter weights not found" in capsys.readouterr().err
     (tmp_path / "empty").mkdir()
@@ -365,8 +421,18 @@ def test_missing_mocap_folders_are_named(tmp_path, capsys) -> None:
     HumanMotion(synthetic_clip(90), 30.0, np.ones((90, len(HUMAN_JOINTS)))).save(tmp_path / "walk.npz")
     with pytest.raises(InputError, match="mocap folder\\(s\\) not found: .*mocapp"):
         load_clips((tmp_path, tmp_path / "mocapp"), 30.0, 27)
-    args = ["train-lifter", "--mocap", str(tmp_path), "--steps", "2", "-o", str(tmp_path / "x.pt"), "--log-dir", str(tmp_path / "log"),
-            "--no-progress"]  # fmt: skip
+    args = [
+        "train-lifter",
+        "--mocap",
+        str(tmp_path),
+        "--steps",
+        "2",
+        "-o",
+        str(tmp_path / "x.pt"),
+        "--log-dir",
+        str(tmp_path / "log"),
+        "--no-progress",
+    ]
     assert main(args + ["--own", str(tmp_path / "mine")]) == 2
     assert f"not found: {tmp_path / 'mine'}" in capsys.readouterr().err and not (tmp_path / "x.pt").exists()
     with pytest.raises(InputError, match="no mocap folder: no readable mocap clips"):

@@ -1,4 +1,5 @@
-"""HumanMotion resampling; npz readers: HumanMotion files, named joint arrays (OMOMO, climb), bad arrays; the input kind from the extension."""
+"""HumanMotion resampling; npz readers: HumanMotion files, named joint arrays (OMOMO, climb), bad arrays; the input
+kind from the extension."""
 
 import numpy as np
 import pytest
@@ -71,7 +72,7 @@ def test_up_axis_of_a_body_bent_to_the_floor(tmp_path):
     head, feet = z_up[:, HUMAN_JOINTS.index("head")], z_up[:, HUMAN_JOINTS.index("left_foot")]
     assert np.all(np.abs(head - feet)[:20, 1] > np.abs(head - feet)[:20, 2])  # the old feet-to-head test: -y
     y_up = z_up[..., [0, 2, 1]] * np.array([1.0, 1.0, -1.0])  # source y = world z
-    for name, source, axis in (("z", z_up, "up=z"), ("y", y_up, "up=y")):
+    for source, axis in ((z_up, "up=z"), (y_up, "up=y")):
         motion = read_motion(_named(tmp_path, source, list(HUMAN_JOINTS)), fps=30.0)
         assert axis in motion.source
         np.testing.assert_allclose(

@@ -14,17 +14,17 @@ from vpa_drake.paths import models_dir
 from vpa_drake.retarget import RobotMotion
 from vpa_drake.retarget.evaluate import ClipResult, per_clip
 from vpa_drake.retarget.features import canonical_human, yaw_rotation
+from vpa_drake.retarget.limb_stage import LIMB_STAGE, LimbStageConfig, limb_chains
 from vpa_drake.retarget.network import (
     DEFAULT_WEIGHTS,
     NetConfig,
     NetRetargeter,
     RetargetNet,
+    _tilt_matrix_torch,
     load_net,
     save_checkpoint,
-    _tilt_matrix_torch,
     with_limb_stage,
 )
-from vpa_drake.retarget.limb_stage import LIMB_STAGE, LimbStageConfig, limb_chains
 from vpa_drake.retarget.torch_fk import RobotForwardKinematics
 from vpa_drake.robots import G1, H1
 
@@ -64,7 +64,7 @@ def test_checkpoint_round_trip_is_exact(tmp_path):
     loaded, payload = load_net(tmp_path / "n.pt")
     bones = torch.randn(5, 20, 3)
     assert payload["split_test"] == ["a"]
-    assert all(torch.equal(a, b) for a, b in zip(net.eval()(bones), loaded(bones)))
+    assert all(torch.equal(a, b) for a, b in zip(net.eval()(bones), loaded(bones), strict=False))
 
 
 def test_bad_checkpoint_is_a_clear_error(tmp_path):
@@ -78,7 +78,7 @@ def test_bad_checkpoint_is_a_clear_error(tmp_path):
 def test_canonical_human_removes_heading_and_position(walk):
     joints = walk.joints[:10].astype(np.float64)
     turned = joints @ yaw_rotation(np.array([1.1]))[0].T + np.array([2.0, -1.0, 0.0])
-    for a, b in zip(canonical_human(joints), canonical_human(turned)):
+    for a, b in zip(canonical_human(joints), canonical_human(turned), strict=False):
         assert np.allclose(a, b, atol=1e-5)
 
 

@@ -11,7 +11,7 @@ from vpa_drake import robot
 from vpa_drake.retarget.features import canonical_human
 from vpa_drake.retarget.network import NetConfig, NetRetargeter, RetargetNet
 from vpa_drake.sim.meshcat_io import AddMeshcatRecording, make_meshcat, save_recording, start_recording
-from vpa_drake.sim.retargeter_system import AddRobotPuppet, AddJointsToPuppet, RetargeterSystem
+from vpa_drake.sim.retargeter_system import AddJointsToPuppet, AddRobotPuppet, RetargeterSystem
 
 
 def test_human_motion_plays_through_the_retargeter_into_meshcat(walk, tmp_path):

@@ -28,7 +28,9 @@ def test_training_lowers_the_error_and_resumes_from_its_checkpoint(tmp_path):
     assert history[-1]["val_mpjpe_mm"] < history[0]["val_mpjpe_mm"]
     resumed, again = train(data, data, CONFIG, tmp_path / "run", resume=True, progress=False)
     assert again == history  # nothing left to do: the checkpoint's state comes back as it was
-    assert all(torch.equal(a, b) for a, b in zip(net.state_dict().values(), resumed.state_dict().values()))
+    assert all(
+        torch.equal(a, b) for a, b in zip(net.state_dict().values(), resumed.state_dict().values(), strict=False)
+    )
     assert (tmp_path / "run" / "checkpoint.pt").is_file() and any((tmp_path / "run").glob("events.out.tfevents*"))
 
 

@@ -34,10 +34,10 @@ def _run(motions, seed: int, steps: int = 6):
 
 def test_seeded_steps_are_deterministic(motions):
     a, b, c = _run(motions, 0), _run(motions, 0), _run(motions, 1)
-    for x, y in zip(a, b):
-        for u, v in zip(x, y):
+    for x, y in zip(a, b, strict=False):
+        for u, v in zip(x, y, strict=False):
             assert torch.equal(u, v)
-    assert not all(torch.equal(x[0], z[0]) for x, z in zip(a, c)), "another seed must give other starts"
+    assert not all(torch.equal(x[0], z[0]) for x, z in zip(a, c, strict=False)), "another seed must give other starts"
 
 
 def test_observation_groups_have_documented_sizes(motions):

@@ -116,7 +116,7 @@ def test_tracking_term_is_maximal_at_perfect_tracking_and_decreases(name):
     field = ERROR_FIELD[name]
     values = [terms(perturb(perfect(), field, e))[name].mean().item() for e in (0.0, 0.1, 0.4, 1.0)]
     assert values[0] == pytest.approx(1.0, abs=1e-6)
-    assert all(a > b for a, b in zip(values, values[1:])), values
+    assert all(a > b for a, b in zip(values, values[1:], strict=False)), values
 
 
 @pytest.mark.parametrize("name", sorted(PENALTIES))

@@ -6,9 +6,9 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from vpa_drake.sim.monitors import BODY_FIELDS, CONTACT_FIELDS, AddMonitors, field_slice
+from vpa_drake.sim.motion_source import AddRobotMotionSource
 from vpa_drake.sim.plant import AddG1, qpos_to_drake_order
 from vpa_drake.sim.scenario import Scenario
-from vpa_drake.sim.motion_source import AddRobotMotionSource
 from vpa_drake.sim.stand import initial_positions, make_stand_controller, standing_motion
 from vpa_drake.sim.tracking import AddController
 
@@ -25,7 +25,7 @@ def test_standing_robot_weight_rests_on_both_feet_with_cop_inside(contact_model)
     plant_context = g1.plant.GetMyMutableContextFromRoot(context)
     g1.plant.SetPositions(plant_context, g1.model, initial_positions(scenario)[qpos_to_drake_order(g1.plant, g1.model)])
     simulator.AdvanceTo(1.5)
-    contact = dict(zip(CONTACT_FIELDS, logs.contact.FindLog(context).data()[:, -1]))
+    contact = dict(zip(CONTACT_FIELDS, logs.contact.FindLog(context).data()[:, -1], strict=False))
     weight = g1.plant.CalcTotalMass(plant_context) * 9.81
     assert contact["left_force_n"] + contact["right_force_n"] == pytest.approx(weight, rel=0.05)
     assert min(contact["left_force_n"], contact["right_force_n"]) > 0.3 * weight

@@ -7,9 +7,9 @@ from pydrake.systems.framework import DiagramBuilder
 from vpa_drake import robot
 from vpa_drake.evaluation import LOSS_OF_BALANCE
 from vpa_drake.retarget import RobotMotion
+from vpa_drake.sim import stand
 from vpa_drake.sim.motion_source import ReferencePDController, RobotMotionSource, sample_frame
 from vpa_drake.sim.plant import AddG1
-from vpa_drake.sim import stand
 from vpa_drake.sim.scenario import Scenario
 from vpa_drake.sim.tracking import run_drake_tracking
 

@@ -48,7 +48,7 @@ def foot_slides(motion: HumanMotion) -> list[float]:
         p = motion.joint(name)
         planted = p[:, 2] < p[:, 2].min() + CONTACT_BAND_M
         edges = np.flatnonzero(np.diff(np.r_[0, planted.astype(int), 0]))
-        for start, stop in zip(edges[::2], edges[1::2]):
+        for start, stop in zip(edges[::2], edges[1::2], strict=False):
             slides.append(float(np.linalg.norm(p[start:stop, :2] - p[start, :2], axis=-1).max()))
     return slides
 

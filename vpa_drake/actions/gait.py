@@ -213,7 +213,7 @@ def _pinned_ankle(
     footprint = np.zeros_like(phi)
     on = leg["pin_x"] > 0
     edges = np.flatnonzero(np.diff(np.r_[0, on.astype(int), 0]))
-    for start, stop in zip(edges[::2], edges[1::2]):
+    for start, stop in zip(edges[::2], edges[1::2], strict=False):
         weights = w[start:stop] + 1e-6
         footprint[start:stop] = np.sum(weights * implied[start:stop]) / np.sum(weights)
     heel_pivot = np.stack([footprint, np.zeros_like(phi)], -1) + _rot2(phi, hb, ah)

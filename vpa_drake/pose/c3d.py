@@ -255,7 +255,7 @@ def fill_gaps(raw: dict[str, np.ndarray], max_gap: int) -> Markers:
         conf = seen.astype(np.float32)
         # Label runs of unseen frames; interior runs up to max_gap frames count as short gaps.
         edges = np.flatnonzero(np.diff(np.r_[0, (~seen).astype(int), 0]))
-        for start, stop in zip(edges[::2], edges[1::2]):
+        for start, stop in zip(edges[::2], edges[1::2], strict=False):
             if start > 0 and stop < len(seen) and stop - start <= max_gap:
                 conf[start:stop] = 0.5
         positions[name], confidence[name] = filled, conf

@@ -25,7 +25,7 @@ class PinholeCamera:
     cy: float
 
     @classmethod
-    def from_fov(cls, width: int, height: int, fov_deg: float) -> "PinholeCamera":
+    def from_fov(cls, width: int, height: int, fov_deg: float) -> PinholeCamera:
         """Square pixels, principal point at the centre, `fov_deg` across the longer image side."""
         focal = 0.5 * max(width, height) / np.tan(np.radians(fov_deg) / 2)
         return cls(focal, focal, width / 2, height / 2)

@@ -19,7 +19,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "pose",
         help="human motion from video or mocap (BVH, C3D, npz, DeepMimic .txt) -> HumanMotion .npz",
-        description="Convert a video, image folder, image, BVH, C3D, named-joint npz or DeepMimic motion (.txt) into the 21-joint "
+        description="Convert a video, image folder, image, BVH, C3D, named-joint npz or DeepMimic motion (.txt) "
+        "into the 21-joint "
         "HumanMotion format (metres, z-up, ground at z = 0). The type comes from the extension unless --kind. "
         "Several videos with --calibration are synchronized views of one recording: each joint is triangulated.",
     )
@@ -40,7 +41,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     video.add_argument("--fov-deg", dest="fov_deg", type=FOV_DEG, help="camera horizontal field of view (default 60)")
     video.add_argument(
         "--method",
-        help="3D method: blend (default: our lifter averaged with MediaPipe's 3D), lifted (our lifter alone) or mediapipe (baseline)",
+        help="3D method: blend (default: our lifter averaged with MediaPipe's 3D), lifted (our lifter alone) or "
+        "mediapipe (baseline)",
     )
     video.add_argument(
         "--lifter",

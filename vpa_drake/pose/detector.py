@@ -11,8 +11,9 @@ and return it from `video.make_detector`.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import ClassVar, Iterable, Protocol
+from typing import ClassVar, Protocol
 
 import numpy as np
 

@@ -31,7 +31,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "train-lifter",
         help="train the temporal 2D->3D pose lifter on mocap seen by random virtual cameras",
         description="Train the VideoPose3D-style lifter on 2D projections of every mocap file under "
-        "--mocap (BVH, C3D, named-joint npz, DeepMimic .txt), the action catalogue's generated trials and composed poses "
+        "--mocap (BVH, C3D, named-joint npz, DeepMimic .txt), the action catalogue's generated trials and composed "
+        "poses "
         "(sitting, kneeling, ...) on mocap torsos. Logs to TensorBoard, writes a checkpoint atomically.",
     )
     t.add_argument(
@@ -127,7 +128,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--pose2sim",
         default="",
         help="Pose2Sim folder (calibration/*.qca.txt or *.toml, videos/camNN.mp4): score the "
-        f"monocular estimate of --reference-view against the multi-view triangulation, e.g. {SHARED_DATA}/video/pose2sim_single_person",
+        "monocular estimate of --reference-view against the multi-view triangulation, e.g. "
+        f"{SHARED_DATA}/video/pose2sim_single_person",
     )
     e.add_argument(
         "--reference-view", dest="reference_view", default="cam01", help="the Pose2Sim view scored monocularly"

@@ -76,7 +76,7 @@ class EvalConfig:
 def joint_errors(prediction: np.ndarray, target: np.ndarray, *, procrustes: bool) -> np.ndarray:
     """Per-frame, per-joint distances (N, J), root-aligned (joint 0 is the root) or Procrustes-aligned."""
     if procrustes:
-        prediction = np.stack([procrustes_align(p, t) for p, t in zip(prediction, target)])
+        prediction = np.stack([procrustes_align(p, t) for p, t in zip(prediction, target, strict=False)])
     else:
         prediction = prediction - prediction[:, :1] + target[:, :1]
     return np.linalg.norm(prediction - target, axis=-1)
@@ -156,12 +156,16 @@ def score(predictions: dict[str, np.ndarray], truth: np.ndarray, *, keep_joints:
             "mpjpe_mm": round(float(root.mean()), 1),
             "pa_mpjpe_mm": round(float(pa.mean()), 1),
             "per_frame_pa_mpjpe_mm": [round(float(v), 1) for v in pa.mean(1)],
-            "per_joint_mpjpe_mm": {n: round(float(v), 1) for n, v in zip(H36M_TO_HUMAN.values(), root.mean(0))},
-            "per_joint_pa_mpjpe_mm": {n: round(float(v), 1) for n, v in zip(H36M_TO_HUMAN.values(), pa.mean(0))},
+            "per_joint_mpjpe_mm": {
+                n: round(float(v), 1) for n, v in zip(H36M_TO_HUMAN.values(), root.mean(0), strict=False)
+            },
+            "per_joint_pa_mpjpe_mm": {
+                n: round(float(v), 1) for n, v in zip(H36M_TO_HUMAN.values(), pa.mean(0), strict=False)
+            },
             "limb_depth_order": depth_order(pred[:, ours], truth),
         }
         if keep_joints:
-            aligned = np.stack([procrustes_align(p, t) for p, t in zip(pred[:, ours], truth)])
+            aligned = np.stack([procrustes_align(p, t) for p, t in zip(pred[:, ours], truth, strict=False)])
             result[method]["pa_aligned_joints_m"] = np.round(aligned, 4).tolist()
     return result
 
@@ -196,7 +200,7 @@ def write_h36m_figure(section: dict, path: str | Path) -> None:
     names = list(H36M_TO_HUMAN.values())
     lines = [(names.index(a), names.index(b)) for a, b in FIGURE_LINES]
     up = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])  # camera (x right, y down, z ahead) -> z up
-    colours = dict(zip(section["methods"], ("tab:orange", "tab:blue", "tab:green", "tab:purple")))
+    colours = dict(zip(section["methods"], ("tab:orange", "tab:blue", "tab:green", "tab:purple"), strict=False))
     frames = section["frames"]
     fig = plt.figure(figsize=(3.6 * len(frames), 4.0))
     for k, frame in enumerate(frames):
@@ -215,7 +219,7 @@ def write_h36m_figure(section: dict, path: str | Path) -> None:
                     label=label if i == 0 else None,
                 )
         centre, half = truth.mean(0), 0.5 * float(np.ptp(truth, axis=0).max()) + 0.1
-        for axis, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
+        for axis, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre, strict=False):
             axis(c - half, c + half)
         ax.set_box_aspect((1, 1, 1))
         ax.view_init(elev=10, azim=-60)
@@ -304,7 +308,7 @@ def bone_stability(videos: list[Path], config: EvalConfig, max_frames: int | Non
                 "frames": motion.num_frames,
                 "mean_cv": round(float(cv.mean()), 4),
                 "max_cv": round(float(cv.max()), 4),
-                "per_bone_cv": {f"{p}-{c}": round(float(v), 4) for (p, c), v in zip(HUMAN_BONES, cv)},
+                "per_bone_cv": {f"{p}-{c}": round(float(v), 4) for (p, c), v in zip(HUMAN_BONES, cv, strict=False)},
             }
         result[video.name] = per_method
     return result

@@ -16,8 +16,8 @@ mid-shoulders and that side's shoulder landmark.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
-from typing import Iterable, Iterator
 
 import numpy as np
 

@@ -112,16 +112,20 @@ def split_held_out_clips(
     held = [any(fnmatch.fnmatch(n, p) for p in patterns) for n in names]
     if all(held):
         raise InputError(f"held-out clip patterns {list(patterns)} leave no mocap clip to train on")
-    marked = [f"{u} (held out)" if h else u for u, h in zip(used, held)]
-    return [c for c, h in zip(clips, held) if not h], [c for c, h in zip(clips, held) if h], marked
+    marked = [f"{u} (held out)" if h else u for u, h in zip(used, held, strict=False)]
+    return (
+        [c for c, h in zip(clips, held, strict=False) if not h],
+        [c for c, h in zip(clips, held, strict=False) if h],
+        marked,
+    )
 
 
 def split_tails(clips: list[np.ndarray], fraction: float, window: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """(heads to train on, held-out tails): the last `fraction` of every clip (>= `window` frames) is held out,
     where that leaves a whole window beyond the head's last centre frame."""
     cut = [max(window, int(len(c) * (1 - fraction))) for c in clips]
-    heads = [c[:n] for c, n in zip(clips, cut)]
-    tails = [c[n - window // 2 :] for c, n in zip(clips, cut) if len(c) - n + window // 2 >= window]
+    heads = [c[:n] for c, n in zip(clips, cut, strict=False)]
+    tails = [c[n - window // 2 :] for c, n in zip(clips, cut, strict=False) if len(c) - n + window // 2 >= window]
     return heads, tails
 
 
@@ -150,7 +154,8 @@ def training_poses(
     own_share = mix.own_fraction / (1.0 - mix.synthetic_fraction) if own_train else 0.0
     if action_share + own_share >= 1.0:
         raise InputError(
-            f"lifter training mix: actions {mix.action_fraction} + own recordings {mix.own_fraction} leave no real mocap"
+            f"lifter training mix: actions {mix.action_fraction} + own recordings {mix.own_fraction} "
+            "leave no real mocap"
         )
     mocap_weights = np.sqrt([len(c) for c in train])
     own_weights = np.sqrt([len(c) for c in own_train])
@@ -174,7 +179,9 @@ def pose_windows(poses: TrainingPoses, batch: int, window: int, rng: np.random.G
     synthetic = rng.random(batch) < (poses.synthetic_fraction if poses.donors is not None else 0.0)
     windows = np.empty((batch, window, len(HUMAN_JOINTS), 3))
     for b, k in zip(
-        np.flatnonzero(~synthetic), rng.choice(len(poses.clips), size=int((~synthetic).sum()), p=poses.weights)
+        np.flatnonzero(~synthetic),
+        rng.choice(len(poses.clips), size=int((~synthetic).sum()), p=poses.weights),
+        strict=False,
     ):
         clip = poses.clips[k]
         start = rng.integers(0, len(clip) - window + 1)

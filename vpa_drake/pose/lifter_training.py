@@ -156,7 +156,7 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
     val_mm = {name: float("nan") for name in validation}
     train_mm = float("nan")
     bar = tqdm(range(start, config.steps), desc="train-lifter", disable=not progress, initial=start, total=config.steps)
-    for step, (inputs, targets) in zip(bar, stream):
+    for step, (inputs, targets) in zip(bar, stream, strict=False):
         model.train()
         loss = training_loss(model, inputs, targets)
         optimizer.zero_grad()
@@ -171,8 +171,17 @@ def train_lifter(config: TrainLifterConfig, progress: bool = True, resume: bool 
                 writer.add_scalar(f"val/{name}_mpjpe_mm", value, step)
         if (step + 1) % config.checkpoint_every == 0:
             with atomic_path(state_path) as tmp:
-                torch.save({"steps": config.steps, "step": step + 1, "model": model.state_dict(), "optimizer": optimizer.state_dict(),
-                            "schedule": schedule.state_dict(), "torch_rng": torch.get_rng_state()}, tmp)  # fmt: skip
+                torch.save(
+                    {
+                        "steps": config.steps,
+                        "step": step + 1,
+                        "model": model.state_dict(),
+                        "optimizer": optimizer.state_dict(),
+                        "schedule": schedule.state_dict(),
+                        "torch_rng": torch.get_rng_state(),
+                    },
+                    tmp,
+                )
         bar.set_postfix(train_mm=f"{train_mm:.0f}", **{f"val_{k}_mm": f"{v:.0f}" for k, v in val_mm.items()})
     writer.close()
     summary = {

@@ -19,7 +19,6 @@ from vpa_drake.pose.lifter_clips import TrainingPoses, pose_windows
 from vpa_drake.pose.lifting import INPUT_INDEX, LIFTER_INPUT_JOINTS, MIRROR_BONES, MIRROR_JOINTS, normalize_keypoints
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
 
-
 # Pose augmentation: (pivot joint, joints that turn about it), parents before children.
 LIMB_SUBTREES: tuple[tuple[str, tuple[str, ...]], ...] = tuple(
     item

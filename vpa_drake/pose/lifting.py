@@ -90,7 +90,7 @@ class TemporalLifter(nn.Module):
         if frames != self.config.receptive_field:
             raise ValueError(f"the lifter takes windows of {self.config.receptive_field} frames, got {frames}")
         x = self.expand(keypoints.reshape(batch, frames, -1).transpose(1, 2))
-        for block, width in zip(self.blocks, self.config.filter_widths[1:]):
+        for block, width in zip(self.blocks, self.config.filter_widths[1:], strict=False):
             x = x[:, :, width // 2 :: width] + block(x)
         return self.shrink(x)[:, :, 0].reshape(batch, len(HUMAN_JOINTS), 3)
 
@@ -248,6 +248,6 @@ def enforce_bone_lengths(joints: np.ndarray, weights: np.ndarray) -> np.ndarray:
     target = 0.5 * (median + median[list(MIRROR_BONES)])
     units = vectors / np.maximum(lengths, 1e-9)[..., None]
     out = joints.copy()
-    for b, (parent, child) in enumerate(zip(parents, children)):
+    for b, (parent, child) in enumerate(zip(parents, children, strict=False)):
         out[:, child] = out[:, parent] + target[b] * units[:, b]
     return out

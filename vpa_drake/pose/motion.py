@@ -159,16 +159,16 @@ class HumanMotion:
         breaks = np.flatnonzero(np.diff(seen) > bridge_s * self.fps + 1)
         starts = np.concatenate([[seen[0]], seen[breaks + 1]])
         stops = np.concatenate([seen[breaks], [seen[-1]]]) + 1
-        return [(int(a), int(b)) for a, b in zip(starts, stops) if b - a >= min_s * self.fps]
+        return [(int(a), int(b)) for a, b in zip(starts, stops, strict=False) if b - a >= min_s * self.fps]
 
-    def resample(self, fps: float) -> "HumanMotion":
+    def resample(self, fps: float) -> HumanMotion:
         """Linear resampling to `fps`: frames at k / fps, k = 0 .. within the clip (the same motion if fps is exactly
         its own; a nearly equal rate, e.g. 30.00003 fps, is resampled, which may drop the last frame)."""
         if fps == self.fps:
             return self
         return self.at_times(np.arange(0.0, (self.num_frames - 1) / self.fps + 1e-9, 1.0 / fps), fps)
 
-    def at_times(self, times: np.ndarray, fps: float, source: str | None = None) -> "HumanMotion":
+    def at_times(self, times: np.ndarray, fps: float, source: str | None = None) -> HumanMotion:
         """The motion linearly interpolated at `times` (s from its first frame; held outside it), as a clip at
         `fps` (joints and confidence alike)."""
         own = np.arange(self.num_frames) / self.fps
@@ -179,7 +179,7 @@ class HumanMotion:
             joints.reshape(len(times), *self.joints.shape[1:]), fps, conf, self.source if source is None else source
         )
 
-    def frames(self, start: int, stop: int) -> "HumanMotion":
+    def frames(self, start: int, stop: int) -> HumanMotion:
         """The sub-clip of frames [start, stop)."""
         return HumanMotion(
             self.joints[start:stop], self.fps, self.confidence[start:stop], f"{self.source} [frames {start}-{stop}]"
@@ -197,7 +197,7 @@ class HumanMotion:
         )
 
     @classmethod
-    def load(cls, path: str | os.PathLike) -> "HumanMotion":
+    def load(cls, path: str | os.PathLike) -> HumanMotion:
         """Read and validate a HumanMotion `.npz` (no pickles; errors name the file and the array)."""
         data = load_npz(path)
         missing = {"joints", "joint_names", "fps", "confidence"} - set(data)

@@ -85,9 +85,13 @@ def read_qualisys(path: str | os.PathLike) -> dict[str, CalibratedCamera]:
         position = np.array([_number(tr, k, where) for k in "xyz"]) / 1000.0
         left, top = _number(fov, "left", where), _number(fov, "top", where)
         size = (int(_number(fov, "right", where) - left + 1), int(_number(fov, "bottom", where) - top + 1))
+        fu, fv, cu, cv = (
+            _number(it, key, where) / SUBPIXELS
+            for key in ("focalLengthU", "focalLengthV", "centerPointU", "centerPointV")
+        )
         k = np.array([
-            [_number(it, "focalLengthU", where) / SUBPIXELS, 0.0, _number(it, "centerPointU", where) / SUBPIXELS - left],
-            [0.0, _number(it, "focalLengthV", where) / SUBPIXELS, _number(it, "centerPointV", where) / SUBPIXELS - top],
+            [fu, 0.0, cu - left],
+            [0.0, fv, cv - top],
             [0.0, 0.0, 1.0],
         ])  # fmt: skip
         rotation = QUALISYS_TO_OPENCV @ m
@@ -289,7 +293,7 @@ def view_tracks(
     if max(rates) > 1.01 * min(rates):
         raise InputError(
             "the videos are not at one frame rate ("
-            + ", ".join(f"{Path(p).name} {r:g} fps" for p, r in zip(videos.values(), rates))
+            + ", ".join(f"{Path(p).name} {r:g} fps" for p, r in zip(videos.values(), rates, strict=False))
             + ")"
         )
     return tracks, float(np.mean(rates))

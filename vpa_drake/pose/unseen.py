@@ -1,12 +1,13 @@
 """Legs the camera does not see: a worker at a bench, a flagger behind a barrier, a video framed on the upper body.
 
 The 2D detector still places every landmark and the lifter invents legs for them; their visibility says they were
-not seen. Where the legs are unseen (BlazePose's visibility of the knees, ankles and toes under
-`LEG_VISIBILITY` on a frame, stretches of at least `MIN_STRETCH_S`), `stand_unseen_legs` replaces them by a
-standing stance: feet still and flat on the ground under the hip joints, pointing where the pelvis faces on average,
-the legs reaching them from the moving hips (the farther one straight, the other's knee bent forward), with the clip's bone lengths (or typical proportions when the legs
-are never seen), the pelvis held over them (a stance that moves its pelvis would skate). Their confidence stays low: the joints are marked unseen, not invented, and
-the robot tracks the upper body on a balanced stance.
+not seen. Where the legs are unseen (BlazePose's visibility of the knees, ankles and toes under `LEG_VISIBILITY` on
+a frame, stretches of at least `MIN_STRETCH_S`), `stand_unseen_legs` replaces them by a standing stance: feet still
+and flat on the ground under the hip joints, pointing where the pelvis faces on average, the legs reaching them from
+the moving hips (the farther one straight, the other's knee bent forward), with the clip's bone lengths (or typical
+proportions when the legs are never seen), the pelvis held over them (a stance that moves its pelvis would skate).
+Their confidence stays low: the joints are marked unseen, not invented, and the robot tracks the upper body on a
+balanced stance.
 """
 
 from __future__ import annotations

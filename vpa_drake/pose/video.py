@@ -11,23 +11,23 @@ gaps interpolated, frames with no person get confidence 0 (`filtering.py`) -> hi
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import FOOT_JOINTS, GroundConfig, PinholeCamera, camera_to_world, solve_root_translation
-from vpa_drake.pose.unseen import stand_unseen_legs
 from vpa_drake.pose.contacts import FootPlantConfig, plant_feet
-from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
 from vpa_drake.pose.detector import BlazePose, KeypointDetector
+from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
 from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, consistent_sides
 from vpa_drake.pose.lifting import load_lifter
 from vpa_drake.pose.methods import METHODS, hip_relative_joints, needs_lifter, needs_world
 from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, MAX_PERSON_GAP_S, HumanMotion
 from vpa_drake.pose.readers import IMAGE_SUFFIXES, VIDEO_SUFFIXES
+from vpa_drake.pose.unseen import stand_unseen_legs
 from vpa_drake.validation import check_fps, check_frame_size, check_frames, check_image_size, check_input_file
 
 # Joints that place the body in the camera (root translation): the near-rigid torso and the legs; the
@@ -256,8 +256,8 @@ MAX_SUNKEN_FOOT_M = 0.3
 
 
 def hide_sunken_frames(joints: np.ndarray, confidence: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Joints (T, J, 3) and confidence (T, J) with the frames whose feet sink below the ground
-    (`MAX_SUNKEN_FOOT_M`) marked unseen (confidence 0) and holding the next kept frame's pose (the last one's at the end), as the gaps
+    """Joints (T, J, 3) and confidence (T, J) with the frames whose feet sink below the ground (`MAX_SUNKEN_FOOT_M`)
+    marked unseen (confidence 0) and holding the next kept frame's pose (the last one's at the end), as the gaps
     around a person do (`HumanMotion.person_spans` then leaves them out). Unchanged if none sink; all of them
     sinking is an InputError."""
     feet_z = joints[:, [JOINT_INDEX[n] for n in FOOT_JOINTS], 2].min(axis=1)

@@ -143,9 +143,8 @@ def _retarget(args: argparse.Namespace) -> int:
     import json
 
     from vpa_drake.fileio import write_json_atomic
-    from vpa_drake.validation import check_output_file
-
     from vpa_drake.robots import get_robot
+    from vpa_drake.validation import check_output_file
 
     for flag, path in {"-o": args.output, "--report": args.report, "--preview": args.preview}.items():
         if path is not None:  # their suffixes differ, so no two can be one file
@@ -230,9 +229,9 @@ def _retarget_all(args: argparse.Namespace) -> int:
 
 def _train(args: argparse.Namespace) -> int:
     import dataclasses
+    import json
 
     import torch
-    import json
 
     from vpa_drake.fileio import write_json_atomic
     from vpa_drake.paths import models_dir
@@ -294,9 +293,9 @@ def _eval(args: argparse.Namespace) -> int:
     from vpa_drake.fileio import write_json_atomic
     from vpa_drake.retarget.dataset import clip_loaders, collect_clips
     from vpa_drake.retarget.evaluate import evaluate_clip, summarise
-    from vpa_drake.robot import KEYPOINT_GROUPS as GROUPS
     from vpa_drake.retarget.ik import IKConfig, IKRetargeter
     from vpa_drake.retarget.network import NetRetargeter, load_net
+    from vpa_drake.robot import KEYPOINT_GROUPS as GROUPS
     from vpa_drake.robots import get_robot
     from vpa_drake.validation import check_output_file
 

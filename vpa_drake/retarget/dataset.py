@@ -37,7 +37,7 @@ class PairSet:
     clip: np.ndarray
     clips: tuple[str, ...]
 
-    def subset(self, names) -> "PairSet":
+    def subset(self, names) -> PairSet:
         """The pairs of the named clips (clip indices kept)."""
         keep = np.isin(self.clip, [self.clips.index(n) for n in names])
         return PairSet(
@@ -84,13 +84,16 @@ def build_pairs(humans: dict[str, HumanMotion], robots: dict[str, RobotMotion], 
         bones, hkp = canonical_human(human.joints, motion.robot)
         rkp, tilt = canonical_robot(motion.qpos, motion.keypoints)
         parts.append((bones, hkp, rkp, motion.joint_positions, tilt, np.full(len(bones), i)))
-    arrays = [np.concatenate(a).astype(np.float32 if k < 5 else np.int64) for k, a in enumerate(zip(*parts))]
+    arrays = [
+        np.concatenate(a).astype(np.float32 if k < 5 else np.int64) for k, a in enumerate(zip(*parts, strict=False))
+    ]
     return PairSet(*arrays, clips=names)
 
 
 @dataclass(frozen=True)
 class Split:
-    """A clip-level split: held-out test clips (the library's held-out groups) and 5 cross-validation folds of the rest."""
+    """A clip-level split: held-out test clips (the library's held-out groups) and 5 cross-validation folds of the
+    rest."""
 
     test: tuple[str, ...]
     train: tuple[str, ...]

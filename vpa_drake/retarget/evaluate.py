@@ -10,8 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.evaluation import tracking_metrics
+from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.features import canonical_human, canonical_robot
 from vpa_drake.retarget.feet import sole_heights
 from vpa_drake.retarget.motion import RobotMotion

@@ -4,7 +4,7 @@ clearance, stance slide."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import mujoco
 import numpy as np
@@ -22,7 +22,7 @@ class SoleSpheres:
     radius: float
 
 
-@lru_cache(maxsize=None)
+@cache
 def _model(spec: RobotSpec) -> tuple[mujoco.MjModel, dict[str, np.ndarray], dict[str, int]]:
     model = mujoco.MjModel.from_xml_path(str(models_dir() / spec.model_file))
     geoms, bodies = {}, {}

@@ -193,8 +193,8 @@ class IKRetargeter:
         directions += [(b, in_body(b, np.eye(3)[i])) for b in spec.oriented_bodies.values() for i in range(3)]
         directions += [(b, in_body(b, axis)) for b in feet for axis in ([1.0, 0, 0], [0, 0, 1.0])]
         points = [(b, np.zeros(3)) for b in spec.keypoint_bodies.values()]
-        foot_points = [(b, c) for b, s in zip(feet, SIDES) for c in spheres.centres[s]]
-        foot_points += [(b, spheres.centres[s].mean(axis=0)) for b, s in zip(feet, SIDES)]
+        foot_points = [(b, c) for b, s in zip(feet, SIDES, strict=False) for c in spheres.centres[s]]
+        foot_points += [(b, spheres.centres[s].mean(axis=0)) for b, s in zip(feet, SIDES, strict=False)]
         terms = points + directions + foot_points
         rotational = [False] * len(points) + [True] * len(directions) + [False] * len(foot_points)
         layout = TermLayout(
@@ -247,7 +247,8 @@ class IKRetargeter:
         self._feet = binding.evaluator()
         q_pattern = self._residuals.pattern()[self._rows][:, self._perm]
         self._feet.SetGradientSparsityPattern(
-            [(int(i), int(j)) for i, j in zip(*np.nonzero(q_pattern))] + [(i, n + i) for i in range(tracking)]
+            [(int(i), int(j)) for i, j in zip(*np.nonzero(q_pattern), strict=False)]
+            + [(i, n + i) for i in range(tracking)]
         )
         self._grad = np.zeros((len(self._rows), n + tracking))  # d(rows)/d(q, s): -I in s, the q block per call
         self._grad[:tracking, n:] = -np.eye(tracking)

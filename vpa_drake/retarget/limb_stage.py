@@ -35,7 +35,7 @@ def limb_chains(
     out = {}
     for limb, names in LIMB_KEYPOINTS.items():
         chains = []
-        for side, joints in zip(SIDES, spec.limb_chains[limb]):
+        for side, joints in zip(SIDES, spec.limb_chains[limb], strict=False):
             kps = [f"{side}_{n}" for n in names]
             human = [spec.human_keypoints[k] for k in kps]
             chains.append((joints, tuple((kps[i], kps[i + 1], (human[i], human[i + 1])) for i in range(2))))
@@ -62,7 +62,7 @@ class LimbStageConfig:
     damping: float = 1e-4
 
     @classmethod
-    def from_dict(cls, raw: dict) -> "LimbStageConfig":
+    def from_dict(cls, raw: dict) -> LimbStageConfig:
         """Rebuild from `asdict` output; fields of older checkpoints that no longer exist (fd_step_rad) are
         dropped, a missing `limbs` gets the default."""
         known = {k: v for k, v in raw.items() if k in cls.__dataclass_fields__}
@@ -98,7 +98,7 @@ class LimbStage(torch.nn.Module):
         joints = [[spec.joint_index[j] for j in names] for names, _ in chains]
         bodies = [[body_of_joint[j] for j in row] for row in joints]
         for row in bodies:
-            if any(tree.parents[b] != a for a, b in zip(row[:-1], row[1:])):
+            if any(tree.parents[b] != a for a, b in zip(row[:-1], row[1:], strict=False)):
                 raise ValueError(f"limb chain {[tree.names[b] for b in row]} is not a serial chain of bodies")
         # Keypoints the stage moves: those at or below a chain body; each hangs off its deepest chain body (slot).
         kp_index = {n: i for i, n in enumerate(KEYPOINT_NAMES)}

@@ -55,7 +55,7 @@ class RobotMotion:
         self._validate()
 
     @classmethod
-    def from_qpos(cls, qpos: np.ndarray, fps: float, source: str = "", robot: RobotSpec = G1) -> "RobotMotion":
+    def from_qpos(cls, qpos: np.ndarray, fps: float, source: str = "", robot: RobotSpec = G1) -> RobotMotion:
         """Build from configurations alone: velocities by finite differences, keypoints by FK."""
         from vpa_drake.kinematics import keypoints_from_qpos, qvel_from_qpos
 
@@ -111,7 +111,7 @@ class RobotMotion:
         )
 
     @classmethod
-    def load(cls, path: str | os.PathLike, robot: RobotSpec = G1) -> "RobotMotion":
+    def load(cls, path: str | os.PathLike, robot: RobotSpec = G1) -> RobotMotion:
         """Read and validate a RobotMotion `.npz` (no pickles) of `robot`; its joint and keypoint names must be
         the robot's (a motion of another robot is refused, naming it)."""
         data = load_npz(path)

@@ -1,13 +1,14 @@
 """The paper's retargeting network: E_h (human -> latent), E_r (robot -> latent), D_r (latent -> robot).
 
-Each is an MLP with 8 hidden layers of 128 ReLU units. D_r ends in a differentiable-FK head: it outputs the
-robot's joint angles (23 on the G1, 19 on the H1; tanh-squashed into its position limits, so limits always hold)
-and the pelvis tilt, and forward kinematics turns them into the 14 keypoints. A network is trained for one robot
-(a RobotSpec); its checkpoint records which (`robot`), and loading it builds that robot's head. Inference is D_r(E_h(human)), then the limb stage:
-a batched IK step of the issue's "14 keypoints -> 23 joint angles" that moves each limb's four joints (hip
-pitch/roll/yaw + knee, shoulder pitch/roll/yaw + elbow) a few damped Gauss-Newton steps so its two distal
-keypoints lie along the human's bone directions at the robot's bone lengths (the IK's bone-direction rule),
-starting from the network's angles. Poses are in canonical body frames (vpa_drake/retarget/features.py).
+Each is an MLP with 8 hidden layers of 128 ReLU units. D_r ends in a differentiable-FK head: it outputs the robot's
+joint angles (23 on the G1, 19 on the H1; tanh-squashed into its position limits, so limits always hold) and the
+pelvis tilt, and forward kinematics turns them into the 14 keypoints. A network is trained for one robot (a
+RobotSpec); its checkpoint records which (`robot`), and loading it builds that robot's head. Inference is
+D_r(E_h(human)), then the limb stage: a batched IK step of the issue's "14 keypoints -> 23 joint angles" that moves
+each limb's four joints (hip pitch/roll/yaw + knee, shoulder pitch/roll/yaw + elbow) a few damped Gauss-Newton steps
+so its two distal keypoints lie along the human's bone directions at the robot's bone lengths (the IK's
+bone-direction rule), starting from the network's angles. Poses are in canonical body frames
+(vpa_drake/retarget/features.py).
 """
 
 from __future__ import annotations
@@ -31,9 +32,9 @@ from vpa_drake.retarget.features import (
     tilt_matrix,
     yaw_rotation,
 )
+from vpa_drake.retarget.limb_stage import LIMB_STAGE, LimbStage, LimbStageConfig
 from vpa_drake.retarget.losses import LossWeights
 from vpa_drake.retarget.motion import RobotMotion
-from vpa_drake.retarget.limb_stage import LIMB_STAGE, LimbStage, LimbStageConfig
 from vpa_drake.retarget.torch_fk import RobotForwardKinematics
 from vpa_drake.robots import G1, RobotSpec, get_robot
 from vpa_drake.robots.spec import QPOS_ROOT_POS, QPOS_ROOT_QUAT
@@ -79,7 +80,7 @@ class NetConfig:
     limb_stage: LimbStageConfig = field(default_factory=LimbStageConfig)
 
     @classmethod
-    def from_dict(cls, raw: dict) -> "NetConfig":
+    def from_dict(cls, raw: dict) -> NetConfig:
         """Rebuild from `asdict` output (as stored in checkpoints)."""
         raw = dict(raw)
         raw["weights"] = LossWeights(**raw.get("weights", {}))
@@ -91,7 +92,7 @@ def mlp(inputs: int, outputs: int, hidden: int, layers: int) -> nn.Sequential:
     """`layers` hidden layers of `hidden` ReLU units, linear output."""
     sizes = [inputs] + [hidden] * layers
     mods: list[nn.Module] = []
-    for a, b in zip(sizes[:-1], sizes[1:]):
+    for a, b in zip(sizes[:-1], sizes[1:], strict=False):
         mods += [nn.Linear(a, b), nn.ReLU()]
     return nn.Sequential(*mods, nn.Linear(hidden, outputs))
 

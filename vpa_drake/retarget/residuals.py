@@ -14,7 +14,7 @@ their Jacobian in MuJoCo's velocity coordinates and their exact second-order ter
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import mujoco
 import numpy as np
@@ -24,7 +24,7 @@ from vpa_drake.robots import G1, RobotSpec
 from vpa_drake.robots.spec import QPOS_ROOT_POS, QPOS_ROOT_QUAT, QVEL_ROOT_ANGULAR_BODY, QVEL_ROOT_LINEAR
 
 
-@lru_cache(maxsize=None)
+@cache
 def _model(spec: RobotSpec) -> mujoco.MjModel:
     return mujoco.MjModel.from_xml_path(str(models_dir() / spec.model_file))
 

@@ -13,7 +13,7 @@ any RobotSpec: its keypoint bodies say where the 14 keypoints are on it).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -85,7 +85,7 @@ class RobotRest:
     ankle_height: float  # ankle keypoint above the flat sole
 
 
-@lru_cache(maxsize=None)
+@cache
 def robot_rest(spec: RobotSpec = G1) -> RobotRest:
     """The robot's rest geometry by FK of the zero pose."""
     from vpa_drake.kinematics import keypoints_from_qpos

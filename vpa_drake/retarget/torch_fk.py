@@ -7,7 +7,7 @@ always matches `models/<robot>/`. The pelvis sits at the origin; a pelvis rotati
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import mujoco
 import numpy as np
@@ -30,7 +30,7 @@ class KinematicTree:
     joints: tuple[int, ...]
 
 
-@lru_cache(maxsize=None)
+@cache
 def kinematic_tree(spec: RobotSpec = G1) -> KinematicTree:
     """The robot's tree from its MJCF."""
     model = mujoco.MjModel.from_xml_path(str(models_dir() / spec.model_file))
@@ -113,7 +113,7 @@ class RobotForwardKinematics(torch.nn.Module):
         root_p = torch.zeros(batch, 3, dtype=joints.dtype)
         sin, one_minus_cos = torch.sin(joints)[:, :, None, None], 1.0 - torch.cos(joints)[:, :, None, None]
         rots, poss = [], []
-        for i, (parent, joint) in enumerate(zip(self.parents, self.joints)):
+        for i, (parent, joint) in enumerate(zip(self.parents, self.joints, strict=False)):
             pr, pp = (root_r, root_p) if parent < 0 else (rots[parent], poss[parent])
             local = (
                 self.rest[i]

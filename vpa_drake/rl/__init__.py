@@ -2,7 +2,8 @@
 
 Public API (imported on first use, so `import vpa_drake.rl.config` does not load torch's training stack):
 - `EnvConfig`, `TrainConfig`, `load_config(path)` (config.py): the typed training recipe (YAML, checked keys).
-- `TrackingEnv(cfg, motions, seed)` (env.py): the vectorised env, rsl_rl's VecEnv contract; `MotionLibrary` (motion_lib.py).
+- `TrackingEnv(cfg, motions, seed)` (env.py): the vectorised env, rsl_rl's VecEnv contract; `MotionLibrary`
+  (motion_lib.py).
 - `load_policy(path)`, `export_policy(module, meta, path)` (export.py): policy files (.onnx with its .json metadata).
 Modules named like their function (a package attribute would be shadowed by the submodule): `rl.train.train(cfg,
 kind, resume=False)`, one training stage ("teacher" or "student"), checkpointed and resumable; `rl.track.track(

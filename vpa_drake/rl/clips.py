@@ -15,8 +15,8 @@ import numpy as np
 from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.paths import models_dir
-from vpa_drake.rl.config import EnvConfig
 from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.rl.config import EnvConfig
 from vpa_drake.validation import check_real_array, check_robot_plausible, check_scalar, check_text, load_npz
 
 PEER_LIFT_M = 0.0008  # the peer clip's soles sit 0.8 mm below the floor

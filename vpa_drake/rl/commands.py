@@ -96,7 +96,6 @@ def _curves(args: argparse.Namespace) -> int:
     import json
 
     from vpa_drake.rl.curves import milestones, plot_curves, plot_heldout_curve
-
     from vpa_drake.validation import check_output_file
 
     check_output_file(args.output, suffixes=(".png",))

@@ -62,10 +62,10 @@ def plot_curves(run_dir: str | Path, output: str | Path) -> None:
 
     rows = _rows(run_dir)
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5))
-    for ax, (key, label, scale) in zip(axes.flat, PANELS):
+    for ax, (key, label, scale) in zip(axes.flat, PANELS, strict=False):
         pts = [(r["samples"] / 1e6, r[key] * scale) for r in rows if r.get(key) is not None]
         if pts:
-            ax.plot(*zip(*pts), lw=1)
+            ax.plot(*zip(*pts, strict=False), lw=1)
         ax.set_xlabel("samples (M)")
         ax.set_title(label, fontsize=10)
         ax.grid(alpha=0.3)

@@ -19,10 +19,9 @@ from vpa_drake.rl import obs as O
 from vpa_drake.rl.backend import BatchedBackend, PhysicsState, make_backend
 from vpa_drake.rl.config import EnvConfig
 from vpa_drake.rl.motion_lib import MotionFrame, MotionLibrary
-from vpa_drake.rl.sampling import StartSampler
 from vpa_drake.rl.rewards import RewardInputs, compute_terms, soft_limits, total_reward
+from vpa_drake.rl.sampling import StartSampler
 from vpa_drake.rl.terminations import failures
-
 
 _ANKLES = [robot.KEYPOINT_NAMES.index(f"{side}_ankle") for side in ("left", "right")]
 # The ankle keypoint's height when its sole is flat on the ground (the sole spheres' bottoms below the ankle).
@@ -228,7 +227,7 @@ class TrackingEnv:
             "/metrics/keypoint_error_m": (kp - ref.keypoints).norm(dim=-1).mean(-1),
             "/metrics/joint_error_rad": (qpos[:, robot.QPOS_JOINTS] - ref.joint_pos).abs().mean(-1),
         }
-        log = dict(zip(logged, torch.stack([v.float() for v in logged.values()]).mean(1).tolist()))
+        log = dict(zip(logged, torch.stack([v.float() for v in logged.values()]).mean(1).tolist(), strict=False))
         self._push()
         reset_ids = torch.nonzero(dones).flatten() if self.auto_reset else torch.zeros(0, dtype=torch.long)
         self._reset(reset_ids)

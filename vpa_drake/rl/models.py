@@ -14,10 +14,9 @@ from __future__ import annotations
 import copy
 
 import torch
-from torch import nn
-
 from rsl_rl.models import MLPModel
 from tensordict import TensorDict
+from torch import nn
 
 from vpa_drake import robot
 from vpa_drake.errors import InputError

@@ -9,8 +9,8 @@ serve the vector env (N envs) and a single-env controller such as a Drake LeafSy
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 import torch
@@ -40,16 +40,14 @@ class ObsInputs:
     keypoints: torch.Tensor | None = None  # (N, 14, 3) world; only privileged terms need it
 
     @classmethod
-    def from_state(cls, qpos, qvel, prev_action, ref: MotionFrame, keypoints=None) -> "ObsInputs":
+    def from_state(cls, qpos, qvel, prev_action, ref: MotionFrame, keypoints=None) -> ObsInputs:
         """From qpos (N, 30), qvel (N, 29) (MuJoCo convention), numpy or torch."""
-        t = lambda a: (
-            None
-            if a is None
-            else torch.as_tensor(
-                np.asarray(a) if not torch.is_tensor(a) else a,  # noqa: E731
-                dtype=torch.float32,
-            )
-        )
+
+        def t(a):
+            if a is None:
+                return None
+            return torch.as_tensor(a if torch.is_tensor(a) else np.asarray(a), dtype=torch.float32)
+
         qpos, qvel = t(qpos), t(qvel)
         return cls(
             root_pos=qpos[:, robot.QPOS_ROOT_POS],

@@ -144,7 +144,10 @@ def track_many(policy_path: str | Path, motion_paths: list[str], output_dir: str
     """`track` each clip into OUTPUT/<clip name>/ (names sanitised and made distinct); write OUTPUT/summary.json
     (means, completions)."""
     output_dir = Path(output_dir)
-    runs = {name: track(policy_path, m, output_dir / name) for name, m in zip(unique_names(motion_paths), motion_paths)}
+    runs = {
+        name: track(policy_path, m, output_dir / name)
+        for name, m in zip(unique_names(motion_paths), motion_paths, strict=False)
+    }
     summary = {
         "policy": str(policy_path),
         "clips": len(runs),

@@ -309,7 +309,7 @@ def _train(
                 [sum(finished_len), sum(finished_ret), len(finished_len), failed, *logs.values()], ranks
             )
             len_sum, ret_sum, episodes, failed = totals[:4]
-            logs = {k: v / ranks.world_size for k, v in zip(logs, totals[4:])}
+            logs = {k: v / ranks.world_size for k, v in zip(logs, totals[4:], strict=False)}
             progress["iteration"] += 1
             progress["samples"] += batch
             progress["wall_s"] += t2 - t0
@@ -364,11 +364,10 @@ def _same_env(saved: dict, env: EnvConfig) -> bool:
         saved = to_dict(from_dict(EnvConfig, saved, "checkpoint env"))
     except (InputError, TypeError):
         return False  # written with keys this version no longer has
-    as_json = lambda d: {
-        k: v
-        for k, v in json.loads(json.dumps(d)).items()  # noqa: E731 - tuples and lists alike
-        if k not in ("backend", "device")
-    }
+
+    def as_json(config: dict) -> dict:  # tuples and lists alike
+        return {k: v for k, v in json.loads(json.dumps(config)).items() if k not in ("backend", "device")}
+
     return as_json(saved) == as_json(to_dict(env))
 
 

@@ -10,7 +10,6 @@ from pydrake.systems.framework import DiagramBuilder
 
 from vpa_drake.fileio import write_text_atomic
 
-
 # Default view: three-quarter front view of a standing G1 from 3 m.
 CAMERA_POSITION = (2.2, -2.2, 1.4)
 CAMERA_TARGET = (0.0, 0.0, 0.7)

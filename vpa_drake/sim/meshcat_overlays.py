@@ -33,7 +33,7 @@ FORCE_COLOUR = Rgba(0.95, 0.6, 0.1, 0.8)
 def follow_camera(meshcat: Meshcat, times: np.ndarray, pelvis_xy: np.ndarray) -> None:
     """Keep the pelvis (xy, (T, 2)) where it started in the view over the recording, by shifting the scene back."""
     origin = np.asarray(pelvis_xy[0], float)
-    for t, xy in zip(times, np.asarray(pelvis_xy, float)):
+    for t, xy in zip(times, np.asarray(pelvis_xy, float), strict=False):
         meshcat.SetTransform("/drake", RigidTransform(np.append(origin - xy, 0.0)), time_in_recording=float(t))
 
 

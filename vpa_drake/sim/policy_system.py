@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from pydrake.math import RotationMatrix
 from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import Context, DiscreteValues, EventStatus, LeafSystem

@@ -1,8 +1,8 @@
 """`RetargeterSystem`: the retargeting network as a Drake LeafSystem, and a robot "puppet" for visualising poses.
 
-RetargeterSystem: input `human_pose` (the 21 HUMAN_JOINTS x 3 world positions, flattened), outputs
-`joint_targets` (J, the network's robot's joint_names order) and `keypoints` (14 x 3, flattened: the robot's
-keypoints relative to the pelvis origin, turned to the human's heading). A periodic discrete update at the control rate runs
+RetargeterSystem: input `human_pose` (the 21 HUMAN_JOINTS x 3 world positions, flattened), outputs `joint_targets`
+(J, the network's robot's joint_names order) and `keypoints` (14 x 3, flattened: the robot's keypoints relative to
+the pelvis origin, turned to the human's heading). A periodic discrete update at the control rate runs
 D_r(E_h(pose)) and stores the result in the state; outputs read the state (no direct feedthrough).
 """
 

@@ -37,7 +37,7 @@ def animate_skeleton(
         meshcat.SetObject(f"{prefix}/joint{j}", Sphere(0.025), colour)
     for k, length in enumerate(lengths):
         meshcat.SetObject(f"{prefix}/bone{k}", Cylinder(0.012, max(float(length), 1e-3)), colour)
-    for t, frame in zip(times, joints):
+    for t, frame in zip(times, joints, strict=False):
         for j, p in enumerate(frame):
             meshcat.SetTransform(f"{prefix}/joint{j}", RigidTransform(p), time_in_recording=float(t))
         for k, (a, b) in enumerate(HUMAN_BONES):

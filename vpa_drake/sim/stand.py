@@ -16,12 +16,12 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from vpa_drake.falls import stand_metrics
 from vpa_drake.fileio import write_json_atomic
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.robots import G1, RobotSpec
 from vpa_drake.robots.spec import QPOS_ROOT_POS, QPOS_ROOT_QUAT
 from vpa_drake.sim.balance_system import StandBalanceSystem
-from vpa_drake.falls import stand_metrics
 from vpa_drake.sim.meshcat_io import AddScenarioRecording, save_recording, start_recording
 from vpa_drake.sim.plant import AddRobot, RobotHandles, qpos_to_drake_order, set_robot_state
 from vpa_drake.sim.scenario import Scenario

@@ -1,16 +1,17 @@
 """Track a RobotMotion in Drake: motion source -> controller -> G1 plant, with monitors and Meshcat.
 
-The controller is any LeafSystem, made by a factory from the diagram's G1 handles (so it can check itself
-against the plant), with an output port `desired_state` and input ports named after what it needs: `plant_state` (the robot's state) and/or the motion source's `reference_qpos`,
-`reference_qvel`, `reference_keypoints`. Ports are wired by name.
+The controller is any LeafSystem, made by a factory from the diagram's G1 handles (so it can check itself against
+the plant), with an output port `desired_state` and input ports named after what it needs: `plant_state` (the
+robot's state) and/or the motion source's `reference_qpos`, `reference_qvel`, `reference_keypoints`. Ports are wired
+by name.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 from pydrake.common import RandomGenerator

@@ -13,8 +13,8 @@ from __future__ import annotations
 import dataclasses
 import html
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 from tqdm import tqdm
@@ -161,7 +161,8 @@ def verify_motions(
         log.save(output_dir / f"{name}_drake_log.npz")
         if html is not None:
             entry["drake"]["meshcat_html"] = html.name
-        # Wall time of the whole Drake verification: diagram, simulation, log and recording (the RTF is the simulation's).
+        # Wall time of the whole Drake verification: diagram, simulation, log and recording (the RTF is the
+        # simulation's).
         entry["drake_verification_s"] = time.perf_counter() - started
         if "mujoco" in simulators:
             entry["mujoco"], mj_log = run_mujoco(policy_path, motion, gate)
