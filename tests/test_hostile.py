@@ -857,13 +857,18 @@ def test_an_interrupted_run_leaves_the_earlier_result_whole(good, tmp_path, sig,
     time.sleep(delay_s)
     child.send_signal(sig)
     _, err = child.communicate(timeout=300)
+
+    def new_result_whole() -> bool:
+        after = snapshot(out)
+        return "earlier_plots.png" not in after and bool(json.loads(after["report.json"])["actions"])
+
     if child.returncode in (0, 1):  # it finished first: then the new result is whole
-        report = json.loads((out / "report.json").read_text())
-        assert "earlier_plots.png" not in snapshot(out) and report["actions"]
+        assert new_result_whole()
     else:  # 128 + signal as a shell shows it: exit(130), or the signal itself where Python re-raises it at exit
         assert child.returncode in {signal.SIGINT: (130, -2), signal.SIGTERM: (143, -15)}[sig], err
         assert "Traceback" not in err and (child.returncode < 0 or "nothing half-written" in error_lines(err)[-1]), err
-        assert snapshot(out) == before
+        # the earlier result, or (the signal came after the result's one rename, on a loaded machine) the new one
+        assert snapshot(out) == before or new_result_whole()
     assert not hidden_or_partial(tmp_path)
 
 
