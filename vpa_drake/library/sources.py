@@ -33,8 +33,9 @@ SHARED: dict[str, tuple[str, str]] = {
     "mocap_climb_seq_1_f0-2422": ("climb", "research data; test use only"),
     "mocap_climb_seq_2_f100-3110": ("climb", "research data; test use only"),
 }
-# Shared mocap that is not a human recording (a peer's robot retargeting): not a library source.
-NOT_HUMAN = ("sub3_largebox_003_g1_reference",)
+# Shared mocap that is not a human recording (a peer's robot retargeting): not a library source; each names the
+# human recording it was made from, whose group (and split) it shares.
+NOT_HUMAN = {"sub3_largebox_003_g1_reference": "sub3_largebox_003"}
 # DeepMimic clips a G1 cannot or should not do (flips, rolling on the ground, crawling, getting up from lying).
 DEEPMIMIC_LEFT_OUT = ("backflip", "cartwheel", "crawl", "roll", "getup_facedown", "getup_faceup")
 DEEPMIMIC_LICENCE = "pybullet_data (zlib); DeepMimic's humanoid3d motions"
@@ -42,6 +43,13 @@ VIDEO_LICENCES = {
     "sports2d_walk_jump": "BSD-3 (Sports2D demo)",
     "walk_side_whitebg": "no licence stated; test use only",
 }
+
+
+def shared_group(path: str | Path) -> str:
+    """The subject group of a shared motion file, or of a file made from one (a peer's retargeting of it)."""
+    stem = Path(path).stem
+    stem = NOT_HUMAN.get(stem, stem)
+    return SHARED.get(stem, (f"file_{stem}", ""))[0]
 
 
 @dataclass(frozen=True)
@@ -88,7 +96,7 @@ def shared_sources(data_dir: Path) -> list[Source]:
     for path in sorted(p for p in mocap.rglob("*") if p.suffix.lower() in MOCAP_EXTENSIONS) if mocap.is_dir() else []:
         if path.stem in NOT_HUMAN:
             continue
-        group, licence = SHARED.get(path.stem, (f"file_{path.stem}", "unknown; test use only"))
+        group, licence = shared_group(path), SHARED.get(path.stem, ("", "unknown; test use only"))[1]
         out.append(Source(f"mocap/{path.stem}", "mocap", group, licence, str(path), lambda p=path: read_motion(p)))
     video = data_dir / "video"
     for path in sorted(video.glob("*.mp4")) if video.is_dir() else []:

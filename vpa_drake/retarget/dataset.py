@@ -102,11 +102,11 @@ class Split:
 
 def clip_group(name: str) -> str:
     """The library's subject group of a retargeting clip ("mocap/<stem>", "deepmimic/<stem>", generated ones)."""
-    from vpa_drake.library.sources import SHARED
+    from vpa_drake.library.sources import shared_group
 
     kind, _, stem = name.partition("/")
     if kind == "mocap":
-        return SHARED.get(stem, (f"file_{stem}", ""))[0]
+        return shared_group(stem)
     return "deepmimic" if kind == "deepmimic" else "catalogue"
 
 
