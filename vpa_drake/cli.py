@@ -17,8 +17,8 @@ Where each command lives (registered in -> implemented by):
   train-retargeter, eval-retarget
                        retarget/commands -> retarget/train.py, retarget/evaluate.py
   library build|list   library/commands -> library/build.py
-  train teacher|student|curves
-                       rl/commands -> rl/train.py, rl/curves.py
+  train teacher|student|curves|stages
+                       rl/commands -> rl/train.py, rl/curves.py, rl/stages.py
   track, export-onnx   rl/commands -> rl/track.py, rl/export.py
   stand                sim/commands -> sim/stand.py (Drake), rl/stand_mujoco.py (MuJoCo)
   verify               sim/commands -> sim/verify.py

@@ -1,22 +1,17 @@
-# Teacher PPO on the eight construction actions (models/motions/eight, and as the network retargets them) and the
-# shared peer box clip. The committed teacher's stages (each resumed from the one before, `--resume`):
-#   1. iterations 0-2,508: this file's clips, the paper's weights and scales, 256 envs.
-#   2. 2,508-2,956: reference keypoints relative to the robot's own root in the observations; keypoint kernel 0.15 m.
-#   3. 2,956-5,162: keypoint kernel 0.10 m (reward_scales.keypoint_sigma_m).
-#   4. 5,162-8,344: feet air time -3, slip -0.5; 1024 envs from iteration 7,201.
-#   5. from 8,344 (this file): the verification gate's terms (systems/verify.yaml). Contact is the loaded-foot rule
-#      (vpa_drake/contact.py) against the reference's stance; slip -10 (the feet slid 55-120 mm per stance in MuJoCo,
-#      26-41 mm in Drake, against the gate's 30 mm), touchdown impact above 2 body weights -5, torque above 90 % of
-#      the effort limit -2, arms in the trunk -100 (the over-shoulder carry pressed an arm 2 cm into the torso);
-#      air time -1 (was -3): the references' feet leave the ground about 60 ms before the other foot lands, which a
-#      walking robot should not copy. Iterations 8,344-8,8xx on this file's eight actions and the peer box clip.
-#   6. the generalist (this file): the motion library's train split (`vpa library build --output out/library`:
-#      shared mocap of the train subjects, DeepMimic clips, the catalogue with 4 seeds, mirrored and at 0.8x/1.2x)
-#      beside the eight actions; the peer box clip left out (its source, OMOMO's subject 3, is held out); starts
-#      drawn toward recent failures (env.sampling); payload, motor strength, latency and observation noise in the
-#      domain randomisation (env.randomization's defaults). From iteration 9,030 with the landing-speed term (feet
-#      landing -10): the generalist stopped sliding (stance slip p95 3-9 mm in Drake on the eight) but stomped
-#      (touchdown p99 3.2-3.4 body weights in Drake, where MuJoCo's soft contact read under 1.2).
+# Teacher PPO: the committed recipe's rewards on the eight construction actions (models/motions/eight, and as the
+# network retargets them) and the motion library's train split (`vpa library build --output out/library`: shared
+# mocap of the train subjects, DeepMimic clips, the catalogue with 4 seeds, mirrored and at 0.8x/1.2x): the
+# generalist. Starts drawn toward recent failures (env.sampling); payload, motor strength, latency and observation
+# noise in the domain randomisation (env.randomization's defaults). teacher_eight.yaml refines this file for the
+# deployable teacher (the eight actions alone). Every stage that made the committed policies, with its commit and
+# the commands that replay it: systems/training/stages.yaml (`vpa train stages`).
+# The gate's terms (systems/verify.yaml; contact is the loaded-foot rule of vpa_drake/contact.py, against the
+# reference's stance): slip -10 (the feet slid 55-120 mm per stance in MuJoCo, 26-41 mm in Drake, against the gate's
+# 30 mm), touchdown impact above 2 body weights -5, torque above 90 % of the effort limit -2, arms in the trunk -100
+# (the over-shoulder carry pressed an arm 2 cm into the torso), air time -1 (was -3: the references' feet leave the
+# ground about 60 ms before the other foot lands, which a walking robot should not copy), feet landing -10 (the
+# generalist stopped sliding, stance slip p95 3-9 mm in Drake, but stomped: touchdown p99 3.2-3.4 body weights in
+# Drake, where MuJoCo's soft contact read under 1.2).
 env:
   motions:
     - "models/motions/eight/*.npz"

@@ -28,6 +28,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         p.add_argument("--run-dir", help="override the config's run_dir")
         p.add_argument("--no-progress", action="store_true", help="no progress bar")
         p.set_defaults(func=_train)
+    stages = kinds.add_parser("stages", help="the training stages of the committed policies (stages.yaml)")
+    stages.add_argument("--replay", metavar="STAGE", help="print the commands that re-run this stage")
+    stages.set_defaults(func=_stages)
     curves = kinds.add_parser("curves", help="plot a run's learning curves as PNG")
     curves.add_argument("run_dir", help="a run folder holding progress.jsonl")
     curves.add_argument("--output", required=True, help="PNG path (e.g. docs/training/teacher_curves.png)")
@@ -92,6 +95,23 @@ def _train(args: argparse.Namespace) -> int:
             f"{args.kind}: iteration {progress['iteration']}, {progress['samples']} samples, "
             f"{progress['wall_s']:.0f} s; checkpoint {cfg.run_dir}/latest.pt"
         )
+    return 0
+
+
+def _stages(args: argparse.Namespace) -> int:
+    from vpa_drake.rl.stages import load_stages, replay_commands
+
+    stages = load_stages()
+    if args.replay:
+        print("\n".join(replay_commands(stages, args.replay)))
+        return 0
+    for history in stages.policies:
+        print(f"models/{history.policy}:")
+        for s in history.stages:
+            print(
+                f"  {s.name:26s} {s.kind:7s} {s.recipe:18s} iterations {s.first_iteration:>5}-{s.last_iteration:<5} "
+                f"{s.samples / 1e6:6.1f} M  {s.commit}  {s.about}"
+            )
     return 0
 
 

@@ -1,0 +1,151 @@
+# Every training stage of the committed policies, oldest first (vpa_drake/rl/stages.py; `vpa train stages` lists
+# them and prints the commands that replay one). Each stage resumed the one it names in `start`; its end checkpoint
+# is `git show COMMIT:models/policy/checkpoints/<kind>_latest.pt` (the config inside it is what actually ran), and
+# `recipe` is the training YAML at that commit. The stages up to t5 and s7 trained on the peer's G1 retargeting of
+# OMOMO subject 3's box carry beside the eight actions: that clip's source is held out since the split
+# (models/library/split.yaml), so on it no policy of this file is unseen.
+policies:
+  - policy: policy/teacher.onnx
+    stages:
+      - name: t1_eight
+        kind: teacher
+        recipe: teacher.yaml
+        start: ""
+        first_iteration: 0
+        last_iteration: 2508
+        samples: 15409152
+        commit: 7b7598e
+        about: the eight actions (IK and network references) and the peer box clip, the paper's weights, 256 envs
+      - name: t2_robot_relative_targets
+        kind: teacher
+        recipe: teacher.yaml
+        start: t1_eight
+        first_iteration: 2508
+        last_iteration: 2956
+        samples: 18161664
+        commit: 76ef137
+        about: reference keypoints relative to the robot's own root in the observations (a deployable policy sees its drift)
+      - name: t3_keypoint_kernel
+        kind: teacher
+        recipe: teacher.yaml
+        start: t2_robot_relative_targets
+        first_iteration: 2956
+        last_iteration: 4431
+        samples: 27224064
+        commit: af881f0
+        about: keypoint kernel 0.10 m (was 0.15; the robot trailed the reference by 0.1-0.15 m on the walking carries)
+      - name: t3_keypoint_kernel_more
+        kind: teacher
+        recipe: teacher.yaml
+        start: t3_keypoint_kernel
+        first_iteration: 4431
+        last_iteration: 5162
+        samples: 31715328
+        commit: 00f547c
+        about: the same recipe, longer
+      - name: t4_feet
+        kind: teacher
+        recipe: teacher.yaml
+        start: t3_keypoint_kernel_more
+        first_iteration: 5162
+        last_iteration: 7201
+        samples: 44242944
+        commit: b82e1e9
+        about: feet air time -3, slip -0.5 (the feet slid 4-5 m per walking-carry clip in MuJoCo)
+      - name: t5_wide
+        kind: teacher
+        recipe: teacher.yaml
+        start: t4_feet
+        first_iteration: 7201
+        last_iteration: 8344
+        samples: 72333312
+        commit: 6f00714
+        start_commit: 362a27e  # t4's checkpoint converted to the 4-frame input
+        about: a 4-frame short_history input, 1024 envs; the committed teacher.onnx (8/8 in MuJoCo, 28.6 mm)
+  - policy: policy/student.onnx
+    stages:
+      - name: s1
+        kind: student
+        recipe: student.yaml
+        start: ""
+        teacher: t1_eight
+        first_iteration: 0
+        last_iteration: 876
+        samples: 5382144
+        commit: 54c0cde
+        about: DAgger from fresh weights
+      - name: s2
+        kind: student
+        recipe: student.yaml
+        start: s1
+        teacher: t2_robot_relative_targets
+        first_iteration: 0
+        last_iteration: 249
+        samples: 1529856
+        commit: 76ef137
+        about: the robot-relative target keypoints
+      - name: s3
+        kind: student
+        recipe: student.yaml
+        start: s2
+        teacher: t2_robot_relative_targets
+        first_iteration: 0
+        last_iteration: 1832
+        samples: 11255808
+        commit: 01ef976
+        about: the same teacher, longer
+      - name: s4
+        kind: student
+        recipe: student.yaml
+        start: s3
+        teacher: t3_keypoint_kernel
+        first_iteration: 0
+        last_iteration: 592
+        samples: 3637248
+        commit: cfbd8b6
+        about: from the 27.2 M teacher
+      - name: s5
+        kind: student
+        recipe: student.yaml
+        start: s4
+        teacher: t3_keypoint_kernel_more
+        first_iteration: 0
+        last_iteration: 509
+        samples: 3127296
+        commit: 23f740c
+        about: from the 31.7 M teacher
+      - name: s6
+        kind: student
+        recipe: student.yaml
+        start: s5
+        teacher: t4_feet
+        first_iteration: 0
+        last_iteration: 510
+        samples: 3133440
+        commit: b82e1e9
+        about: from the 44.2 M feet teacher
+      - name: s7
+        kind: student
+        recipe: student.yaml
+        start: s6
+        teacher: t5_wide
+        first_iteration: 0
+        last_iteration: 510
+        samples: 3133440
+        commit: 6f00714
+        start_commit: 362a27e  # s6's checkpoint as converted with the teacher's
+        about: from the 72.3 M teacher; the committed student.onnx (8/8 in Drake before the gate; 6/8 under it)
+  - policy: policy/checkpoints/teacher_latest.pt
+    stages:
+      - name: t6_generalist
+        kind: teacher
+        recipe: teacher.yaml
+        start: t5_wide
+        first_iteration: 8344
+        last_iteration: 10239
+        samples: 118904832
+        commit: 230f786
+        about: >-
+          the gate's terms (slip -10, impact -5, torque limit -2, self-collision -100, air time -1) on the eight and the
+          peer box clip to about iteration 8,800, then the motion library's train split beside the eight (no peer
+          clip), adaptive starts, the wider randomisation, feet landing -10 from 9,030; not exported (0/6 held out)
