@@ -193,3 +193,16 @@ def test_an_h1_network_has_the_h1_head_and_its_checkpoint_says_so(tmp_path):
     assert loaded.spec is H1 and payload["robot"] == "h1_19dof"
     with pytest.raises(InputError, match="network for the h1_19dof, not the g1_23dof"):
         load_net(tmp_path / "h1.pt", robot=G1)
+
+
+def test_the_report_shows_a_skating_retarget_s_stance_drift(walk):
+    from vpa_drake.retarget.evaluate import stance_drift_summary
+    from vpa_drake.retarget.ik import IKConfig, IKRetargeter
+
+    truth = IKRetargeter(IKConfig(fps=None)).retarget(walk)[0]
+    skating = truth.qpos.copy()
+    skating[:, 0] += np.linspace(0.0, 0.05, len(skating))  # the whole robot slides 50 mm over the clip
+    rows = per_clip({"skate": ClipResult(RobotMotion.from_qpos(skating, truth.fps), truth, walk, 1.0, 1.0)})
+    drift = rows["skate"]["stance_drift_mm_p95"]
+    assert drift["ik"] < 2.0 < 10.0 < drift["net"]
+    assert stance_drift_summary([truth])["stances"] > 0

@@ -353,6 +353,6 @@ def _eval(args: argparse.Namespace) -> int:
         for label, key in (("raw network", ""), ("with LIMB_STAGE", "_limb_stage")):
             ab.add_row(label, *(f"{v:.1f}" for v in report[f"ablation_canonical_mpjpe{key}_mm"].values()))
         console.print(ab)
-    console.print({k: report[k] for k in ("joint_limit_violations", "feet", "throughput_fps")})
+    console.print({k: report[k] for k in ("joint_limit_violations", "feet", "stance_drift_mm", "throughput_fps")})
     console.print(f"wrote {output}")
     return 0

@@ -13,7 +13,7 @@ import torch
 from vpa_drake.evaluation import tracking_metrics
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.features import canonical_human, canonical_robot
-from vpa_drake.retarget.feet import sole_heights
+from vpa_drake.retarget.feet import sole_heights, stance_drift_mm
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.network import NetRetargeter
 from vpa_drake.robots import G1, RobotSpec
@@ -82,6 +82,7 @@ def per_clip(results: dict[str, ClipResult]) -> dict[str, dict]:
             "mpjpe_canonical_mm": mpjpe_groups(
                 canonical_robot(r.net.qpos, r.net.keypoints)[0], canonical_robot(r.ik.qpos, r.ik.keypoints)[0]
             ),
+            "stance_drift_mm_p95": {m: stance_drift_summary([getattr(r, m)])["p95"] for m in ("ik", "net")},
         }
     return out
 
@@ -96,6 +97,17 @@ def _mpjpe(motions: list[RobotMotion], truth_world: np.ndarray, truth_canonical:
     }
 
 
+def stance_drift_summary(motions: list[RobotMotion]) -> dict:
+    """How far stance feet drift in retargeted motions (`feet.stance_drift_mm`, the gate's stance rule): 95th
+    percentile and maximum over every stance phase (mm); the issue's goal is <= 10 mm per stance."""
+    drift = np.concatenate([stance_drift_mm(m.qpos, m.fps, m.robot) for m in motions] + [np.zeros(0)])
+    return {
+        "p95": float(np.percentile(drift, 95)) if drift.size else 0.0,
+        "max": float(drift.max()) if drift.size else 0.0,
+        "stances": int(drift.size),
+    }
+
+
 def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict[str, NetRetargeter]) -> dict:
     """The evaluation report (JSON-ready) over held-out clips: `net` as configured, the same weights with
     `LIMB_STAGE`, and the ablation `variants` (canonical, raw and with the stage)."""
@@ -105,7 +117,8 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
     ik_world = np.concatenate([r.ik.keypoints for r in results.values()])
     canon_ik = np.concatenate([canonical_robot(r.ik.qpos, r.ik.keypoints)[0] for r in results.values()])
     own = _mpjpe([r.net for r in results.values()], ik_world, canon_ik)
-    with_stage = _mpjpe([staged.retarget(r.human, fps=None) for r in results.values()], ik_world, canon_ik)
+    staged_motions = [staged.retarget(r.human, fps=None) for r in results.values()]
+    with_stage = _mpjpe(staged_motions, ik_world, canon_ik)
     bones = np.concatenate([canonical_human(r.human.joints)[0] for r in results.values()])
     ablation, ablation_staged = {}, {}
     for name, variant in variants.items():
@@ -144,6 +157,12 @@ def summarise(results: dict[str, ClipResult], net: NetRetargeter, variants: dict
             "lowest_mm": float(heights.min() * 1e3),
             "frames_below_1cm": int((heights < -0.01).sum()),
         }
+    motions = {
+        "ik": [r.ik for r in results.values()],
+        "net": [r.net for r in results.values()],
+        "net_limb_stage": staged_motions,
+    }
+    report["stance_drift_mm"] = {method: stance_drift_summary(ms) for method, ms in motions.items()}
     tp = report["throughput_fps"]
     tp["net_over_ik"] = tp["net_batched_forward"] / tp["ik"]
     tp["net_limb_stage_over_ik"] = tp["net_batched_forward_limb_stage"] / tp["ik"]
