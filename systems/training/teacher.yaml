@@ -11,7 +11,8 @@
 # (the over-shoulder carry pressed an arm 2 cm into the torso), air time -1 (was -3: the references' feet leave the
 # ground about 60 ms before the other foot lands, which a walking robot should not copy), feet landing -10 (the
 # generalist stopped sliding, stance slip p95 3-9 mm in Drake, but stomped: touchdown p99 3.2-3.4 body weights in
-# Drake, where MuJoCo's soft contact read under 1.2).
+# Drake; MuJoCo's figure then read under 1.2 only because its run log kept the last period's force for every sample,
+# fixed since).
 env:
   motions:
     - "models/motions/eight/*.npz"

@@ -103,7 +103,7 @@ class MujocoRecorder:
         s = self._samples
         s["times"].append(data.time)
         s["keypoints"].append(data.xpos[self._keypoint_ids].copy())
-        s["reference"].append(np.asarray(reference_keypoints, float).reshape(-1, 3))
+        s["reference"].append(np.array(reference_keypoints, float).reshape(-1, 3))
         s["quat"].append(data.qpos[robot.QPOS_ROOT_QUAT].copy())
         s["force"].append(forces)
         s["margin"].append(margin)
@@ -112,13 +112,15 @@ class MujocoRecorder:
         s["cop"].append(cop)
         s["polygon"].append(padded_polygon(hull))
         s["joints"].append(data.qpos[robot.QPOS_JOINTS].copy())
-        s["reference_joints"].append(None if reference_joint_pos is None else np.asarray(reference_joint_pos, float))
+        s["reference_joints"].append(None if reference_joint_pos is None else np.array(reference_joint_pos, float))
         s["foot_pos"].append(data.xpos[self._foot_ids].copy())
         s["foot_quat"].append(data.xquat[self._foot_ids].copy())
-        s["mean_force"].append(forces.copy() if foot_force_mean is None else np.asarray(foot_force_mean, float))
+        # copies: the callers pass views into buffers the next physics step overwrites (the backend's
+        # foot_force_mean), and a view kept here would make every sample the last one
+        s["mean_force"].append(forces.copy() if foot_force_mean is None else np.array(foot_force_mean, float))
         s["torque"].append(data.actuator_force.copy())
-        s["reference_stance"].append(None if reference_stance is None else np.asarray(reference_stance, bool))
-        s["reference_quat"].append(None if reference_root_quat is None else np.asarray(reference_root_quat, float))
+        s["reference_stance"].append(None if reference_stance is None else np.array(reference_stance, bool))
+        s["reference_quat"].append(None if reference_root_quat is None else np.array(reference_root_quat, float))
 
     def samples_since_fall(self) -> int | None:
         """Samples recorded since the robot first counted as fallen (`falls.fallen`), or None if it has not."""

@@ -77,8 +77,8 @@ def feet_impact(force: torch.Tensor, weight_n: float, threshold_body_weights: fl
 
 def feet_landing(foot_vel: torch.Tensor, ankle_height: torch.Tensor, low_m: float) -> torch.Tensor:
     """Squared downward speed of feet within `low_m` of the ground (ankle above its flat-foot height): a foot that
-    lands hard. MuJoCo's soft contact spreads a stomp's impulse over many milliseconds, so the force it reads
-    stays low; the landing speed is what Drake's stiff contact (and a real foot) turns into an impact."""
+    lands hard. The landing speed is what a stiff contact (Drake's, a real floor's) turns into an impact; the term
+    acts before touchdown, where `feet_impact` acts only on the force once the foot is loaded."""
     low = (ankle_height < low_m).float()
     return (low * (-foot_vel[..., 2]).clamp(min=0.0) ** 2).sum(-1)
 
