@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
+from fnmatch import fnmatchcase
 from pathlib import Path
 
 from tqdm import tqdm
@@ -42,6 +43,8 @@ class LibraryConfig:
         deepmimic: Include pybullet's DeepMimic clips.
         videos: Include the shared videos (through `vpa pose`; held out).
         fps: Retargeting rate.
+        sources: Build only the sources whose name ("mocap/131_01", "catalogue/jogging_seed0") matches one of these
+            shell patterns (empty: every source); clips of other sources already in the folder stay.
     """
 
     data_dir: Path | None = Path("../shared/data")
@@ -50,6 +53,7 @@ class LibraryConfig:
     deepmimic: bool = True
     videos: bool = True
     fps: float = 50.0
+    sources: tuple[str, ...] = ()
 
 
 def clip_file(name: str) -> str:
@@ -58,13 +62,19 @@ def clip_file(name: str) -> str:
 
 
 def plan_sources(config: LibraryConfig) -> list[Source]:
-    """Every source of a build, in a fixed order."""
+    """Every source of a build (those `config.sources` names), in a fixed order."""
     sources = []
     if config.data_dir is not None and Path(config.data_dir).is_dir():
         sources += [s for s in shared_sources(Path(config.data_dir)) if config.videos or s.kind != "video"]
     if config.deepmimic:
         sources += deepmimic_sources()
     sources += catalogue_sources(config.catalogue_seeds, config.seed)
+    if config.sources:
+        unmatched = [p for p in config.sources if not any(fnmatchcase(s.name, p) for s in sources)]
+        if unmatched:
+            named = ", ".join(map(repr, unmatched))
+            raise InputError(f"no library source matches {named} (sources are named like mocap/131_01, deepmimic/walk)")
+        sources = [s for s in sources if any(fnmatchcase(s.name, p) for p in config.sources)]
     return sources
 
 
@@ -111,17 +121,17 @@ def build_library(
     from vpa_drake.retarget.ik import IK_VERSION, IKConfig, IKRetargeter
     from vpa_drake.sim.self_collision import SelfCollisionChecker
 
+    sources = plan_sources(config)
     output = Path(output)
     (output / "clips").mkdir(parents=True, exist_ok=True)
     split = split or load_split()
     manifest = read_manifest(output)
     clips: dict = manifest["clips"]
-    manifest["config"] = {k: str(v) if isinstance(v, Path) else v for k, v in vars(config).items()}
+    manifest["config"] = json.loads(json.dumps(vars(config), default=str))  # as written: paths as text, lists
     ik_config = IKConfig(fps=config.fps)
     ik = IKRetargeter(ik_config)
     retargeter = f"ik {IK_VERSION} {ik_config}"
     checker = SelfCollisionChecker()
-    sources = plan_sources(config)
     skipped: dict[str, str] = manifest.setdefault("skipped", {})
     stale = [e for e in clips.values() if e.get("checks_version") != CHECKS_VERSION]
     for entry in tqdm(stale, desc="re-check", unit="clip", disable=not progress or not stale):

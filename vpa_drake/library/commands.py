@@ -18,6 +18,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     b.add_argument("--seed", type=int, default=0, help="first seed of the catalogue trials")
     b.add_argument("--catalogue-seeds", type=int, default=4, help="trials per catalogue action")
     b.add_argument("--no-videos", action="store_true", help="leave the shared videos out")
+    b.add_argument(
+        "--source",
+        action="append",
+        default=[],
+        metavar="PATTERN",
+        help='build only the sources whose name matches (shell pattern, e.g. "mocap/*"); repeatable',
+    )
     b.add_argument("--no-progress", action="store_true")
     b.set_defaults(func=_build)
     ls = verbs.add_parser("list", help="the clips of a library by source kind and split")
@@ -29,7 +36,11 @@ def _build(args: argparse.Namespace) -> int:
     from vpa_drake.library.build import LibraryConfig, build_library
 
     config = LibraryConfig(
-        data_dir=args.data, catalogue_seeds=args.catalogue_seeds, seed=args.seed, videos=not args.no_videos
+        data_dir=args.data,
+        catalogue_seeds=args.catalogue_seeds,
+        seed=args.seed,
+        videos=not args.no_videos,
+        sources=tuple(args.source),
     )
     manifest = build_library(args.output, config, progress=not args.no_progress)
     _print_summary(manifest)
