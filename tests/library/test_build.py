@@ -19,7 +19,7 @@ from vpa_drake.errors import InputError
 from vpa_drake.library.build import LibraryConfig, build_library, library_clips, plan_sources, read_manifest
 from vpa_drake.library.checks import CHECKS_VERSION
 from vpa_drake.library.sources import SHARED
-from vpa_drake.library.split import HELDOUT, TRAIN, load_split
+from vpa_drake.library.split import HELDOUT, TRAIN, Split, load_split
 from vpa_drake.pose.readers import read_motion
 from vpa_drake.retarget.motion import RobotMotion
 
@@ -191,3 +191,18 @@ def test_a_source_pattern_that_matches_nothing_is_refused_before_anything_is_wri
     with pytest.raises(InputError, match="no library source matches 'mocap/angry_13'"):
         build_library(tmp_path / "lib", dataclasses.replace(tiny(data_dir), sources=("mocap/angry_13",)))
     assert not (tmp_path / "lib").exists()
+
+
+def test_a_library_built_before_its_group_was_held_out_gives_training_none_of_it(data_dir, tmp_path):
+    folder = tmp_path / "library"
+    config = dataclasses.replace(tiny(data_dir), sources=(HELDOUT_NAME,))
+    before = build_library(folder, config, split=Split(), progress=False)["clips"]  # nothing held out back then
+    assert {e["split"] for e in before.values()} == {TRAIN} and len(before) == 1 + len(VARIANTS)
+    for split in (TRAIN, HELDOUT):
+        with pytest.raises(InputError, match=rf"built under another split \({HELDOUT_NAME} is now heldout"):
+            library_clips(folder, split)
+    # The next build redoes that source under today's split: held out, its variants gone from manifest and disk.
+    after = build_library(folder, config, progress=False)["clips"]
+    assert set(after) == {HELDOUT_NAME} and after[HELDOUT_NAME]["split"] == HELDOUT
+    assert [p.name for p in (folder / "clips").iterdir()] == [after[HELDOUT_NAME]["file"]]
+    assert library_clips(folder, HELDOUT) == [folder / "clips" / after[HELDOUT_NAME]["file"]]

@@ -3,9 +3,11 @@
 Output folder: `clips/<name>.npz` (RobotMotion, 50 fps) and `manifest.json` (one entry per clip: source file,
 kind, licence, subject group, split, variant, duration, content hash, checks). Deterministic from the seed (the
 catalogue's trials); resumable: a clip whose entry and file exist with the same source hash is kept, and the
-manifest is rewritten (atomically) after every clip, so a kill loses at most the clip in progress and leaves
-nothing half-written. Train-split clips also get variants: mirrored left-right and played at 0.8x and 1.2x speed
-(derived from the retargeted clip: no second IK solve). Held-out clips get none: they are for scoring.
+manifest is rewritten (atomically) after every source, so a kill loses at most the source in progress and leaves
+nothing half-written. A source is redone whole when its content hash or its split changed (split.yaml held its
+group out since the last build); clips it no longer makes are removed. Train-split clips also get variants:
+mirrored left-right and played at 0.8x and 1.2x speed (derived from the retargeted clip: no second IK solve).
+Held-out clips get none: they are for scoring.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from tqdm import tqdm
 from vpa_drake.errors import InputError
 from vpa_drake.fileio import write_json_atomic
 from vpa_drake.library.sources import Source, catalogue_sources, deepmimic_sources, shared_sources
-from vpa_drake.library.split import HELDOUT, TRAIN, Split, load_split
+from vpa_drake.library.split import HELDOUT, SPLIT_FILE, TRAIN, Split, load_split
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.motion import RobotMotion
 
@@ -143,9 +145,12 @@ def build_library(
     if stale:
         write_json_atomic(output / MANIFEST, manifest)
     for source in tqdm(sources, desc="library", unit="source", disable=not progress):
-        digest = source.content_hash(retargeter)
-        done = [e for e in clips.values() if e["source"] == source.name]
-        if done and all(e["content_hash"] == digest and (output / "clips" / e["file"]).is_file() for e in done):
+        digest, clip_split = source.content_hash(retargeter), split.of(source.group)
+        done = {n: e for n, e in clips.items() if e["source"] == source.name}
+        if done and all(
+            e["content_hash"] == digest and e["split"] == clip_split and (output / "clips" / e["file"]).is_file()
+            for e in done.values()
+        ):
             continue
         try:
             human = source.load()
@@ -153,7 +158,8 @@ def build_library(
             skipped[source.name] = str(err)
             write_json_atomic(output / MANIFEST, manifest)
             continue
-        clip_split = split.of(source.group)
+        for name in done:  # redone whole: a clip it no longer makes (a variant of a now held-out source) goes
+            del clips[name]
         for name, part in _stretches(source, human).items():
             motion, report = ik.retarget(part)
             entries = {name: ("original", motion, len(report.failed_frames))}
@@ -183,18 +189,29 @@ def build_library(
                 }
         skipped.pop(source.name, None)
         write_json_atomic(output / MANIFEST, manifest)
+        for name in done.keys() - clips.keys():
+            (output / "clips" / done[name]["file"]).unlink(missing_ok=True)
     write_json_atomic(output / MANIFEST, manifest)
     return manifest
 
 
 def library_clips(folder: str | Path, split: str, *, only_ok: bool = True, originals: bool = False) -> list[Path]:
-    """The clip files of one split ("train" or "heldout") of a built library."""
+    """The clip files of one split ("train" or "heldout") of a built library. A library whose clips were split
+    otherwise than the committed split says (built before a group was held out) is refused: it would give training
+    held-out clips."""
     if split not in (TRAIN, HELDOUT):
         raise InputError(f"unknown split {split!r}; choose {TRAIN} or {HELDOUT}")
     folder = Path(folder)
     entries = read_manifest(folder)["clips"]
     if not entries:
         raise InputError(f"{folder}: no library here; build one with `vpa library build --output {folder}`")
+    committed = load_split()
+    moved = [(n, committed.of(e["group"])) for n, e in entries.items() if e["split"] != committed.of(e["group"])]
+    if moved:
+        raise InputError(
+            f"{folder}: built under another split ({moved[0][0]} is now {moved[0][1]} in {SPLIT_FILE}, "
+            f"{len(moved)} clips in all); `vpa library build --output {folder}` redoes them"
+        )
     return [
         folder / "clips" / e["file"]
         for e in entries.values()
