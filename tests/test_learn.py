@@ -1,6 +1,7 @@
 """`vpa learn` on short generated clips with tiny budgets (real retargeting network, MuJoCo training, Drake): a budget
-too small for a round, then a second run that goes on with a round, its checkpoints, the adapted policy's metadata,
-the before/after report, one-line errors for bad input; and a clip the base policy passes, which stops at step 1.
+too small for a round; then a second run, in a child process, stopped by SIGTERM inside its round's teacher phase and
+resumed; a third run that goes on from the adapted student; the checkpoints, the adapted policy's metadata, the
+before/after report, one-line errors for bad input; and a clip the base policy passes, which stops at step 1.
 
 The tests assert what the command does (its stops, files, metadata and budget), not that seconds of training learn.
 """
@@ -8,12 +9,19 @@ The tests assert what the command does (its stops, files, metadata and budget), 
 import hashlib
 import json
 import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
+from test_hostile import hidden_or_partial
 
+import vpa_drake
 from vpa_drake.actions import make_action
-from vpa_drake.cli import EXIT_BAD_INPUT, EXIT_FAIL, main
+from vpa_drake.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_SIGTERM, LOG_DIR_ENV, main
 from vpa_drake.paths import models_dir
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.rl.export import load_policy
@@ -45,10 +53,37 @@ def short_clip(folder: Path, action: str, seconds: float) -> Path:
     return path
 
 
+def start_vpa(argv: list[str], folder: Path) -> subprocess.Popen:
+    """`vpa ARGV` in a child process that imports this checkout's vpa_drake; its stderr goes to folder/stderr.txt (a
+    pipe nobody reads would fill with the progress bar and block it)."""
+    source = str(Path(vpa_drake.__file__).resolve().parents[1])
+    env = {**os.environ, LOG_DIR_ENV: str(folder / "logs")}
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [source, env.get("PYTHONPATH")]))
+    with open(folder / "stderr.txt", "w") as err:
+        return subprocess.Popen(
+            [sys.executable, "-m", "vpa_drake.cli", *argv], cwd=folder, env=env, stdout=subprocess.DEVNULL, stderr=err
+        )
+
+
+def wait_for_file(path: Path, child: subprocess.Popen, timeout_s: float = 600.0) -> None:
+    """Until `path` exists (the child got that far); the child must still be running."""
+    deadline = time.monotonic() + timeout_s
+    while not path.is_file():
+        assert child.poll() is None, f"the learn ended (exit {child.returncode}) before it wrote {path}"
+        assert time.monotonic() < deadline, f"no {path} after {timeout_s} s"
+        time.sleep(0.05)
+
+
+def teacher_iterations(out: Path) -> list[int]:
+    path = out / "learn" / "teacher" / "progress.jsonl"
+    return [json.loads(line)["iteration"] for line in path.read_text().splitlines()]
+
+
 @pytest.fixture(scope="module")
 def learned(tmp_path_factory) -> dict:
-    """`vpa learn` with a gate no policy passes (5 mm): first with a budget too small for a round, then again with a
-    budget for about 12 s of training beyond the verifications it sets aside."""
+    """`vpa learn` with a gate no policy passes (5 mm): first with a budget too small for a round; then again, in a
+    child process, with a budget for about 12 s of training beyond the verifications it sets aside, stopped by SIGTERM
+    once its teacher has logged an iteration; then `--resume` with a budget for one short round beyond what it spent."""
     folder = tmp_path_factory.mktemp("learn")
     gate = folder / "strict_gate.yaml"
     gate.write_text("max_mpjpe_mm: 5.0\n")
@@ -69,13 +104,44 @@ def learned(tmp_path_factory) -> dict:
     first = json.loads((out / "report.json").read_text())
     state = json.loads((out / "learn" / "state.json").read_text())
     before_mtime = os.stat(out / "before" / "report.json").st_mtime_ns
-    budget_s = state["clip_verify_s"] + state["regression_verify_s"] + 12.0
-    second_code = main([*command, f"{budget_s / 60:.4f}"])
+
+    child = start_vpa([*command, f"{(state['clip_verify_s'] + state['regression_verify_s'] + 12.0) / 60:.4f}"], folder)
+    try:
+        wait_for_file(out / "learn" / "teacher" / "progress.jsonl", child)
+        child.send_signal(signal.SIGTERM)
+        child.wait(timeout=300)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    stopped = json.loads((out / "learn" / "state.json").read_text())
+    interrupted = {
+        "code": child.returncode,
+        "stderr": (folder / "stderr.txt").read_text(),
+        "state": stopped,
+        "report": json.loads((out / "report.json").read_text()),
+        "policy": (out / "policy").exists(),
+        "after": (out / "after").exists(),
+        "partial": hidden_or_partial(out),
+        "teacher": load_torch(out / "learn" / "teacher" / "latest.pt", "teacher checkpoint")["samples"],
+        "iterations": teacher_iterations(out),
+    }
+    # A round's worth beyond what the learn spent and sets aside (its phases' overheads are known now).
+    budget_s = (
+        stopped["spent_s"]
+        + stopped["clip_verify_s"]
+        + stopped["regression_verify_s"]
+        + 2 * stopped["phase_overhead_s"]
+        + 8.0
+    )
+    resumed_code = main([*command, f"{budget_s / 60:.4f}", "--resume"])
     return {
         "out": out,
         "clip": clip,
+        "command": command,
         "first": (first_code, first),
-        "second": second_code,
+        "first_state": state,
+        "interrupted": interrupted,
+        "resumed": resumed_code,
         "budget_s": budget_s,
         "before_redone": os.stat(out / "before" / "report.json").st_mtime_ns != before_mtime,
         "report": json.loads((out / "report.json").read_text()),
@@ -91,12 +157,35 @@ def test_a_budget_too_small_for_a_round_reports_the_base_verdict_and_exits_1(lea
     assert before["verdict"] == "fail" and "poor tracking" in before["failures"] and before["mpjpe_mm"] > 5.0
 
 
-def test_a_second_run_goes_on_with_a_round_within_its_budget(learned):
-    out, report = learned["out"], learned["report"]
-    assert learned["second"] == EXIT_FAIL and not learned["before_redone"]  # step 1 (pose, retarget, verify) reused
+def test_sigterm_in_a_training_round_saves_the_state_and_writes_no_policy(learned):
+    stop = learned["interrupted"]
+    assert stop["code"] == EXIT_SIGTERM, stop["stderr"]
+    last = stop["stderr"].strip().splitlines()[-1]
+    assert "Traceback" not in stop["stderr"] and "SIGTERM" in last and "--resume" in last, stop["stderr"]
+    state, first = stop["state"], learned["first_state"]
+    assert state["status"] == "interrupted" and state["rounds"] == 0 and state["history"] == []
+    assert state["base_sha256"] == first["base_sha256"] and state["before"] == first["before"]
+    # The teacher's iterations are in its checkpoint.
+    assert stop["iterations"] and stop["teacher"] > state["teacher_base_samples"]
+    # No policy, no after/, nothing half-written: the report there is still the first run's.
+    assert not stop["policy"] and not stop["after"] and stop["partial"] == []
+    assert stop["report"] == learned["first"][1]
+
+
+def test_resume_continues_the_round_it_stopped_in_and_keeps_the_budget(learned):
+    out, report, stop = learned["out"], learned["report"], learned["interrupted"]
+    assert learned["resumed"] == EXIT_FAIL and not learned["before_redone"]  # step 1 (pose, retarget, verify) reused
     assert report["result"] == "budget" and report["rounds"] >= 1 and report["samples"] > 0
     assert [e["round"] for e in report["history"]] == list(range(1, report["rounds"] + 1))
+    # The teacher went on from its checkpoint: the stopped run's iterations kept, the resumed ones after them.
+    iterations = teacher_iterations(out)
+    assert iterations[: len(stop["iterations"])] == stop["iterations"] and len(iterations) > len(stop["iterations"])
+    assert iterations == list(range(iterations[0], iterations[0] + len(iterations)))
+    teacher = load_torch(out / "learn" / "teacher" / "latest.pt", "teacher checkpoint")
+    assert teacher["samples"] > stop["teacher"]
     state = json.loads((out / "learn" / "state.json").read_text())
+    assert state["base_sha256"] == stop["state"]["base_sha256"] and state["spent_s"] > stop["state"]["spent_s"]
+    assert state["teacher_base_samples"] == stop["state"]["teacher_base_samples"]
     # Training stops so that the last verification fits; only the first round's phase overheads (env build, export)
     # are not known in advance.
     assert report["spent_s"] <= learned["budget_s"] + 2 * state["phase_overhead_s"] + 5.0
@@ -143,6 +232,36 @@ def test_the_adapted_policy_carries_its_learn_in_its_metadata(learned):
     from vpa_drake.learn import base_checkpoints  # its checkpoints sit beside it: it can be another learn's base
 
     assert set(base_checkpoints(out / report["policy"])) == {"teacher", "student"}
+
+
+def test_a_third_run_goes_on_from_the_adapted_student(learned, tmp_path, capsys):
+    """Again on the same clip (in a copy of the output), with a budget too small for a round: the learn it finds is
+    kept (rounds, samples, the adapted student as the result), and its next round would fine-tune that student."""
+    from vpa_drake.config import from_data
+    from vpa_drake.gate import load_gate
+    from vpa_drake.learn import Learner, LearnState, load_learn_config
+
+    out = tmp_path / "out"
+    shutil.copytree(learned["out"], out)
+    before = learned["report"]
+    command = learned["command"]
+    at = command.index("--output") + 1
+    capsys.readouterr()
+    assert main([*command[:at], str(out), *command[at + 1 :], "0.01"]) == EXIT_FAIL
+    assert "going on from the student adapted to this clip" in " ".join(capsys.readouterr().out.split())
+    report = json.loads((out / "report.json").read_text())
+    for key in ("rounds", "samples", "history", "clips", "regression", "policy"):
+        assert report[key] == before[key], key
+    step_one = [os.stat(o / "before" / "report.json").st_mtime_ns for o in (out, learned["out"])]
+    assert step_one[0] == step_one[1]  # not redone
+    training = load_policy(out / report["policy"]).meta["training"]
+    assert training["rounds"] == before["rounds"] and training["samples"] == before["samples"]
+    state = from_data(LearnState, json.loads((out / "learn" / "state.json").read_text()), "state")
+    config = load_learn_config(command[command.index("--learn-config") + 1])
+    learner = Learner(out, state, config, load_gate(command[command.index("--gate") + 1]), None)
+    student = learner._train_config("student")
+    assert Path(student.distill.student_init) == out / "learn" / "student" / f"round_{state.rounds:03d}" / "latest.pt"
+    assert Path(student.distill.teacher_checkpoint) == out / "learn" / "teacher" / "latest.pt"
 
 
 def test_another_clip_in_the_same_folder_is_refused(learned, tmp_path, capsys):
