@@ -1,7 +1,8 @@
 """`vpa learn` on short generated clips with tiny budgets (real retargeting network, MuJoCo training, Drake): a budget
 too small for a round; then a second run, in a child process, stopped by SIGTERM inside its round's teacher phase and
 resumed; a third run that goes on from the adapted student; the checkpoints, the adapted policy's metadata, the
-before/after report, one-line errors for bad input; and a clip the base policy passes, which stops at step 1.
+before/after report, one-line errors for bad input; and a clip the base policy passes, which stops at step 1 and is
+reused by the next run.
 
 The tests assert what the command does (its stops, files, metadata and budget), not that seconds of training learn.
 """
@@ -291,32 +292,31 @@ def test_bad_input_gets_one_line_errors_before_any_work(tmp_path, capsys):
     assert not out.exists()  # nothing was written
 
 
-def test_a_clip_the_base_passes_stops_at_step_one_without_training(tmp_path):
+def test_a_clip_the_base_passes_stops_at_step_one_and_the_next_run_reuses_it(tmp_path, capsys):
     clip, out = short_clip(tmp_path, "wood_panel_carry", 2.0), tmp_path / "out"
-    gate = (
-        tmp_path / "gate.yaml"
-    )  # the default gate but stomping: the base stomps once in these 2 s (p99 3.08 body weights)
+    gate = tmp_path / "gate.yaml"  # the default gate but stomping: the base stomps once in these 2 s (p99 3.08)
     gate.write_text("max_touchdown_peak_body_weights_p99: 100.0\n")
-    assert (
-        main(
-            [
-                "run",
-                str(clip),
-                "--learn",
-                "--output",
-                str(out),
-                "--gate",
-                str(gate),
-                "--no-library",
-                "--learn-config",
-                str(tiny_config(tmp_path)),
-            ]
-        )
-        == 0
-    )  # `vpa run --learn` chains
+    argv = [
+        "run",
+        str(clip),
+        "--learn",
+        "--output",
+        str(out),
+        "--gate",
+        str(gate),
+        "--no-library",
+        "--learn-config",
+        str(tiny_config(tmp_path)),
+    ]
+    assert main(argv) == 0  # `vpa run --learn` chains
     report = json.loads((out / "report.json").read_text())
     assert report["result"] == "base passes" and report["rounds"] == 0 and report["samples"] == 0
     assert report["clips"]["wood_panel_carry_short"]["before"]["verdict"] == "pass"
     assert report["policy"] is None and not (out / "policy").exists() and not (out / "learn" / "teacher").exists()
     assert report["regression"]["before"] is None  # no regression run: nothing changed
     assert (out / "before" / "wood_panel_carry_short_drake.html").is_file()
+    files = {p: p.stat().st_mtime_ns for p in out.rglob("*")}
+    capsys.readouterr()
+    assert main(["learn", *argv[1:2], *argv[3:]]) == 0  # the same clip again: its learn is reused, nothing redone
+    assert "reusing it" in " ".join(capsys.readouterr().out.split())
+    assert {p: p.stat().st_mtime_ns for p in out.rglob("*")} == files

@@ -475,18 +475,21 @@ def learn(
     library: str | Path | None = None,
     kind: str | None = None,
     fov_deg: float | None = None,
-    retargeter: str = "network",
+    retargeter: str | None = None,
     gate: Gate | None = None,
     console: Console | None = None,
 ) -> dict:
     """Learn the motion in `input_path` (video, image folder, BVH, C3D, npz) into `output_dir`; return the report.
 
     `budget_min` (default: the config's) bounds the adaptation; `library`: a motion library folder whose train split
-    joins the replay (None: the one the base's teacher trained on, where it is here; "": none). Raises `Interrupted`
-    when SIGINT/SIGTERM stopped it, everything saved (`resume=True` continues). A second run on the same clip goes on
-    from the adapted policy with a new budget, or, when it passed already, returns its report.
+    joins the replay (None: the one the base's teacher trained on, where it is here; "": none); `retargeter`: network
+    or ik (None: the G1's default, resolved before it is recorded, so that a learn begun by `vpa run --learn` is the
+    same learn for `vpa learn`). Raises `Interrupted` when SIGINT/SIGTERM stopped it, everything saved (`resume=True`
+    continues). A second run on the same clip goes on from the adapted policy with a new budget, or, when it passed
+    already, returns its report.
     """
-    from vpa_drake.pipeline import resolve_policy
+    from vpa_drake.pipeline import default_retargeter, resolve_policy
+    from vpa_drake.robots import G1
 
     console = console or Console()
     cfg = config or load_learn_config()
@@ -498,7 +501,7 @@ def learn(
     if budget_min is not None:
         check_number(budget_min, "--budget-min", 0.0, MAX_BUDGET_MIN, lo_open=True)
     budget_s = 60.0 * (budget_min if budget_min is not None else cfg.budget_min)
-    options = {"retargeter": retargeter, "kind": kind, "fov_deg": fov_deg}
+    options = {"retargeter": retargeter or default_retargeter(G1), "kind": kind, "fov_deg": fov_deg}
     clip_hash = content_hash(input_path)
     state = _read_state(output)
     if state is None:
