@@ -37,4 +37,6 @@ def test_the_deployable_teacher_recipe_is_the_committed_one_on_the_eight_actions
         load_config(systems_dir() / "training/teacher_eight.yaml"),
     )
     assert (eight.env.library, base.env.library) == ("", "out/library")
-    assert eight.env.reward_weights == base.env.reward_weights and eight.ppo == base.ppo
+    assert eight.env.motions == base.env.motions and eight.ppo == base.ppo
+    changed = {k for k, v in vars(eight.env.reward_weights).items() if v != getattr(base.env.reward_weights, k)}
+    assert changed == {"keypoint_tracking", "feet_slip", "feet_landing"}  # the rest as the base recipe says
