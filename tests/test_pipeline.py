@@ -10,9 +10,13 @@ from sim.test_policy_system import ZeroPolicy, write_policy
 from vpa_drake.actions import make_action
 from vpa_drake.cli import main
 from vpa_drake.paths import models_dir
-from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.pose.camera import FOOT_JOINTS
+from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
+from vpa_drake.pose.video import MAX_SUNKEN_FOOT_M
 from vpa_drake.retarget import RobotMotion
 from vpa_drake.robots import H1
+
+FEET = [JOINT_INDEX[n] for n in FOOT_JOINTS]
 
 
 @pytest.fixture(scope="module")
@@ -56,6 +60,11 @@ def test_run_on_shared_mocap_and_videos(zero_policy, shared_data, tmp_path, rela
     assert all(n == path.stem or n.startswith(f"{path.stem}_part") for n in names)  # stretches with a person
     for name in names:
         assert_complete_run(tmp_path, name)
+        if path.suffix == ".mp4":  # every stretch of a video stands on its own ground
+            feet = HumanMotion.load(tmp_path / f"{name}_human_motion.npz").joints[:, FEET, 2].min(axis=1)
+            assert abs(np.median(feet)) < 0.05 and feet.min() > -MAX_SUNKEN_FOOT_M
+    if path.name == "sports2d_walk_jump.mp4":  # the track leaves the jumper on the box for the walker on the grass
+        assert len(names) == 2  # the walker's stretch is verified too, not sunk 2 m under the box top and dropped
 
 
 def test_run_on_a_corrupt_video_fails_clearly_and_writes_no_report(zero_policy, tmp_path, capsys):
@@ -98,6 +107,11 @@ def test_person_spans_skip_frames_without_a_person():
     short = _with_unseen_frames(human, slice(int(1.5 * fps), int(1.5 * fps) + 3))  # bridged, as interpolated
     assert short.person_spans() == [(0, n)]
     assert gap.person_spans(min_s=2.0) == [(int(3.0 * fps), n)]  # the 1.5 s stretch is too short
+    back = int(1.5 * fps) + 3
+    elsewhere = type(human)(
+        short.joints + (np.arange(n) >= back)[:, None, None] * [3.0, 0.0, 0.0], fps, short.confidence
+    )
+    assert elsewhere.person_spans() == [(0, int(1.5 * fps)), (back, n)]  # 3 m in 0.13 s: another person
 
 
 def test_run_verifies_only_the_stretches_that_show_a_person(zero_policy, tmp_path):

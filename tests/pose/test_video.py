@@ -13,8 +13,14 @@ from vpa_drake.errors import InputError
 from vpa_drake.pose.camera import FOOT_JOINTS, PinholeCamera, camera_to_world, solve_root_translation
 from vpa_drake.pose.filtering import fill_gaps, one_euro
 from vpa_drake.pose.landmarks import LandmarkTrack
-from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
-from vpa_drake.pose.video import MAX_SUNKEN_FOOT_M, hide_sunken_frames, read_video, write_overlay_preview
+from vpa_drake.pose.motion import HUMAN_JOINTS, JOINT_INDEX, HumanMotion, track_breaks
+from vpa_drake.pose.video import (
+    MAX_SUNKEN_FOOT_M,
+    hide_sunken_frames,
+    pose_from_track,
+    read_video,
+    write_overlay_preview,
+)
 
 FRAMES = 60  # CI time: the first two seconds of each video
 
@@ -142,6 +148,53 @@ def test_ground_frame_from_a_walk_on_a_tilted_camera() -> None:
     assert world[0, JOINT_INDEX["head"], 2] == pytest.approx(1.5)
 
 
+# A person standing, facing the camera: camera frame (x right, y down, z forward), metres, hips at the origin, the
+# toes 0.93 m below them.
+STANDING = {
+    "hips": (0.0, 0.0, 0.0), "spine": (0.0, -0.2, 0.0), "thorax": (0.0, -0.4, 0.0), "neck": (0.0, -0.55, 0.0),
+    "head": (0.0, -0.7, 0.0), "left_up_leg": (0.1, 0.0, 0.0), "left_leg": (0.1, 0.45, -0.03),
+    "left_foot": (0.1, 0.86, 0.0), "left_toe_base": (0.1, 0.93, -0.12), "left_shoulder": (0.1, -0.48, 0.0),
+    "left_arm": (0.2, -0.48, 0.0), "left_forearm": (0.24, -0.2, 0.0), "left_hand": (0.26, 0.05, -0.05),
+}  # fmt: skip
+STANDING |= {n.replace("left_", "right_"): (-x, y, z) for n, (x, y, z) in STANDING.items() if n.startswith("left_")}
+
+
+def test_a_track_that_comes_back_on_another_person_gives_each_their_own_ground() -> None:
+    """The sports2d failure, synthetic: the tracker follows a person on a box 1 m high, loses them for a frame and
+    comes back on someone walking on the grass, 1 m nearer the camera. One ground for both put the second person
+    1 m under it (and `hide_sunken_frames` then dropped them); a person who cannot have moved there is a new
+    stretch on its own ground, and the two are never one span. A short gap the first person walks through at
+    walking speed stays one stretch."""
+    fps, count, lost = 30.0, 100, 60
+    pose = np.array([STANDING[n] for n in HUMAN_JOINTS])
+    frames = np.arange(count)
+    hips = np.where(  # on the box: depth 6 m, grass 1.5 m below the camera, box top 0.5 m; on the grass: depth 5 m
+        (frames < lost)[:, None],
+        np.stack([-1.0 + frames / 60.0, np.full(count, 0.5 - 0.93), np.full(count, 6.0)], -1),
+        np.stack([1.5 - (frames - lost) / 25.0, np.full(count, 1.5 - 0.93), np.full(count, 5.0)], -1),
+    )
+    joints = pose[None] + hips[:, None]
+    camera = PinholeCamera.from_fov(1280, 720, 60.0)
+    found = np.ones(count, bool)
+    found[[lost, *range(30, 35)]] = False  # the gap that loses the first person, and one that does not
+    track = LandmarkTrack(
+        np.where(found[:, None, None], camera.project(joints), np.nan),
+        np.where(found[:, None, None], joints - hips[:, None], np.nan),  # the exact 3D: "mediapipe" is exact
+        found[:, None] * np.ones((count, len(HUMAN_JOINTS))),
+        found,
+        (1280, 720),
+    )
+    assert track_breaks(hips, found, fps).tolist() == [lost + 1]
+    motion = pose_from_track(track, fps, camera, "mediapipe", None)
+    seen = motion.confidence.max(axis=1) > 0
+    assert seen.tolist() == found.tolist()  # nothing hidden as sunken
+    feet = lowest_foot(motion)
+    np.testing.assert_allclose(feet[seen], 0.0, atol=0.02)  # both people on their own ground
+    np.testing.assert_allclose(motion.joint("head")[seen, 2], 0.93 + 0.7, atol=0.02)  # upright, level
+    assert motion.person_spans() == [(0, lost), (lost + 1, count)]
+    assert np.median(motion.joint("hips")[lost + 1 :, 0]) > 1.0  # the second person stays where they were seen
+
+
 def test_gap_filling_and_one_euro() -> None:
     values = np.arange(10, dtype=float)[:, None]
     valid = np.ones(10, bool)
@@ -200,11 +253,9 @@ def test_left_right_mislabels_of_one_half_are_undone() -> None:
 
 
 def test_frames_an_estimate_sinks_under_the_ground_are_not_a_person() -> None:
-    from vpa_drake.pose.motion import HUMAN_JOINTS, HumanMotion
-
     rng = np.random.default_rng(0)
     joints = rng.uniform(0.0, 1.5, size=(90, len(HUMAN_JOINTS), 3))
-    joints[40:60, :, 2] -= 2.0  # a root depth jump after a gap: the whole body 2 m under the floor
+    joints[40:60, :, 2] -= 2.0  # an estimate gone wrong: the whole body 2 m under the floor
     confidence = np.ones((90, len(HUMAN_JOINTS)))
     kept, seen = hide_sunken_frames(joints, confidence)
     assert (seen[40:60] == 0).all() and (seen[:40] == 1).all() and (seen[60:] == 1).all()

@@ -79,17 +79,27 @@ class GroundConfig:
     max_tilt_deg: float = 25.0
 
 
-def world_rotation(joints_cam: np.ndarray, config: GroundConfig = GroundConfig()) -> np.ndarray:
+def stretch_labels(count: int, breaks: np.ndarray = ()) -> np.ndarray:
+    """(count,) int: per frame, the number of `breaks` (frames that start a new stretch, ascending) at or before it."""
+    return np.searchsorted(np.asarray(breaks, int), np.arange(count), side="right")
+
+
+def world_rotation(
+    joints_cam: np.ndarray, config: GroundConfig = GroundConfig(), breaks: np.ndarray = ()
+) -> np.ndarray:
     """Rotation R (3x3, rows = world axes in camera coordinates) with world = R @ camera.
 
     Up starts as the camera's -y (a level camera) and is made perpendicular to every direction in
-    which the lowest foot travels far (`min_extent_m`), so a walk fixes the ground plane's tilt.
+    which the lowest foot travels far (`min_extent_m`), so a walk fixes the ground plane's tilt. With
+    `breaks` (see `camera_to_world`) only the travel within each stretch counts, not the step from one to the next.
     """
     level_up = np.array([0.0, -1.0, 0.0])
     up = level_up.copy()
     feet = joints_cam[:, [JOINT_INDEX[n] for n in FOOT_JOINTS]]
     lowest = feet[np.arange(len(feet)), np.argmin(feet @ up, axis=1)]
-    centred = lowest - lowest.mean(axis=0)
+    labels = stretch_labels(len(lowest), breaks)
+    means = np.stack([lowest[labels == k].mean(axis=0) for k in range(labels.max() + 1)])
+    centred = lowest - means[labels]
     variances, directions = np.linalg.eigh(centred.T @ centred / max(len(lowest), 1))
     for k in np.argsort(variances)[::-1][:2]:
         steep = abs(directions[:, k] @ level_up) > np.sin(np.radians(config.max_tilt_deg))
@@ -101,11 +111,21 @@ def world_rotation(joints_cam: np.ndarray, config: GroundConfig = GroundConfig()
     return np.stack([x_axis, np.cross(up, x_axis), up])
 
 
-def camera_to_world(joints_cam: np.ndarray, config: GroundConfig = GroundConfig()) -> tuple[np.ndarray, np.ndarray]:
+def camera_to_world(
+    joints_cam: np.ndarray, config: GroundConfig = GroundConfig(), breaks: np.ndarray = ()
+) -> tuple[np.ndarray, np.ndarray]:
     """Move camera-frame joints (T, J, 3) into the world: z up, the ground (median lowest foot) at z = 0,
-    origin under the first frame's hips. Returns (world joints, R) with world = R @ camera + offset."""
-    rotation = world_rotation(joints_cam, config)
+    origin under the first frame's hips. Returns (world joints, R) with world = R @ camera + offset.
+
+    `breaks`: frames where the track found another person (`motion.track_breaks`); each stretch between them stands
+    on its own ground (a box top, the grass beside it), its median lowest foot at z = 0. One camera: one rotation.
+    """
+    rotation = world_rotation(joints_cam, config, breaks)
     world = joints_cam @ rotation.T
     feet_z = world[:, [JOINT_INDEX[n] for n in FOOT_JOINTS], 2].min(axis=1)
-    offset = -np.array([world[0, JOINT_INDEX["hips"], 0], world[0, JOINT_INDEX["hips"], 1], np.median(feet_z)])
+    labels = stretch_labels(len(world), breaks)
+    ground = np.array([np.median(feet_z[labels == k]) for k in range(labels.max() + 1)])[labels]
+    offset = np.zeros((len(world), 1, 3))
+    offset[..., :2] = -world[0, JOINT_INDEX["hips"], :2]
+    offset[..., 0, 2] = -ground
     return world + offset, rotation

@@ -26,6 +26,23 @@ from vpa_drake.validation import (
 MAX_PERSON_GAP_S = (
     0.5  # video: shorter stretches without a person are interpolated and belong to the stretch around them
 )
+# A person moves at most this fast (m/s, a sprint), give or take the depth error of one camera (m): a track that
+# comes back from a gap farther away than that has found someone else (`track_breaks`).
+MAX_PERSON_SPEED_MPS = 6.0
+TRACK_SLACK_M = 0.5
+
+
+def track_breaks(root: np.ndarray, seen: np.ndarray, fps: float) -> np.ndarray:
+    """Frames (indices, ascending) at which a track finds another person: the first seen frame after a gap (frames
+    not `seen`) across which `root` (T, 3), metres, moved farther than a person can (`MAX_PERSON_SPEED_MPS` over the
+    gap, plus `TRACK_SLACK_M`). A tracker that loses one person often comes back on another one, or on the same one
+    somewhere else; nothing measured joins the two."""
+    frames = np.flatnonzero(seen)
+    steps = np.diff(frames)
+    moved = np.linalg.norm(root[frames[1:]] - root[frames[:-1]], axis=-1)
+    far = moved > MAX_PERSON_SPEED_MPS * steps / fps + TRACK_SLACK_M
+    return frames[1:][(steps > 1) & far]
+
 
 # The paper's 21-joint human skeleton, in this order.
 HUMAN_JOINTS: tuple[str, ...] = (
@@ -149,14 +166,17 @@ class HumanMotion:
     def person_spans(self, bridge_s: float = MAX_PERSON_GAP_S, min_s: float = 1.0) -> list[tuple[int, int]]:
         """Frame spans [start, stop) in which a person was seen (some joint confidence > 0).
 
-        Gaps up to `bridge_s` join their neighbours (the video reader interpolates those); spans shorter than
+        Gaps up to `bridge_s` join their neighbours (the video reader interpolates those), unless the hips come
+        back farther away than a person can move (`track_breaks`: another person); spans shorter than
         `min_s` are dropped. A video where the person walks in late or leaves early gives the visible
         stretch(es) only: the frames around them hold a pose nobody performed. Mocap: the whole clip.
         """
-        seen = np.flatnonzero(self.confidence.max(axis=1) > 0)
+        visible = self.confidence.max(axis=1) > 0
+        seen = np.flatnonzero(visible)
         if len(seen) == 0:
             return []
-        breaks = np.flatnonzero(np.diff(seen) > bridge_s * self.fps + 1)
+        others = track_breaks(self.joint("hips"), visible, self.fps)
+        breaks = np.flatnonzero((np.diff(seen) > bridge_s * self.fps + 1) | np.isin(seen[1:], others))
         starts = np.concatenate([[seen[0]], seen[breaks + 1]])
         stops = np.concatenate([seen[breaks], [seen[-1]]]) + 1
         return [(int(a), int(b)) for a, b in zip(starts, stops, strict=False) if b - a >= min_s * self.fps]

@@ -5,7 +5,8 @@ gaps interpolated, frames with no person get confidence 0 (`filtering.py`) -> hi
 `methods.py`'s methods ("blend" of the lifting network and MediaPipe's world landmarks, the default; "lifted";
 "mediapipe", the baseline) -> root translation from the 2D joints and a pinhole camera of `fov_deg`
 (`camera.py`) -> One-Euro smoothing -> world frame from the feet: z up, ground at z = 0 -> stance feet planted
-(`contacts.py`: the body follows its feet on the ground, so the root path and the stride agree).
+(`contacts.py`: the body follows its feet on the ground, so the root path and the stride agree). A track that comes
+back from a gap on another person (`motion.track_breaks`) is cut there, each stretch a person on their own ground.
 """
 
 from __future__ import annotations
@@ -23,9 +24,9 @@ from vpa_drake.pose.contacts import FootPlantConfig, plant_feet
 from vpa_drake.pose.detector import BlazePose, KeypointDetector
 from vpa_drake.pose.filtering import OneEuroConfig, fill_gaps, one_euro
 from vpa_drake.pose.landmarks import BlazePoseConfig, LandmarkTrack, consistent_sides
-from vpa_drake.pose.lifting import load_lifter
+from vpa_drake.pose.lifting import Lifter, load_lifter
 from vpa_drake.pose.methods import METHODS, hip_relative_joints, needs_lifter, needs_world
-from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, MAX_PERSON_GAP_S, HumanMotion
+from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, MAX_PERSON_GAP_S, HumanMotion, track_breaks
 from vpa_drake.pose.readers import IMAGE_SUFFIXES, VIDEO_SUFFIXES
 from vpa_drake.pose.unseen import stand_unseen_legs
 from vpa_drake.validation import check_fps, check_frame_size, check_frames, check_image_size, check_input_file
@@ -232,26 +233,73 @@ def read_video(
             f"{path}: pose method {method!r} needs 3D world landmarks, which the detector gives none of; "
             "use method 'lifted'"
         )
-    max_gap = int(round(config.max_gap_s * source.fps))
-    pixels, _ = fill_gaps(track.pixels, track.found, max_gap)
-    confidence = track.visibility * track.found[:, None]
     camera = PinholeCamera.from_fov(*source.size, fov_deg)
-    world, _ = fill_gaps(track.world, track.found, max_gap)
-    relative = hip_relative_joints((method,), pixels, world, confidence, camera, lifter, source.fps)[method]
+    return pose_from_track(
+        track, source.fps, camera, method, lifter, config, f"{path} (video, {method}, fov {fov_deg:g} deg)"
+    )
+
+
+def pose_from_track(
+    track: LandmarkTrack,
+    fps: float,
+    camera: PinholeCamera,
+    method: str,
+    lifter: Lifter | None,
+    config: VideoPoseConfig = VideoPoseConfig(),
+    source: str = "",
+) -> HumanMotion:
+    """`read_video`'s steps after the detector, on a landmark track at `fps` seen through `camera`.
+
+    Where the track comes back from a gap on another person (`track_breaks` of the root translation: the tracker
+    lost the jumper on a box and found the walker on the grass below), each stretch is its own person: lifted,
+    placed, smoothed and planted alone, standing on its own ground (`camera_to_world`), never interpolated or
+    smoothed into the next one.
+    """
+    count = len(track.found)
+    joints_cam, translation = _camera_joints(track, 0, count, fps, camera, method, lifter, config)
+    breaks = track_breaks(translation, track.found, fps)
+    stretches = list(zip([0, *breaks], [*breaks, count], strict=True))
+    if len(stretches) > 1:
+        joints_cam = np.concatenate(
+            [_camera_joints(track, a, b, fps, camera, method, lifter, config)[0] for a, b in stretches]
+        )
+    joints, _ = camera_to_world(joints_cam, config.ground, breaks)
+    confidence = track.visibility * track.found[:, None]
+    joints = np.concatenate(
+        [plant_feet(stand_unseen_legs(joints[a:b], confidence[a:b], fps), fps, config.feet) for a, b in stretches]
+    )
+    joints, confidence = hide_sunken_frames(joints, confidence)
+    return HumanMotion(joints, fps, confidence, source)
+
+
+def _camera_joints(
+    track: LandmarkTrack,
+    start: int,
+    stop: int,
+    fps: float,
+    camera: PinholeCamera,
+    method: str,
+    lifter: Lifter | None,
+    config: VideoPoseConfig,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Frames [start, stop) of the track (some found) as one person: smoothed camera-frame joints (T, 21, 3) and
+    the root translation (T, 3) solved from the 2D joints, before smoothing."""
+    found = track.found[start:stop]
+    max_gap = int(round(config.max_gap_s * fps))
+    pixels, _ = fill_gaps(track.pixels[start:stop], found, max_gap)
+    world, _ = fill_gaps(track.world[start:stop], found, max_gap)
+    confidence = track.visibility[start:stop] * found[:, None]
+    relative = hip_relative_joints((method,), pixels, world, confidence, camera, lifter, fps)[method]
     observed = [JOINT_INDEX[n] for n in ROOT_JOINTS]
     translation = solve_root_translation(
         relative[:, observed], pixels[:, observed], np.maximum(confidence[:, observed], 0.05), camera
     )
-    joints_cam = one_euro(relative + translation[:, None], source.fps, config.smoothing)
-    joints, _ = camera_to_world(joints_cam, config.ground)
-    joints = plant_feet(stand_unseen_legs(joints, confidence, source.fps), source.fps, config.feet)
-    joints, confidence = hide_sunken_frames(joints, confidence)
-    return HumanMotion(joints, source.fps, confidence, f"{path} (video, {method}, fov {fov_deg:g} deg)")
+    return one_euro(relative + translation[:, None], fps, config.smoothing), translation
 
 
-# A frame whose lowest foot the estimate puts this far under the ground plane (m) is an estimate gone wrong
-# (after a tracking gap the root depth can jump by metres, and the tilted ground turns depth into height), not
-# a pose anyone performed: such frames count as not showing the person.
+# A frame whose lowest foot the estimate puts this far under its ground (m) is an estimate gone wrong, not a pose
+# anyone performed: such frames count as not showing the person. A last guard: a track that comes back from a gap on
+# someone standing elsewhere gets that person's own ground (`pose_from_track`); on the shared videos it marks nothing.
 MAX_SUNKEN_FOOT_M = 0.3
 
 
