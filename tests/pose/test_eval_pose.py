@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 
 from vpa_drake.cli import main as vpa
-from vpa_drake.pose.evaluation import H36M_TO_HUMAN, depth_order, joint_errors
+from vpa_drake.pose.evaluation import H36M_TO_HUMAN, depth_order, joint_errors, person_bone_cv
 from vpa_drake.pose.methods import blend_world_landmarks, procrustes_align
-from vpa_drake.pose.motion import JOINT_INDEX
+from vpa_drake.pose.motion import JOINT_INDEX, HumanMotion
 
 
 def test_procrustes_undoes_a_similarity_transform() -> None:
@@ -31,6 +31,27 @@ def test_root_aligned_error_ignores_translation_only() -> None:
     bent = shifted.copy()
     bent[0, 2, 1] += 0.1
     np.testing.assert_allclose(joint_errors(bent, target, procrustes=False)[0], [0, 0, 0.1], atol=1e-12)
+
+
+def test_bone_length_variation_is_one_persons() -> None:
+    """A track that goes from one person to a taller one elsewhere (a gap, then 3 m away): the variation is each
+    person's, not the 10 % between their bones, which the whole clip's would be."""
+    from vpa_drake.actions import make_action
+
+    human = make_action("pipe_carry", seed=1, real=False)
+    n, cut = human.num_frames, human.num_frames // 2
+    taller = np.arange(n) >= cut
+    hips = human.joint("hips")[:, None]
+    joints = np.where(taller[:, None, None], hips + 1.1 * (human.joints - hips) + [3.0, 0.0, 0.0], human.joints)
+    confidence = human.confidence.copy()
+    confidence[cut - 3 : cut] = 0.0  # the gap where the tracker lost the first person
+    two = HumanMotion(joints, human.fps, confidence)
+    lengths = human.bone_lengths()
+    own = (lengths.std(0) / lengths.mean(0)).mean()
+    assert two.person_spans() == [(0, cut - 3), (cut, n)]
+    assert person_bone_cv(two).mean() < 2 * own + 1e-3
+    whole = two.bone_lengths()
+    assert (whole.std(0) / whole.mean(0)).mean() > 0.04  # what one stretch for both would say
 
 
 def test_blend_aligns_world_landmarks_before_averaging() -> None:

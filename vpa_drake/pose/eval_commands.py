@@ -229,7 +229,7 @@ def run_eval_pose(args: argparse.Namespace) -> int:
         console.print(_error_table(methods, f"{title} (mm; MPJPE root-aligned | PA-MPJPE)"))
         console.print(_depth_order_line(methods), soft_wrap=True)
     if "bone_length_cv" in report:
-        bones = Table(title="bone-length coefficient of variation over each video (mean | max over bones)")
+        bones = Table(title="bone-length coefficient of variation over each video, per person (mean | max over bones)")
         bones.add_column("video")
         video_methods = list(next(iter(report["bone_length_cv"].values())))
         for method in video_methods:

@@ -34,7 +34,7 @@ from vpa_drake.pose.camera import PinholeCamera
 from vpa_drake.pose.landmarks import LandmarkTrack, consistent_sides
 from vpa_drake.pose.lifting import Lifter, load_lifter
 from vpa_drake.pose.methods import METHOD_LABELS, hip_relative_joints, needs_lifter, procrustes_align
-from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX
+from vpa_drake.pose.motion import HUMAN_BONES, JOINT_INDEX, HumanMotion
 
 H36M_TO_HUMAN: dict[int, str] = {
     0: "hips",
@@ -285,8 +285,22 @@ def _frames(track: LandmarkTrack, frames: int) -> LandmarkTrack:
     )
 
 
+def person_bone_cv(motion: HumanMotion) -> np.ndarray:
+    """(20,) per bone, the coefficient of variation of its length within each stretch that shows a person
+    (`person_spans`; confident frames), averaged over the stretches by their frames: one person's bones breathing,
+    not the difference between two people a tracker went from one to the other (sports2d_walk_jump)."""
+    cvs, counts = [], []
+    for a, b in motion.person_spans() or [(0, motion.num_frames)]:
+        part = motion.frames(a, b)
+        seen = part.confidence.mean(axis=1) > 0.5
+        lengths = part.bone_lengths()[seen if seen.any() else slice(None)]
+        cvs.append(lengths.std(0) / np.maximum(lengths.mean(0), 1e-9))
+        counts.append(len(lengths))
+    return np.average(cvs, axis=0, weights=counts)
+
+
 def bone_stability(videos: list[Path], config: EvalConfig, max_frames: int | None = None) -> dict:
-    """Coefficient of variation of every bone's length over each video (confident frames), per method."""
+    """Bone-length coefficient of variation over each video, per person (`person_bone_cv`), per method."""
     from vpa_drake.pose.video import read_video
 
     result: dict = {}
@@ -301,9 +315,7 @@ def bone_stability(videos: list[Path], config: EvalConfig, max_frames: int | Non
                 max_frames=max_frames,
                 lifter_path=config.lifter_path,
             )
-            seen = motion.confidence.mean(axis=1) > 0.5
-            lengths = motion.bone_lengths()[seen if seen.any() else slice(None)]
-            cv = lengths.std(0) / np.maximum(lengths.mean(0), 1e-9)
+            cv = person_bone_cv(motion)
             per_method[method] = {
                 "frames": motion.num_frames,
                 "mean_cv": round(float(cv.mean()), 4),
