@@ -80,6 +80,25 @@ def teacher_iterations(out: Path) -> list[int]:
     return [json.loads(line)["iteration"] for line in path.read_text().splitlines()]
 
 
+def copy_of_learn(learned: dict, tmp_path: Path) -> tuple[Path, list[str]]:
+    """The fixture's learn copied into tmp_path, and its command (ending in --budget-min) on that copy."""
+    out, command = tmp_path / "out", list(learned["command"])
+    shutil.copytree(learned["out"], out)
+    command[command.index("--output") + 1] = str(out)
+    return out, command
+
+
+def learner_of(out: Path, command: list[str]):
+    """A Learner on the learn in `out` (its state.json), with the command's learn settings and gate."""
+    from vpa_drake.config import from_data
+    from vpa_drake.gate import load_gate
+    from vpa_drake.learn import Learner, LearnState, load_learn_config
+
+    state = from_data(LearnState, json.loads((out / "learn" / "state.json").read_text()), "state")
+    config = load_learn_config(command[command.index("--learn-config") + 1])
+    return Learner(out, state, config, load_gate(command[command.index("--gate") + 1]), None)
+
+
 @pytest.fixture(scope="module")
 def learned(tmp_path_factory) -> dict:
     """`vpa learn` with a gate no policy passes (5 mm): first with a budget too small for a round; then again, in a
@@ -238,17 +257,10 @@ def test_the_adapted_policy_carries_its_learn_in_its_metadata(learned):
 def test_a_third_run_goes_on_from_the_adapted_student(learned, tmp_path, capsys):
     """Again on the same clip (in a copy of the output), with a budget too small for a round: the learn it finds is
     kept (rounds, samples, the adapted student as the result), and its next round would fine-tune that student."""
-    from vpa_drake.config import from_data
-    from vpa_drake.gate import load_gate
-    from vpa_drake.learn import Learner, LearnState, load_learn_config
-
-    out = tmp_path / "out"
-    shutil.copytree(learned["out"], out)
+    out, command = copy_of_learn(learned, tmp_path)
     before = learned["report"]
-    command = learned["command"]
-    at = command.index("--output") + 1
     capsys.readouterr()
-    assert main([*command[:at], str(out), *command[at + 1 :], "0.01"]) == EXIT_FAIL
+    assert main([*command, "0.01"]) == EXIT_FAIL
     assert "going on from the student adapted to this clip" in " ".join(capsys.readouterr().out.split())
     report = json.loads((out / "report.json").read_text())
     for key in ("rounds", "samples", "history", "clips", "regression", "policy"):
@@ -257,12 +269,49 @@ def test_a_third_run_goes_on_from_the_adapted_student(learned, tmp_path, capsys)
     assert step_one[0] == step_one[1]  # not redone
     training = load_policy(out / report["policy"]).meta["training"]
     assert training["rounds"] == before["rounds"] and training["samples"] == before["samples"]
-    state = from_data(LearnState, json.loads((out / "learn" / "state.json").read_text()), "state")
-    config = load_learn_config(command[command.index("--learn-config") + 1])
-    learner = Learner(out, state, config, load_gate(command[command.index("--gate") + 1]), None)
+    learner = learner_of(out, command)
+    state = learner.state
     student = learner._train_config("student")
     assert Path(student.distill.student_init) == out / "learn" / "student" / f"round_{state.rounds:03d}" / "latest.pt"
     assert Path(student.distill.teacher_checkpoint) == out / "learn" / "teacher" / "latest.pt"
+
+
+def test_a_learn_stopped_between_its_last_round_and_its_report_finishes_on_resume(learned, tmp_path, capsys):
+    """The final status is saved with the report, not before it: once the rounds are done (here, the budget spent)
+    the state on disk is still a learn to resume, so a signal before the report leaves one that --resume finishes
+    (no training, the budget kept), not one taken for finished (a new budget, or a stale report reused)."""
+    out, command = copy_of_learn(learned, tmp_path)
+    learner = learner_of(out, command)
+    assert learner.run() == "budget"
+    stopped = json.loads((out / "learn" / "state.json").read_text())
+    assert stopped["status"] == "learning"  # what a signal here leaves: not a finished learn
+    capsys.readouterr()
+    assert main([*command, f"{stopped['budget_s'] / 60:.6f}", "--resume"]) == EXIT_FAIL
+    assert "going on" not in capsys.readouterr().out
+    report, before = json.loads((out / "report.json").read_text()), learned["report"]
+    assert report["result"] == "budget"
+    for key in ("rounds", "samples", "history", "clips", "regression", "policy"):
+        assert report[key] == before[key], key
+    state = json.loads((out / "learn" / "state.json").read_text())
+    assert state["status"] == "budget" and state["spent_s"] >= stopped["spent_s"]
+
+
+def test_a_learn_resumed_after_its_last_round_passed_trains_no_more_and_reports_it(learned, tmp_path):
+    """A learn stopped after a round that passed but before its report (the report there an earlier run's): --resume
+    writes the passed report from that round at once, however its budget stands, and replaces the stale report."""
+    out, command = copy_of_learn(learned, tmp_path)
+    path = out / "learn" / "state.json"
+    state = json.loads(path.read_text())
+    state["history"][-1].update(clip_passed=True, passed=True)  # as if that round had passed the gate
+    state["status"] = "interrupted"
+    path.write_text(json.dumps(state))
+    assert json.loads((out / "report.json").read_text())["result"] == "budget"
+    assert main([*command[:-1], "--resume"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert report["result"] == "passed" and report["rounds"] == state["rounds"]
+    assert report["history"][-1]["passed"] and report["samples"] == state["teacher_samples"] + state["student_samples"]
+    assert load_policy(out / report["policy"]).meta["training"]["rounds"] == state["rounds"]
+    assert json.loads(path.read_text())["status"] == "passed"
 
 
 def test_another_clip_in_the_same_folder_is_refused(learned, tmp_path, capsys):

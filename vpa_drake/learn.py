@@ -16,7 +16,8 @@ Teacher PPO then DAgger, not PPO on the student with a privileged critic: see do
 The state lives in DIR/learn (state.json, the teacher run, one student run per round, each round's verification).
 SIGINT/SIGTERM stop at the next safe point with everything saved, `--resume` continues, and a second run on the same
 clip (same content hash) goes on from the adapted policy (or, once it passed, reuses it) instead of starting over.
-The policy is written only at the end, so an interrupted learn leaves none that looks complete.
+The policy is written only at the end, so an interrupted learn leaves none that looks complete, and the final status
+only after the report, so a learn stopped before its report is resumed rather than taken for finished.
 """
 
 from __future__ import annotations
@@ -223,9 +224,10 @@ class Learner:
         return s.budget_s - s.spent_s - s.clip_verify_s - s.regression_verify_s - phases * s.phase_overhead_s
 
     # ----- the rounds -----
-    def run(self) -> None:
-        """Rounds until the clip and the regression set pass, or the budget is spent; on SIGINT/SIGTERM the state is
-        saved (status "interrupted") and `Interrupted` raised."""
+    def run(self) -> str:
+        """Rounds until the clip and the regression set pass, or the budget is spent: "passed" or "budget", set in the
+        state but not saved (`_finish` saves it once the outputs are written: a learn stopped before them is resumed,
+        not taken for finished). On SIGINT/SIGTERM the state is saved (status "interrupted"), `Interrupted` raised."""
         s = self.state
         s.status = "learning"
         self.save()
@@ -241,14 +243,15 @@ class Learner:
             raise
         finally:
             self.bar.close()
+        self._tick()
         s.status = status
-        self.save()
+        return status
 
     def _rounds(self) -> str:
-        """Train and verify round after round; "passed" or "budget"."""
+        """Train and verify round after round; "passed" or "budget" (at once when resumed after the last round)."""
         s, cfg = self.state, self.cfg
         full = cfg.teacher_s + cfg.student_s
-        while True:
+        while not (s.history and s.history[-1]["passed"]):
             if s.phase == "teacher":  # a round's teacher phase is followed by its student's: two overheads
                 left = self._left_for_training(phases=2)
                 if left < cfg.min_round_fraction * full:
@@ -256,8 +259,8 @@ class Learner:
                 self._train("teacher", min(cfg.teacher_s, left * cfg.teacher_s / full))
             if s.phase == "student":
                 self._train("student", max(0.0, min(cfg.student_s, self._left_for_training(phases=1))))
-            if self._verify_round()["passed"]:
-                return "passed"
+            self._verify_round()
+        return "passed"
 
     def _show(self, samples: int, **postfix) -> None:
         """The progress bar: elapsed adaptation time of the budget, samples, the clip's latest verdict and MPJPE."""
@@ -346,7 +349,7 @@ class Learner:
         )
 
     # ----- verification -----
-    def _verify_round(self) -> dict:
+    def _verify_round(self) -> None:
         """Verify the round's student on the clip (and, when it passes, the regression set); record the round."""
         from vpa_drake.pipeline import skeleton_decorator
         from vpa_drake.sim.verify import verify_motions
@@ -386,7 +389,6 @@ class Learner:
         s.phase = "teacher"
         self.save()
         self._show(s.samples)
-        return entry
 
     def _regression(self, entry: dict) -> None:
         """Verify the entry's student on the regression set; record its passes in the entry."""
@@ -637,7 +639,8 @@ def _start(
 
 
 def _finish(output: Path, state: LearnState, gate: Gate, console: Console) -> dict:
-    """The outputs: the adapted student (last of all but the report), DIR/after, report.json/report.md, progress.png."""
+    """The outputs: the adapted student (last of all but the report), DIR/after, report.json/report.md, progress.png;
+    then the state with its final status, so that a learn stopped before its report is resumed, not taken for done."""
     from vpa_drake.evaluation import RunLog
     from vpa_drake.learn_report import learn_report, plot_progress, report_markdown
     from vpa_drake.plots import write_run_plots
@@ -664,6 +667,7 @@ def _finish(output: Path, state: LearnState, gate: Gate, console: Console) -> di
     plot_progress(report, output / "progress.png")
     write_text_atomic(output / "report.md", report_markdown(report))
     write_json_atomic(output / "report.json", report)
+    write_json_atomic(output / "learn" / "state.json", dataclasses.asdict(state))
     console.print(report["summary"])
     return report
 
