@@ -314,6 +314,26 @@ def test_a_learn_resumed_after_its_last_round_passed_trains_no_more_and_reports_
     assert json.loads(path.read_text())["status"] == "passed"
 
 
+def test_a_student_phase_resumed_after_its_samples_were_counted_counts_them_once(learned, tmp_path):
+    """The state a signal leaves between counting a round's student run and saving its phase (the count in, the phase
+    still "student"): resuming repeats the phase, and the round's student samples still count once."""
+    from tqdm import tqdm
+
+    out, command = copy_of_learn(learned, tmp_path)
+    learner = learner_of(out, command)
+    s = learner.state
+    last = s.history.pop()
+    s.rounds, s.phase, s.status = last["round"] - 1, "student", "interrupted"
+    s.teacher_samples, s.student_samples = last["teacher_samples"], last["student_samples"]
+    learner.bar = tqdm(total=1, disable=True)  # run() makes the bar the phase's progress callback updates
+    learner._train("student", 0.0)  # the round's student run resumed: it trains one more iteration
+    run = load_torch(learner._round_dir() / "latest.pt", "student checkpoint")["samples"]
+    previous = s.history[-1]["student_samples"] if s.history else 0
+    assert run > last["student_samples"] - previous > 0
+    assert s.phase == "verify" and s.student_samples == previous + run
+    assert json.loads((out / "learn" / "state.json").read_text())["student_samples"] == previous + run
+
+
 def test_another_clip_in_the_same_folder_is_refused(learned, tmp_path, capsys):
     other = short_clip(tmp_path, "wood_panel_carry", 1.2)
     assert main(["learn", str(other), "--output", str(learned["out"]), "--no-library"]) == EXIT_BAD_INPUT

@@ -281,8 +281,11 @@ class Learner:
 
         s = self.state
         cfg = self._train_config(kind)
-        # Samples of the adaptation outside this run, and this run's samples that are not the adaptation's.
-        other = s.student_samples if kind == "teacher" else s.samples
+        # Student samples of the rounds before this one (what the count of this round's run adds to, so that a phase
+        # resumed after its count was taken, before its end was saved, counts once); samples of the adaptation outside
+        # this run, and this run's samples that are not the adaptation's.
+        earlier = s.history[-1]["student_samples"] if s.history else 0
+        other = earlier if kind == "teacher" else earlier + s.teacher_samples
         offset = s.teacher_base_samples if kind == "teacher" else 0
 
         def progress(record: dict) -> None:
@@ -305,7 +308,7 @@ class Learner:
         if result["interrupted"] is not None:
             raise Interrupted(result["interrupted"])
         if kind == "student":
-            s.student_samples += result["samples"]  # the round's run, resumed or not, counts once: here
+            s.student_samples = earlier + result["samples"]  # the round's run (its total, resumed or not)
         s.phase = "student" if kind == "teacher" else "verify"
         self.save()
 
