@@ -8,9 +8,10 @@ frame; hard joint limits (box constraints), every sole sphere above z = 0, and s
 where they landed. Warm-started from the previous frame; then the waist and arms are
 smoothed in time (the legs and root stay as solved, so the foot constraints hold exactly).
 
-Two solvers of the same problem (IKConfig.solver): "newton" (default) linearises the residual and the foot
-constraints at each iterate, takes the exact Hessian of the Lagrangian, and solves the small QP exactly with
-numpy (vpa_drake/retarget/qp.py), stepping on the configuration manifold: 1-3 QPs a frame at 120 fps;
+Two solvers of the same problem (IKConfig.solver): "newton" (default; vpa_drake/retarget/newton.py) linearises
+the residual and the foot constraints at each iterate, takes the exact Hessian of the Lagrangian, and solves the
+small QP exactly with numpy (vpa_drake/retarget/qp.py), stepping on the configuration manifold: 1-3 QPs a frame at
+120 fps;
 "snopt" solves it as one Drake InverseKinematics program with SNOPT (the residual as r(q) - s = 0 on slack
 variables s), the reference: its per-solve overhead, ~3 ms, is most of a frame's time; Newton is 4-7x
 faster at the same optima (BENCHMARKS.md, Retargeting).
@@ -21,7 +22,6 @@ from __future__ import annotations
 import time
 from dataclasses import asdict, dataclass, field
 
-import mujoco
 import numpy as np
 from pydrake.autodiffutils import ExtractValue, InitializeAutoDiff
 from pydrake.math import RotationMatrix
@@ -35,16 +35,14 @@ from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.feet import SIDES, FootMetrics, foot_metrics, sole_spheres
 from vpa_drake.retarget.motion import RobotMotion
-from vpa_drake.retarget.qp import solve_qp
-from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id, quat_velocity_map
+from vpa_drake.retarget.newton import solve_newton
+from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id
 from vpa_drake.retarget.targets import TargetConfig, Targets, make_targets
 from vpa_drake.robots import G1, RobotSpec
 from vpa_drake.robots.spec import (
     LIMB_BONES,
     QPOS_ROOT_POS,
     QPOS_ROOT_QUAT,
-    QVEL_ROOT_ANGULAR_BODY,
-    QVEL_ROOT_LINEAR,
 )
 from vpa_drake.sim.plant import parse_robot, qpos_to_drake_order
 
@@ -301,78 +299,20 @@ class IKRetargeter:
     def _solve_newton(
         self, guess: np.ndarray, start: np.ndarray, lower: np.ndarray, upper: np.ndarray
     ) -> tuple[np.ndarray, bool]:
-        """SQP on 1/2 |r(q)|^2 + w |q - guess|^2 with the foot rows linearised as inequalities and the joint
-        limits as bounds: each step is the exact solution of that QP in the tangent space, with the exact
-        Hessian of the Lagrangian (the Gauss-Newton J'J plus the residuals' and active foot rows' curvature)
-        where it is positive definite (near a solution: quadratic convergence), else for the first
-        gauss_newton_iterations J'J (far from a solution, as from a cold start, Gauss-Newton's choice of
-        minimum is SNOPT's), then Newton's shifted to definite (where Gauss-Newton crawls), and q moves along it
-        (mj_integratePos keeps the quaternion unit). A step must lower the L1 merit (cost plus a penalty times
-        the foot rows' violation), else it is retried with Levenberg-Marquardt damping. Converged when a
-        lightly damped step is below step_tolerance with the foot rows held to feasibility_tolerance (m)."""
-        c = self.config
-        model, m, rows = self._residuals.model, 3 * self._num_tracking, self._rows
-        w = self._frame_weights
-        finite_lo, finite_hi = np.isfinite(lower), np.isfinite(upper)
-        tangent = np.eye(len(start), model.nv, -1)  # d qpos / d qvel: identity but for the quaternion block
-        tangent[QPOS_ROOT_POS, QVEL_ROOT_LINEAR] = np.eye(3)
-        joints, joint_rates = self.spec.qpos_joints, self.spec.qvel_joints
-        joint_normals = np.vstack([np.eye(model.nv)[joint_rates], -np.eye(model.nv)[joint_rates]])
-        weights = np.zeros(3 * len(self._targets))  # per residual row: its value (tracking), -multiplier (feet)
-
-        def evaluate(q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
-            values, jac = self._residuals.evaluate(q, self._targets, self._sqrt_weights, velocity=True)
-            feet = values[rows[m:]]
-            violation = np.maximum(lower - feet, 0.0).sum() + np.maximum(feet - upper, 0.0).sum()
-            cost = 0.5 * values[:m] @ values[:m] + (q - guess) @ (w * (q - guess))
-            return values, jac, feet, cost, violation
-
-        q = start.copy()  # a unit quaternion within the limits (a constant-velocity start may leave them)
-        q[QPOS_ROOT_QUAT] /= np.linalg.norm(q[QPOS_ROOT_QUAT])
-        lo, hi = self.spec.position_lower, self.spec.position_upper
-        q[joints] = np.clip(q[joints], lo, hi)
-        values, jac, feet, cost, violation = evaluate(q)
-        damping, penalty = 0.0, 0.0
-        foot_multipliers = np.zeros(len(lower))
-        for iteration in range(c.max_iterations):
-            tangent[QPOS_ROOT_QUAT, QVEL_ROOT_ANGULAR_BODY] = quat_velocity_map(q[QPOS_ROOT_QUAT]).T / 4
-            jr, jf = jac[:m], jac[rows[m:]]
-            weights[:m], weights[rows[m:]] = values[:m], foot_multipliers
-            hessian = jr.T @ jr + 2 * tangent.T @ (w[:, None] * tangent)  # Gauss-Newton: positive definite
-            newton = hessian + self._residuals.curvature(jac, weights)
-            if _positive_definite(newton):
-                hessian = newton
-            elif iteration >= c.gauss_newton_iterations:  # Gauss-Newton crawls here: Newton, shifted
-                hessian = newton + (1e-6 - np.linalg.eigvalsh(newton)[0]) * np.eye(model.nv)
-            gradient = jr.T @ values[:m] + 2 * tangent.T @ (w * (q - guess))
-            normals = np.vstack([joint_normals, jf[finite_lo], -jf[finite_hi]])
-            bounds = np.concatenate(
-                [lo - q[joints], q[joints] - hi, (lower - feet)[finite_lo], (feet - upper)[finite_hi]]
-            )
-            solution = solve_qp(hessian + damping * np.diag(np.diag(hessian)), gradient, normals, bounds)
-            if solution is None:
-                return q, False
-            step, multipliers = solution
-            trial = q.copy()
-            mujoco.mj_integratePos(model, trial, step, 1.0)
-            trial[joints] = np.clip(trial[joints], lo, hi)
-            trial_values, trial_jac, trial_feet, trial_cost, trial_violation = evaluate(trial)
-            # L1 merit: a penalty above the multipliers makes the QP step a descent direction (Powell)
-            penalty = max(penalty, 2.0 * multipliers.max(initial=0.0))
-            better = trial_cost + penalty * trial_violation <= cost + penalty * violation
-            converged = np.abs(step).max() < c.step_tolerance and damping <= 1.0
-            if better or converged:
-                q, values, jac, feet = trial, trial_values, trial_jac, trial_feet
-                cost, violation = trial_cost, trial_violation
-                # Lagrangian weights of the foot rows: -y on lower-bound rows, +y on upper-bound rows
-                y = multipliers[len(joint_normals) :]
-                foot_multipliers[:] = 0.0
-                foot_multipliers[finite_lo] -= y[: finite_lo.sum()]
-                foot_multipliers[finite_hi] += y[finite_lo.sum() :]
-            if converged:
-                return q, violation <= c.feasibility_tolerance
-            damping = (damping / 10.0 if damping > 1e-6 else 0.0) if better else max(10.0 * damping, 1e-3)
-        return q, False
+        """One Newton SQP solve of this frame's problem (vpa_drake/retarget/newton.py; qpos in and out)."""
+        return solve_newton(
+            self._residuals,
+            targets=self._targets,
+            sqrt_weights=self._sqrt_weights,
+            rows=self._rows,
+            tracking=3 * self._num_tracking,
+            temporal_weights=self._frame_weights,
+            guess=guess,
+            start=start,
+            lower=lower,
+            upper=upper,
+            config=self.config,
+        )
 
     def to_drake(self, qpos: np.ndarray) -> np.ndarray:
         """A qpos (7 + J,) in spec.qpos_names order -> Drake's position order."""
@@ -454,15 +394,6 @@ class IKRetargeter:
         out = RobotMotion.from_qpos(qpos, motion.fps, source=f"ik retarget of {motion.source}{note}", robot=self.spec)
         report = IKReport(T, motion.fps, failed, ms, targets.scale, foot_metrics(out.qpos, targets.stance, self.spec))
         return out, report
-
-
-def _positive_definite(matrix: np.ndarray) -> bool:
-    """Whether a symmetric matrix is positive definite (has a Cholesky factor)."""
-    try:
-        np.linalg.cholesky(matrix)
-        return True
-    except np.linalg.LinAlgError:
-        return False
 
 
 def _rotation(matrix: np.ndarray) -> RotationMatrix:

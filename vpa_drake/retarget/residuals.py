@@ -7,7 +7,7 @@ QP step sees the exact Jacobian of r and converges like Gauss-Newton (~10 evalua
   direction   c (1 - cos angle)    -> sqrt(c) (R v - d)            (|R v - d|^2 = 2 (1 - cos))
   orientation c (1 - cos angle)    -> sqrt(c / 2) (R e_i - T e_i)  (sum_i |.|^2 = 4 (1 - cos))
 All terms are evaluated at once with numpy from MuJoCo's motion subspaces (no per-term Python loop), since
-the residual is called several times per frame. The default Newton solver (ik.py) takes the same rows with
+the residual is called several times per frame. The default Newton solver (newton.py) takes the same rows with
 their Jacobian in MuJoCo's velocity coordinates and their exact second-order term (`Residuals.curvature`).
 """
 
