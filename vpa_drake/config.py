@@ -4,6 +4,10 @@
 an unknown key, a wrong type (a string where a number belongs, a bool for an int), a non-finite number or a
 YAML alias (the "billion laughs" shape) is an `InputError` naming the file and the key. Missing keys take the
 dataclass defaults; the caller's data is never modified.
+
+`load_recipe(Schema, path, overrides)` does the same for a training recipe, which may name a `base` recipe that it
+refines (keys replace the base's, mappings merged key by key), with the command line's flags (`overrides`, a
+mapping of the recipe's shape) merged on top, and its counts and rates within `validation.CONFIG_BOUNDS`.
 """
 
 from __future__ import annotations
@@ -17,7 +21,7 @@ from pathlib import Path
 import yaml
 
 from vpa_drake.errors import InputError
-from vpa_drake.validation import check_yaml_text
+from vpa_drake.validation import check_config_bounds, check_yaml_text
 
 # A config file larger than this is refused unread (bytes): every recipe is a few kB.
 MAX_CONFIG_BYTES = 1_000_000
@@ -128,9 +132,54 @@ def value_of(hint: typing.Any, value: typing.Any, where: str) -> typing.Any:
         if not isinstance(value, str):
             raise InputError(f"{where}: expected a string, got {value!r}")
         return value
+    if hint is Path:
+        if isinstance(value, Path):
+            return value
+        if not isinstance(value, str) or not value:
+            raise InputError(f"{where}: expected a path, got {value!r}")
+        return Path(value)
     raise InputError(f"{where}: unsupported config type {hint!r}")
 
 
 def load_typed(schema: type, path: str | Path) -> typing.Any:
     """Read the YAML file `path` into dataclass `schema` (missing keys: the defaults)."""
     return from_data(schema, read_yaml(path), str(path))
+
+
+def load_recipe(schema: type, path: str | Path, overrides: dict | None = None) -> typing.Any:
+    """Dataclass `schema` from the recipe at `path` and its chain of `base` recipes (`recipe_data`), `overrides`
+    (e.g. the command line's flags, in the recipe's shape) merged on top; every key, type and bound checked."""
+    config = from_data(schema, merged(recipe_data(path), overrides or {}), str(path))
+    check_config_bounds(config, str(path))
+    return config
+
+
+def recipe_data(path: str | Path) -> dict:
+    """The mapping of the recipe at `path` merged over its chain of `base` recipes: a recipe may name in `base` the
+    path (relative to itself) of the one it refines; its keys replace the base's, mappings merged key by key."""
+    return _recipe_data(Path(path), ())
+
+
+def _recipe_data(path: Path, seen: tuple[Path, ...]) -> dict:
+    if not path.is_file():
+        raise InputError(f"recipe not found: {path}")
+    if path.resolve() in seen:
+        raise InputError(f"{path}: base recipes form a cycle ({' -> '.join(str(p) for p in seen)})")
+    data = read_yaml(path) or {}
+    if not isinstance(data, dict):
+        raise InputError(f"{path}: expected a mapping, got {type(data).__name__}")
+    base = data.pop("base", None)
+    if base is None:
+        return data
+    if not isinstance(base, str) or not base:
+        raise InputError(f"{path}: base: expected the path of a recipe YAML, got {base!r}")
+    return merged(_recipe_data(path.parent / base, (*seen, path.resolve())), data)
+
+
+def merged(base: dict, override: dict) -> dict:
+    """`override` over `base` (neither modified): nested mappings merged key by key, anything else (lists
+    included) replaced."""
+    out = dict(base)
+    for key, value in override.items():
+        out[key] = merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out

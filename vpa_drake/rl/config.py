@@ -12,7 +12,7 @@ import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from vpa_drake.config import from_data, read_yaml
+from vpa_drake.config import from_data, load_recipe
 from vpa_drake.errors import InputError
 from vpa_drake.sim.scenario import MujocoPhysics
 from vpa_drake.validation import check_config_bounds
@@ -242,32 +242,7 @@ def from_dict(cls: type, data: dict, where: str) -> typing.Any:
 def load_config(path: str | Path) -> TrainConfig:
     """Read a training YAML into TrainConfig (missing keys take the defaults). A file may name a `base` recipe
     (a path relative to itself) that it refines: its keys replace the base's, mappings merged key by key."""
-    return from_dict(TrainConfig, _recipe_data(Path(path), ()), str(path))
-
-
-def _recipe_data(path: Path, seen: tuple[Path, ...]) -> dict:
-    """The merged mapping of the recipe at `path` and its chain of `base` recipes."""
-    if not path.is_file():
-        raise InputError(f"training config not found: {path}")
-    if path.resolve() in seen:
-        raise InputError(f"{path}: base recipes form a cycle ({' -> '.join(str(p) for p in seen)})")
-    data = read_yaml(path) or {}
-    if not isinstance(data, dict):
-        raise InputError(f"{path}: expected a mapping, got {type(data).__name__}")
-    base = data.pop("base", None)
-    if base is None:
-        return data
-    if not isinstance(base, str) or not base:
-        raise InputError(f"{path}: base: expected the path of a training YAML, got {base!r}")
-    return _merged(_recipe_data(path.parent / base, (*seen, path.resolve())), data)
-
-
-def _merged(base: dict, override: dict) -> dict:
-    """`override` over `base`: nested mappings merged key by key, anything else (lists included) replaced."""
-    out = dict(base)
-    for key, value in override.items():
-        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
-    return out
+    return load_recipe(TrainConfig, path)
 
 
 def to_dict(config: typing.Any) -> dict:
