@@ -12,9 +12,9 @@ from vpa_drake.validation import COUNT, FOV_DEG, SEED, THREADS, number
 SHARED_DATA = "../shared/data"
 
 
-def mocap_dirs(given: list[str] | None) -> tuple[Path, ...]:
-    """The `--mocap` folders, by default those of the shared recordings (where they are beside the repo) and
-    pybullet's DeepMimic clips."""
+def mocap_dirs(given) -> tuple[Path, ...]:
+    """The `--mocap` folders (or a recipe's `mocap_dirs`), by default (None or empty) those of the shared recordings
+    (where they are beside the repo) and pybullet's DeepMimic clips."""
     from vpa_drake.pose.deepmimic import deepmimic_motions_dir
 
     if given:
@@ -25,33 +25,39 @@ def mocap_dirs(given: list[str] | None) -> tuple[Path, ...]:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `train-lifter`, `combine-lifters` and `eval-pose` commands."""
-    from vpa_drake.pose.lifter_clips import PoseMixConfig
-
     t = subparsers.add_parser(
         "train-lifter",
         help="train the temporal 2D->3D pose lifter on mocap seen by random virtual cameras",
         description="Train the VideoPose3D-style lifter on 2D projections of every mocap file under "
         "--mocap (BVH, C3D, named-joint npz, DeepMimic .txt), the action catalogue's generated trials and composed "
         "poses "
-        "(sitting, kneeling, ...) on mocap torsos. Logs to TensorBoard, writes a checkpoint atomically.",
+        "(sitting, kneeling, ...) on mocap torsos. Logs to TensorBoard, writes a checkpoint atomically. The "
+        "settings are a recipe (--config, by default the committed lifter's first member); the flags below replace "
+        "its values.",
+    )
+    t.add_argument(
+        "--config",
+        default=None,
+        metavar="FILE",
+        help="lifter recipe YAML (default: the committed lifter's, systems/training/lifter.yaml; keys: "
+        "vpa_drake/pose/lifter_training.py, TrainLifterConfig)",
     )
     t.add_argument(
         "--mocap",
         nargs="+",
         default=None,
-        help="folders of mocap files, searched recursively (default: "
+        help="folders of mocap files, searched recursively (default: the recipe's; its [] = "
         f"{SHARED_DATA}/mocap and pybullet's DeepMimic clips, pybullet_data/data/motions, where present)",
     )
-    t.add_argument("-o", "--output", default="models/pose/lifter.pt", help="checkpoint path")
-    t.add_argument("--log-dir", default="runs/lifter", help="TensorBoard log folder")
-    t.add_argument("--steps", type=COUNT, default=3000, help="optimizer steps")
+    t.add_argument("-o", "--output", default=None, help="checkpoint path (default: the recipe's out)")
+    t.add_argument("--log-dir", default=None, help="TensorBoard log folder (default: the recipe's log_dir)")
+    t.add_argument("--steps", type=COUNT, default=None, help="optimizer steps (default: the recipe's)")
     t.add_argument(
         "--learning-rate",
         dest="learning_rate",
         type=number(0.0, 1.0, lo_open=True),
         default=None,
-        help="peak of the one-cycle schedule (default: TrainLifterConfig.learning_rate; lower, e.g. 1e-4, to "
-        "fine-tune)",
+        help="peak of the one-cycle schedule (default: the recipe's; lower, e.g. 1e-4, to fine-tune)",
     )
     t.add_argument(
         "--init",
@@ -63,7 +69,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     t.add_argument(
         "--own",
         nargs="+",
-        default=(),
+        default=None,
         metavar="DIR",
         help="folders of your own recordings (any mocap format, e.g. "
         "`vpa pose --calibration` outputs) that get --own-fraction of every batch; their tails are scored apart",
@@ -72,17 +78,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--own-fraction",
         dest="own_fraction",
         type=number(0.0, 1.0),
-        default=PoseMixConfig.own_fraction,
-        help="share of every batch drawn from --own (default %(default)s)",
+        default=None,
+        help="share of every batch drawn from --own (default: the recipe's mix.own_fraction)",
     )
-    t.add_argument("--batch-size", type=number(1, 65536, integer=True), default=256)
-    t.add_argument("--seed", type=SEED, default=0, help="one seed for sampling, init and dropout")
-    t.add_argument("--threads", type=THREADS, default=1, help="torch CPU threads (the machine is shared)")
+    t.add_argument("--batch-size", type=number(1, 65536, integer=True), default=None)
+    t.add_argument("--seed", type=SEED, default=None, help="one seed for sampling, init and dropout")
+    t.add_argument("--threads", type=THREADS, default=None, help="torch CPU threads (the machine is shared)")
     t.add_argument(
         "--hold-out",
         dest="hold_out",
         nargs="+",
-        default=(),
+        default=None,
         metavar="PATTERN",
         help="file-name patterns "
         "(e.g. 'humanoid3d_*') of whole mocap clips never trained on and scored apart, to judge a data source blind",
@@ -145,37 +151,47 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     e.set_defaults(func=run_eval_pose)
 
 
+def lifter_overrides(args: argparse.Namespace) -> dict:
+    """The recipe keys (TrainLifterConfig) that `train-lifter`'s flags set: those given."""
+    flags = {
+        "mocap": "mocap_dirs",
+        "output": "out",
+        "log_dir": "log_dir",
+        "steps": "steps",
+        "learning_rate": "learning_rate",
+        "init": "init",
+        "own": "own_dirs",
+        "batch_size": "batch_size",
+        "seed": "seed",
+        "threads": "threads",
+        "hold_out": "held_out_clips",
+    }
+    overrides = {key: getattr(args, flag) for flag, key in flags.items() if getattr(args, flag) is not None}
+    if args.own_fraction is not None:
+        overrides["mix"] = {"own_fraction": args.own_fraction}
+    return overrides
+
+
 def run_train_lifter(args: argparse.Namespace) -> int:
     """Train and report the held-out error."""
-    from vpa_drake.pose.lifter_clips import PoseMixConfig
-    from vpa_drake.pose.lifter_training import TrainLifterConfig, train_lifter
+    from dataclasses import replace
+
+    from vpa_drake.pose.lifter_training import load_lifter_recipe, train_lifter
     from vpa_drake.validation import check_output_file, check_writable_dir
 
-    check_output_file(args.output, inputs=(args.init,), suffixes=(".pt",))
-    check_writable_dir(args.log_dir, "--log-dir folder")
-    config = TrainLifterConfig(
-        mocap_dirs=mocap_dirs(args.mocap),
-        out=Path(args.output),
-        log_dir=Path(args.log_dir),
-        steps=args.steps,
-        batch_size=args.batch_size,
-        **({} if args.learning_rate is None else {"learning_rate": args.learning_rate}),
-        seed=args.seed,
-        threads=args.threads,
-        mix=PoseMixConfig(own_fraction=args.own_fraction),
-        own_dirs=tuple(Path(d) for d in args.own),
-        init=Path(args.init) if args.init else None,
-        held_out_clips=tuple(args.hold_out),
-    )
+    config = load_lifter_recipe(args.config, lifter_overrides(args))
+    config = replace(config, mocap_dirs=mocap_dirs(config.mocap_dirs))
+    check_output_file(config.out, inputs=(config.init,), suffixes=(".pt",))
+    check_writable_dir(config.log_dir, "--log-dir folder")
     summary = train_lifter(config, progress=args.progress, resume=args.resume)
-    whole = f", held-out clips {summary['held_out_clips_mpjpe_mm']} mm" if args.hold_out else ""
+    whole = f", held-out clips {summary['held_out_clips_mpjpe_mm']} mm" if config.held_out_clips else ""
     own = summary["held_out_own_mpjpe_mm"]
-    if args.own:
+    if config.own_dirs:
         whole += (
             ", own recordings too short to hold a tail out" if math.isnan(own) else f", own recordings' tails {own} mm"
         )
     print(
-        f"wrote {args.output}: {len(summary['clips'])} clips, held-out MPJPE {summary['held_out_mpjpe_mm']} mm "
+        f"wrote {config.out}: {len(summary['clips'])} clips, held-out MPJPE {summary['held_out_mpjpe_mm']} mm "
         f"(synthetic 2D){whole}, skipped {len(summary['skipped'])}"
     )
     for line in summary["skipped"]:

@@ -7,6 +7,8 @@ training states). One seed drives the sampling, the initialization and dropout.
 Fine-tuning (`init`, `own_dirs`): start from a trained lifter (one network or an ensemble, each member fitting the
 targets) and give the user's own recordings (e.g. `vpa pose --calibration` outputs) a fixed share of every batch,
 the rest drawn as in training so that the general prior is kept.
+The settings are a recipe (`load_lifter_recipe`: YAML, every key and type checked), by default the committed
+lifter's (systems/training/lifter.yaml).
 """
 
 from __future__ import annotations
@@ -17,7 +19,9 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from vpa_drake.config import load_recipe
 from vpa_drake.errors import InputError
+from vpa_drake.paths import systems_dir
 from vpa_drake.pose.lifter_clips import PoseMixConfig, TrainingPoses, training_poses
 from vpa_drake.pose.lifter_views import KeypointNoiseConfig, VirtualCameraConfig, sample_batch
 from vpa_drake.pose.lifting import (
@@ -31,12 +35,16 @@ from vpa_drake.pose.lifting import (
 )
 from vpa_drake.validation import load_torch
 
+# The committed lifter's recipe (its first member), relative to systems_dir().
+RECIPE = "training/lifter.yaml"
+
 
 @dataclass(frozen=True)
 class TrainLifterConfig:
-    """`vpa train-lifter` settings."""
+    """`vpa train-lifter` settings (a recipe: systems/training/lifter.yaml)."""
 
-    mocap_dirs: tuple[Path, ...]
+    # Folders of mocap files, searched recursively. In a recipe, () = `vpa train-lifter`'s default folders.
+    mocap_dirs: tuple[Path, ...] = ()
     out: Path = Path("models/pose/lifter.pt")
     log_dir: Path = Path("runs/lifter")
     steps: int = 3000
@@ -53,6 +61,12 @@ class TrainLifterConfig:
     mix: PoseMixConfig = field(default_factory=PoseMixConfig)
     own_dirs: tuple[Path, ...] = ()  # folders of the user's own recordings, `mix.own_fraction` of every batch
     init: Path | None = None  # start from this lifter checkpoint (its shape replaces `lifter`), e.g. to fine-tune
+
+
+def load_lifter_recipe(path: str | Path | None = None, overrides: dict | None = None) -> TrainLifterConfig:
+    """The lifter recipe at `path` (default: the committed one, `RECIPE`) with `overrides` (keys as in the recipe,
+    e.g. from the command line) on top; a typo or a wrong type is an InputError naming the key."""
+    return load_recipe(TrainLifterConfig, systems_dir() / RECIPE if path is None else path, overrides)
 
 
 def mpjpe_loss(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
