@@ -162,7 +162,7 @@ def check_simulated_clip(duration_s: float, frames: int, what: str) -> None:
 # Joint targets move at most this many radians per unit of policy output (beyond it every output saturates).
 MAX_ACTION_SCALE = 10.0
 # Bounds (low, high, low excluded) of the training recipes' counts and rates (vpa_drake.config.load_recipe: the
-# teacher/student and lifter recipes), by key (any section); every other number need only be finite.
+# teacher/student, lifter and retargeter recipes), by key (any section); every other number need only be finite.
 # A count or rate a file sets is always bounded: nothing it sets can hang a run.
 CONFIG_BOUNDS: dict[str, tuple[float, float, bool]] = {
     "num_envs": (1, 65536, False),
@@ -188,15 +188,23 @@ CONFIG_BOUNDS: dict[str, tuple[float, float, bool]] = {
     "link_mass_scale": (0.0, 10.0, True),
     "kp_scale": (0.0, 10.0, True),
     "kd_scale": (0.0, 10.0, True),
-    # the lifter's training (TrainLifterConfig)
+    # the lifter's and the retargeting network's training (TrainLifterConfig, retarget.train.TrainRecipe)
     "steps": (1, 10**9, False),
     "batch_size": (1, 65536, False),
+    "batch": (1, 65536, False),
+    "lr": (0.0, 1.0, True),
     "threads": (1, 256, False),
     "checkpoint_every": (1, 10**9, False),
+    "eval_every": (1, 10**9, False),
     "validation_fraction": (0.0, 1.0, True),
     "channels": (1, 4096, False),
+    "hidden": (1, 4096, False),
+    "layers": (1, 256, False),
     "action_subjects": (0, 1000, False),
     "donors_per_clip": (1, 100_000, False),
+    "trial_subjects": (0, 1000, False),
+    "cv_steps": (0, 10**9, False),
+    "ablation_steps": (0, 10**9, False),
 }
 
 

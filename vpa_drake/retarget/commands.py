@@ -52,32 +52,52 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--skip-existing", action="store_true", help="keep clips whose output file exists")
     p.set_defaults(func=_retarget_all)
 
-    p = subparsers.add_parser("train-retargeter", help="train the paper's retargeting network on IK pairs")
-    _add_data_args(p)
-    p.add_argument("--steps", type=COUNT, default=4000)
+    p = subparsers.add_parser(
+        "train-retargeter",
+        help="train the paper's retargeting network on IK pairs",
+        description="Train the retargeting network on (human, IK robot) pose pairs of every available clip. The "
+        "settings are a recipe (--config, by default the committed network's); the flags below replace its values.",
+    )
+    p.add_argument(
+        "--config",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="retargeter recipe YAML (default: the committed network's, systems/training/retargeter.yaml; keys: "
+        "vpa_drake/retarget/train.py, TrainRecipe)",
+    )
+    _add_data_args(p, recipe=True)
+    p.add_argument("--steps", type=COUNT, default=None, help="optimiser steps (default: the recipe's train.steps)")
     p.add_argument(
         "--run",
         type=Path,
         default=None,
-        help="TensorBoard logs and checkpoints (default runs/retarget, runs/retarget_<robot> for another)",
+        help="TensorBoard logs and checkpoints (default: the recipe's; its null = runs/retarget, runs/retarget_<robot> "
+        "for another robot)",
     )
     p.add_argument(
         "--output",
         type=Path,
         default=None,
-        help="weights (default: the robot's, models/retarget/retarget_net.pt for the G1)",
+        help="weights (default: the recipe's; its null = the robot's, models/retarget/retarget_net.pt for the G1)",
     )
     p.add_argument("--resume", action="store_true", help="continue from the run's checkpoint")
     p.add_argument(
-        "--cv-steps", type=NONNEGATIVE_COUNT, default=0, help="5-fold cross-validation with this many steps per fold"
+        "--cv-steps",
+        type=NONNEGATIVE_COUNT,
+        default=None,
+        help="5-fold cross-validation with this many steps per fold (default: the recipe's)",
     )
     p.add_argument(
-        "--ablation-steps", type=NONNEGATIVE_COUNT, default=0, help="train the L1/L2/L3-removed variants this long"
+        "--ablation-steps",
+        type=NONNEGATIVE_COUNT,
+        default=None,
+        help="train the L1/L2/L3-removed variants this long (default: the recipe's)",
     )
     p.set_defaults(func=_train)
 
     p = subparsers.add_parser("eval-retarget", help="network vs IK on the held-out clips: MPJPE, ablation, speed")
-    _add_data_args(p)
+    _add_data_args(p, recipe=False)
     p.add_argument("--weights", type=Path, default=None, help="network checkpoint (default: the robot's committed one)")
     p.add_argument(
         "--run", type=Path, default=None, help="run folder with the ablation variants (default as train-retargeter's)"
@@ -92,32 +112,55 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_eval)
 
 
-def _add_robot_arg(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--robot", choices=sorted(ROBOTS), default="g1", help="the robot to retarget to (default: the G1)")
+def _add_robot_arg(p: argparse.ArgumentParser, default: str | None = "g1") -> None:
+    p.add_argument(
+        "--robot",
+        choices=sorted(ROBOTS),
+        default=default,
+        help="the robot to retarget to (default: " + ("the G1)" if default == "g1" else "the recipe's)"),
+    )
 
 
-def _robot_path(args: argparse.Namespace, given: Path | None, g1_default: str, suffix: str = "") -> Path:
+def _robot_path(robot: str, given: Path | None, g1_default: str, suffix: str = "") -> Path:
     """An output path: the given one, else `g1_default` for the G1 and `<g1_default>_<robot><suffix>` for another."""
     if given is not None:
         return given
-    return Path(g1_default + suffix) if args.robot == "g1" else Path(f"{g1_default}_{args.robot}{suffix}")
+    return Path(g1_default + suffix) if robot == "g1" else Path(f"{g1_default}_{robot}{suffix}")
 
 
-def _add_data_args(p: argparse.ArgumentParser) -> None:
-    _add_robot_arg(p)
+def _add_data_args(p: argparse.ArgumentParser, *, recipe: bool) -> None:
+    """The robot and clip options; `recipe`: their defaults are the recipe's (train-retargeter), else the committed
+    network's (eval-retarget)."""
+    given = "the recipe's; its null = " if recipe else ""
+    _add_robot_arg(p, None if recipe else "g1")
     p.add_argument(
         "--motions",
         type=Path,
         default=None,
         help="IK ground-truth cache (RobotMotion per clip, from retarget-all; missing ones are solved); "
-        "default out/robot_motions, out/robot_motions_<robot> for another robot",
+        f"default: {given}out/robot_motions, out/robot_motions_<robot> for another robot",
     )
-    p.add_argument("--mocap", type=Path, default=None, help="mocap folder (default ../shared/data/mocap if present)")
-    p.add_argument("--suite", default="eight", help="action suite ('' = none)")
     p.add_argument(
-        "--trial-subjects", type=NONNEGATIVE_COUNT, default=3, help="sampled bodies per action as extra clips"
+        "--mocap", type=Path, default=None, help=f"mocap folder (default: {given}../shared/data/mocap if present)"
     )
-    p.add_argument("--seed", type=SEED, default=0, help="seeds the clip split, the suite and training")
+    p.add_argument(
+        "--suite",
+        default=None if recipe else "eight",
+        help="action suite ('' = none; default: " + ("the recipe's)" if recipe else "%(default)s)"),
+    )
+    p.add_argument(
+        "--trial-subjects",
+        type=NONNEGATIVE_COUNT,
+        default=None if recipe else 3,
+        help="sampled bodies per action as extra clips (default: " + ("the recipe's)" if recipe else "%(default)s)"),
+    )
+    p.add_argument(
+        "--seed",
+        type=SEED,
+        default=None if recipe else 0,
+        help="seeds the clip split, the suite and training (default: "
+        + ("the recipe's train.seed)" if recipe else "%(default)s)"),
+    )
 
 
 def _read_human(path: Path):
@@ -227,6 +270,14 @@ def _retarget_all(args: argparse.Namespace) -> int:
     return 0
 
 
+def _recipe_overrides(args: argparse.Namespace) -> dict:
+    """The recipe keys (TrainRecipe) that `train-retargeter`'s flags set: those given."""
+    flags = ("robot", "motions", "mocap", "suite", "trial_subjects", "run", "output", "cv_steps", "ablation_steps")
+    overrides = {key: getattr(args, key) for key in flags if getattr(args, key) is not None}
+    train = {key: getattr(args, key) for key in ("steps", "seed") if getattr(args, key) is not None}
+    return overrides | ({"train": train} if train else {})
+
+
 def _train(args: argparse.Namespace) -> int:
     import dataclasses
     import json
@@ -237,28 +288,29 @@ def _train(args: argparse.Namespace) -> int:
     from vpa_drake.paths import models_dir
     from vpa_drake.retarget.dataset import add_mirrors, build_pairs, collect_clips, split_clips, with_mirrors
     from vpa_drake.retarget.network import save_checkpoint
-    from vpa_drake.retarget.train import TrainConfig, ablations, cross_validate, train
+    from vpa_drake.retarget.train import ablations, cross_validate, load_retargeter_recipe, train
     from vpa_drake.robots import get_robot
     from vpa_drake.validation import check_output_file, check_writable_dir
 
-    spec = get_robot(args.robot)
-    output = args.output or models_dir() / spec.retarget_weights
-    run = _robot_path(args, args.run, "runs/retarget")
+    recipe = load_retargeter_recipe(args.config, _recipe_overrides(args))
+    spec = get_robot(recipe.robot)
+    config, seed = recipe.train, recipe.train.seed
+    output = recipe.output or models_dir() / spec.retarget_weights
+    run = _robot_path(recipe.robot, recipe.run, "runs/retarget")
     check_output_file(output, suffixes=(".pt",))
     check_writable_dir(run, "--run folder")
     torch.set_num_threads(1)
     humans, robots, skipped = collect_clips(
-        _robot_path(args, args.motions, "out/robot_motions"),
-        mocap=args.mocap,
-        suite=args.suite,
-        trial_subjects=args.trial_subjects,
-        seed=args.seed,
+        _robot_path(recipe.robot, recipe.motions, "out/robot_motions"),
+        mocap=recipe.mocap,
+        suite=recipe.suite,
+        trial_subjects=recipe.trial_subjects,
+        seed=seed,
         spec=spec,
     )
-    split = split_clips(humans, args.seed)
+    split = split_clips(humans, seed)
     add_mirrors(humans, robots)
     pairs = build_pairs(humans, robots, 50.0)
-    config = TrainConfig(steps=args.steps, seed=args.seed)
     train_pairs = pairs.subset(with_mirrors(split.train))
     summary = {
         "robot": spec.name,
@@ -267,15 +319,15 @@ def _train(args: argparse.Namespace) -> int:
         "test_clips": list(split.test),
         "skipped": skipped,
     }
-    if args.cv_steps:
+    if recipe.cv_steps:
         summary["cross_validation"] = cross_validate(
-            train_pairs, split.folds, dataclasses.replace(config, steps=args.cv_steps), run / "cv", spec=spec
+            train_pairs, split.folds, dataclasses.replace(config, steps=recipe.cv_steps), run / "cv", spec=spec
         )
     net, history = train(train_pairs, None, config, run / "full", resume=args.resume, spec=spec)
-    extra = {"split_test": list(split.test), "split_train": list(split.train), "seed": args.seed, "steps": args.steps}
+    extra = {"split_test": list(split.test), "split_train": list(split.train), "seed": seed, "steps": config.steps}
     save_checkpoint(output, net, extra)
-    if args.ablation_steps:
-        for name, variant in ablations(dataclasses.replace(config, steps=args.ablation_steps)).items():
+    if recipe.ablation_steps:
+        for name, variant in ablations(dataclasses.replace(config, steps=recipe.ablation_steps)).items():
             small, _ = train(train_pairs, None, variant, run / "ablation" / name, spec=spec)
             save_checkpoint(run / "ablation" / f"{name}.pt", small, extra)
     write_json_atomic(Path(output).with_suffix(".json"), summary | {"config": dataclasses.asdict(config)})
@@ -300,7 +352,7 @@ def _eval(args: argparse.Namespace) -> int:
     from vpa_drake.validation import check_output_file
 
     spec = get_robot(args.robot)
-    output = _robot_path(args, args.output, "out/eval_retarget", ".json")
+    output = _robot_path(args.robot, args.output, "out/eval_retarget", ".json")
     check_output_file(output, inputs=(args.weights,), suffixes=(".json",))
     torch.set_num_threads(1)  # the machine is shared; throughput is per core
     net, payload = load_net(args.weights, robot=spec)
@@ -311,13 +363,13 @@ def _eval(args: argparse.Namespace) -> int:
     missing = sorted(set(test) - set(clip_loaders(**clips)))
     if missing:  # before anything is read or solved
         raise InputError(f"held-out clips not available here: {missing}")
-    humans, _, skipped = collect_clips(_robot_path(args, args.motions, "out/robot_motions"), **clips, spec=spec)
+    humans, _, skipped = collect_clips(_robot_path(args.robot, args.motions, "out/robot_motions"), **clips, spec=spec)
     unreadable = sorted(set(test) - set(humans))
     if unreadable:
         raise InputError("held-out clips not readable here: " + "; ".join(skipped[n] for n in unreadable))
     retargeter, ik = NetRetargeter(net), IKRetargeter(IKConfig(fps=None), spec)
     results = {name: evaluate_clip(retargeter, ik, humans[name], 50.0) for name in test}
-    run = _robot_path(args, args.run, "runs/retarget")
+    run = _robot_path(args.robot, args.run, "runs/retarget")
     variants = {p.stem: NetRetargeter(load_net(p, robot=spec)[0]) for p in sorted((run / "ablation").glob("*.pt"))}
     report = {"robot": spec.name, **summarise(results, retargeter, variants)}
     write_json_atomic(output, report)

@@ -2,6 +2,8 @@
 
 One seed drives batch sampling, triplet assignment and initialisation (a torch.Generator + torch.manual_seed).
 Progress goes to tqdm, scalars to TensorBoard (runs/), checkpoints to the run folder (resumable).
+`vpa train-retargeter` reads its settings from a recipe (`load_retargeter_recipe`: YAML, every key and type
+checked), by default the committed network's (systems/training/retargeter.yaml).
 """
 
 from __future__ import annotations
@@ -14,11 +16,16 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from vpa_drake.config import load_recipe
+from vpa_drake.paths import systems_dir
 from vpa_drake.retarget.dataset import PairSet, with_mirrors
 from vpa_drake.retarget.losses import bae, latent_consistency, reconstruction, total, triplet
 from vpa_drake.retarget.network import NetConfig, RetargetNet, save_checkpoint, with_limb_stage
-from vpa_drake.robots import G1, RobotSpec
+from vpa_drake.robots import G1, ROBOTS, RobotSpec
 from vpa_drake.validation import load_torch
+
+# The committed network's recipe, relative to systems_dir().
+RECIPE = "training/retargeter.yaml"
 
 
 @dataclass(frozen=True)
@@ -44,6 +51,47 @@ class TrainConfig:
     checkpoint_every: int = 500
     threads: int = 1
     net: NetConfig = field(default_factory=NetConfig)
+
+
+@dataclass(frozen=True)
+class TrainRecipe:
+    """`vpa train-retargeter`: the robot, its clips, the training and the extra runs (a recipe YAML).
+
+    Attributes:
+        robot: The robot (a key of vpa_drake.robots.ROBOTS).
+        motions: IK ground-truth cache (a RobotMotion per clip, from `vpa retarget-all`; missing ones are solved
+            and cached); None = out/robot_motions (out/robot_motions_<robot> for another robot).
+        mocap: Mocap folder; None = ../shared/data/mocap where present.
+        suite: Action suite of vpa_drake.actions ("" = none).
+        trial_subjects: Sampled bodies per action as extra clips.
+        run: TensorBoard logs and checkpoints; None = runs/retarget (runs/retarget_<robot>).
+        output: The weights (and their .json beside them); None = the robot's committed ones
+            (models/retarget/retarget_net.pt for the G1).
+        cv_steps: 5-fold cross-validation with this many steps per fold; 0 = none.
+        ablation_steps: Train the L1/L2/L3-removed variants this long; 0 = none.
+        train: The optimisation; its seed also seeds the suite, its trials and the cross-validation folds.
+    """
+
+    robot: str = "g1"
+    motions: Path | None = None
+    mocap: Path | None = None
+    suite: str = "eight"
+    trial_subjects: int = 3
+    run: Path | None = None
+    output: Path | None = None
+    cv_steps: int = 0
+    ablation_steps: int = 0
+    train: TrainConfig = field(default_factory=TrainConfig)
+
+    def __post_init__(self) -> None:
+        if self.robot not in ROBOTS:
+            raise ValueError(f"robot: must be one of {sorted(ROBOTS)}, got {self.robot!r}")
+
+
+def load_retargeter_recipe(path: str | Path | None = None, overrides: dict | None = None) -> TrainRecipe:
+    """The retargeter recipe at `path` (default: the committed one, `RECIPE`) with `overrides` (keys as in the
+    recipe, e.g. from the command line) on top; a typo or a wrong type is an InputError naming the key."""
+    return load_recipe(TrainRecipe, systems_dir() / RECIPE if path is None else path, overrides)
 
 
 def _tensors(pairs: PairSet) -> dict[str, torch.Tensor]:
