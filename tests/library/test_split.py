@@ -10,7 +10,6 @@ from vpa_drake.library.split import HELDOUT, TRAIN, Split, load_split, refuse_he
 from vpa_drake.paths import systems_dir
 from vpa_drake.rl.clips import resolve_clip_paths
 from vpa_drake.rl.config import load_config
-from vpa_drake.rl.stages import STAGES_FILE
 
 
 def test_a_peer_retargeting_shares_the_split_of_the_recording_it_was_made_from():
@@ -27,8 +26,11 @@ def test_training_on_a_held_out_file_is_refused_naming_it():
     refuse_heldout(paths, "env.motions", Split(heldout_groups=("cmu_131",)))  # another split: allowed
 
 
-@pytest.mark.parametrize(
-    "recipe", sorted(p.name for p in (systems_dir() / "training").glob("*.yaml") if p.name != Path(STAGES_FILE).name)
+POLICY_RECIPES = sorted(
+    p.name for p in (systems_dir() / "training").glob("*.yaml") if p.name.startswith(("teacher", "student"))
 )
-def test_no_committed_recipe_trains_on_a_held_out_file(recipe):
+
+
+@pytest.mark.parametrize("recipe", POLICY_RECIPES)
+def test_no_committed_policy_recipe_trains_on_a_held_out_file(recipe):
     refuse_heldout(resolve_clip_paths(load_config(systems_dir() / "training" / recipe).env.motions), recipe)
