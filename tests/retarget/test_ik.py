@@ -88,34 +88,3 @@ def test_h1_ik_respects_its_limits_and_the_ground_and_follows_its_targets(walk):
     err = np.linalg.norm(motion.keypoints - make_targets(short, spec=H1).keypoints, axis=-1)
     assert err.mean() < 0.04  # fewer joints than the G1 (no wrist, ankle roll or waist roll / pitch)
     assert report.feet.slide_mm_per_frame_max < 1.0
-
-
-def _pivoting(walk: HumanMotion, turn_rad: float) -> tuple[HumanMotion, np.ndarray]:
-    """`walk` with the left foot (ankle to toe) turning by up to `turn_rad` about its ankle in its first stance, as
-    a human foot pivots; and the left stance flags."""
-    from vpa_drake.contact import runs
-    from vpa_drake.pose.motion import JOINT_INDEX
-
-    stance = make_targets(walk).stance[:, 0]
-    a, b = max(runs(stance), key=lambda r: r[1] - r[0])
-    joints = walk.joints.copy()
-    ankle, toe = JOINT_INDEX["left_foot"], JOINT_INDEX["left_toe_base"]
-    for t in range(a, b):
-        angle = turn_rad * (t - a) / max(b - a - 1, 1)
-        c, s = np.cos(angle), np.sin(angle)
-        offset = joints[t, toe] - joints[t, ankle]
-        joints[t, toe] = joints[t, ankle] + [c * offset[0] - s * offset[1], s * offset[0] + c * offset[1], offset[2]]
-    return HumanMotion(joints, walk.fps, walk.confidence, "pivoting walk"), stance
-
-
-def test_a_stance_foot_keeps_its_heading_when_the_human_foot_pivots(walk):
-    from vpa_drake.retarget.feet import stance_drift_mm
-
-    pivoting, _ = _pivoting(walk, 0.3)
-    drift = {}
-    for weight in (IKConfig().stance_heading_weight, IKConfig().foot_heading_weight):
-        motion, report = IKRetargeter(IKConfig(fps=None, stance_heading_weight=weight)).retarget(pivoting)
-        assert report.failed_frames == ()
-        drift[weight] = stance_drift_mm(motion.qpos, motion.fps).max()
-    held, swung = drift.values()
-    assert held < 3.0 < swung  # the G1 foot would slide its heel or toe sphere around the pinned centre

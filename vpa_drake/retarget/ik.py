@@ -62,10 +62,7 @@ class IKConfig:
         pelvis_weight: Extra position weight on the pelvis (the root trajectory).
         direction_weight: Limb bone-direction cost weight.
         orientation_weight: Pelvis and chest orientation cost weight.
-        foot_heading_weight: Foot forward-direction (yaw) cost weight of a swinging foot.
-        stance_heading_weight: The same for a stance foot, whose target is the heading it landed with: a G1 foot
-            cannot pivot on its sole spheres without sliding them (a human foot pivots 0.15-0.3 rad in a walking
-            stance; with the swing weight the G1's heel or toe sphere slid 13-22 mm around its pinned centre).
+        foot_heading_weight: Foot forward-direction (yaw) cost weight.
         foot_flat_weight: Stance foot sole-parallel-to-ground cost weight.
         temporal_weight: Cost on the squared change of the configuration from the previous frame.
         ankle_temporal_weight: The same cost on the ankle joints: a swinging foot has no target but its heading,
@@ -90,7 +87,6 @@ class IKConfig:
     direction_weight: float = 5.0
     orientation_weight: float = 5.0
     foot_heading_weight: float = 1.0
-    stance_heading_weight: float = 30.0
     foot_flat_weight: float = 5.0
     temporal_weight: float = 0.05
     ankle_temporal_weight: float = 1.0
@@ -212,7 +208,6 @@ class IKRetargeter:
         feet = [v for k in range(2) for v in (targets.foot_forward[t, k], np.array([0.0, 0.0, 1.0]))]
         goal = np.concatenate([targets.keypoints[t], targets.bone_dirs[t], *orient, feet])
         nk, nl = targets.keypoints.shape[1], targets.bone_dirs.shape[1]
-        heading = np.where(stance > 0, c.stance_heading_weight, c.foot_heading_weight)
         weights = np.concatenate(
             [
                 np.sqrt(2 * (c.position_weight + np.eye(nk)[0] * c.pelvis_weight)),
@@ -220,9 +215,9 @@ class IKRetargeter:
                 np.full(3 * len(self.spec.oriented_bodies), np.sqrt(c.orientation_weight / 2)),
                 np.sqrt(
                     [
-                        heading[0],
+                        c.foot_heading_weight,
                         c.foot_flat_weight * stance[0],  # flat: stance feet only
-                        heading[1],
+                        c.foot_heading_weight,
                         c.foot_flat_weight * stance[1],
                     ]
                 ),
