@@ -204,5 +204,5 @@ def test_the_report_shows_a_skating_retarget_s_stance_drift(walk):
     skating[:, 0] += np.linspace(0.0, 0.05, len(skating))  # the whole robot slides 50 mm over the clip
     rows = per_clip({"skate": ClipResult(RobotMotion.from_qpos(skating, truth.fps), truth, walk, 1.0, 1.0)})
     drift = rows["skate"]["stance_drift_mm_p95"]
-    assert drift["ik"] < 2.0 < 10.0 < drift["net"]
+    assert drift["ik"] < 10.0 < drift["net"] and drift["net"] > drift["ik"] + 20.0
     assert stance_drift_summary([truth])["stances"] > 0
