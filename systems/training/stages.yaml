@@ -1,7 +1,8 @@
 # Every training stage of the committed policies, oldest first (vpa_drake/rl/stages.py; `vpa train stages` lists
 # them and prints the commands that replay one). Each stage resumed the one it names in `start`; its end checkpoint
 # is `git show COMMIT:models/policy/checkpoints/<kind>_latest.pt` (the config inside it is what actually ran), and
-# `recipe` is the training YAML at that commit. The stages up to t5 and s7 trained on the peer's G1 retargeting of
+# `recipe` is the training YAML at that commit (t6 and t7 both branch from t5; the tree's checkpoint is t7's, t6's is
+# at its commit). The stages up to t5 and s7 trained on the peer's G1 retargeting of
 # OMOMO subject 3's box carry beside the eight actions: that clip's source is held out since the split
 # (models/library/split.yaml), so on it no policy of this file is unseen.
 policies:
@@ -149,3 +150,15 @@ policies:
           the gate's terms (slip -10, impact -5, torque limit -2, self-collision -100, air time -1) on the eight and the
           peer box clip to about iteration 8,800, then the motion library's train split beside the eight (no peer
           clip), adaptive starts, the wider randomisation, feet landing -10 from 9,030; not exported (0/6 held out)
+      - name: t7_gate
+        kind: teacher
+        recipe: teacher_eight.yaml
+        start: t5_wide
+        first_iteration: 8344
+        last_iteration: 8982
+        samples: 88012800
+        commit: 654620d
+        about: >-
+          the gate's terms on the eight actions alone (no peer clip, no library): teacher.yaml's weights to 8,666 (7/8
+          in Drake at 8,652, tracking 36-108 mm), then keypoint tracking 6, feet slip -4, landing -4; at 8,982 7/8 in
+          Drake (over_shoulder_carry's arm 0.10 s in the trunk) at 53-90 mm, 1/8 in MuJoCo (stance slip 20-77 mm)
