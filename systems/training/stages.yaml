@@ -155,10 +155,11 @@ policies:
         recipe: teacher_eight.yaml
         start: t5_wide
         first_iteration: 8344
-        last_iteration: 8982
-        samples: 88012800
-        commit: 654620d
+        last_iteration: 9127
+        samples: 91576320
+        commit: 8a3e490
         about: >-
           the gate's terms on the eight actions alone (no peer clip, no library): teacher.yaml's weights to 8,666 (7/8
           in Drake at 8,652, tracking 36-108 mm), then keypoint tracking 6, feet slip -4, landing -4; at 8,982 7/8 in
-          Drake (over_shoulder_carry's arm 0.10 s in the trunk) at 53-90 mm, 1/8 in MuJoCo (stance slip 20-77 mm)
+          Drake (over_shoulder_carry's arm 0.10 s in the trunk) at 53-90 mm, 1/8 in MuJoCo (stance slip 20-77 mm);
+          training's keypoint error flat at 0.089 m from 8,900 to 9,127
