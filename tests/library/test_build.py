@@ -6,6 +6,7 @@ import dataclasses
 import glob
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -89,7 +90,8 @@ def test_a_killed_build_resumes_keeping_its_finished_clips_and_leaves_nothing_ha
     argv = cli_build(folder, data_dir)
     deadline = time.monotonic() + 300
     with open(tmp_path / "stderr", "wb") as stderr:
-        child = subprocess.Popen(argv, cwd=REPO, env=env, stderr=stderr)
+        # its own process group, killed whole: a process the build forked must not outlive the test
+        child = subprocess.Popen(argv, cwd=REPO, env=env, stderr=stderr, start_new_session=True)
         try:
             # The manifest is written (atomically) after each source: wait until it lists the first one's clips.
             while not (folder / "manifest.json").is_file() or not read_manifest(folder)["clips"]:
@@ -97,7 +99,7 @@ def test_a_killed_build_resumes_keeping_its_finished_clips_and_leaves_nothing_ha
                 assert time.monotonic() < deadline, "no clip written in 300 s"
                 time.sleep(0.05)
         finally:
-            child.kill()
+            os.killpg(child.pid, signal.SIGKILL)
             child.wait()
     full = read_manifest(library)["clips"]
     done = read_manifest(folder)["clips"]
