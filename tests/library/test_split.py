@@ -34,3 +34,12 @@ POLICY_RECIPES = sorted(
 @pytest.mark.parametrize("recipe", POLICY_RECIPES)
 def test_no_committed_policy_recipe_trains_on_a_held_out_file(recipe):
     refuse_heldout(resolve_clip_paths(load_config(systems_dir() / "training" / recipe).env.motions), recipe)
+
+
+def test_the_training_env_refuses_a_held_out_motion_before_loading_it(tmp_path):
+    from vpa_drake.rl.clips import load_training_clips
+    from vpa_drake.rl.config import EnvConfig
+
+    (tmp_path / "sub3_largebox_003_g1_reference.npz").write_bytes(b"not read")
+    with pytest.raises(InputError, match=r"env\.motions: held out .*omomo_sub3"):
+        load_training_clips(EnvConfig(motions=[str(tmp_path / "*.npz")]))

@@ -14,6 +14,7 @@ import numpy as np
 
 from vpa_drake import robot
 from vpa_drake.errors import InputError
+from vpa_drake.library.split import refuse_heldout
 from vpa_drake.paths import models_dir
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.rl.config import EnvConfig
@@ -87,6 +88,9 @@ def load_training_clips(cfg: EnvConfig) -> tuple[list[RobotMotion], list[int]]:
     for group, pattern in enumerate(cfg.shares):
         for path in resolve_clip_paths([pattern]):
             grouped.setdefault(path.resolve(), group)
+    # `shares` may hold a held-out clip on purpose (`vpa learn` adapts to the clip it is given); the recipe's own
+    # motions may not (the library's clips are split by `library_clips` itself)
+    refuse_heldout(resolve_clip_paths(cfg.motions) if cfg.motions else [], "env.motions")
     rest = [p for p in _clip_paths(cfg.motions, cfg.library) if p.resolve() not in grouped]
     paths = list(grouped) + rest
     if not paths:

@@ -75,14 +75,11 @@ def _train(args: argparse.Namespace) -> int:
 
     import torch
 
-    from vpa_drake.library.split import refuse_heldout
-    from vpa_drake.rl.clips import resolve_clip_paths
     from vpa_drake.rl.config import load_config
     from vpa_drake.rl.train import train
     from vpa_drake.validation import check_writable_dir
 
     cfg = load_config(args.config)
-    refuse_heldout(resolve_clip_paths(cfg.env.motions), f"{args.config}: env.motions")
     if args.max_iterations is not None:
         cfg.max_iterations = args.max_iterations
     if args.run_dir:
