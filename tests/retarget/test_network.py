@@ -58,6 +58,23 @@ def test_joint_limits_hold_for_any_latent():
     assert (joints.numpy() > LO + 0.9 * (HI - LO)).any()  # really saturated, still inside
 
 
+def test_the_saturation_penalty_pulls_an_output_stuck_at_its_limit_back_into_tanh_s_range():
+    """An output held far past tanh's knee (the first H1 network's left elbow) gets almost no gradient from the joint
+    loss; the penalty is zero inside +-SATURATION_BOUND and, beyond it, its gradient moves the output back."""
+    net = small_net()
+    z = torch.randn(64, 8)
+    assert net.decode_with_saturation(z)[3].item() == 0.0  # a fresh net: inside the bound
+    elbow = G1.joint_index["left_elbow_joint"]
+    with torch.no_grad():
+        net.D_r[-1].bias[elbow] = 6.0  # the elbow at its upper limit for every input
+    joints, _, _, excess = net.decode_with_saturation(z)
+    target = torch.full((64,), -0.45)  # the IK's angle
+    joint_loss = ((joints[:, elbow] - target) ** 2).mean()
+    (grad_joint,) = torch.autograd.grad(joint_loss, net.D_r[-1].bias, retain_graph=True)
+    (grad_penalty,) = torch.autograd.grad(excess, net.D_r[-1].bias)
+    assert abs(grad_joint[elbow]) < 0.05 < grad_penalty[elbow]  # gradient descent lowers the bias
+
+
 def test_checkpoint_round_trip_is_exact(tmp_path):
     net = small_net()
     save_checkpoint(tmp_path / "n.pt", net, {"split_test": ["a"]})

@@ -40,6 +40,8 @@ from vpa_drake.robots import G1, RobotSpec, get_robot
 from vpa_drake.robots.spec import QPOS_ROOT_POS, QPOS_ROOT_QUAT
 from vpa_drake.validation import load_torch
 
+# D_r's pre-tanh outputs beyond this get the saturation penalty (tanh' = 0.07 at 2: 96 % of a joint's half-range).
+SATURATION_BOUND = 2.0
 DEFAULT_WEIGHTS = G1.retarget_weights  # relative to vpa_drake.paths.models_dir(); a robot's: spec.retarget_weights
 
 
@@ -62,6 +64,10 @@ class NetConfig:
         paired_robot_prob: Probability that a triplet's robot pose is the IK pair of the anchor human pose
             (else a random robot pose), so both easy and hard triplets occur.
         max_tilt_rad: Bound of the pelvis roll/pitch output (tanh-squashed).
+        saturation_weight: Weight of a penalty inside L2 on D_r's pre-tanh outputs beyond +-SATURATION_BOUND, where
+            tanh's slope is under 7 %: an output pushed that far gets almost no gradient from the angle and keypoint
+            losses and stays at its joint limit. The first H1 network (0) held the left elbow at its upper limit
+            (2.61 rad) on the wood panel carry, whose IK angle is -0.45 (0 = the committed G1 network's setting).
         weights: Eq. 5 weights (9.3, 4.7, 1); a zero weight removes that loss (the ablations).
         limb_stage: The inference-time limb stage (checkpoints saved before it existed get the default).
     """
@@ -76,6 +82,7 @@ class NetConfig:
     paired_reconstruction: bool = True
     paired_robot_prob: float = 0.5
     max_tilt_rad: float = 1.0
+    saturation_weight: float = 0.0
     weights: LossWeights = field(default_factory=LossWeights)
     limb_stage: LimbStageConfig = field(default_factory=LimbStageConfig)
 
@@ -153,16 +160,21 @@ class RetargetNet(nn.Module):
         """Canonical robot keypoints (B, 14, 3) -> latent (B, latent_dim)."""
         return self._latent(self.E_r((keypoints.reshape(len(keypoints), -1) - self.robot_mean) / self.robot_std))
 
-    def _angles(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def _angles(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         raw = self.D_r(z)
         n = self.spec.num_joints
         joints = self.joint_mid + self.joint_half * torch.tanh(raw[:, :n])
-        return joints, self.config.max_tilt_rad * torch.tanh(raw[:, n:])
+        return joints, self.config.max_tilt_rad * torch.tanh(raw[:, n:]), raw
 
     def decode(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Latent -> (joint angles (B, J) within limits, pelvis tilt (B, 2), canonical keypoints (B, 14, 3))."""
-        joints, tilt = self._angles(z)
-        return joints, tilt, self.fk(joints, _tilt_matrix_torch(tilt))
+        return self.decode_with_saturation(z)[:3]
+
+    def decode_with_saturation(self, z: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        """`decode` and the mean squared excess of D_r's pre-tanh outputs beyond +-SATURATION_BOUND (training)."""
+        joints, tilt, raw = self._angles(z)
+        excess = torch.relu(raw.abs() - SATURATION_BOUND).square().mean()
+        return joints, tilt, self.fk(joints, _tilt_matrix_torch(tilt)), excess
 
     def forward(self, bones: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """D_r(E_h(human)): the raw network (what training and the losses use)."""
@@ -172,7 +184,7 @@ class RetargetNet(nn.Module):
         """Inference: D_r(E_h(human)), then the limb stage if configured (joints stay within limits)."""
         if self.stage is None:
             return self(bones)
-        joints, tilt = self._angles(self.encode_human(bones))
+        joints, tilt, _ = self._angles(self.encode_human(bones))
         rotation = _tilt_matrix_torch(tilt)
         rots, poss = self.fk.frames(joints, rotation)
         joints, keypoints = self.stage(bones, joints, rotation, rots, poss, self.fk.keypoints_of(poss))

@@ -107,16 +107,19 @@ def losses(net: RetargetNet, data: dict[str, torch.Tensor], index: torch.Tensor,
     rkp, joints, tilt = data["robot_keypoints"][index], data["joints"][index], data["tilt"][index]
     z_h = net.encode_human(bones)
     z_r = net.encode_robot(rkp)
-    j_rec, t_rec, k_rec = net.decode(z_r)
-    l2 = reconstruction(k_rec, rkp, c.length_unit_m) + c.joint_weight * (
-        ((j_rec - joints) ** 2).mean(-1).mean() + ((t_rec - tilt) ** 2).mean(-1).mean()
+    j_rec, t_rec, k_rec, s_rec = net.decode_with_saturation(z_r)
+    l2 = (
+        reconstruction(k_rec, rkp, c.length_unit_m)
+        + c.joint_weight * (((j_rec - joints) ** 2).mean(-1).mean() + ((t_rec - tilt) ** 2).mean(-1).mean())
+        + c.saturation_weight * s_rec
     )
-    j_ret, t_ret, k_ret = net.decode(z_h)
+    j_ret, t_ret, k_ret, s_ret = net.decode_with_saturation(z_h)
     if c.paired_reconstruction:
         l2 = (
             l2
             + reconstruction(k_ret, rkp, c.length_unit_m)
             + c.joint_weight * (((j_ret - joints) ** 2).mean(-1).mean() + ((t_ret - tilt) ** 2).mean(-1).mean())
+            + c.saturation_weight * s_ret
         )
     l3 = latent_consistency(z_h, net.encode_robot(k_ret))
 
