@@ -24,10 +24,9 @@ replay:
   - "models/motions/eight/*.npz"
   - "models/motions/eight_net/*.npz"
 
-# The recipes (under systems/) whose env (rewards, domain randomisation, physics), PPO and distillation settings the
-# fine-tune uses, so the adapted policy trains as the committed one did; their clips, envs and run folders are
-# replaced by the ones above and below.
-teacher_recipe: training/teacher.yaml
+# The teacher fine-tunes under the env (rewards, domain randomisation, physics) and PPO settings its own checkpoint
+# records, so it keeps the objective it was trained for; the student's distillation settings are this recipe's (under
+# systems/). Their clips, envs and run folders are replaced by the ones above and below.
 student_recipe: training/student.yaml
 teacher_envs: 1024
 student_envs: 256

@@ -276,6 +276,24 @@ def test_a_third_run_goes_on_from_the_adapted_student(learned, tmp_path, capsys)
     assert Path(student.distill.teacher_checkpoint) == out / "learn" / "teacher" / "latest.pt"
 
 
+
+def test_the_teacher_fine_tunes_under_the_objective_its_checkpoint_records(learned, tmp_path):
+    """The fine-tune's rewards, randomisation and PPO settings are the ones the base teacher trained with (its
+    checkpoint's), not the generalist's recipe (whose feet terms are 2.5x the committed teacher's); only the clips, the
+    envs and the run folder are the learn's."""
+    from vpa_drake.paths import systems_dir
+    from vpa_drake.rl.config import load_config, to_dict
+
+    out, command = copy_of_learn(learned, tmp_path)
+    teacher = learner_of(out, command)._train_config("teacher")
+    base = json.loads(load_torch(models_dir() / "policy/checkpoints/teacher_latest.pt", "teacher checkpoint")["config"])
+    plain = json.loads(json.dumps(to_dict(teacher)))
+    for key in ("physics", "randomization", "sampling", "reward_weights", "reward_scales", "terminations"):
+        assert plain["env"][key] == base["env"][key], key
+    assert plain["ppo"] == base["ppo"]
+    assert teacher.env.reward_weights != load_config(systems_dir() / "training" / "teacher.yaml").env.reward_weights
+    assert Path(teacher.run_dir) == out / "learn" / "teacher"
+
 def test_a_learn_stopped_between_its_last_round_and_its_report_finishes_on_resume(learned, tmp_path, capsys):
     """The final status is saved with the report, not before it: once the rounds are done (here, the budget spent)
     the state on disk is still a learn to resume, so a signal before the report leaves one that --resume finishes

@@ -65,7 +65,6 @@ class LearnConfig:
     clip_share: float = 0.5
     replay_share: float = 0.25
     replay: tuple[str, ...] = ("models/motions/eight/*.npz", "models/motions/eight_net/*.npz")
-    teacher_recipe: str = "training/teacher.yaml"
     student_recipe: str = "training/student.yaml"
     teacher_envs: int = 1024
     student_envs: int = 256
@@ -315,12 +314,23 @@ class Learner:
     def _round_dir(self, k: int | None = None) -> Path:
         return self.work / "student" / f"round_{self.state.rounds + 1 if k is None else k:03d}"
 
+    def _teacher_config(self):
+        """The TrainConfig the teacher under fine-tuning trained with (its checkpoint's: rewards, randomisation,
+        physics, PPO), so that the fine-tune changes its data, not its objective: the committed teacher (t7) trained
+        under other reward weights than the generalist's recipe, and a learn under that recipe made it trade
+        tracking for the feet terms."""
+        from vpa_drake.rl.config import TrainConfig, from_dict
+        from vpa_drake.rl.train import load_checkpoint
+
+        path = self.work / "teacher" / "latest.pt"
+        return from_dict(TrainConfig, json.loads(load_checkpoint(path)["config"]), str(path))
+
     def _train_config(self, kind: str):
         """The round's TrainConfig: the recipe's env, PPO and distillation; this learn's clips, shares and runs."""
         from vpa_drake.rl.config import load_config
 
         s, cfg = self.state, self.cfg
-        recipe = load_config(systems_dir() / cfg.teacher_recipe)
+        recipe = self._teacher_config()
         env = recipe.env
         clip_pattern = glob.escape(str((self.work / "clips").resolve())) + "/*.npz"
         shares = {clip_pattern: cfg.clip_share}
