@@ -276,7 +276,6 @@ def test_a_third_run_goes_on_from_the_adapted_student(learned, tmp_path, capsys)
     assert Path(student.distill.teacher_checkpoint) == out / "learn" / "teacher" / "latest.pt"
 
 
-
 def test_the_teacher_fine_tunes_under_the_objective_its_checkpoint_records(learned, tmp_path):
     """The fine-tune's rewards, randomisation and PPO settings are the ones the base teacher trained with (its
     checkpoint's), not the generalist's recipe (whose feet terms are 2.5x the committed teacher's); only the clips, the
@@ -293,6 +292,7 @@ def test_the_teacher_fine_tunes_under_the_objective_its_checkpoint_records(learn
     assert plain["ppo"] == base["ppo"]
     assert teacher.env.reward_weights != load_config(systems_dir() / "training" / "teacher.yaml").env.reward_weights
     assert Path(teacher.run_dir) == out / "learn" / "teacher"
+
 
 def test_a_learn_stopped_between_its_last_round_and_its_report_finishes_on_resume(learned, tmp_path, capsys):
     """The final status is saved with the report, not before it: once the rounds are done (here, the budget spent)

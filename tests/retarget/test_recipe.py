@@ -43,7 +43,6 @@ def test_the_committed_recipe_is_the_committed_networks():
     assert sorted(generated) == sorted(c for c in clips if c.split("/")[0] in ("eight", "trials"))
 
 
-
 def test_the_h1_recipe_is_the_g1_recipe_for_the_h1_with_unsaturated_outputs():
     """retargeter_h1.yaml refines the G1's: the robot and the saturation penalty differ, nothing else."""
     g1 = load_retargeter_recipe()
@@ -51,6 +50,7 @@ def test_the_h1_recipe_is_the_g1_recipe_for_the_h1_with_unsaturated_outputs():
     assert (h1.robot, h1.train.net.saturation_weight, g1.train.net.saturation_weight) == ("h1", 1.0, 0.0)
     net = dataclasses.replace(h1.train.net, saturation_weight=0.0)
     assert dataclasses.replace(h1, robot="g1", train=dataclasses.replace(h1.train, net=net)) == g1
+
 
 @pytest.mark.parametrize(
     ("text", "key"),
