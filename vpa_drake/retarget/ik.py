@@ -33,6 +33,7 @@ from tqdm import tqdm
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
+from vpa_drake.retarget.clearance import keep_arms_clear
 from vpa_drake.retarget.feet import SIDES, FootMetrics, foot_metrics, sole_spheres
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.retarget.newton import solve_newton
@@ -359,7 +360,8 @@ class IKRetargeter:
         return qpos
 
     def retarget(self, motion: HumanMotion, *, progress: bool = False) -> tuple[RobotMotion, IKReport]:
-        """Retarget a whole motion (resampled to config.fps first); failed frames are listed in the report."""
+        """Retarget a whole motion (resampled to config.fps first), its arms kept off the body (retarget/clearance.py);
+        failed frames are listed in the report."""
         c = self.config
         if c.fps is not None:
             motion = motion.resample(c.fps)
@@ -392,6 +394,7 @@ class IKRetargeter:
         failed = tuple(int(i) for i in np.flatnonzero(~ok))
         note = f" ({len(failed)} failed frames interpolated)" if failed else ""
         out = RobotMotion.from_qpos(qpos, motion.fps, source=f"ik retarget of {motion.source}{note}", robot=self.spec)
+        out = keep_arms_clear(out)
         report = IKReport(T, motion.fps, failed, ms, targets.scale, foot_metrics(out.qpos, targets.stance, self.spec))
         return out, report
 

@@ -243,7 +243,9 @@ class NetRetargeter:
     def retarget(self, motion: HumanMotion, *, fps: float | None = G1.control_rate_hz) -> RobotMotion:
         """Retarget a motion: joints and pelvis tilt from the network, root position (scaled, on the ground) and
         heading from the human, as in the IK retargeter's targets; a root below ground is lifted, and moved in xy
-        so that the feet in stance (the human's, `contact.HUMAN_FOOT`) do not slide (`feet.pin_stance_feet`)."""
+        so that the feet in stance (the human's, `contact.HUMAN_FOOT`) do not slide (`feet.pin_stance_feet`); the arms
+        kept off the body (retarget/clearance.py)."""
+        from vpa_drake.retarget.clearance import keep_arms_clear
         from vpa_drake.retarget.feet import pin_stance_feet, sole_heights
         from vpa_drake.retarget.targets import make_targets
 
@@ -260,7 +262,8 @@ class NetRetargeter:
         qpos[:, spec.qpos_joints] = joints
         qpos[:, 2] += np.maximum(0.0, -sole_heights(qpos, spec).min(axis=(1, 2)))
         qpos = pin_stance_feet(qpos, targets.stance, spec)
-        return RobotMotion.from_qpos(qpos, motion.fps, source=f"net retarget of {motion.source}", robot=spec)
+        out = RobotMotion.from_qpos(qpos, motion.fps, source=f"net retarget of {motion.source}", robot=spec)
+        return keep_arms_clear(out)
 
 
 def with_limb_stage(net: RetargetNet, stage: LimbStageConfig = LIMB_STAGE) -> RetargetNet:
