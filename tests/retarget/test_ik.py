@@ -88,17 +88,3 @@ def test_h1_ik_respects_its_limits_and_the_ground_and_follows_its_targets(walk):
     err = np.linalg.norm(motion.keypoints - make_targets(short, spec=H1).keypoints, axis=-1)
     assert err.mean() < 0.04  # fewer joints than the G1 (no wrist, ankle roll or waist roll / pitch)
     assert report.feet.slide_mm_per_frame_max < 1.0
-
-
-def test_a_turning_walkers_stance_feet_keep_their_heading(shared_data):
-    """CMU 131_02 (start, walk, turn, stop): with the swing foot's heading weight in stance the feet pivoted about
-    their pinned sole centres, the toe and heel spheres sweeping 17 mm at the 95th percentile (34 mm at most) per
-    stance; the stance heading weight holds them (5 mm)."""
-    from vpa_drake.pose.bvh import read_bvh
-    from vpa_drake.retarget.feet import stance_drift_mm
-
-    human = read_bvh(shared_data / "mocap/bvh/131_02.bvh")
-    motion, report = IKRetargeter().retarget(human)
-    drift = stance_drift_mm(motion.qpos, motion.fps)
-    assert not report.failed_frames and len(drift) > 10
-    assert np.percentile(drift, 95) <= 10.0

@@ -63,9 +63,7 @@ class IKConfig:
         pelvis_weight: Extra position weight on the pelvis (the root trajectory).
         direction_weight: Limb bone-direction cost weight.
         orientation_weight: Pelvis and chest orientation cost weight.
-        foot_heading_weight: Foot forward-direction (yaw) cost weight of a swinging foot.
-        stance_heading_weight: The same for a foot in stance, which keeps the heading it landed with (targets.py):
-            with the swing weight a turning person's stance foot pivots about its pinned sole centre.
+        foot_heading_weight: Foot forward-direction (yaw) cost weight.
         foot_flat_weight: Stance foot sole-parallel-to-ground cost weight.
         temporal_weight: Cost on the squared change of the configuration from the previous frame.
         ankle_temporal_weight: The same cost on the ankle joints: a swinging foot has no target but its heading,
@@ -90,7 +88,6 @@ class IKConfig:
     direction_weight: float = 5.0
     orientation_weight: float = 5.0
     foot_heading_weight: float = 1.0
-    stance_heading_weight: float = 20.0
     foot_flat_weight: float = 5.0
     temporal_weight: float = 0.05
     ankle_temporal_weight: float = 1.0
@@ -208,7 +205,6 @@ class IKRetargeter:
         """Frame t's tracking-term targets (m, 3) and square-root weights (m,), in the order of `_layout`."""
         c = self.config
         stance = targets.stance[t].astype(float)
-        heading = np.where(targets.stance[t], c.stance_heading_weight, c.foot_heading_weight)
         orient = [_rotation(targets.frames[name][t]).matrix().T for name in self.spec.oriented_bodies]
         feet = [v for k in range(2) for v in (targets.foot_forward[t, k], np.array([0.0, 0.0, 1.0]))]
         goal = np.concatenate([targets.keypoints[t], targets.bone_dirs[t], *orient, feet])
@@ -220,9 +216,9 @@ class IKRetargeter:
                 np.full(3 * len(self.spec.oriented_bodies), np.sqrt(c.orientation_weight / 2)),
                 np.sqrt(
                     [
-                        heading[0],
+                        c.foot_heading_weight,
                         c.foot_flat_weight * stance[0],  # flat: stance feet only
-                        heading[1],
+                        c.foot_heading_weight,
                         c.foot_flat_weight * stance[1],
                     ]
                 ),
