@@ -12,6 +12,7 @@ import numpy as np
 from vpa_drake.contact import ROBOT_SOLE, SIDES, kinematic_stance, lowest_point_motion, stance_phases
 from vpa_drake.paths import models_dir
 from vpa_drake.robots import G1, RobotSpec
+from vpa_drake.robots.spec import QPOS_ROOT_QUAT
 
 
 @dataclass(frozen=True)
@@ -72,19 +73,42 @@ def reference_stance(qpos: np.ndarray, fps: float, spec: RobotSpec = G1) -> np.n
 
 
 def pin_stance_feet(qpos: np.ndarray, stance: np.ndarray, spec: RobotSpec = G1) -> np.ndarray:
-    """qpos (T, 7 + J) with the root moved in xy so that the ground-contact points of the feet in `stance` (T, 2) stay
-    put: frame by frame, the mean horizontal slide of those that are also on the ground (lowest point within
-    `contact.ROBOT_SOLE`'s height; the G1's shorter foot leaves the ground before a human's toe does) is taken off
-    the whole robot (holosoma's anti-skate, as a translation). The body then moves as far as its stance feet carry
-    it; poses and heights are unchanged."""
-    height, moves = lowest_point_motion(sole_sphere_centres(qpos, spec))
+    """qpos (T, 7 + J) with the whole robot moved on the ground plane so that the ground-contact points of the feet
+    in `stance` (T, 2) stay put, frame by frame (holosoma's anti-skate): of the feet that are also on the ground
+    (lowest point within `contact.ROBOT_SOLE`'s height; the G1's shorter foot leaves the ground before a human's toe
+    does), one is held by a translation, two by the turn about the vertical and the translation that hold both best
+    (least squares; with a translation alone the two feet of a double support slid 13-63 mm apart on the shared
+    mocap). The body then moves as far as its stance feet carry it; poses and heights are unchanged."""
+    centres = sole_sphere_centres(qpos, spec)  # (T, 2, S, 3)
+    height, _ = lowest_point_motion(centres)
+    lowest = centres[..., 2].argmin(axis=2)  # (T, 2)
     planted = stance & (height < ROBOT_SOLE.height_m)
-    held = planted[1:] & planted[:-1]  # planted in both frames of a step
-    count = held.sum(axis=1, keepdims=True)
-    slide = (moves[1:] * held[..., None]).sum(axis=1) / np.maximum(count, 1)  # (T - 1, 2)
     out = np.array(qpos, dtype=np.float64, copy=True)
-    out[1:, :2] -= np.cumsum(slide, axis=0)
+    turn, shift = 0.0, np.zeros(2)  # the correction so far: x -> R(turn) x + shift on the ground plane
+    for t in range(1, len(qpos)):
+        held = np.flatnonzero(planted[t] & planted[t - 1])  # planted in both frames of the step
+        if len(held):
+            now = centres[t, held, lowest[t, held], :2]  # the same spheres, this frame and the last
+            goal = centres[t - 1, held, lowest[t, held], :2] @ _turn(turn).T + shift  # where the last frame put them
+            if len(held) == 2:
+                a, b = now - now.mean(axis=0), goal - goal.mean(axis=0)
+                turn = float(np.arctan2((a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]).sum(), (a * b).sum()))
+            shift = goal.mean(axis=0) - now.mean(axis=0) @ _turn(turn).T
+        out[t, :2] = qpos[t, :2] @ _turn(turn).T + shift
+        out[t, QPOS_ROOT_QUAT] = _yawed(qpos[t, QPOS_ROOT_QUAT], turn)
     return out
+
+
+def _turn(angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s], [s, c]])
+
+
+def _yawed(quat_wxyz: np.ndarray, angle: float) -> np.ndarray:
+    """Rz(angle) * q (wxyz)."""
+    w, z = np.cos(angle / 2), np.sin(angle / 2)
+    q0, q1, q2, q3 = quat_wxyz
+    return np.array([w * q0 - z * q3, w * q1 - z * q2, w * q2 + z * q1, w * q3 + z * q0])
 
 
 def stance_drift_mm(qpos: np.ndarray, fps: float, spec: RobotSpec = G1) -> np.ndarray:
