@@ -358,16 +358,32 @@ def test_another_clip_in_the_same_folder_is_refused(learned, tmp_path, capsys):
     assert "another clip" in capsys.readouterr().err
 
 
+def unpaired_base(folder: Path) -> Path:
+    """The committed student beside a teacher checkpoint that is not the committed teacher's (one weight moved): the
+    student was not distilled from it."""
+    import torch
+
+    (folder / "checkpoints").mkdir(parents=True)
+    for name in ("student.onnx", "student.json", "teacher.onnx", "teacher.json", "checkpoints/student_latest.pt"):
+        shutil.copyfile(models_dir() / "policy" / name, folder / name)
+    teacher = load_torch(models_dir() / "policy/checkpoints/teacher_latest.pt", "teacher checkpoint")
+    teacher["alg"]["actor_state_dict"]["mlp.0.bias"][0] += 1.0
+    torch.save(teacher, folder / "checkpoints/teacher_latest.pt")
+    return folder / "student.onnx"
+
+
 def test_bad_input_gets_one_line_errors_before_any_work(tmp_path, capsys):
     from sim.test_policy_system import write_policy
 
     clip, out = short_clip(tmp_path, "pipe_carry", 1.2), tmp_path / "out"
     no_checkpoints = write_policy(tmp_path / "p" / "student.onnx")
+    other_teacher = unpaired_base(tmp_path / "unpaired")
     cases = [
         (["learn", str(tmp_path / "none.bvh")], "none.bvh"),
         (["learn", str(clip), "--budget-min", "0"], "--budget-min"),
         (["learn", str(clip), "--budget-min", "nan"], "--budget-min"),
         (["learn", str(clip), "--policy", no_checkpoints], "checkpoints"),
+        (["learn", str(clip), "--policy", str(other_teacher)], "does not hold the policy"),
         (["learn", str(clip), "--gate", str(tmp_path / "none.yaml")], "none.yaml"),
         (["run", str(clip), "--budget-min", "3"], "--learn"),
         (["run", str(clip), "--learn", "--simulators", "mujoco,drake"], "--simulators"),

@@ -50,8 +50,9 @@ STATE_FORMAT = "vpa-drake-learn/1"
 MAX_BUDGET_MIN = 24 * 60.0
 # Checkpoints beside a policy file that `vpa learn` can fine-tune: <policy dir>/checkpoints/<kind>_latest.pt.
 CHECKPOINTS = "checkpoints"
-# The adapted student in the output folder.
+# The adapted student in the output folder, and beside it the teacher it was distilled from.
 POLICY = Path("policy/student.onnx")
+TEACHER_POLICY = "teacher.onnx"
 
 
 @dataclass(frozen=True)
@@ -154,36 +155,49 @@ def content_hash(path: Path) -> str:
 
 
 def base_checkpoints(policy: Path) -> dict[str, Path]:
-    """The teacher and student training checkpoints a policy file is fine-tuned from: <dir>/checkpoints/, checked to
-    hold that policy (the student checkpoint's network computes what the file computes)."""
-    import torch
-
+    """The teacher and student training checkpoints a student policy file is fine-tuned from: <dir>/checkpoints/,
+    checked to be its pair: the student checkpoint computes what the file computes, and the teacher checkpoint what
+    the teacher it was distilled from (`teacher.onnx` beside it) computes. A fine-tune from another teacher would
+    distil the student toward that teacher's tracking, not adapt its own."""
     from vpa_drake.rl.export import load_policy
-    from vpa_drake.rl.models import exported_policy
     from vpa_drake.rl.train import load_checkpoint
 
     paths = {kind: policy.parent / CHECKPOINTS / f"{kind}_latest.pt" for kind in ("teacher", "student")}
-    missing = [str(p) for p in paths.values() if not p.is_file()]
+    teacher_policy = policy.parent / TEACHER_POLICY
+    missing = [str(p) for p in (*paths.values(), teacher_policy) if not p.is_file()]
     if missing:
         raise InputError(
-            f"cannot learn from {policy}: its training checkpoints are missing ({', '.join(missing)}); "
+            f"cannot learn from {policy}: its teacher or training checkpoints are missing ({', '.join(missing)}); "
             "vpa learn fine-tunes a policy's teacher and student"
         )
     loaded = load_policy(policy)
     if loaded.meta.get("kind") != "student":
         raise InputError(f"cannot learn from {policy}: it is a {loaded.meta.get('kind')} policy, not a student")
     for kind, path in paths.items():
-        if load_checkpoint(path).get("kind") != kind:
+        checkpoint = load_checkpoint(path)
+        if checkpoint.get("kind") != kind:
             raise InputError(f"{path}: not a {kind} checkpoint")
-    state = load_checkpoint(paths["student"])["alg"]["student_state_dict"]
-    module = exported_policy(
-        "student", {k: v for k, v in state.items() if k.startswith(("latent.", "mlp."))}, paths["student"]
-    )
-    probe = torch.randn(16, sum(loaded.meta["input_sizes"]), generator=torch.Generator().manual_seed(0))
-    with torch.inference_mode():
-        if (module(probe) - loaded(probe)).abs().max() > 1e-4:
-            raise InputError(f"{paths['student']} does not hold the policy {policy} (their outputs differ)")
+        file = policy if kind == "student" else teacher_policy
+        _check_holds(checkpoint, kind, path, loaded if kind == "student" else load_policy(file), file)
     return paths
+
+
+# Where each kind's policy network lies in its training checkpoint's algorithm state.
+POLICY_STATE = {"teacher": "actor_state_dict", "student": "student_state_dict"}
+
+
+def _check_holds(checkpoint: dict, kind: str, path: Path, policy, file: Path) -> None:
+    """InputError unless the checkpoint's policy network computes what the loaded policy file computes."""
+    import torch
+
+    from vpa_drake.rl.models import exported_policy
+
+    state = checkpoint["alg"][POLICY_STATE[kind]]
+    module = exported_policy(kind, {k: v for k, v in state.items() if k.startswith(("latent.", "mlp."))}, path)
+    probe = torch.randn(16, sum(policy.meta["input_sizes"]), generator=torch.Generator().manual_seed(0))
+    with torch.inference_mode():
+        if (module(probe) - policy(probe)).abs().max() > 1e-4:
+            raise InputError(f"{path} does not hold the policy {file} (their outputs differ)")
 
 
 class Learner:
@@ -674,6 +688,11 @@ def _finish(output: Path, state: LearnState, gate: Gate, console: Console) -> di
         with staged_dir(output / POLICY.parent) as stage:  # the policy and its checkpoints appear at once
             (stage / CHECKPOINTS).mkdir()
             shutil.copyfile(output / "learn" / "teacher" / "latest.pt", stage / CHECKPOINTS / "teacher_latest.pt")
+            for suffix in (".onnx", ".json"):  # the teacher the student was distilled from (exported with latest.pt)
+                shutil.copyfile(
+                    output / "learn" / "teacher" / f"teacher_policy{suffix}",
+                    stage / Path(TEACHER_POLICY).with_suffix(suffix),
+                )
             shutil.copyfile((output / last["policy"]).parent / "latest.pt", stage / CHECKPOINTS / "student_latest.pt")
             relabel_policy(output / last["policy"], stage / POLICY.name, training=learn_metadata(state, last, gate))
     report = learn_report(state, gate, policy=None if last is None else str(POLICY))
