@@ -1,9 +1,9 @@
 # Every training stage of the committed policies, oldest first (vpa_drake/rl/stages.py; `vpa train stages` lists
 # them and prints the commands that replay one). Each stage resumed the one it names in `start`; its end checkpoint
 # is `git show COMMIT:models/policy/checkpoints/<kind>_latest.pt` (the config inside it is what actually ran), and
-# `recipe` is the training YAML at that commit (t6 and t7 both branch from t5; the tree's checkpoint is t7's, t6's is
-# at its commit). The stages up to t5 and s7 trained on the peer's G1 retargeting of
-# OMOMO subject 3's box carry beside the eight actions: that clip's source is held out since the split
+# `recipe` is the training YAML at that commit (t6 and t7 both branch from t5; the tree's checkpoint is t5's,
+# converted: t5_converted; t6's and t7's are at their commits). The stages up to t5 and s7 trained on the peer's G1
+# retargeting of OMOMO subject 3's box carry beside the eight actions: that clip's source is held out since the split
 # (models/library/split.yaml), so on it no policy of this file is unseen.
 policies:
   - policy: policy/teacher.onnx
@@ -163,3 +163,14 @@ policies:
           in Drake at 8,652, tracking 36-108 mm), then keypoint tracking 6, feet slip -4, landing -4; at 8,982 7/8 in
           Drake (over_shoulder_carry's arm 0.10 s in the trunk) at 53-90 mm, 1/8 in MuJoCo (stance slip 20-77 mm);
           training's keypoint error flat at 0.089 m from 8,900 to 9,127
+      - name: t5_converted
+        kind: teacher
+        recipe: teacher.yaml
+        start: t5_wide
+        first_iteration: 8344
+        last_iteration: 8344
+        samples: 72333312
+        commit: 61b551e
+        about: >-
+          no training: t5's checkpoint with its config in today's keys and t5's objective (models/policy/README.md),
+          the committed teacher.onnx's state again, so that vpa learn fine-tunes the committed student's own teacher
