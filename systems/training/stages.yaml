@@ -170,7 +170,7 @@ policies:
         first_iteration: 8344
         last_iteration: 8344
         samples: 72333312
-        commit: 61b551e
+        commit: eb29056
         about: >-
           no training: t5's checkpoint with its config in today's keys and t5's objective (models/policy/README.md),
           the committed teacher.onnx's state again, so that vpa learn fine-tunes the committed student's own teacher
