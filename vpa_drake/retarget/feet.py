@@ -81,34 +81,40 @@ def pin_stance_feet(qpos: np.ndarray, stance: np.ndarray, spec: RobotSpec = G1) 
     mocap). The body then moves as far as its stance feet carry it; poses and heights are unchanged."""
     centres = sole_sphere_centres(qpos, spec)  # (T, 2, S, 3)
     height, _ = lowest_point_motion(centres)
-    lowest = centres[..., 2].argmin(axis=2)  # (T, 2)
+    lowest = centres[..., 2].argmin(axis=2)[1:, :, None, None]  # (T - 1, 2, 1, 1): the sphere on the ground now
     planted = stance & (height < ROBOT_SOLE.height_m)
+    held = (planted[1:] & planted[:-1]).astype(float)[..., None]  # (T - 1, 2, 1): planted in both frames of a step
+    count = held.sum(axis=1)  # (T - 1, 1)
+    now = np.take_along_axis(centres[1:, ..., :2], lowest, axis=2)[:, :, 0]  # (T - 1, 2, 2)
+    before = np.take_along_axis(centres[:-1, ..., :2], lowest, axis=2)[:, :, 0]  # the same spheres, the last frame
+    now_mean = (now * held).sum(axis=1) / np.maximum(count, 1)
+    before_mean = (before * held).sum(axis=1) / np.maximum(count, 1)
+    # The correction x -> R(turn) x + shift: a step's turn is the least-squares turn from `now` to `before` (two held
+    # feet; none for one), whatever the correction so far, so the turns add up; then each step's shift keeps the held
+    # points' mean where the last frame's correction put it.
+    a, b = (now - now_mean[:, None]) * held, (before - before_mean[:, None]) * held
+    cross, dot = (a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]).sum(axis=1), (a * b).sum(axis=(1, 2))
+    step_turn = np.where(count[:, 0] == 2, np.arctan2(cross, dot), 0.0)
+    turn = np.concatenate([[0.0], np.cumsum(step_turn)])  # (T,)
+    step_shift = _rotate(before_mean, turn[:-1]) - _rotate(now_mean, turn[1:])
+    shift = np.concatenate([np.zeros((1, 2)), np.cumsum(step_shift * (count > 0), axis=0)])
     out = np.array(qpos, dtype=np.float64, copy=True)
-    turn, shift = 0.0, np.zeros(2)  # the correction so far: x -> R(turn) x + shift on the ground plane
-    for t in range(1, len(qpos)):
-        held = np.flatnonzero(planted[t] & planted[t - 1])  # planted in both frames of the step
-        if len(held):
-            now = centres[t, held, lowest[t, held], :2]  # the same spheres, this frame and the last
-            goal = centres[t - 1, held, lowest[t, held], :2] @ _turn(turn).T + shift  # where the last frame put them
-            if len(held) == 2:
-                a, b = now - now.mean(axis=0), goal - goal.mean(axis=0)
-                turn = float(np.arctan2((a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]).sum(), (a * b).sum()))
-            shift = goal.mean(axis=0) - now.mean(axis=0) @ _turn(turn).T
-        out[t, :2] = qpos[t, :2] @ _turn(turn).T + shift
-        out[t, QPOS_ROOT_QUAT] = _yawed(qpos[t, QPOS_ROOT_QUAT], turn)
+    out[:, :2] = _rotate(out[:, :2], turn) + shift
+    out[:, QPOS_ROOT_QUAT] = _yawed(out[:, QPOS_ROOT_QUAT], turn)
     return out
 
 
-def _turn(angle: float) -> np.ndarray:
+def _rotate(xy: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Points (N, 2) turned by `angle` (N,) about the origin."""
     c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s], [s, c]])
+    return np.stack([c * xy[:, 0] - s * xy[:, 1], s * xy[:, 0] + c * xy[:, 1]], axis=1)
 
 
-def _yawed(quat_wxyz: np.ndarray, angle: float) -> np.ndarray:
-    """Rz(angle) * q (wxyz)."""
+def _yawed(quat_wxyz: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Rz(angle) * q (wxyz), per row (N, 4), (N,)."""
     w, z = np.cos(angle / 2), np.sin(angle / 2)
-    q0, q1, q2, q3 = quat_wxyz
-    return np.array([w * q0 - z * q3, w * q1 - z * q2, w * q2 + z * q1, w * q3 + z * q0])
+    q0, q1, q2, q3 = quat_wxyz.T
+    return np.stack([w * q0 - z * q3, w * q1 - z * q2, w * q2 + z * q1, w * q3 + z * q0], axis=1)
 
 
 def stance_drift_mm(qpos: np.ndarray, fps: float, spec: RobotSpec = G1) -> np.ndarray:
