@@ -177,8 +177,7 @@ def base_checkpoints(policy: Path) -> dict[str, Path]:
         checkpoint = load_checkpoint(path)
         if checkpoint.get("kind") != kind:
             raise InputError(f"{path}: not a {kind} checkpoint")
-        file = policy if kind == "student" else teacher_policy
-        _check_holds(checkpoint, kind, path, loaded if kind == "student" else load_policy(file), file)
+        _check_holds(checkpoint, kind, path, policy if kind == "student" else teacher_policy)
     return paths
 
 
@@ -186,11 +185,15 @@ def base_checkpoints(policy: Path) -> dict[str, Path]:
 POLICY_STATE = {"teacher": "actor_state_dict", "student": "student_state_dict"}
 
 
-def _check_holds(checkpoint: dict, kind: str, path: Path, policy, file: Path) -> None:
-    """InputError unless the checkpoint's policy network computes what the loaded policy file computes."""
+def _check_holds(checkpoint: dict, kind: str, path: Path, file: Path) -> None:
+    """InputError unless the checkpoint (at `path`) holds a policy network that computes what the policy file
+    computes."""
     import torch
 
+    from vpa_drake.rl.export import load_policy
     from vpa_drake.rl.models import exported_policy
+
+    policy = load_policy(file)
 
     state = checkpoint["alg"][POLICY_STATE[kind]]
     module = exported_policy(kind, {k: v for k, v in state.items() if k.startswith(("latent.", "mlp."))}, path)
@@ -330,9 +333,9 @@ class Learner:
 
     def _teacher_config(self):
         """The TrainConfig the teacher under fine-tuning trained with (its checkpoint's: rewards, randomisation,
-        physics, PPO), so that the fine-tune changes its data, not its objective: the committed teacher (t7) trained
-        under other reward weights than the generalist's recipe, and a learn under that recipe made it trade
-        tracking for the feet terms."""
+        physics, PPO), so that the fine-tune changes its data, not its objective: a learn under the generalist's recipe
+        (teacher.yaml, other reward weights than the teacher's own) made the teacher trade tracking for the feet
+        terms."""
         from vpa_drake.rl.config import TrainConfig, from_dict
         from vpa_drake.rl.train import load_checkpoint
 

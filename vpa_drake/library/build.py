@@ -121,7 +121,7 @@ def build_library(
     """Build (or resume building) the library in `output`; returns the manifest."""
     from vpa_drake.library.checks import CHECKS_VERSION, check_clip
     from vpa_drake.retarget.ik import IK_VERSION, IKConfig, IKRetargeter
-    from vpa_drake.sim.self_collision import SelfCollisionChecker
+    from vpa_drake.sim.self_collision import checker as self_collision
 
     sources = plan_sources(config)
     output = Path(output)
@@ -133,7 +133,7 @@ def build_library(
     ik_config = IKConfig(fps=config.fps)
     ik = IKRetargeter(ik_config)
     retargeter = f"ik {IK_VERSION} {ik_config}"
-    checker = SelfCollisionChecker()
+    checker = self_collision()  # the one the retargeters use (built once)
     skipped: dict[str, str] = manifest.setdefault("skipped", {})
     stale = [e for e in clips.values() if e.get("checks_version") != CHECKS_VERSION]
     for entry in tqdm(stale, desc="re-check", unit="clip", disable=not progress or not stale):

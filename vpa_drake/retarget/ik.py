@@ -49,7 +49,7 @@ from vpa_drake.sim.plant import parse_robot, qpos_to_drake_order
 
 # Bumped when the retargeter's output changes for the same config (a library rebuilt by another version redoes its
 # clips).
-IK_VERSION = 2
+IK_VERSION = 3  # 3: the arm clearance (retarget/clearance.py)
 SOLVERS = ("newton", "snopt")
 
 

@@ -32,14 +32,14 @@ class SelfCollisionChecker:
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
         model = parse_robot(plant, spec)
         plant.Finalize()
-        arm_ids = _geometries(plant, scene_graph, model, spec.self_collision_arms)
-        arms, body = GeometrySet(arm_ids), GeometrySet(_geometries(plant, scene_graph, model, spec.self_collision_body))
         # each arm geometry's side (SIDES order), by the name of the body it is on
         self._side = {
             g: k
             for k, side in enumerate(SIDES)
             for g in _geometries(plant, scene_graph, model, [b for b in spec.self_collision_arms if b.startswith(side)])
         }
+        arms = GeometrySet(list(self._side))
+        body = GeometrySet(_geometries(plant, scene_graph, model, spec.self_collision_body))
         everything = GeometrySet(
             _geometries(plant, scene_graph, model, [plant.get_body(b).name() for b in plant.GetBodyIndices(model)])
         )
