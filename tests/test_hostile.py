@@ -550,6 +550,7 @@ def test_yaml_alias_bomb_as_checkpoint_every_s_is_refused_at_once(tmp_path):
         ("mujoco:\n  time_step: 0.0", "mujoco.time_step"),
         ("mujoco:\n  time_step: -0.005", "mujoco.time_step"),
         ("mujoco:\n  time_step: 0.003", "does not divide"),
+        ("mujoco:\n  contact_time_constant_s: 0.005", "mujoco.contact_time_constant_s"),
         ("drop_height_m: 1.0e9", "drop_height_m"),
         ("random_seed: -1", "random_seed"),
         ("push:\n  force_n: .inf", "push.force_n"),

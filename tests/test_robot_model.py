@@ -134,6 +134,30 @@ def test_default_pose_soles_touch_the_ground(spec, mj_model):
     assert np.allclose(bottoms, 0.0, atol=1e-3)
 
 
+def _standing_sole_sink_mm(spec, physics: MujocoPhysics) -> float:
+    """Deepest sole sphere (mm) after 2 s of the default pose held upright, free to settle vertically only."""
+    model = load_model(physics, spec=spec)
+    data = mujoco.MjData(model)
+    data.qpos[:] = spec.default_qpos()
+    data.ctrl[:] = data.qpos[7:]  # the PD holds the pose: no torque on the held joints
+    held = data.qpos.copy()
+    spheres = [g for g in range(model.ngeom) if "foot_contact" in (model.geom(g).name or "")]
+    for _ in range(int(2.0 / physics.time_step)):
+        mujoco.mj_step(model, data)
+        data.qpos[[0, 1, *range(3, model.nq)]] = held[[0, 1, *range(3, model.nq)]]
+        data.qvel[[0, 1, *range(3, model.nv)]] = 0.0
+    mujoco.mj_kinematics(model, data)
+    return max(model.geom_size[g][0] - data.geom_xpos[g][2] for g in spheres) * 1000
+
+
+def test_standing_soles_sink_under_a_millimetre(spec):
+    """The default contact is stiff enough that the soles stay on the floor as Drake's point contact holds them
+    (MuJoCo's own default time constant, 0.02 s, lets them sink further)."""
+    stiff = _standing_sole_sink_mm(spec, MujocoPhysics())
+    soft = _standing_sole_sink_mm(spec, MujocoPhysics(contact_time_constant_s=0.02))
+    assert 0.0 < stiff < 1.0 < soft
+
+
 def test_collision_is_primitive_and_only_against_the_floor(spec, mj_model):
     assert mj_model.nu == spec.num_joints and mj_model.nq == 7 + spec.num_joints
     assert mj_model.nmesh == 0

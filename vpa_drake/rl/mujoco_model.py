@@ -32,7 +32,8 @@ def load_model(
     edit: Callable[[mujoco.MjSpec], None] | None = None,
     spec: RobotSpec = G1,
 ) -> mujoco.MjModel:
-    """Load the robot's scene (models/<robot>/scene.xml) with the configured time step, friction and PD gain scales.
+    """Load the robot's scene (models/<robot>/scene.xml) with the configured time step, contact stiffness, friction
+    and PD gain scales.
 
     `edit`, if given, changes the model spec before compiling (e.g. adds sensors for the RL env).
     """
@@ -41,6 +42,7 @@ def load_model(
         edit(mj_spec)
     model = mj_spec.compile()
     model.opt.timestep = physics.time_step
+    model.geom_solref[:, 0] = physics.contact_time_constant_s  # a pair mixes its geoms' values: all alike
     control_substeps(physics, spec)
     model.geom_friction[:, 0] = friction  # MuJoCo takes the max of a pair: equal values mean `friction`
     check_joint_order(model, spec)

@@ -21,6 +21,11 @@ class MujocoPhysics:
 
     # Physics time step (s). Substeps per control step are derived: control period / time_step.
     time_step: float = 0.005
+    # Time constant of every contact (s, MuJoCo's solref[0], damping ratio 1). MuJoCo's default 0.02 lets the
+    # standing G1's sole spheres sink 1.8 mm and a loaded toe several more, so swing feet scuff the floor and
+    # stances merge where Drake's stiff point contact sees a lifted foot (issue #23); 0.01 sinks them 0.5 mm.
+    # MuJoCo clamps it to at least 2 time steps, so a smaller value is refused rather than silently changed.
+    contact_time_constant_s: float = 0.01
 
     def __post_init__(self) -> None:
         check_number(self.time_step, "mujoco.time_step", 0.0, robot.CONTROL_PERIOD_S, lo_open=True)
@@ -29,6 +34,7 @@ class MujocoPhysics:
             raise InputError(
                 f"mujoco.time_step: {self.time_step} s does not divide the control period {robot.CONTROL_PERIOD_S} s"
             )
+        check_number(self.contact_time_constant_s, "mujoco.contact_time_constant_s", 2 * self.time_step - 1e-12, 1.0)
 
 
 @dataclass
@@ -91,7 +97,7 @@ class Scenario:
                 raise InputError(f"scenario: {name} must be true or false, got {getattr(self, name)!r}")
         if not isinstance(self.mujoco, MujocoPhysics):
             raise InputError("scenario: mujoco must be a mapping of MuJoCo settings")
-        MujocoPhysics(self.mujoco.time_step)  # its own checks, also after dataclasses.replace
+        dataclasses.replace(self.mujoco)  # its own checks, also after dataclasses.replace
 
 
 # Every number of a scenario: (low, high, low excluded). Finite always; the bounds keep every count and rate a
