@@ -88,3 +88,35 @@ def test_h1_ik_respects_its_limits_and_the_ground_and_follows_its_targets(walk):
     err = np.linalg.norm(motion.keypoints - make_targets(short, spec=H1).keypoints, axis=-1)
     assert err.mean() < 0.04  # fewer joints than the G1 (no wrist, ankle roll or waist roll / pitch)
     assert report.feet.slide_mm_per_frame_max < 1.0
+
+
+def test_a_cached_ground_truth_from_another_ik_version_is_solved_again(solved, tmp_path):
+    """The retargeting network trains on cached IK solutions: one written by an older IK (or by hand) is not
+    reused, one written by this IK is."""
+    from dataclasses import replace
+
+    from vpa_drake.retarget.dataset import ground_truth
+    from vpa_drake.retarget.ik import IK_SOURCE, is_current_ik
+
+    short, motion, _ = solved
+    assert is_current_ik(motion) and motion.source.startswith(IK_SOURCE)
+    stale = replace(motion, qpos=motion.qpos.copy(), source="ik retarget of an older solver")
+    stale.qpos[:, 7:] = 0.0
+    stale.save(tmp_path / "clip.npz")
+    again = ground_truth("clip", short, tmp_path, motion.fps)
+    assert is_current_ik(again) and np.allclose(again.qpos, motion.qpos, atol=1e-6)
+    current = replace(stale, source=motion.source)  # this IK's stamp: kept as it is, not solved again
+    current.save(tmp_path / "clip.npz")
+    assert np.array_equal(ground_truth("clip", short, tmp_path, motion.fps).qpos, stale.qpos)
+
+
+def test_the_h1_shoulder_yaw_stays_where_the_keypoints_leave_it_free(shared_data):
+    """CMU 131_01: with a near-straight elbow the H1's hand and elbow keypoints do not fix its shoulder yaw, which
+    swept 248 deg (0.54 rad in one frame) before the spec's posture weight drew it toward the default pose."""
+    from vpa_drake.pose.bvh import read_bvh
+
+    motion, report = IKRetargeter(IKConfig(), H1).retarget(read_bvh(shared_data / "mocap/bvh/131_01.bvh"))
+    yaw = motion.qpos[:, H1.qpos_joints][:, [H1.joint_index[f"{s}_shoulder_yaw_joint"] for s in ("left", "right")]]
+    assert not report.failed_frames
+    assert np.degrees(np.ptp(yaw, axis=0)).max() < 90.0
+    assert np.abs(np.diff(yaw, axis=0)).max() < 0.25

@@ -49,7 +49,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--trial-subjects", type=NONNEGATIVE_COUNT, default=0, help="also this many sampled bodies per action"
     )
     p.add_argument("--fps", type=RETARGET_FPS, default=50.0)
-    p.add_argument("--skip-existing", action="store_true", help="keep clips whose output file exists")
+    p.add_argument(
+        "--skip-existing", action="store_true", help="keep the clips this version of the IK has solved"
+    )
     p.set_defaults(func=_retarget_all)
 
     p = subparsers.add_parser(
@@ -224,6 +226,14 @@ def _retarget(args: argparse.Namespace) -> int:
     return 0
 
 
+def _solved(path: Path, spec) -> bool:
+    """Whether `path` holds a RobotMotion that this version of the IK solved (`--skip-existing` keeps it)."""
+    from vpa_drake.retarget.ik import is_current_ik
+    from vpa_drake.retarget.motion import RobotMotion
+
+    return path.is_file() and is_current_ik(RobotMotion.load(path, spec))
+
+
 def _retarget_all(args: argparse.Namespace) -> int:
     import time
 
@@ -237,15 +247,16 @@ def _retarget_all(args: argparse.Namespace) -> int:
     from vpa_drake.validation import check_writable_dir
 
     check_writable_dir(args.output)
+    spec = get_robot(args.robot)
     loaders = action_clips(args.suite, args.seed) if args.suite else {}
     if args.suite and args.trial_subjects:
         loaders |= trial_clips(args.suite, args.trial_subjects, 1, args.seed)
     if not args.no_mocap:
         loaders |= mocap_clips(args.mocap)
     if args.skip_existing:
-        loaders = {k: v for k, v in loaders.items() if not (args.output / f"{k}.npz").is_file()}
+        loaders = {k: v for k, v in loaders.items() if not _solved(args.output / f"{k}.npz", spec)}
     motions, skipped = load_clips(loaders)
-    retargeter = IKRetargeter(IKConfig(fps=args.fps or None), get_robot(args.robot))
+    retargeter = IKRetargeter(IKConfig(fps=args.fps or None), spec)
     table = Table("clip", "frames", "ms/frame", "failed", "lowest sole mm", "stance slide mm/frame")
     reports = {}
     for name, human in motions.items():

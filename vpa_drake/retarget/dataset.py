@@ -54,20 +54,18 @@ class PairSet:
         return len(self.clip)
 
 
-def ground_truth(
-    name: str, human: HumanMotion, folder: Path, fps: float, retargeter=None, spec: RobotSpec = G1
-) -> RobotMotion:
-    """The robot's IK RobotMotion of a clip from `folder/<name>.npz`, solved (and saved there) if absent or stale."""
+def ground_truth(name: str, human: HumanMotion, folder: Path, fps: float, spec: RobotSpec = G1) -> RobotMotion:
+    """The robot's IK RobotMotion of a clip from `folder/<name>.npz`, solved (and saved there) if absent or stale
+    (another frame count or rate, or solved by another version of the IK)."""
+    from vpa_drake.retarget.ik import IKConfig, IKRetargeter, is_current_ik
+
     path = folder / f"{name}.npz"
     expected = human.resample(fps).num_frames
     if path.is_file():
         motion = RobotMotion.load(path, spec)
-        if motion.num_frames == expected and np.isclose(motion.fps, fps):
+        if is_current_ik(motion) and motion.num_frames == expected and np.isclose(motion.fps, fps):
             return motion
-    from vpa_drake.retarget.ik import IKConfig, IKRetargeter
-
-    retargeter = retargeter or IKRetargeter(IKConfig(fps=fps), spec)
-    motion, _ = retargeter.retarget(human, progress=True)
+    motion, _ = IKRetargeter(IKConfig(fps=fps), spec).retarget(human, progress=True)
     motion.save(path)
     return motion
 

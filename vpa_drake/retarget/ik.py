@@ -49,7 +49,16 @@ from vpa_drake.sim.plant import parse_robot, qpos_to_drake_order
 
 # Bumped when the retargeter's output changes for the same config (a library rebuilt by another version redoes its
 # clips).
-IK_VERSION = 3  # 3: the arm clearance (retarget/clearance.py)
+IK_VERSION = 4  # 3: the arm clearance (retarget/clearance.py); 4: the spec's posture weights (the H1's shoulder yaw)
+# How an IK RobotMotion's `source` begins (`is_current_ik`).
+IK_SOURCE = f"ik {IK_VERSION} retarget"
+
+
+def is_current_ik(motion: RobotMotion) -> bool:
+    """Whether `motion` was solved by this version of the IK: a cached ground truth from another is stale."""
+    return motion.source.startswith(IK_SOURCE)
+
+
 SOLVERS = ("newton", "snopt")
 
 
@@ -165,6 +174,8 @@ class IKRetargeter:
         ankles = [spec.qpos_joints.start + spec.joint_index[n] for n in spec.ankle_joints]
         self._temporal_weights = np.full(len(spec.qpos_names), config.temporal_weight)  # per qpos coordinate
         self._temporal_weights[ankles] = config.ankle_temporal_weight
+        self._posture_weights = np.zeros(len(spec.qpos_names))  # per qpos coordinate, toward the default pose
+        self._posture_weights[spec.qpos_joints] = spec.as_vector(spec.ik_posture_weights)
         self._frame_weights = self._temporal_weights  # this frame's (solve_frame sets them)
         if config.solver == "snopt":
             self._build_program()
@@ -334,16 +345,23 @@ class IKRetargeter:
         start: np.ndarray | None = None,
     ) -> tuple[np.ndarray, bool]:
         """Solve frame `t` near `q_guess` (qpos; the temporal cost's centre), starting from `start` (default
-        `q_guess`); `pins`: foot index -> sole-centre xy held in stance."""
+        `q_guess`); `pins`: foot index -> sole-centre xy held in stance. The spec's posture weights draw their
+        joints toward the default pose: with the temporal cost one quadratic, centred between the two."""
         c = self.config
         m = self._num_tracking
         self._targets[:m], self._sqrt_weights[:m] = self.frame_terms(targets, t)
-        self._frame_weights = self._temporal_weights * (c.first_frame_scale if t == 0 else 1.0)
+        temporal = self._temporal_weights * (c.first_frame_scale if t == 0 else 1.0)
+        self._frame_weights = temporal + self._posture_weights
+        centre = q_guess
+        if self._posture_weights.any():
+            centre = (temporal * q_guess + self._posture_weights * self.spec.default_qpos()) / self._frame_weights
+        if start is None:
+            start = q_guess
         lower, upper = self._foot_lower.copy(), self._foot_upper.copy()
         for k, xy in pins.items():
             rows = slice(len(lower) - 4 + 2 * k, len(lower) - 2 + 2 * k)
             lower[rows], upper[rows] = xy - c.stance_tolerance_m, xy + c.stance_tolerance_m
-        return self._solve(q_guess, q_guess if start is None else start, lower, upper)
+        return self._solve(centre, start, lower, upper)
 
     def sole_xy(self, qpos: np.ndarray, k: int) -> np.ndarray:
         """World xy of foot k's sole centre at qpos."""
@@ -393,7 +411,7 @@ class IKRetargeter:
         qpos = _smooth(qpos, c.smoothing_sigma_s * motion.fps, self.spec)
         failed = tuple(int(i) for i in np.flatnonzero(~ok))
         note = f" ({len(failed)} failed frames interpolated)" if failed else ""
-        out = RobotMotion.from_qpos(qpos, motion.fps, source=f"ik retarget of {motion.source}{note}", robot=self.spec)
+        out = RobotMotion.from_qpos(qpos, motion.fps, source=f"{IK_SOURCE} of {motion.source}{note}", robot=self.spec)
         out = keep_arms_clear(out)
         report = IKReport(T, motion.fps, failed, ms, targets.scale, foot_metrics(out.qpos, targets.stance, self.spec))
         return out, report

@@ -226,6 +226,7 @@ G1 = RobotSpec(
     limb_chains=LIMB_CHAINS,
     leg_joints=tuple(n for n in JOINT_NAMES if n.split("_")[1] in ("hip", "knee", "ankle")),
     ankle_joints=tuple(n for n in JOINT_NAMES if "_ankle_" in n),
+    ik_posture_weights={},
     balance_pitch_joints=tuple(f"{s}_ankle_pitch_joint" for s in SIDES),
     balance_roll_joints=tuple(f"{s}_ankle_roll_joint" for s in SIDES),
     balance_lean="pelvis",

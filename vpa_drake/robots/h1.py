@@ -193,6 +193,10 @@ H1 = RobotSpec(
     },
     leg_joints=tuple(n for n in JOINT_NAMES if n.split("_")[1] in ("hip", "knee", "ankle")),
     ankle_joints=tuple(f"{s}_ankle_joint" for s in SIDES),
+    # The H1's arm ends at the elbow (no wrist joints): with the elbow near straight its elbow and hand keypoints
+    # leave the shoulder yaw free: unweighted it swept 248 deg in CMU 131_01 (0.54 rad in one frame), a target no
+    # network can learn; 0.5 holds it to 67 deg at +0.6 mm keypoint error (issue #27).
+    ik_posture_weights={f"{s}_shoulder_yaw_joint": 0.5 for s in SIDES},
     balance_pitch_joints=tuple(f"{s}_ankle_joint" for s in SIDES),
     balance_roll_joints=(),  # no ankle roll; the wide stance (feet 0.4 m apart) holds roll
     balance_lean="com",  # see vpa_drake/balance.py: a pelvis-tilt law cannot stand it on 40 N*m ankles

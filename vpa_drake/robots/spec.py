@@ -97,6 +97,8 @@ class RobotSpec:
             two distal keypoints (the network's limb stage moves them).
         leg_joints: Joints the IK leaves unsmoothed in time (they carry the feet's ground constraints).
         ankle_joints: Joints with the IK's ankle temporal weight.
+        ik_posture_weights: Joint name -> weight (rad^-2) of an IK cost that draws it toward the default pose:
+            for joints the 14 keypoints leave unobservable, which would otherwise wander from frame to frame.
         balance_pitch_joints: Joints the stand controller turns with the body's pitch lean (the ankles' pitch).
         balance_roll_joints: Joints it turns with the roll lean (the ankles' roll; () where there is none).
         balance_lean: What the stand controller balances (one of BALANCE_LEANS): "pelvis" (its tilt) or "com"
@@ -137,6 +139,7 @@ class RobotSpec:
     limb_chains: Mapping[str, tuple[tuple[str, ...], tuple[str, ...]]]
     leg_joints: tuple[str, ...]
     ankle_joints: tuple[str, ...]
+    ik_posture_weights: Mapping[str, float]
     balance_pitch_joints: tuple[str, ...]
     balance_roll_joints: tuple[str, ...]
     balance_lean: str
@@ -164,6 +167,7 @@ class RobotSpec:
             "default_pose": set(self.default_pose),
             "leg_joints": set(self.leg_joints),
             "ankle_joints": set(self.ankle_joints),
+            "ik_posture_weights": set(self.ik_posture_weights),
             "balance joints": {*self.balance_pitch_joints, *self.balance_roll_joints},
             "limb_chains": {j for chains in self.limb_chains.values() for chain in chains for j in chain},
         }
