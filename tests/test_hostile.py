@@ -735,11 +735,11 @@ class Glitch(torch.nn.Module):
         return y
 
 
-def test_a_simulator_warning_is_never_a_pass(good, tmp_path, capsys, monkeypatch):
+def test_a_simulator_warning_is_never_a_pass(good, torchscript_student, tmp_path, capsys, monkeypatch):
     """The student tracks the clip, but one NaN action near the end made MuJoCo warn: once "success": true.
     (The glitch needs a stateful network: TorchScript, which older policies still are.)"""
     monkeypatch.chdir(tmp_path)
-    student = models_dir() / "policy" / "student.pt"
+    student = torchscript_student
     frames = RobotMotion.load(good["robot"]).num_frames
     for name, at in (("glitchy", frames - 2), ("steady", -1)):
         torch.jit.script(Glitch(torch.jit.load(str(student)), at=at)).save(str(tmp_path / f"{name}.pt"))

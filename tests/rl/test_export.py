@@ -1,4 +1,4 @@
-"""ONNX policies: parity with their TorchScript sources on a real MuJoCo rollout, the converter, refusals."""
+"""ONNX policies: the converter from TorchScript (parity on a real MuJoCo rollout), metadata, refusals."""
 
 import json
 
@@ -48,21 +48,8 @@ def recorded_observations(policy: Policy, seconds: float = 2.0) -> torch.Tensor:
     return torch.cat(recorder.observations)
 
 
-@pytest.mark.parametrize("kind", ["student", "teacher"])
-def test_committed_onnx_policy_matches_its_torchscript_source_on_a_mujoco_rollout(kind):
-    onnx_policy = load_policy(models_dir() / f"policy/{kind}.onnx")
-    obs = recorded_observations(onnx_policy)
-    assert obs.shape == (99, sum(onnx_policy.meta["input_sizes"]))  # 100 frames: 99 control steps
-    torchscript = load_torchscript(models_dir() / f"policy/{kind}.pt")
-    assert torchscript.meta == onnx_policy.meta
-    expected = torchscript(obs)
-    assert expected.abs().max() > 0.1  # outputs of a trained policy, not all near zero
-    assert (onnx_policy(obs) - expected).abs().max() <= PARITY
-    assert (onnx_policy(obs[-1:]) - expected[-1:]).abs().max() <= PARITY  # one at a time, as Drake runs it
-
-
-def test_export_onnx_command_converts_a_torchscript_policy_with_its_metadata(tmp_path, capsys):
-    source = models_dir() / "policy/student.pt"
+def test_export_onnx_command_converts_a_torchscript_policy_with_its_metadata(torchscript_student, tmp_path, capsys):
+    source = torchscript_student
     target = tmp_path / "student.onnx"
     with pytest.warns(DeprecationWarning, match="torch.jit.load"):
         assert main(["export-onnx", "--policy", str(source), "-o", str(target)]) == 0
@@ -70,9 +57,13 @@ def test_export_onnx_command_converts_a_torchscript_policy_with_its_metadata(tmp
     assert json.loads(target.with_suffix(".json").read_text()) == meta
     props = {p.key: json.loads(p.value) for p in onnx.load(target).metadata_props}
     assert props == meta
-    x = torch.randn(16, sum(meta["input_sizes"]), generator=torch.Generator().manual_seed(1))
-    converted, committed = load_policy(target), load_policy(models_dir() / "policy/student.onnx")
-    assert torch.equal(converted(x), committed(x))  # the committed file is this conversion
+    onnx_policy = load_policy(target)
+    obs = recorded_observations(onnx_policy)
+    assert obs.shape == (99, sum(meta["input_sizes"]))  # 100 frames: 99 control steps
+    expected = load_torchscript(source)(obs)
+    assert expected.abs().max() > 0.1  # outputs of a trained policy, not all near zero
+    assert (onnx_policy(obs) - expected).abs().max() <= PARITY
+    assert (onnx_policy(obs[-1:]) - expected[-1:]).abs().max() <= PARITY  # one at a time, as Drake runs it
 
     assert main(["export-onnx", "--policy", str(target), "-o", str(tmp_path / "again.onnx")]) == 2
     assert "convert a TorchScript .pt policy" in capsys.readouterr().err
