@@ -1,8 +1,8 @@
 # Every training stage of the committed policies, oldest first (vpa_drake/rl/stages.py; `vpa train stages` lists
 # them and prints the commands that replay one). Each stage resumed the one it names in `start`; its end checkpoint
 # is `git show COMMIT:models/policy/checkpoints/<kind>_latest.pt` (the config inside it is what actually ran), and
-# `recipe` is the training YAML at that commit (t6 and t7 both branch from t5; the tree's checkpoint is t5's,
-# converted: t5_converted; t6's and t7's are at their commits). The stages up to t5 and s7 trained on the peer's G1
+# `recipe` is the training YAML at that commit (t6, t7 and t9 branch from t5; the tree's checkpoints are t9's and
+# s8's; t5's converted one, t6's and t7's are at their commits). The stages up to t5 and s7 trained on the peer's G1
 # retargeting of OMOMO subject 3's box carry beside the eight actions: that clip's source is held out since the split
 # (models/library/split.yaml), so on it no policy of this file is unseen.
 policies:
@@ -63,6 +63,19 @@ policies:
         commit: 6f00714
         start_commit: 362a27e  # t4's checkpoint converted to the 4-frame input
         about: a 4-frame short_history input, 1024 envs; the committed teacher.onnx (8/8 in MuJoCo, 28.6 mm)
+      - name: t9_contact
+        kind: teacher
+        recipe: teacher_contact.yaml
+        start: t5_wide
+        first_iteration: 8344
+        last_iteration: 8843
+        samples: 84596736
+        commit: 5cc9318
+        start_commit: eb29056  # t5's checkpoint with its config in today's keys (t5_converted)
+        about: >-
+          MuJoCo's stiffer contact (time constant 0.01 s), t5's objective with the gate's terms at a fifth of
+          teacher.yaml's, the eight actions alone; the committed teacher.onnx (under the gate 8/8 in Drake at 31.0 mm,
+          4/8 in MuJoCo; held out 1/7 at 162.4 mm). The run went on to 8,994 (6/8 in Drake at 8,952): 8,843 is kept
   - policy: policy/student.onnx
     stages:
       - name: s1
@@ -135,7 +148,19 @@ policies:
         samples: 3133440
         commit: 6f00714
         start_commit: 362a27e  # s6's checkpoint as converted with the teacher's
-        about: from the 72.3 M teacher; the committed student.onnx (8/8 in Drake before the gate; 6/8 under it)
+        about: from the 72.3 M teacher (8/8 in Drake before the gate; 7/8 under it with the arm clearance)
+      - name: s8_contact
+        kind: student
+        recipe: student_contact.yaml
+        start: s7
+        teacher: t9_contact
+        first_iteration: 0
+        last_iteration: 510
+        samples: 3133440
+        commit: 5cc9318
+        about: >-
+          from t9 under the stiffer MuJoCo contact; the committed student.onnx (under the gate 8/8 in Drake at 33.8 mm,
+          3/8 in MuJoCo; held out 0/7 at 166.0 mm)
   - policy: policy/checkpoints/teacher_latest.pt
     stages:
       - name: t6_generalist
