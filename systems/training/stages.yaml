@@ -155,12 +155,12 @@ policies:
         start: s7
         teacher: t9_contact
         first_iteration: 0
-        last_iteration: 510
-        samples: 3133440
-        commit: 5cc9318
+        last_iteration: 1020
+        samples: 6266880
+        commit: 503f4ea
         about: >-
-          from t9 under the stiffer MuJoCo contact; the committed student.onnx (under the gate 8/8 in Drake at 33.8 mm,
-          3/8 in MuJoCo; held out 0/7 at 166.0 mm)
+          from t9 under the stiffer MuJoCo contact; the committed student.onnx (under the gate 8/8 in Drake at 32.8 mm,
+          5/8 in MuJoCo; vpa demo 7/8 at 36.9 mm; held out 0/7 at 172.5 mm; at 510 iterations vpa demo passed 4/8)
   - policy: policy/checkpoints/teacher_latest.pt
     stages:
       - name: t6_generalist
