@@ -49,9 +49,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--trial-subjects", type=NONNEGATIVE_COUNT, default=0, help="also this many sampled bodies per action"
     )
     p.add_argument("--fps", type=RETARGET_FPS, default=50.0)
-    p.add_argument(
-        "--skip-existing", action="store_true", help="keep the clips this version of the IK has solved"
-    )
+    p.add_argument("--skip-existing", action="store_true", help="keep the clips this version of the IK has solved")
     p.set_defaults(func=_retarget_all)
 
     p = subparsers.add_parser(
