@@ -43,6 +43,10 @@ RANDOMIZED_FIELDS = (
     "actuator_biasprm",
     "actuator_forcerange",
 )
+# Overflow flags that mean a buffer was too small (the step's result is wrong). The solver's iteration and line-search
+# limits are not among them: C MuJoCo stops at the same limits (the scene's iterations / ls_iterations) and goes on,
+# and so does Warp; under the stiffer contact (0.01 s) a tracking run reaches the line-search limit.
+CAPACITY_OVERFLOW = ~(int(mjw.OverflowType.ITERATIONS) | int(mjw.OverflowType.LS_ITERATIONS))
 # Most contacts one collision geom makes with the floor plane (MuJoCo's plane colliders), by geom type.
 _PLANE_CONTACTS = {mujoco.mjtGeom.mjGEOM_SPHERE: 1, mujoco.mjtGeom.mjGEOM_CAPSULE: 2, mujoco.mjtGeom.mjGEOM_BOX: 4}
 
@@ -143,8 +147,10 @@ class WarpBackend(BatchedBackend):
         self._torch_done()
         self._run_substeps()
         self._warp_done()
-        if self._d["overflow"].any():
-            raise RuntimeError("MuJoCo Warp ran out of contact or constraint capacity (contact_capacity)")
+        overflow = int(np.bitwise_or.reduce(self._d["overflow"].cpu().numpy())) & CAPACITY_OVERFLOW
+        if overflow:
+            names = [f.name for f in mjw.OverflowType if overflow & int(f)]
+            raise RuntimeError(f"MuJoCo Warp ran out of capacity ({', '.join(names)}; contact_capacity)")
         self.full[:, 0] = self._d["time"].cpu().numpy()
         self.full[:, self._qpos] = self._d["qpos"].cpu().numpy()
         self.full[:, self._qvel] = self._d["qvel"].cpu().numpy()
