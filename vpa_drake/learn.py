@@ -194,7 +194,6 @@ def _check_holds(checkpoint: dict, kind: str, path: Path, file: Path) -> None:
     from vpa_drake.rl.models import exported_policy
 
     policy = load_policy(file)
-
     state = checkpoint["alg"][POLICY_STATE[kind]]
     module = exported_policy(kind, {k: v for k, v in state.items() if k.startswith(("latent.", "mlp."))}, path)
     probe = torch.randn(16, sum(policy.meta["input_sizes"]), generator=torch.Generator().manual_seed(0))

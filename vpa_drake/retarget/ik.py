@@ -176,6 +176,7 @@ class IKRetargeter:
         self._temporal_weights[ankles] = config.ankle_temporal_weight
         self._posture_weights = np.zeros(len(spec.qpos_names))  # per qpos coordinate, toward the default pose
         self._posture_weights[spec.qpos_joints] = spec.as_vector(spec.ik_posture_weights)
+        self._posture_pull = self._posture_weights * spec.default_qpos() if self._posture_weights.any() else None
         self._frame_weights = self._temporal_weights  # this frame's (solve_frame sets them)
         if config.solver == "snopt":
             self._build_program()
@@ -353,8 +354,8 @@ class IKRetargeter:
         temporal = self._temporal_weights * (c.first_frame_scale if t == 0 else 1.0)
         self._frame_weights = temporal + self._posture_weights
         centre = q_guess
-        if self._posture_weights.any():
-            centre = (temporal * q_guess + self._posture_weights * self.spec.default_qpos()) / self._frame_weights
+        if self._posture_pull is not None:
+            centre = (temporal * q_guess + self._posture_pull) / self._frame_weights
         if start is None:
             start = q_guess
         lower, upper = self._foot_lower.copy(), self._foot_upper.copy()
