@@ -1,5 +1,5 @@
-# How `vpa learn` adapts a policy to one new clip (vpa_drake/learn.py, `LearnConfig`). `vpa learn --config FILE` takes
-# another file of these keys; an unknown key or a wrong type is an error.
+# How `vpa learn` adapts a policy to one new clip (vpa_drake/learn.py, `LearnConfig`). `vpa learn --learn-config FILE`
+# takes another file of these keys; an unknown key or a wrong type is an error.
 
 # Wall time of the adaptation (training rounds and their verification in Drake), minutes; --budget-min overrides.
 # The first verification (pose, retargeting, the base policy on the clip and the eight actions) comes before it.
@@ -28,6 +28,9 @@ replay:
 # records, so it keeps the objective it was trained for; the student's distillation settings are this recipe's (under
 # systems/). Their clips, envs and run folders are replaced by the ones above and below.
 student_recipe: training/student.yaml
+# Reward weights that replace the checkpoint's in the teacher's fine-tune (names of rl.config.RewardWeights); none: the
+# teacher keeps the objective it was trained for.
+teacher_reward_weights: {}
 teacher_envs: 1024
 student_envs: 256
 

@@ -23,6 +23,7 @@ from test_hostile import hidden_or_partial
 import vpa_drake
 from vpa_drake.actions import make_action
 from vpa_drake.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_SIGTERM, LOG_DIR_ENV, main
+from vpa_drake.learn import load_learn_config
 from vpa_drake.paths import models_dir
 from vpa_drake.retarget.motion import RobotMotion
 from vpa_drake.rl.export import load_policy
@@ -279,7 +280,7 @@ def test_a_third_run_goes_on_from_the_adapted_student(learned, tmp_path, capsys)
 def test_the_teacher_fine_tunes_under_the_objective_its_checkpoint_records(learned, tmp_path):
     """The fine-tune's rewards, randomisation and PPO settings are the ones the base teacher trained with (its
     checkpoint's), not the generalist's recipe (whose feet terms are 2.5x the committed teacher's); only the clips, the
-    envs and the run folder are the learn's."""
+    envs, the run folder and the reward weights that systems/learn.yaml names are the learn's."""
     from vpa_drake.paths import systems_dir
     from vpa_drake.rl.config import load_config, to_dict
 
@@ -287,8 +288,10 @@ def test_the_teacher_fine_tunes_under_the_objective_its_checkpoint_records(learn
     teacher = learner_of(out, command)._train_config("teacher")
     base = json.loads(load_torch(models_dir() / "policy/checkpoints/teacher_latest.pt", "teacher checkpoint")["config"])
     plain = json.loads(json.dumps(to_dict(teacher)))
-    for key in ("physics", "randomization", "sampling", "reward_weights", "reward_scales", "terminations"):
+    for key in ("physics", "randomization", "sampling", "reward_scales", "terminations"):
         assert plain["env"][key] == base["env"][key], key
+    changed = load_learn_config().teacher_reward_weights
+    assert plain["env"]["reward_weights"] == base["env"]["reward_weights"] | changed
     assert plain["ppo"] == base["ppo"]
     assert teacher.env.reward_weights != load_config(systems_dir() / "training" / "teacher.yaml").env.reward_weights
     assert Path(teacher.run_dir) == out / "learn" / "teacher"
@@ -378,6 +381,8 @@ def test_bad_input_gets_one_line_errors_before_any_work(tmp_path, capsys):
     clip, out = short_clip(tmp_path, "pipe_carry", 1.2), tmp_path / "out"
     no_checkpoints = write_policy(tmp_path / "p" / "student.onnx")
     other_teacher = unpaired_base(tmp_path / "unpaired")
+    typo = tmp_path / "typo.yaml"
+    typo.write_text("teacher_reward_weights: {feet_landig: -4.0}\n")
     cases = [
         (["learn", str(tmp_path / "none.bvh")], "none.bvh"),
         (["learn", str(clip), "--budget-min", "0"], "--budget-min"),
@@ -385,6 +390,7 @@ def test_bad_input_gets_one_line_errors_before_any_work(tmp_path, capsys):
         (["learn", str(clip), "--policy", no_checkpoints], "checkpoints"),
         (["learn", str(clip), "--policy", str(other_teacher)], "does not hold the policy"),
         (["learn", str(clip), "--gate", str(tmp_path / "none.yaml")], "none.yaml"),
+        (["learn", str(clip), "--learn-config", str(typo)], "feet_landig"),
         (["run", str(clip), "--budget-min", "3"], "--learn"),
         (["run", str(clip), "--learn", "--simulators", "mujoco,drake"], "--simulators"),
     ]

@@ -67,6 +67,7 @@ class LearnConfig:
     replay_share: float = 0.25
     replay: tuple[str, ...] = ("models/motions/eight/*.npz", "models/motions/eight_net/*.npz")
     student_recipe: str = "training/student.yaml"
+    teacher_reward_weights: dict[str, float] = field(default_factory=dict)
     teacher_envs: int = 1024
     student_envs: int = 256
     regression: tuple[str, ...] = ("models/motions/eight/*.npz",)
@@ -78,6 +79,11 @@ class LearnConfig:
             raise InputError("learn: budget_min, teacher_s and student_s must be positive")
         if not 0 < self.clip_share < 1 or not 0 < self.replay_share <= 1 - self.clip_share:
             raise InputError("learn: clip_share must be in (0, 1) and replay_share in (0, 1 - clip_share]")
+        from vpa_drake.rl.config import RewardWeights
+
+        unknown = sorted(set(self.teacher_reward_weights) - {f.name for f in dataclasses.fields(RewardWeights)})
+        if unknown:
+            raise InputError(f"learn: teacher_reward_weights: unknown reward terms {unknown}")
 
 
 def load_learn_config(path: str | Path | None = None) -> LearnConfig:
@@ -354,6 +360,7 @@ class Learner:
             shares.update(dict.fromkeys(cfg.replay, cfg.replay_share / len(cfg.replay)))
         env = dataclasses.replace(
             env,
+            reward_weights=dataclasses.replace(env.reward_weights, **cfg.teacher_reward_weights),
             motions=list(cfg.replay),
             library=s.library,
             shares=shares,
