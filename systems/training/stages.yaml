@@ -199,3 +199,18 @@ policies:
         about: >-
           no training: t5's checkpoint with its config in today's keys and t5's objective (models/policy/README.md),
           the committed teacher.onnx's state again, so that vpa learn fine-tunes the committed student's own teacher
+      - name: t10_slip
+        kind: teacher
+        recipe: teacher_contact.yaml
+        start: t9_contact
+        first_iteration: 8843
+        last_iteration: 9067
+        samples: 90101760
+        commit: "1625826"  # quoted: all digits would read as a number
+        about: >-
+          t9's recipe with the slip term at -4 (was -2); not exported. Under the gate 8/8 in Drake at 32.4 mm and 6/8
+          in MuJoCo (t9: 4/8), but vpa demo 7/8 (wheelbarrow_dragging skates; t9: 8/8) and held out 0/7 at 151.2 mm
+          (t9: 1/7 at 162.4). Its checkpoints swing across the gate's edges (MuJoCo / Drake: 8,997 5/8 / 8/8, 9,161
+          7/8 / 7/8, 9,195 3/8 / 8/8, 9,226 4/8 / 8/8: stomping rose as skating fell); the run went on to 9,245. A
+          student distilled from it (student_contact.yaml, 1,020 iterations from s8) was no better than s8: 8/8 / 4/8,
+          vpa demo 7/8, held out 0/7 at 174.0 mm
