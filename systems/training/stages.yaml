@@ -210,7 +210,7 @@ policies:
         about: >-
           t9's recipe with the slip term at -4 (was -2); not exported. Under the gate 8/8 in Drake at 32.4 mm and 6/8
           in MuJoCo (t9: 4/8), but vpa demo 7/8 (wheelbarrow_dragging skates; t9: 8/8) and held out 0/7 at 151.2 mm
-          (t9: 1/7 at 162.4). Its checkpoints swing across the gate's edges (MuJoCo / Drake: 8,997 5/8 / 8/8, 9,161
-          7/8 / 7/8, 9,195 3/8 / 8/8, 9,226 4/8 / 8/8: stomping rose as skating fell); the run went on to 9,245. A
+          (t9: 1/7 at 162.4). Its checkpoints swing across the gate's edges (MuJoCo / Drake: 8,995 5/8 / 8/8, 9,159
+          7/8 / 7/8, 9,195 3/8 / 8/8, 9,225 4/8 / 8/8: stomping rose as skating fell); the run went on to 9,248. A
           student distilled from it (student_contact.yaml, 1,020 iterations from s8) was no better than s8: 8/8 / 4/8,
           vpa demo 7/8, held out 0/7 at 174.0 mm
