@@ -28,9 +28,13 @@ replay:
 # records, so it keeps the objective it was trained for; the student's distillation settings are this recipe's (under
 # systems/). Their clips, envs and run folders are replaced by the ones above and below.
 student_recipe: training/student.yaml
-# Reward weights that replace the checkpoint's in the teacher's fine-tune (names of rl.config.RewardWeights); none: the
-# teacher keeps the objective it was trained for.
-teacher_reward_weights: {}
+# Reward weights that replace the checkpoint's in the teacher's fine-tune (names of rl.config.RewardWeights; the rest
+# stay the checkpoint's). The landing-speed and impact terms at 3x t9's (-2, -1): under t9's own weights the video walk
+# learned to track (150 -> 82 mm) but stomped (touchdown p99 3.17 body weights, the gate's 3.0); with these it passed
+# in the second round (touchdown p99 2.89, 94 mm; BENCHMARKS.md).
+teacher_reward_weights:
+  feet_landing: -6.0
+  feet_impact: -3.0
 teacher_envs: 1024
 student_envs: 256
 

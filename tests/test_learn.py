@@ -33,7 +33,8 @@ NAME = "pipe_carry_short"
 
 
 def tiny_config(folder: Path) -> Path:
-    """Rounds of a few seconds on 8 envs; the replay and the regression set are one short clip."""
+    """Rounds of a few seconds on 8 envs; the replay and the regression set are one short clip; the landing term
+    changed for the teacher's fine-tune."""
     pipe = RobotMotion.load(models_dir() / "motions/eight/pipe_carry.npz")
     RobotMotion.from_qpos(pipe.qpos[:60], pipe.fps, source="pipe_carry, first 1.2 s").save(folder / "reg" / "pipe.npz")
     path = folder / "learn.yaml"
@@ -41,6 +42,7 @@ def tiny_config(folder: Path) -> Path:
 student_s: 4.0
 teacher_envs: 8
 student_envs: 8
+teacher_reward_weights: {{feet_landing: -6.0}}
 replay: ["{folder / "reg" / "pipe.npz"}"]
 regression: ["{folder / "reg" / "*.npz"}"]
 """)
@@ -285,13 +287,14 @@ def test_the_teacher_fine_tunes_under_the_objective_its_checkpoint_records(learn
     from vpa_drake.rl.config import load_config, to_dict
 
     out, command = copy_of_learn(learned, tmp_path)
-    teacher = learner_of(out, command)._train_config("teacher")
+    learner = learner_of(out, command)
+    teacher = learner._train_config("teacher")
     base = json.loads(load_torch(models_dir() / "policy/checkpoints/teacher_latest.pt", "teacher checkpoint")["config"])
     plain = json.loads(json.dumps(to_dict(teacher)))
     for key in ("physics", "randomization", "sampling", "reward_scales", "terminations"):
         assert plain["env"][key] == base["env"][key], key
-    changed = load_learn_config().teacher_reward_weights
-    assert plain["env"]["reward_weights"] == base["env"]["reward_weights"] | changed
+    assert plain["env"]["reward_weights"] == base["env"]["reward_weights"] | {"feet_landing": -6.0}  # tiny_config's
+    assert load_learn_config().teacher_reward_weights  # the default learn changes some (systems/learn.yaml)
     assert plain["ppo"] == base["ppo"]
     assert teacher.env.reward_weights != load_config(systems_dir() / "training" / "teacher.yaml").env.reward_weights
     assert Path(teacher.run_dir) == out / "learn" / "teacher"
