@@ -43,6 +43,7 @@ from vpa_drake.errors import InputError
 from vpa_drake.fileio import REPLACED, STAGING, atomic_path, staged_dir, write_json_atomic, write_text_atomic
 from vpa_drake.gate import Gate, load_gate
 from vpa_drake.paths import systems_dir
+from vpa_drake.rl.config import RewardWeights
 from vpa_drake.validation import check_number
 
 STATE_FORMAT = "vpa-drake-learn/1"
@@ -79,8 +80,6 @@ class LearnConfig:
             raise InputError("learn: budget_min, teacher_s and student_s must be positive")
         if not 0 < self.clip_share < 1 or not 0 < self.replay_share <= 1 - self.clip_share:
             raise InputError("learn: clip_share must be in (0, 1) and replay_share in (0, 1 - clip_share]")
-        from vpa_drake.rl.config import RewardWeights
-
         unknown = sorted(set(self.teacher_reward_weights) - {f.name for f in dataclasses.fields(RewardWeights)})
         if unknown:
             raise InputError(f"learn: teacher_reward_weights: unknown reward terms {unknown}")
