@@ -11,6 +11,7 @@ from vpa_drake import robot
 from vpa_drake.errors import InputError
 from vpa_drake.kinematics import keypoints_from_qpos
 from vpa_drake.paths import models_dir
+from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget import RobotMotion
 from vpa_drake.retarget.evaluate import ClipResult, per_clip
 from vpa_drake.retarget.features import canonical_human, yaw_rotation
@@ -114,6 +115,22 @@ def test_committed_weights_load_and_retarget(walk):
         pytest.skip("no committed network weights yet")
     motion = NetRetargeter(load_net(path)[0]).retarget(walk)
     assert motion.num_frames > 0 and np.isfinite(motion.qpos).all()
+
+
+def test_a_clip_s_joints_are_smoothed_in_time_within_the_joint_limits(walk):
+    """The network sees each frame alone: jitter in the human (1 cm per joint per frame) jumps its joints from frame
+    to frame; the clip path smooths them (`SMOOTHING_SIGMA_S`)."""
+    path = models_dir() / DEFAULT_WEIGHTS
+    if not path.is_file():
+        pytest.skip("no committed network weights yet")
+    noise = np.random.default_rng(0).normal(0.0, 0.01, walk.joints.shape)
+    jittery = HumanMotion(walk.joints + noise, walk.fps, walk.confidence, "jittery walk")
+    net = NetRetargeter(with_limb_stage(load_net(path)[0]))
+    per_frame = net.predict(canonical_human(jittery.joints)[0])[0]
+    clip = net.retarget(jittery, fps=None).qpos[:, G1.qpos_joints]
+    speed = [np.percentile(np.abs(np.diff(q, axis=0)).max(axis=1), 90) for q in (per_frame, clip)]
+    assert speed[1] < 0.5 * speed[0], speed
+    assert ((clip >= LO - 1e-9) & (clip <= HI + 1e-9)).all()
 
 
 def _bone_residual_mm(bones: np.ndarray, keypoints: np.ndarray, limbs: tuple[str, ...]) -> float:

@@ -28,14 +28,13 @@ from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.solvers import SnoptSolver, SolverOptions
-from scipy.ndimage import gaussian_filter1d
 from tqdm import tqdm
 
 from vpa_drake.errors import InputError
 from vpa_drake.pose.motion import HumanMotion
 from vpa_drake.retarget.clearance import keep_arms_clear
 from vpa_drake.retarget.feet import SIDES, FootMetrics, foot_metrics, sole_spheres
-from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.retarget.motion import RobotMotion, smooth_in_time
 from vpa_drake.retarget.newton import solve_newton
 from vpa_drake.retarget.residuals import Residuals, TermLayout, body_id
 from vpa_drake.retarget.targets import TargetConfig, Targets, make_targets
@@ -440,11 +439,9 @@ def _smooth(qpos: np.ndarray, sigma_frames: float, spec: RobotSpec) -> np.ndarra
 
     The root and the legs stay as solved, so stance pins and ground clearance hold exactly.
     """
-    if sigma_frames <= 0 or len(qpos) < 3:
-        return qpos
     out = qpos.copy()
     cols = [spec.qpos_joints.start + i for i, n in enumerate(spec.joint_names) if n not in spec.leg_joints]
-    out[:, cols] = gaussian_filter1d(qpos[:, cols], sigma_frames, axis=0, mode="nearest")
+    out[:, cols] = smooth_in_time(qpos[:, cols], sigma_frames)
     return out
 
 

@@ -69,7 +69,9 @@ class LimbStageConfig:
         return cls(**known | {"limbs": tuple(known.get("limbs", cls.limbs))})
 
 
-LIMB_STAGE = LimbStageConfig(limbs=("leg", "arm"))
+# Damping 1e-3 (was 1e-4): a straight arm leaves its shoulder yaw unconstrained by the two bones, and at 1e-4 the
+# step swung it by up to 4.8 rad between neighbouring frames of unseen mocap; seen MPJPE unchanged (13.3 mm).
+LIMB_STAGE = LimbStageConfig(limbs=("leg", "arm"), damping=1e-3)
 
 
 class LimbStage(torch.nn.Module):

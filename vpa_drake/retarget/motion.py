@@ -147,3 +147,12 @@ def _check_qpos(qpos: np.ndarray, what: str, robot: RobotSpec) -> None:
         raise InputError(f"{what}: qpos holds NaN or inf")
     if (np.linalg.norm(qpos[:, QPOS_ROOT_QUAT], axis=1) < 0.5).any():
         raise InputError(f"{what}: root quaternions must be (near) unit length")
+
+
+def smooth_in_time(values: np.ndarray, sigma_frames: float) -> np.ndarray:
+    """Zero-phase Gaussian smoothing of (T, ...) along time (a convex combination per frame: limits still hold)."""
+    from scipy.ndimage import gaussian_filter1d
+
+    if sigma_frames <= 0 or len(values) < 3:
+        return values
+    return gaussian_filter1d(values, sigma_frames, axis=0, mode="nearest")

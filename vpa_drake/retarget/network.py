@@ -34,12 +34,18 @@ from vpa_drake.retarget.features import (
 )
 from vpa_drake.retarget.limb_stage import LIMB_STAGE, LimbStage, LimbStageConfig
 from vpa_drake.retarget.losses import LossWeights
-from vpa_drake.retarget.motion import RobotMotion
+from vpa_drake.retarget.motion import RobotMotion, smooth_in_time
 from vpa_drake.retarget.torch_fk import RobotForwardKinematics
 from vpa_drake.robots import G1, RobotSpec, get_robot
 from vpa_drake.robots.spec import QPOS_ROOT_POS, QPOS_ROOT_QUAT
 from vpa_drake.validation import load_torch
 
+# Gaussian smoothing in time (s) of a clip's joints and pelvis tilt, after the limb stage: the network sees each
+# frame alone, and on unseen mocap 18 % of its frames had a joint moving faster than 10 rad/s (a knee or elbow
+# jumping 0.2 rad in one frame at 50 fps; the stance pinning turned the jumps of the legs into root jumps of up to
+# 8.7 m/s). The smallest sigma at which no training clip's joint-speed p99 exceeds its IK ground truth's (0.02 s:
+# 6 % of the training clips still did); seen MPJPE unchanged (13.3 mm), unseen 45.2 -> 44.2 mm (BENCHMARKS.md).
+SMOOTHING_SIGMA_S = 0.04
 # D_r's pre-tanh outputs beyond this get the saturation penalty (tanh' = 0.07 at 2: 96 % of a joint's half-range).
 SATURATION_BOUND = 2.0
 DEFAULT_WEIGHTS = G1.retarget_weights  # relative to vpa_drake.paths.models_dir(); a robot's: spec.retarget_weights
@@ -241,7 +247,8 @@ class NetRetargeter:
         return tuple(t.numpy().astype(np.float64) for t in out)
 
     def retarget(self, motion: HumanMotion, *, fps: float | None = G1.control_rate_hz) -> RobotMotion:
-        """Retarget a motion: joints and pelvis tilt from the network, root position (scaled, on the ground) and
+        """Retarget a motion: joints and pelvis tilt from the network (smoothed in time, `SMOOTHING_SIGMA_S`; the
+        online `sim.retargeter_system` runs frame by frame and does not), root position (scaled, on the ground) and
         heading from the human, as in the IK retargeter's targets; a root below ground is lifted, and moved in xy
         so that the feet in stance (the human's, `contact.HUMAN_FOOT`) do not slide (`feet.pin_stance_feet`); the arms
         kept off the body (retarget/clearance.py)."""
@@ -255,6 +262,7 @@ class NetRetargeter:
         targets = make_targets(motion, spec=spec)
         bones, _ = canonical_human(motion.joints)
         joints, tilt, _ = self.predict(bones)
+        joints, tilt = (smooth_in_time(x, SMOOTHING_SIGMA_S * motion.fps) for x in (joints, tilt))
         rot = yaw_rotation(human_heading(motion.joints.astype(np.float64))) @ tilt_matrix(tilt)
         qpos = np.zeros((motion.num_frames, len(spec.qpos_names)))
         qpos[:, QPOS_ROOT_POS] = targets.keypoints[:, 0]
