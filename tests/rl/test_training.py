@@ -43,6 +43,15 @@ def test_resume_continues_from_the_same_iteration_with_identical_parameters(tmp_
     assert [ln["iteration"] for ln in lines] == [1, 2, 3]
 
 
+def test_a_resumed_run_trains_at_its_recipe_s_fixed_learning_rate(tmp_path):
+    train(tiny(tmp_path, 1), "teacher", show_progress=False)
+    slower = tiny(tmp_path, 2)
+    slower.ppo.learning_rate = 3e-5  # the checkpoint's optimiser state holds the first run's 1e-4
+    train(slower, "teacher", resume=True, show_progress=False)
+    state = torch.load(tmp_path / "latest.pt", weights_only=True)["alg"]["optimizer_state_dict"]
+    assert [g["lr"] for g in state["param_groups"]] == [3e-5]
+
+
 def test_student_distills_and_exports_a_policy_that_refuses_a_wrong_joint_order(tmp_path):
     teacher = tmp_path / "teacher"
     train(tiny(teacher, 1), "teacher", show_progress=False)

@@ -200,6 +200,13 @@ def _resume(ckpt: dict, kind: str, cfg: TrainConfig, env: TrackingEnv, alg, rank
     alg.load(
         ckpt["alg"], None if kind == "teacher" else {"student": True, "teacher": True, "optimizer": True}, strict=True
     )
+    # The optimiser's state came with the checkpoint, its learning rate too: a fixed rate is the recipe's (a resumed
+    # fine-tune at a smaller rate must train at it); an adaptive one continues where it was.
+    rate = cfg.ppo.learning_rate if kind == "teacher" else cfg.distill.learning_rate
+    if kind == "student" or cfg.ppo.schedule == "fixed":
+        for group in alg.optimizer.param_groups:
+            group["lr"] = rate
+        alg.learning_rate = rate
     others = ckpt.get("rank_states", [])  # ranks 1.. of the run that wrote it
     own = ckpt if ranks.is_main else others[ranks.rank - 1] if ranks.rank <= len(others) else None
     if own is not None:  # None: a rank the saved run did not have starts afresh from its seed
