@@ -405,8 +405,8 @@ def test_bad_input_gets_one_line_errors_before_any_work(tmp_path, capsys):
 
 
 def test_a_clip_the_base_passes_stops_at_step_one_and_the_next_run_reuses_it(tmp_path, capsys):
-    clip, out = short_clip(tmp_path, "wood_panel_carry", 2.0), tmp_path / "out"
-    gate = tmp_path / "gate.yaml"  # the default gate but stomping: the base stomps once in these 2 s (p99 3.08)
+    clip, out = short_clip(tmp_path, "pipe_carry", 2.0), tmp_path / "out"
+    gate = tmp_path / "gate.yaml"  # a gate of the user's (the base passes the default one too): --gate reaches it
     gate.write_text("max_touchdown_peak_body_weights_p99: 100.0\n")
     argv = [
         "run",
@@ -423,10 +423,11 @@ def test_a_clip_the_base_passes_stops_at_step_one_and_the_next_run_reuses_it(tmp
     assert main(argv) == 0  # `vpa run --learn` chains
     report = json.loads((out / "report.json").read_text())
     assert report["result"] == "base passes" and report["rounds"] == 0 and report["samples"] == 0
-    assert report["clips"]["wood_panel_carry_short"]["before"]["verdict"] == "pass"
+    assert report["gate"]["max_touchdown_peak_body_weights_p99"] == 100.0  # judged by the user's gate
+    assert report["clips"]["pipe_carry_short"]["before"]["verdict"] == "pass"
     assert report["policy"] is None and not (out / "policy").exists() and not (out / "learn" / "teacher").exists()
     assert report["regression"]["before"] is None  # no regression run: nothing changed
-    assert (out / "before" / "wood_panel_carry_short_drake.html").is_file()
+    assert (out / "before" / "pipe_carry_short_drake.html").is_file()
     files = {p: p.stat().st_mtime_ns for p in out.rglob("*")}
     capsys.readouterr()
     assert main(["learn", *argv[1:2], *argv[3:]]) == 0  # the same clip again: its learn is reused, nothing redone
