@@ -44,7 +44,8 @@ from vpa_drake.validation import load_torch
 # frame alone, and on unseen mocap 18 % of its frames had a joint moving faster than 10 rad/s (a knee or elbow
 # jumping 0.2 rad in one frame at 50 fps; the stance pinning turned the jumps of the legs into root jumps of up to
 # 8.7 m/s). The smallest sigma at which no training clip's joint-speed p99 exceeds its IK ground truth's (0.02 s:
-# 6 % of the training clips still did); seen MPJPE unchanged (13.3 mm), unseen 45.2 -> 44.2 mm (BENCHMARKS.md).
+# 6 % of the training clips still did); seen MPJPE unchanged (13.3 mm); unseen, with the stage's damping of
+# LIMB_STAGE, 46.8 -> 44.2 mm and 2 % of frames above 10 rad/s (BENCHMARKS.md).
 SMOOTHING_SIGMA_S = 0.04
 # D_r's pre-tanh outputs beyond this get the saturation penalty (tanh' = 0.07 at 2: 96 % of a joint's half-range).
 SATURATION_BOUND = 2.0
